@@ -1,0 +1,63 @@
+project('recoil', 'c',
+  version : '0.1.0',
+  license : 'MIT',
+  meson_version : '>=1.0',
+  default_options : ['c_std=c11', 'warning_level=3', 'buildtype=release', 'b_ndebug=false'])
+
+cc = meson.get_compiler('c')
+add_project_arguments(cc.get_supported_arguments([
+  '-Wshadow', '-Wconversion', '-Wno-sign-conversion', '-Wstrict-prototypes',
+  '-Wmissing-prototypes', '-Wformat=2', '-Wundef', '-Wvla', '-Wdouble-promotion',
+  '-fno-math-errno',
+]), language : 'c')
+# Reproducibility: no fused multiply-add contraction, so that results do not
+# depend on the instruction set the compiler picks.
+add_project_arguments('-ffp-contract=off', language : 'c')
+add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
+
+m_dep = cc.find_library('m')
+thread_dep = dependency('threads')
+xml_dep = dependency('libxml-2.0')
+embree_dep = dependency('embree', method : 'cmake', version : '>=3.13')
+
+# SuiteSparse 5.12 on Debian 12 ships no pkg-config files.
+ss_inc = include_directories('/usr/include/suitesparse')
+cholmod_lib = cc.find_library('cholmod')
+klu_lib = cc.find_library('klu')
+ss_config_lib = cc.find_library('suitesparseconfig')
+if not cc.has_header('cholmod.h', include_directories : ss_inc)
+  error('cholmod.h not found: run scripts/install-deps')
+endif
+if not cc.has_header('klu.h', include_directories : ss_inc)
+  error('klu.h not found: run scripts/install-deps')
+endif
+suitesparse_dep = declare_dependency(include_directories : ss_inc,
+  dependencies : [cholmod_lib, klu_lib, ss_config_lib])
+
+# SUNDIALS 6.4: no pkg-config either.
+sundials_libs = []
+foreach name : ['sundials_cvode', 'sundials_kinsol', 'sundials_nvecserial',
+                'sundials_sunmatrixsparse', 'sundials_sunlinsolklu']
+  sundials_libs += cc.find_library(name)
+endforeach
+if not cc.has_header('sundials/sundials_config.h')
+  error('SUNDIALS headers not found: run scripts/install-deps')
+endif
+sundials_version = cc.get_define('SUNDIALS_VERSION', prefix : '#include <sundials/sundials_config.h>')
+if not sundials_version.strip('"').version_compare('>=6.0')
+  error('SUNDIALS >= 6 required, found ' + sundials_version)
+endif
+sundials_dep = declare_dependency(dependencies : sundials_libs + [suitesparse_dep])
+
+mpi_dep = dependency('mpi', language : 'c', required : get_option('mpi'))
+conf = configuration_data()
+conf.set('RC_HAVE_MPI', mpi_dep.found() ? 1 : 0)
+conf.set_quoted('RC_VERSION', meson.project_version())
+
+python = find_program('python3')
+
+recoil_sources = []
+recoil_inc = include_directories('src')
+subdir('src')
+subdir('tests')
+subdir('bench')

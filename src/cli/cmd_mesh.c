@@ -1,0 +1,167 @@
+/*
+ * cmd_mesh.c -- `recoil mesh SCENE`: read, tessellate, report, export.
+ *
+ * Output goes to stdout only after everything succeeded; files (--vtu,
+ * --obj, --stl) are written atomically, so a failure leaves none behind.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "../mesh/rc_meshio.h"
+#include "../mesh/rc_quality.h"
+#include "../mesh/rc_tess.h"
+#include "../mesh/rc_vtu.h"
+#include "rc_cli.h"
+#include "rc_json.h"
+
+typedef struct part_report {
+  size_t facets;
+  double area;
+  rc_vec3 lo, hi;
+  rc_quality_report q;
+} part_report;
+
+int rc_cmd_mesh(int argc, char **argv) {
+  rc_status status = RC_OK;
+  rc_error e, *err = &e;
+  rc_error_clear(err);
+  rc_scene *scene = NULL;
+  rc_mesh *mesh = NULL;
+  part_report *rep = NULL;
+  const char *vtu = NULL, *obj = NULL, *stl = NULL;
+  int json = 0, help = 0;
+  rc_tess_options topt;
+  rc_tess_options_default(&topt);
+  rc_quality_options qopt;
+  rc_quality_options_default(&qopt);
+  const rc_cli_option opts[] = {
+      {"json", RC_CLI_FLAG, &json, NULL, "print the summary as JSON"},
+      {"vtu", RC_CLI_STRING, &vtu, "FILE", "write the facets as a VTK UnstructuredGrid (.vtu)"},
+      {"obj", RC_CLI_STRING, &obj, "FILE", "write the facets as Wavefront OBJ"},
+      {"stl", RC_CLI_STRING, &stl, "FILE", "write the facets as binary STL"},
+      {"max-facets", RC_CLI_SIZE, &topt.max_facets, "N",
+       "refuse scenes with more than N facets (default 10000000)"},
+      {"sliver-quality", RC_CLI_DOUBLE, &qopt.sliver_quality, "Q",
+       "report facets with quality 4*sqrt(3)*A/sum(l^2) below Q as slivers (default 0.01)"},
+  };
+  const size_t nopts = sizeof opts / sizeof opts[0];
+  char *pos[1];
+  size_t npos = 0;
+  RC_TRY(rc_cli_parse(argc, argv, opts, nopts, pos, 1, &npos, &help, err));
+  if (help) {
+    rc_cli_print_help(rc_cli_find("mesh"), opts, nopts);
+    return 0;
+  }
+  if (npos != 1) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "mesh: expected one SCENE file (see recoil mesh --help)");
+  }
+  if (topt.max_facets == 0) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "mesh: --max-facets must be at least 1");
+  }
+  RC_TRY(rc_scene_read(&scene, pos[0], err));
+  RC_TRY(rc_tess_scene(&mesh, scene, &topt, err));
+  rep = calloc(scene->nparts, sizeof *rep);
+  RC_CHECK_ALLOC(rep, scene->nparts * sizeof *rep);
+  for (size_t p = 0; p < scene->nparts; p++) {
+    size_t first = mesh->part_first[p], n = mesh->part_first[p + 1] - first;
+    rep[p].facets = n;
+    rep[p].area = rc_mesh_area(mesh, first, n);
+    rc_mesh_bbox(mesh, first, n, &rep[p].lo, &rep[p].hi);
+    if (n > 0) {
+      RC_TRY(rc_quality_check(&rep[p].q, mesh, first, n, &qopt, err));
+    }
+  }
+  if (vtu) {
+    RC_TRY(rc_vtu_write(mesh, vtu, NULL, 0, err));
+  }
+  if (obj) {
+    RC_TRY(rc_meshio_write(mesh, obj, RC_MESHIO_OBJ, err));
+  }
+  if (stl) {
+    RC_TRY(rc_meshio_write(mesh, stl, RC_MESHIO_STL_BINARY, err));
+  }
+  double total = rc_mesh_area(mesh, 0, mesh->nfacet);
+  rc_vec3 lo, hi;
+  rc_mesh_bbox(mesh, 0, mesh->nfacet, &lo, &hi);
+  if (json) {
+    rc_json j;
+    rc_json_init(&j, stdout);
+    rc_json_object_begin(&j);
+    rc_json_key(&j, "scene");
+    rc_json_string(&j, scene->file);
+    rc_json_key(&j, "facets");
+    rc_json_integer(&j, (long long)mesh->nfacet);
+    rc_json_key(&j, "vertices");
+    rc_json_integer(&j, (long long)mesh->nvert);
+    rc_json_key(&j, "area_m2");
+    rc_json_number(&j, total);
+    rc_json_key(&j, "bbox_min_m");
+    rc_json_vec3(&j, &lo.x);
+    rc_json_key(&j, "bbox_max_m");
+    rc_json_vec3(&j, &hi.x);
+    rc_json_key(&j, "parts");
+    rc_json_array_begin(&j);
+    for (size_t p = 0; p < scene->nparts; p++) {
+      rc_json_object_begin(&j);
+      rc_json_key(&j, "name");
+      rc_json_string(&j, scene->parts[p].name);
+      rc_json_key(&j, "facets");
+      rc_json_integer(&j, (long long)rep[p].facets);
+      rc_json_key(&j, "area_m2");
+      rc_json_number(&j, rep[p].area);
+      rc_json_key(&j, "bbox_min_m");
+      rc_json_vec3(&j, &rep[p].lo.x);
+      rc_json_key(&j, "bbox_max_m");
+      rc_json_vec3(&j, &rep[p].hi.x);
+      rc_json_key(&j, "quality");
+      rc_json_object_begin(&j);
+      rc_json_key(&j, "degenerate");
+      rc_json_integer(&j, (long long)rep[p].q.degenerate);
+      rc_json_key(&j, "slivers");
+      rc_json_integer(&j, (long long)rep[p].q.slivers);
+      rc_json_key(&j, "min_quality");
+      rc_json_number(&j, rep[p].q.min_quality);
+      rc_json_key(&j, "boundary_edges");
+      rc_json_integer(&j, (long long)rep[p].q.boundary_edges);
+      rc_json_key(&j, "nonmanifold_edges");
+      rc_json_integer(&j, (long long)rep[p].q.nonmanifold_edges);
+      rc_json_key(&j, "inconsistent_edges");
+      rc_json_integer(&j, (long long)rep[p].q.inconsistent_edges);
+      rc_json_object_end(&j);
+      rc_json_object_end(&j);
+    }
+    rc_json_array_end(&j);
+    rc_json_object_end(&j);
+    rc_json_end(&j);
+  } else {
+    printf("scene %s: %zu parts, %zu facets, %zu vertices, area %.6g m^2\n", scene->file,
+           scene->nparts, mesh->nfacet, mesh->nvert, total);
+    printf("bounding box [%.4g %.4g %.4g] to [%.4g %.4g %.4g] m\n\n", lo.x, lo.y, lo.z, hi.x, hi.y,
+           hi.z);
+    printf("%-20s %9s %12s  %-26s %-26s\n", "part", "facets", "area_m2", "bbox_min_m",
+           "bbox_max_m");
+    for (size_t p = 0; p < scene->nparts; p++) {
+      char a[64], b[64];
+      snprintf(a, sizeof a, "%.4g %.4g %.4g", rep[p].lo.x, rep[p].lo.y, rep[p].lo.z);
+      snprintf(b, sizeof b, "%.4g %.4g %.4g", rep[p].hi.x, rep[p].hi.y, rep[p].hi.z);
+      printf("%-20s %9zu %12.6g  %-26s %-26s\n", scene->parts[p].name, rep[p].facets, rep[p].area,
+             a, b);
+    }
+    printf("\nmesh quality (q = 4 sqrt(3) A / sum l^2; slivers: q < %g)\n", qopt.sliver_quality);
+    printf("%-20s %10s %8s %8s %10s %12s %12s\n", "part", "degenerate", "slivers", "min_q",
+           "boundary", "nonmanifold", "inconsistent");
+    for (size_t p = 0; p < scene->nparts; p++) {
+      printf("%-20s %10zu %8zu %8.3f %10zu %12zu %12zu\n", scene->parts[p].name,
+             rep[p].q.degenerate, rep[p].q.slivers, rep[p].q.min_quality, rep[p].q.boundary_edges,
+             rep[p].q.nonmanifold_edges, rep[p].q.inconsistent_edges);
+    }
+    if (vtu) {
+      printf("\nwrote %s\n", vtu);
+    }
+  }
+cleanup:
+  free(rep);
+  rc_mesh_destroy(&mesh);
+  rc_scene_destroy(&scene);
+  return status == RC_OK ? 0 : rc_cli_report(err);
+}

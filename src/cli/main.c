@@ -1,0 +1,64 @@
+/*
+ * main.c -- the `recoil` executable: dispatch to subcommands.
+ *
+ * Every subcommand is a function int run(argc, argv) with argv[0] = its
+ * name; it prints results on stdout, errors as one `FILE:LINE: message` line
+ * on stderr, and returns 0, 2 (bad input or usage) or 1 (other failures).
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "../scene/rc_scene.h"
+#include "rc_cli.h"
+#include "rc_config.h"
+
+const rc_cli_command rc_cli_commands[] = {
+    {"mesh", "Read a scene, tessellate it, and report facets, areas and mesh quality.",
+     "SCENE [options]",
+     "Reads and validates SCENE (scene XML), tessellates every part into two-sided\n"
+     "facets, and prints per part the facet count, area (one face counted once) and\n"
+     "bounding box, with a mesh-quality report. --vtu writes the mesh for ParaView.",
+     rc_cmd_mesh},
+};
+const size_t rc_cli_ncommands = sizeof rc_cli_commands / sizeof rc_cli_commands[0];
+
+const rc_cli_command *rc_cli_find(const char *name) {
+  for (size_t i = 0; i < rc_cli_ncommands; i++) {
+    if (strcmp(rc_cli_commands[i].name, name) == 0) {
+      return &rc_cli_commands[i];
+    }
+  }
+  return NULL;
+}
+
+static void print_usage(FILE *fp) {
+  fprintf(fp, "usage: recoil COMMAND [options]    (recoil COMMAND --help for details)\n\n"
+              "recoil computes the thermal-radiation recoil force on spacecraft.\n\ncommands:\n");
+  for (size_t i = 0; i < rc_cli_ncommands; i++) {
+    fprintf(fp, "  %-12s %s\n", rc_cli_commands[i].name, rc_cli_commands[i].summary);
+  }
+  fprintf(fp, "\noptions:\n  --help       print this help\n  --version    print the version "
+              "and the libraries it was built with\n");
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    print_usage(stderr);
+    return 2;
+  }
+  if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
+      strcmp(argv[1], "help") == 0) {
+    print_usage(stdout);
+    return 0;
+  }
+  if (strcmp(argv[1], "--version") == 0) {
+    printf("recoil %s\nlibxml2 %s\n", RC_VERSION, rc_scene_xml_version());
+    return 0;
+  }
+  const rc_cli_command *cmd = rc_cli_find(argv[1]);
+  if (cmd == NULL) {
+    fprintf(stderr, "recoil: unknown command '%s' (see recoil --help)\n", argv[1]);
+    return 2;
+  }
+  return cmd->run(argc - 1, argv + 1);
+}

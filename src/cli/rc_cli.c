@@ -1,0 +1,135 @@
+/*
+ * rc_cli.c -- option parsing and help text for the subcommands (rc_cli.h).
+ */
+#include "rc_cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static rc_status parse_value(const rc_cli_option *o, const char *cmd, const char *text,
+                             rc_error *err) {
+  char *end = NULL;
+  errno = 0;
+  switch (o->kind) {
+  case RC_CLI_STRING:
+    *(const char **)o->value = text;
+    return RC_OK;
+  case RC_CLI_SIZE: {
+    if (text[0] == '-') {
+      break;
+    }
+    unsigned long long v = strtoull(text, &end, 10);
+    if (end == text || *end != '\0' || errno == ERANGE) {
+      break;
+    }
+    *(size_t *)o->value = (size_t)v;
+    return RC_OK;
+  }
+  case RC_CLI_INT: {
+    long v = strtol(text, &end, 10);
+    if (end == text || *end != '\0' || errno == ERANGE || v > 2147483647L || v < -2147483647L) {
+      break;
+    }
+    *(int *)o->value = (int)v;
+    return RC_OK;
+  }
+  case RC_CLI_DOUBLE: {
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || !isfinite(v)) {
+      break;
+    }
+    *(double *)o->value = v;
+    return RC_OK;
+  }
+  case RC_CLI_FLAG:
+    break;
+  }
+  return rc_error_set(err, RC_ERR_USAGE, NULL, 0, "%s: invalid value '%s' for --%s (%s)", cmd, text,
+                      o->name, o->help);
+}
+
+rc_status rc_cli_parse(int argc, char **argv, const rc_cli_option *opts, size_t nopts, char **pos,
+                       size_t maxpos, size_t *npos, int *help, rc_error *err) {
+  const char *cmd = argv[0];
+  *npos = 0;
+  *help = 0;
+  int only_pos = 0;
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    if (!only_pos && strcmp(a, "--") == 0) {
+      only_pos = 1;
+      continue;
+    }
+    if (only_pos || a[0] != '-' || a[1] == '\0') {
+      if (*npos >= maxpos) {
+        return rc_error_set(err, RC_ERR_USAGE, NULL, 0, "%s: unexpected argument '%s'", cmd, a);
+      }
+      pos[(*npos)++] = argv[i];
+      continue;
+    }
+    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+      *help = 1;
+      return RC_OK;
+    }
+    if (a[1] != '-') {
+      return rc_error_set(err, RC_ERR_USAGE, NULL, 0,
+                          "%s: unknown option '%s' (options start with --; see recoil %s --help)",
+                          cmd, a, cmd);
+    }
+    const char *name = a + 2, *eq = strchr(name, '=');
+    size_t len = eq ? (size_t)(eq - name) : strlen(name);
+    const rc_cli_option *o = NULL;
+    for (size_t k = 0; k < nopts; k++) {
+      if (strlen(opts[k].name) == len && strncmp(opts[k].name, name, len) == 0) {
+        o = &opts[k];
+      }
+    }
+    if (o == NULL) {
+      return rc_error_set(err, RC_ERR_USAGE, NULL, 0,
+                          "%s: unknown option '--%.*s' (see recoil %s --help)", cmd, (int)len, name,
+                          cmd);
+    }
+    if (o->kind == RC_CLI_FLAG) {
+      if (eq) {
+        return rc_error_set(err, RC_ERR_USAGE, NULL, 0, "%s: --%s takes no value", cmd, o->name);
+      }
+      *(int *)o->value = 1;
+      continue;
+    }
+    const char *text = eq ? eq + 1 : NULL;
+    if (text == NULL) {
+      if (i + 1 >= argc) {
+        return rc_error_set(err, RC_ERR_USAGE, NULL, 0, "%s: --%s needs a value (%s)", cmd, o->name,
+                            o->arg ? o->arg : "VALUE");
+      }
+      text = argv[++i];
+    }
+    rc_status st = parse_value(o, cmd, text, err);
+    if (st != RC_OK) {
+      return st;
+    }
+  }
+  return RC_OK;
+}
+
+void rc_cli_print_help(const rc_cli_command *cmd, const rc_cli_option *opts, size_t nopts) {
+  printf("usage: recoil %s %s\n\n%s\n\n%s\n\noptions:\n", cmd->name, cmd->usage, cmd->summary,
+         cmd->description);
+  for (size_t k = 0; k < nopts; k++) {
+    char left[64];
+    snprintf(left, sizeof left, "--%s%s%s", opts[k].name, opts[k].arg ? " " : "",
+             opts[k].arg ? opts[k].arg : "");
+    printf("  %-24s %s\n", left, opts[k].help);
+  }
+  printf("  %-24s %s\n", "--help", "print this help and exit");
+}
+
+int rc_cli_report(const rc_error *err) {
+  char line[RC_ERROR_FILE_MAX + RC_ERROR_MSG_MAX + 32];
+  rc_error_format(line, sizeof line, err);
+  fprintf(stderr, "%s\n", line);
+  return rc_status_exit_code(err->status);
+}

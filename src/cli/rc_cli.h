@@ -1,0 +1,62 @@
+/*
+ * rc_cli.h -- command-line parsing shared by the `recoil` subcommands.
+ *
+ * A command declares its options as a table of rc_cli_option; the parser
+ * fills the pointed-to variables, collects positional arguments, and prints
+ * the generated --help text.  Option names are the CLI spelling of the
+ * option-struct fields and XML attributes they set (e.g. --max-facets sets
+ * rc_tess_options.max_facets).  Failures are RC_ERR_USAGE (exit status 2).
+ */
+#ifndef RC_CLI_H
+#define RC_CLI_H
+
+#include <stddef.h>
+
+#include "../core/rc_error.h"
+
+typedef enum rc_cli_kind {
+  RC_CLI_FLAG,   /* int, set to 1 when present */
+  RC_CLI_STRING, /* const char * */
+  RC_CLI_SIZE,   /* size_t, a non-negative integer */
+  RC_CLI_INT,    /* int */
+  RC_CLI_DOUBLE  /* double, finite */
+} rc_cli_kind;
+
+typedef struct rc_cli_option {
+  const char *name; /* without the leading "--" */
+  rc_cli_kind kind;
+  void *value;      /* where the parsed value goes */
+  const char *arg;  /* placeholder in the help text, e.g. "FILE" */
+  const char *help; /* one line, including the default */
+} rc_cli_option;
+
+typedef struct rc_cli_command {
+  const char *name;
+  const char *summary;     /* one line */
+  const char *usage;       /* e.g. "SCENE [options]" */
+  const char *description; /* a paragraph for --help */
+  int (*run)(int argc, char **argv);
+} rc_cli_command;
+
+/*
+ * Parse argv[1..argc-1] (argv[0] is the command name) against opts (nopts
+ * entries). Positional arguments go to pos[] (at most maxpos; *npos their
+ * count). `--help` sets *help = 1 and stops. Failure: RC_ERR_USAGE.
+ */
+rc_status rc_cli_parse(int argc, char **argv, const rc_cli_option *opts, size_t nopts, char **pos,
+                       size_t maxpos, size_t *npos, int *help, rc_error *err);
+
+/* Print the help text of a command and its options to stdout. */
+void rc_cli_print_help(const rc_cli_command *cmd, const rc_cli_option *opts, size_t nopts);
+
+/* Print an error as one line on stderr and return its exit status. */
+int rc_cli_report(const rc_error *err);
+
+/* The command table (main.c). */
+extern const rc_cli_command rc_cli_commands[];
+extern const size_t rc_cli_ncommands;
+const rc_cli_command *rc_cli_find(const char *name);
+
+int rc_cmd_mesh(int argc, char **argv);
+
+#endif /* RC_CLI_H */

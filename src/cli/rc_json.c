@@ -1,0 +1,127 @@
+/*
+ * rc_json.c -- the streaming JSON writer (see rc_json.h).
+ */
+#include "rc_json.h"
+
+#include <math.h>
+
+void rc_json_init(rc_json *j, FILE *fp) {
+  j->fp = fp;
+  j->depth = 0;
+  j->count[0] = 0;
+  j->after_key = 0;
+}
+
+/* Separator before a new value or key at the current level. */
+static void sep(rc_json *j) {
+  if (j->after_key) {
+    j->after_key = 0;
+    return;
+  }
+  if (j->count[j->depth]++ > 0) {
+    fputs(", ", j->fp);
+  }
+}
+
+static void open(rc_json *j, char c) {
+  sep(j);
+  fputc(c, j->fp);
+  if (j->depth + 1 < RC_JSON_MAX_DEPTH) {
+    j->depth++;
+  }
+  j->count[j->depth] = 0;
+}
+
+static void close(rc_json *j, char c) {
+  fputc(c, j->fp);
+  if (j->depth > 0) {
+    j->depth--;
+  }
+}
+
+void rc_json_object_begin(rc_json *j) {
+  open(j, '{');
+}
+void rc_json_object_end(rc_json *j) {
+  close(j, '}');
+}
+void rc_json_array_begin(rc_json *j) {
+  open(j, '[');
+}
+void rc_json_array_end(rc_json *j) {
+  close(j, ']');
+}
+
+static void write_string(FILE *fp, const char *s) {
+  fputc('"', fp);
+  for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+    switch (*p) {
+    case '"':
+      fputs("\\\"", fp);
+      break;
+    case '\\':
+      fputs("\\\\", fp);
+      break;
+    case '\n':
+      fputs("\\n", fp);
+      break;
+    case '\t':
+      fputs("\\t", fp);
+      break;
+    case '\r':
+      fputs("\\r", fp);
+      break;
+    default:
+      if (*p < 0x20) {
+        fprintf(fp, "\\u%04x", *p);
+      } else {
+        fputc(*p, fp);
+      }
+    }
+  }
+  fputc('"', fp);
+}
+
+void rc_json_key(rc_json *j, const char *key) {
+  sep(j);
+  write_string(j->fp, key);
+  fputs(": ", j->fp);
+  j->after_key = 1;
+}
+
+void rc_json_number(rc_json *j, double v) {
+  sep(j);
+  if (isfinite(v)) {
+    fprintf(j->fp, "%.17g", v);
+  } else {
+    fputs("null", j->fp);
+  }
+}
+
+void rc_json_integer(rc_json *j, long long v) {
+  sep(j);
+  fprintf(j->fp, "%lld", v);
+}
+
+void rc_json_string(rc_json *j, const char *s) {
+  sep(j);
+  write_string(j->fp, s);
+}
+
+void rc_json_bool(rc_json *j, int v) {
+  sep(j);
+  fputs(v ? "true" : "false", j->fp);
+}
+
+void rc_json_vec3(rc_json *j, const double *v) {
+  rc_json_array_begin(j);
+  for (int i = 0; i < 3; i++) {
+    rc_json_number(j, v[i]);
+  }
+  rc_json_array_end(j);
+}
+
+void rc_json_end(rc_json *j) {
+  fputc('\n', j->fp);
+  fflush(j->fp);
+}

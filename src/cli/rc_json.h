@@ -1,0 +1,38 @@
+/*
+ * rc_json.h -- a streaming JSON writer for the CLI's --json output.
+ *
+ * The writer keeps a stack of open containers and whether each has had a
+ * member yet, so callers never place commas by hand.  Numbers are printed
+ * with 17 significant digits (they read back bit-identical); non-finite
+ * numbers become null.  Strings are escaped per RFC 8259.
+ */
+#ifndef RC_JSON_H
+#define RC_JSON_H
+
+#include <stdio.h>
+
+#define RC_JSON_MAX_DEPTH 32
+
+typedef struct rc_json {
+  FILE *fp;
+  int depth;
+  int count[RC_JSON_MAX_DEPTH]; /* members written at each level */
+  int after_key;                /* a key was written, its value comes next */
+} rc_json;
+
+void rc_json_init(rc_json *j, FILE *fp);
+void rc_json_object_begin(rc_json *j);
+void rc_json_object_end(rc_json *j);
+void rc_json_array_begin(rc_json *j);
+void rc_json_array_end(rc_json *j);
+void rc_json_key(rc_json *j, const char *key);
+void rc_json_number(rc_json *j, double v);
+void rc_json_integer(rc_json *j, long long v);
+void rc_json_string(rc_json *j, const char *s);
+void rc_json_bool(rc_json *j, int v);
+/* [x, y, z] */
+void rc_json_vec3(rc_json *j, const double *v);
+/* Finish: a newline after the top-level value. */
+void rc_json_end(rc_json *j);
+
+#endif /* RC_JSON_H */

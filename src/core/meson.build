@@ -1,0 +1,1 @@
+recoil_sources += files('rc_error.c', 'rc_io.c')

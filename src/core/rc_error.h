@@ -1,0 +1,95 @@
+/*
+ * rc_error.h -- status codes and the error record shared by every module.
+ *
+ * Every fallible function of recoil returns an rc_status and, when it fails,
+ * fills an rc_error owned by the caller: the status, the file and line the
+ * problem is attributed to (line 0: the file as a whole), and one message
+ * that carries the offending values.  The record is plain data on the
+ * caller's stack; nothing in it is allocated.  A function that fails leaves
+ * its output parameters NULL/zero and releases whatever it allocated.
+ *
+ * The CLI prints an error as `FILE:LINE: message` (or `recoil: message` when
+ * no file is involved) and exits with rc_status_exit_code(status): 2 for bad
+ * input or usage, 1 for everything else.
+ */
+#ifndef RC_ERROR_H
+#define RC_ERROR_H
+
+#include <stddef.h>
+
+/* One table of status codes; rc_status_message() gives each its text. */
+typedef enum rc_status {
+  RC_OK = 0,       /* success */
+  RC_ERR_INPUT,    /* the input (scene, mesh, study, option value) is invalid */
+  RC_ERR_USAGE,    /* the command line is invalid */
+  RC_ERR_IO,       /* reading or writing a file failed */
+  RC_ERR_NOMEM,    /* an allocation failed */
+  RC_ERR_LIMIT,    /* a size limit (e.g. facet count) would be exceeded */
+  RC_ERR_NUMERIC,  /* a numerical method failed (no convergence, not SPD) */
+  RC_ERR_LIBRARY,  /* a third-party library reported an error */
+  RC_ERR_INTERNAL, /* a broken invariant: a bug in recoil */
+  RC_STATUS_COUNT
+} rc_status;
+
+#define RC_ERROR_FILE_MAX 1024
+#define RC_ERROR_MSG_MAX 1024
+
+typedef struct rc_error {
+  rc_status status;             /* RC_OK when no error is recorded */
+  char file[RC_ERROR_FILE_MAX]; /* file the error refers to, "" if none */
+  long line;                    /* 1-based line in that file, 0 = whole file */
+  char message[RC_ERROR_MSG_MAX];
+} rc_error;
+
+/* Text of a status code ("invalid input", ...). Never NULL. */
+const char *rc_status_message(rc_status status);
+
+/* Process exit status for a failure of this kind: 2 for RC_ERR_INPUT,
+ * RC_ERR_USAGE and RC_ERR_LIMIT (all three are bad input), 1 otherwise, 0 for RC_OK. */
+int rc_status_exit_code(rc_status status);
+
+/* Clear the record (status RC_OK, empty file and message). err may be NULL. */
+void rc_error_clear(rc_error *err);
+
+/* Record an error and return `status`, so that callers can write
+ *   return rc_error_set(err, RC_ERR_INPUT, file, line, "bad radius %g", r);
+ * err may be NULL (nothing recorded). file may be NULL (no file). If an error
+ * is already recorded it is kept: the first cause wins. */
+rc_status rc_error_set(rc_error *err, rc_status status, const char *file, long line,
+                       const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+
+/* Format the record as one line `FILE:LINE: message` (or `recoil: message`)
+ * into buf (size n, always NUL-terminated). */
+void rc_error_format(char *buf, size_t n, const rc_error *err);
+
+/* Evaluate a call returning rc_status; on failure store it in the local
+ * variable `status` and jump to the function's `cleanup:` label. */
+#define RC_TRY(call)                                                                               \
+  do {                                                                                             \
+    status = (call);                                                                               \
+    if (status != RC_OK) {                                                                         \
+      goto cleanup;                                                                                \
+    }                                                                                              \
+  } while (0)
+
+/* Record an error in `err`, store it in `status` and jump to `cleanup:`. */
+#define RC_FAIL(code, file, line, ...)                                                             \
+  do {                                                                                             \
+    status = rc_error_set(err, (code), (file), (line), __VA_ARGS__);                               \
+    goto cleanup;                                                                                  \
+  } while (0)
+
+/* An allocation that failed: record RC_ERR_NOMEM with the size asked for. */
+#define RC_CHECK_ALLOC(ptr, bytes)                                                                 \
+  do {                                                                                             \
+    if ((ptr) == NULL) {                                                                           \
+      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory allocating %zu bytes (%s:%d)",                 \
+              (size_t)(bytes), __FILE__, __LINE__);                                                \
+    }                                                                                              \
+  } while (0)
+
+#endif /* RC_ERROR_H */

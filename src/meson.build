@@ -1,0 +1,13 @@
+configure_file(output : 'rc_config.h', configuration : conf)
+subdir('core')
+subdir('scene')
+subdir('mesh')
+subdir('trace')
+
+recoil_lib = static_library('recoil', recoil_sources,
+  include_directories : recoil_inc,
+  dependencies : [xml_dep, m_dep, thread_dep, embree_dep, suitesparse_dep, sundials_dep, mpi_dep])
+recoil_dep = declare_dependency(link_with : recoil_lib, include_directories : recoil_inc,
+  dependencies : [m_dep, thread_dep])
+
+subdir('cli')

@@ -1,0 +1,1133 @@
+/*
+ * rc_scene.c -- reading scene XML into an rc_scene (the only module that
+ * includes libxml2).
+ *
+ * Reading goes in four passes over one libxml2 tree, each reporting the
+ * first problem as FILE:LINE:
+ *   1. well-formedness (libxml2 parser, network and entity expansion off);
+ *   2. names: every element's attributes against the attribute table that is
+ *      derived from the embedded RELAX NG schema itself (unknown attribute,
+ *      missing required attribute, enumerated value) -- this gives specific
+ *      messages where RELAX NG says only "failed to validate attributes";
+ *   3. RELAX NG validation against the same schema (structure);
+ *   4. values: numbers, ranges, references between materials and parts.
+ * Material libraries named by <materials file=...> go through the same
+ * passes.  The schema table is built once per read; nothing is global except
+ * libxml2's error hook, which is set and restored around each parse.
+ */
+#include "rc_scene.h"
+
+#include <errno.h>
+#include <libxml/parser.h>
+#include <libxml/relaxng.h>
+#include <libxml/tree.h>
+#include <libxml/xmlversion.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "../core/rc_io.h"
+
+extern const char rc_scene_schema_rng[];
+
+const char *rc_scene_schema_text(void) {
+  return rc_scene_schema_rng;
+}
+
+const char *rc_scene_xml_version(void) {
+  return LIBXML_DOTTED_VERSION;
+}
+
+/* ------------------------------------------------------------------ */
+/* small helpers                                                        */
+
+static char *dup_str(const char *s) {
+  size_t n = strlen(s) + 1;
+  char *d = malloc(n);
+  if (d) {
+    memcpy(d, s, n);
+  }
+  return d;
+}
+
+static long node_line(const xmlNode *node) {
+  return node ? (long)xmlGetLineNo(node) : 0;
+}
+
+static const char *node_name(const xmlNode *node) {
+  return (const char *)node->name;
+}
+
+static int is_element(const xmlNode *n, const char *name) {
+  return n->type == XML_ELEMENT_NODE && (name == NULL || strcmp(node_name(n), name) == 0);
+}
+
+/* Attribute value as a new string owned by the caller, or NULL if absent. */
+static char *attr_dup(const xmlNode *node, const char *name) {
+  xmlChar *v = xmlGetProp(node, (const xmlChar *)name);
+  if (v == NULL) {
+    return NULL;
+  }
+  char *s = dup_str((const char *)v);
+  xmlFree(v);
+  return s;
+}
+
+/* Join `dir_of` 's folder and `rel` (unless rel is absolute). Owned result. */
+static char *resolve_path(const char *dir_of, const char *rel) {
+  if (rel[0] == '/') {
+    return dup_str(rel);
+  }
+  const char *slash = strrchr(dir_of, '/');
+  size_t dn = slash ? (size_t)(slash - dir_of) + 1 : 0;
+  size_t n = dn + strlen(rel) + 1;
+  char *p = malloc(n);
+  if (p) {
+    memcpy(p, dir_of, dn);
+    memcpy(p + dn, rel, strlen(rel) + 1);
+  }
+  return p;
+}
+
+/* ------------------------------------------------------------------ */
+/* libxml2 errors -> rc_error                                           */
+
+typedef struct xml_err_ctx {
+  rc_error *err;
+  const char *file;
+  int seen;
+} xml_err_ctx;
+
+static void xml_structured_error(void *user, xmlErrorPtr e) {
+  xml_err_ctx *c = user;
+  if (c->seen || e == NULL || e->level == XML_ERR_WARNING) {
+    return;
+  }
+  c->seen = 1;
+  char msg[RC_ERROR_MSG_MAX];
+  snprintf(msg, sizeof msg, "%s", e->message ? e->message : "XML error");
+  size_t n = strlen(msg);
+  while (n > 0 && (msg[n - 1] == '\n' || msg[n - 1] == ' ')) {
+    msg[--n] = '\0';
+  }
+  rc_error_set(c->err, RC_ERR_INPUT, c->file, e->line > 0 ? e->line : 1, "%s", msg);
+}
+
+/* Parse a file into a tree; well-formedness errors become RC_ERR_INPUT. */
+static rc_status parse_xml(xmlDoc **doc, const char *path, rc_error *err) {
+  rc_status status = RC_OK;
+  char *text = NULL;
+  size_t size = 0;
+  xmlParserCtxt *ctxt = NULL;
+  *doc = NULL;
+  RC_TRY(rc_read_file(&text, &size, path, err));
+  if (size == 0) {
+    RC_FAIL(RC_ERR_INPUT, path, 1, "empty file: expected an XML document");
+  }
+  if (size > (size_t)INT32_MAX) {
+    RC_FAIL(RC_ERR_INPUT, path, 0, "file too large (%zu bytes)", size);
+  }
+  if (memchr(text, '\0', size) != NULL) {
+    RC_FAIL(RC_ERR_INPUT, path, 1, "not a text file (contains NUL bytes)");
+  }
+  xml_err_ctx ec = {err, path, 0};
+  ctxt = xmlNewParserCtxt();
+  RC_CHECK_ALLOC(ctxt, sizeof(void *));
+  xmlSetStructuredErrorFunc(&ec, xml_structured_error);
+  *doc = xmlCtxtReadMemory(ctxt, text, (int)size, path, NULL,
+                           XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING);
+  xmlSetStructuredErrorFunc(NULL, NULL);
+  if (*doc == NULL || ec.seen) {
+    if (!ec.seen) {
+      rc_error_set(err, RC_ERR_INPUT, path, 1, "not a well-formed XML document");
+    }
+    status = RC_ERR_INPUT;
+    goto cleanup;
+  }
+cleanup:
+  if (status != RC_OK && *doc) {
+    xmlFreeDoc(*doc);
+    *doc = NULL;
+  }
+  if (ctxt) {
+    xmlFreeParserCtxt(ctxt);
+  }
+  free(text);
+  return status;
+}
+
+/* ------------------------------------------------------------------ */
+/* attribute table derived from the schema                              */
+
+#define MAX_ATTRS 24
+#define MAX_VALUES 8
+
+typedef struct schema_attr {
+  const char *name; /* points into the schema tree */
+  int required;
+  int nvalues; /* enumerated values, 0 = free text */
+  const char *values[MAX_VALUES];
+} schema_attr;
+
+typedef struct schema_elem {
+  const char *name;
+  int nattrs;
+  schema_attr attrs[MAX_ATTRS];
+} schema_elem;
+
+typedef struct schema_table {
+  xmlDoc *doc; /* the parsed schema (owns the strings) */
+  schema_elem *elems;
+  int nelems;
+} schema_table;
+
+static const xmlNode *find_define(const xmlNode *grammar, const char *name) {
+  for (const xmlNode *n = grammar->children; n; n = n->next) {
+    if (is_element(n, "define")) {
+      xmlChar *nm = xmlGetProp(n, (const xmlChar *)"name");
+      int hit = nm && strcmp((const char *)nm, name) == 0;
+      xmlFree(nm);
+      if (hit) {
+        return n;
+      }
+    }
+  }
+  return NULL;
+}
+
+static const char *prop_in_doc(const xmlNode *n, const char *name) {
+  /* attribute value string owned by the schema tree */
+  for (xmlAttr *a = n->properties; a; a = a->next) {
+    if (strcmp((const char *)a->name, name) == 0 && a->children) {
+      return (const char *)a->children->content;
+    }
+  }
+  return NULL;
+}
+
+/* Collect the attributes declared under `n` (not descending into nested
+ * elements). `optional` is 1 below <optional>, <zeroOrMore> or <choice>. */
+static void collect_attrs(schema_elem *e, const xmlNode *grammar, const xmlNode *n, int optional,
+                          int depth) {
+  if (depth > 16) {
+    return;
+  }
+  for (const xmlNode *c = n->children; c; c = c->next) {
+    if (c->type != XML_ELEMENT_NODE || is_element(c, "element")) {
+      continue;
+    }
+    if (is_element(c, "attribute")) {
+      if (e->nattrs < MAX_ATTRS) {
+        schema_attr *a = &e->attrs[e->nattrs++];
+        a->name = prop_in_doc(c, "name");
+        a->required = !optional;
+        a->nvalues = 0;
+        for (const xmlNode *ch = c->children; ch; ch = ch->next) {
+          if (is_element(ch, "choice")) {
+            for (const xmlNode *v = ch->children; v; v = v->next) {
+              if (is_element(v, "value") && a->nvalues < MAX_VALUES && v->children) {
+                a->values[a->nvalues++] = (const char *)v->children->content;
+              }
+            }
+          }
+        }
+      }
+    } else if (is_element(c, "ref")) {
+      const xmlNode *d = find_define(grammar, prop_in_doc(c, "name"));
+      if (d) {
+        collect_attrs(e, grammar, d, optional, depth + 1);
+      }
+    } else {
+      int opt = optional || is_element(c, "optional") || is_element(c, "zeroOrMore") ||
+                is_element(c, "choice");
+      collect_attrs(e, grammar, c, opt, depth + 1);
+    }
+  }
+}
+
+static void collect_elems(schema_table *t, const xmlNode *grammar, const xmlNode *n) {
+  for (const xmlNode *c = n->children; c; c = c->next) {
+    if (c->type != XML_ELEMENT_NODE) {
+      continue;
+    }
+    if (is_element(c, "element")) {
+      /* An element name defined twice (<materials> as a scene child and as
+       * a library root) gets the union of the attributes, required only
+       * where both definitions require them; RELAX NG (pass 3) then checks
+       * each context exactly. */
+      const char *name = prop_in_doc(c, "name");
+      schema_elem fresh;
+      memset(&fresh, 0, sizeof fresh);
+      fresh.name = name;
+      collect_attrs(&fresh, grammar, c, 0, 0);
+      schema_elem *e = NULL;
+      for (int i = 0; i < t->nelems; i++) {
+        if (strcmp(t->elems[i].name, name) == 0) {
+          e = &t->elems[i];
+        }
+      }
+      if (e == NULL) {
+        t->elems[t->nelems++] = fresh;
+      } else {
+        for (int i = 0; i < e->nattrs; i++) {
+          int both = 0;
+          for (int k = 0; k < fresh.nattrs; k++) {
+            both |= strcmp(fresh.attrs[k].name, e->attrs[i].name) == 0 && fresh.attrs[k].required;
+          }
+          e->attrs[i].required &= both;
+        }
+        for (int k = 0; k < fresh.nattrs; k++) {
+          int known = 0;
+          for (int i = 0; i < e->nattrs; i++) {
+            known |= strcmp(fresh.attrs[k].name, e->attrs[i].name) == 0;
+          }
+          if (!known && e->nattrs < MAX_ATTRS) {
+            e->attrs[e->nattrs] = fresh.attrs[k];
+            e->attrs[e->nattrs++].required = 0;
+          }
+        }
+      }
+    }
+    collect_elems(t, grammar, c);
+  }
+}
+
+static rc_status schema_table_build(schema_table *t, rc_error *err) {
+  rc_status status = RC_OK;
+  memset(t, 0, sizeof *t);
+  t->doc = xmlReadMemory(rc_scene_schema_rng, (int)strlen(rc_scene_schema_rng), "scene.rng", NULL,
+                         XML_PARSE_NONET | XML_PARSE_NOBLANKS);
+  if (t->doc == NULL) {
+    RC_FAIL(RC_ERR_INTERNAL, NULL, 0, "embedded scene schema does not parse");
+  }
+  const xmlNode *grammar = xmlDocGetRootElement(t->doc);
+  int count = 0;
+  for (const xmlNode *n = grammar; n; n = NULL) {
+    /* count <element> nodes to size the table */
+    const xmlNode *stack[64];
+    int sp = 0;
+    stack[sp++] = n;
+    while (sp > 0) {
+      const xmlNode *x = stack[--sp];
+      for (const xmlNode *c = x->children; c; c = c->next) {
+        if (c->type == XML_ELEMENT_NODE) {
+          count += is_element(c, "element");
+          if (sp < 64) {
+            stack[sp++] = c;
+          }
+        }
+      }
+    }
+  }
+  t->elems = calloc((size_t)count + 1, sizeof *t->elems);
+  RC_CHECK_ALLOC(t->elems, ((size_t)count + 1) * sizeof *t->elems);
+  collect_elems(t, grammar, grammar);
+cleanup:
+  return status;
+}
+
+static void schema_table_free(schema_table *t) {
+  free(t->elems);
+  if (t->doc) {
+    xmlFreeDoc(t->doc);
+  }
+  memset(t, 0, sizeof *t);
+}
+
+/* Pass 2: attribute names and enumerations of every element under root. */
+static rc_status check_attributes(const schema_table *t, const xmlNode *node, const char *file,
+                                  rc_error *err) {
+  rc_status status = RC_OK;
+  for (const xmlNode *n = node; n; n = n->next) {
+    if (n->type != XML_ELEMENT_NODE) {
+      continue;
+    }
+    const schema_elem *e = NULL;
+    for (int i = 0; i < t->nelems; i++) {
+      if (strcmp(t->elems[i].name, node_name(n)) == 0) {
+        e = &t->elems[i];
+      }
+    }
+    if (e == NULL) {
+      const char *parent =
+          n->parent && n->parent->type == XML_ELEMENT_NODE ? node_name(n->parent) : "the document";
+      RC_FAIL(RC_ERR_INPUT, file, node_line(n), "unknown element <%s> in <%s>", node_name(n),
+              parent);
+    }
+    for (const xmlAttr *a = n->properties; a; a = a->next) {
+      const schema_attr *sa = NULL;
+      for (int i = 0; i < e->nattrs; i++) {
+        if (strcmp(e->attrs[i].name, (const char *)a->name) == 0) {
+          sa = &e->attrs[i];
+        }
+      }
+      if (sa == NULL) {
+        char allowed[512] = "";
+        for (int i = 0; i < e->nattrs; i++) {
+          size_t l = strlen(allowed);
+          snprintf(allowed + l, sizeof allowed - l, "%s%s", i ? ", " : "", e->attrs[i].name);
+        }
+        RC_FAIL(RC_ERR_INPUT, file, node_line(n), "unknown attribute '%s' on <%s> (allowed: %s)",
+                (const char *)a->name, e->name, e->nattrs ? allowed : "none");
+      }
+      if (sa->nvalues > 0) {
+        xmlChar *v = xmlGetProp(n, a->name);
+        int ok = 0;
+        for (int i = 0; i < sa->nvalues && v; i++) {
+          ok |= strcmp((const char *)v, sa->values[i]) == 0;
+        }
+        if (!ok) {
+          char allowed[256] = "";
+          for (int i = 0; i < sa->nvalues; i++) {
+            size_t l = strlen(allowed);
+            snprintf(allowed + l, sizeof allowed - l, "%s%s", i ? "|" : "", sa->values[i]);
+          }
+          rc_error_set(err, RC_ERR_INPUT, file, node_line(n), "%s=\"%s\" on <%s>: expected %s",
+                       sa->name, v ? (const char *)v : "", e->name, allowed);
+          xmlFree(v);
+          status = RC_ERR_INPUT;
+          goto cleanup;
+        }
+        xmlFree(v);
+      }
+    }
+    for (int i = 0; i < e->nattrs; i++) {
+      if (e->attrs[i].required && !xmlHasProp(n, (const xmlChar *)e->attrs[i].name)) {
+        RC_FAIL(RC_ERR_INPUT, file, node_line(n), "<%s> needs the attribute '%s'", e->name,
+                e->attrs[i].name);
+      }
+    }
+    RC_TRY(check_attributes(t, n->children, file, err));
+  }
+cleanup:
+  return status;
+}
+
+/* Pass 3: RELAX NG validation of the whole document. */
+static rc_status validate_rng(xmlDoc *doc, const char *file, rc_error *err) {
+  rc_status status = RC_OK;
+  xmlRelaxNGParserCtxt *pctxt = NULL;
+  xmlRelaxNG *schema = NULL;
+  xmlRelaxNGValidCtxt *vctxt = NULL;
+  pctxt = xmlRelaxNGNewMemParserCtxt(rc_scene_schema_rng, (int)strlen(rc_scene_schema_rng));
+  RC_CHECK_ALLOC(pctxt, sizeof(void *));
+  schema = xmlRelaxNGParse(pctxt);
+  if (schema == NULL) {
+    RC_FAIL(RC_ERR_INTERNAL, NULL, 0, "embedded scene schema is not valid RELAX NG");
+  }
+  vctxt = xmlRelaxNGNewValidCtxt(schema);
+  RC_CHECK_ALLOC(vctxt, sizeof(void *));
+  xml_err_ctx ec = {err, file, 0};
+  xmlRelaxNGSetValidStructuredErrors(vctxt, xml_structured_error, &ec);
+  int rc = xmlRelaxNGValidateDoc(vctxt, doc);
+  if (rc != 0) {
+    if (!ec.seen) {
+      rc_error_set(err, RC_ERR_INPUT, file, 1, "document does not match the scene schema");
+    }
+    status = RC_ERR_INPUT;
+  }
+cleanup:
+  if (vctxt) {
+    xmlRelaxNGFreeValidCtxt(vctxt);
+  }
+  if (schema) {
+    xmlRelaxNGFree(schema);
+  }
+  if (pctxt) {
+    xmlRelaxNGFreeParserCtxt(pctxt);
+  }
+  return status;
+}
+
+/* ------------------------------------------------------------------ */
+/* numbers                                                              */
+
+typedef struct reader {
+  rc_scene *scene;
+  const char *file; /* file being read (scene or library) */
+  rc_error *err;
+  schema_table schema;
+  int depth; /* library nesting */
+} reader;
+
+/* Parse up to `max` finite numbers from the attribute text. Returns count in
+ * *n. Any non-number or non-finite token is an error naming the attribute. */
+static rc_status parse_numbers(reader *r, const xmlNode *node, const char *attr, const char *text,
+                               double *out, size_t max, size_t *n) {
+  rc_status status = RC_OK;
+  rc_error *err = r->err;
+  const char *p = text;
+  size_t k = 0;
+  for (;;) {
+    while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r' || *p == ',') {
+      p++;
+    }
+    if (*p == '\0') {
+      break;
+    }
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(p, &end);
+    if (end == p) {
+      RC_FAIL(RC_ERR_INPUT, r->file, node_line(node), "%s=\"%s\" on <%s>: '%.20s' is not a number",
+              attr, text, node_name(node), p);
+    }
+    if (!isfinite(v) || errno == ERANGE) {
+      RC_FAIL(RC_ERR_INPUT, r->file, node_line(node),
+              "%s=\"%s\" on <%s>: %.*s is not a finite number", attr, text, node_name(node),
+              (int)(end - p), p);
+    }
+    if (k >= max) {
+      RC_FAIL(RC_ERR_INPUT, r->file, node_line(node), "%s=\"%s\" on <%s>: more than %zu numbers",
+              attr, text, node_name(node), max);
+    }
+    out[k++] = v;
+    p = end;
+  }
+  *n = k;
+cleanup:
+  return status;
+}
+
+enum { ANY = 0, POSITIVE = 1, NONNEG = 2, UNIT = 3 };
+
+static const char *constraint_text(int c) {
+  switch (c) {
+  case POSITIVE:
+    return "> 0";
+  case NONNEG:
+    return ">= 0";
+  case UNIT:
+    return "in [0, 1]";
+  default:
+    return "";
+  }
+}
+
+/* Read `count` numbers (exactly) from attribute attr, each satisfying
+ * constraint c. *present = 0 (values untouched) when the attribute is absent
+ * and not required. */
+static rc_status get_numbers(reader *r, const xmlNode *node, const char *attr, double *out,
+                             size_t count, int c, int required, int *present) {
+  rc_status status = RC_OK;
+  rc_error *err = r->err;
+  char *text = attr_dup(node, attr);
+  if (present) {
+    *present = text != NULL;
+  }
+  if (text == NULL) {
+    if (required) {
+      RC_FAIL(RC_ERR_INPUT, r->file, node_line(node), "<%s> needs the attribute '%s'",
+              node_name(node), attr);
+    }
+    goto cleanup;
+  }
+  double v[16];
+  size_t n = 0;
+  RC_TRY(parse_numbers(r, node, attr, text, v, count < 16 ? count : 16, &n));
+  if (n != count) {
+    RC_FAIL(RC_ERR_INPUT, r->file, node_line(node),
+            "%s=\"%s\" on <%s>: expected %zu number%s, got %zu", attr, text, node_name(node), count,
+            count == 1 ? "" : "s", n);
+  }
+  for (size_t i = 0; i < n; i++) {
+    int bad = (c == POSITIVE && !(v[i] > 0)) || (c == NONNEG && !(v[i] >= 0)) ||
+              (c == UNIT && !(v[i] >= 0 && v[i] <= 1));
+    if (bad) {
+      RC_FAIL(RC_ERR_INPUT, r->file, node_line(node), "%s=\"%s\" on <%s>: must be %s, got %g", attr,
+              text, node_name(node), constraint_text(c), v[i]);
+    }
+    out[i] = v[i];
+  }
+cleanup:
+  free(text);
+  return status;
+}
+
+static rc_status get_double(reader *r, const xmlNode *node, const char *attr, double *out, int c,
+                            int required) {
+  return get_numbers(r, node, attr, out, 1, c, required, NULL);
+}
+
+/* Resolution counts: integers in [lo, RC_SCENE_MAX_COUNT]; 1 to `max` of them. */
+#define RC_SCENE_MAX_COUNT 100000000
+static rc_status get_counts(reader *r, const xmlNode *node, const char *attr, int *out, size_t min,
+                            size_t max, int lo) {
+  rc_status status = RC_OK;
+  rc_error *err = r->err;
+  char *text = attr_dup(node, attr);
+  if (text == NULL) {
+    goto cleanup;
+  }
+  double v[16];
+  size_t n = 0;
+  RC_TRY(parse_numbers(r, node, attr, text, v, max, &n));
+  if (n < min || n > max) {
+    RC_FAIL(RC_ERR_INPUT, r->file, node_line(node),
+            "%s=\"%s\" on <%s>: expected %zu to %zu integers", attr, text, node_name(node), min,
+            max);
+  }
+  for (size_t i = 0; i < n; i++) {
+    if (v[i] != floor(v[i]) || v[i] < lo || v[i] > RC_SCENE_MAX_COUNT) {
+      RC_FAIL(RC_ERR_INPUT, r->file, node_line(node),
+              "%s=\"%s\" on <%s>: %g is not an integer in [%d, %d]", attr, text, node_name(node),
+              v[i], lo, RC_SCENE_MAX_COUNT);
+    }
+    out[i] = (int)v[i];
+  }
+  for (size_t i = n; i < max; i++) {
+    out[i] = out[n - 1]; /* "n" alone means the same count in every direction */
+  }
+cleanup:
+  free(text);
+  return status;
+}
+
+/* rotate="ax ay az deg" then translate="x y z", composed as T * R. */
+static rc_status get_placement(reader *r, const xmlNode *node, rc_xform *x) {
+  rc_status status = RC_OK;
+  rc_error *err = r->err;
+  double rot[4] = {0, 0, 1, 0}, tr[3] = {0, 0, 0};
+  int has_rot = 0;
+  RC_TRY(get_numbers(r, node, "rotate", rot, 4, ANY, 0, &has_rot));
+  RC_TRY(get_numbers(r, node, "translate", tr, 3, ANY, 0, NULL));
+  if (has_rot && rot[0] == 0 && rot[1] == 0 && rot[2] == 0) {
+    RC_FAIL(RC_ERR_INPUT, r->file, node_line(node),
+            "rotate on <%s>: the axis (0 0 0) has no direction", node_name(node));
+  }
+  rc_xform R = rc_xform_rotation(rc_v3(rot[0], rot[1], rot[2]), rot[3]);
+  rc_xform T = rc_xform_translation(rc_v3(tr[0], tr[1], tr[2]));
+  *x = rc_xform_compose(&T, &R);
+cleanup:
+  return status;
+}
+
+/* ------------------------------------------------------------------ */
+/* materials                                                            */
+
+static rc_status read_document(reader *r, const char *path, const char *root_name,
+                               xmlDoc **doc_out);
+
+static rc_status add_material(reader *r, const xmlNode *node) {
+  rc_status status = RC_OK;
+  rc_error *err = r->err;
+  rc_scene *s = r->scene;
+  rc_material m;
+  memset(&m, 0, sizeof m);
+  m.name = attr_dup(node, "name");
+  m.file = dup_str(r->file);
+  m.line = node_line(node);
+  RC_CHECK_ALLOC(m.name, 1);
+  RC_CHECK_ALLOC(m.file, 1);
+  if (m.name[0] == '\0') {
+    RC_FAIL(RC_ERR_INPUT, r->file, m.line, "<material> has an empty name");
+  }
+  size_t prev = rc_scene_find_material(s, m.name);
+  if (prev != (size_t)-1) {
+    RC_FAIL(RC_ERR_INPUT, r->file, m.line, "material '%s' is defined twice (first at %s:%ld)",
+            m.name, s->materials[prev].file, s->materials[prev].line);
+  }
+  double d = NAN, sp = NAN, e = NAN;
+  int hd = 0, hs = 0, he = 0;
+  RC_TRY(get_numbers(r, node, "diffuse", &d, 1, UNIT, 0, &hd));
+  RC_TRY(get_numbers(r, node, "specular", &sp, 1, UNIT, 0, &hs));
+  RC_TRY(get_numbers(r, node, "emissivity", &e, 1, UNIT, 0, &he));
+  if (!hd && !hs && !he) {
+    RC_FAIL(RC_ERR_INPUT, r->file, m.line,
+            "material '%s' needs its infrared optics: diffuse and specular, or emissivity", m.name);
+  }
+  /* Opaque grey surface: emissivity = absorptance = 1 - diffuse - specular
+   * (docs/theory.md, Eq. 1). Missing members follow from the others; a
+   * missing specular with nothing to derive it from is 0. */
+  const double tol = 1e-9;
+  if (hd && hs && he) {
+    if (fabs(1.0 - d - sp - e) > tol) {
+      RC_FAIL(RC_ERR_INPUT, r->file, m.line,
+              "material '%s': diffuse %g + specular %g + emissivity %g = %.12g, not 1", m.name, d,
+              sp, e, d + sp + e);
+    }
+  } else if (hd && hs) {
+    e = 1.0 - d - sp;
+  } else if (he && hs) {
+    d = 1.0 - e - sp;
+  } else if (hd && he) {
+    sp = 1.0 - d - e;
+  } else if (he) {
+    sp = 0.0;
+    d = 1.0 - e;
+  } else if (hd) {
+    sp = 0.0;
+    e = 1.0 - d;
+  } else {
+    d = 0.0;
+    e = 1.0 - sp;
+  }
+  if (d < -tol || sp < -tol || e < -tol) {
+    RC_FAIL(RC_ERR_INPUT, r->file, m.line,
+            "material '%s': diffuse %g + specular %g exceeds 1 (emissivity would be %g)", m.name, d,
+            sp, e);
+  }
+  m.diffuse = d < 0 ? 0 : d;
+  m.specular = sp < 0 ? 0 : sp;
+  m.emissivity = e < 0 ? 0 : e;
+  m.phong = RC_MATERIAL_DEFAULT_PHONG;
+  m.solar_absorptance = m.emissivity;
+  m.conductivity = m.density = m.specific_heat = m.thickness = NAN;
+  RC_TRY(get_double(r, node, "phong", &m.phong, POSITIVE, 0));
+  RC_TRY(get_double(r, node, "solar-absorptance", &m.solar_absorptance, UNIT, 0));
+  RC_TRY(get_double(r, node, "conductivity", &m.conductivity, NONNEG, 0));
+  RC_TRY(get_double(r, node, "density", &m.density, POSITIVE, 0));
+  RC_TRY(get_double(r, node, "specific-heat", &m.specific_heat, POSITIVE, 0));
+  RC_TRY(get_double(r, node, "thickness", &m.thickness, POSITIVE, 0));
+  rc_material *a = realloc(s->materials, (s->nmaterials + 1) * sizeof *a);
+  RC_CHECK_ALLOC(a, (s->nmaterials + 1) * sizeof *a);
+  s->materials = a;
+  s->materials[s->nmaterials++] = m;
+  memset(&m, 0, sizeof m);
+cleanup:
+  free(m.name);
+  free(m.file);
+  return status;
+}
+
+static rc_status read_library(reader *r, const xmlNode *node) {
+  rc_status status = RC_OK;
+  rc_error *err = r->err;
+  xmlDoc *doc = NULL;
+  char *rel = attr_dup(node, "file");
+  char *path = NULL;
+  const char *outer = r->file;
+  RC_CHECK_ALLOC(rel, 1);
+  path = resolve_path(r->file, rel);
+  RC_CHECK_ALLOC(path, strlen(rel) + 1);
+  struct stat st;
+  if (stat(path, &st) != 0) {
+    RC_FAIL(RC_ERR_INPUT, r->file, node_line(node), "material library '%s' not found (%s)", rel,
+            path);
+  }
+  if (S_ISDIR(st.st_mode)) {
+    RC_FAIL(RC_ERR_INPUT, r->file, node_line(node), "material library '%s' is a directory", rel);
+  }
+  RC_TRY(read_document(r, path, "materials", &doc));
+  r->file = path;
+  for (const xmlNode *n = xmlDocGetRootElement(doc)->children; n; n = n->next) {
+    if (is_element(n, "material")) {
+      RC_TRY(add_material(r, n));
+    }
+  }
+cleanup:
+  r->file = outer;
+  if (doc) {
+    xmlFreeDoc(doc);
+  }
+  free(rel);
+  free(path);
+  return status;
+}
+
+/* ------------------------------------------------------------------ */
+/* parts and primitives                                                 */
+
+static const struct {
+  const char *name;
+  rc_prim_kind kind;
+} prim_names[] = {
+    {"rectangle", RC_PRIM_RECTANGLE},   {"disk", RC_PRIM_DISK},
+    {"polygon", RC_PRIM_POLYGON},       {"box", RC_PRIM_BOX},
+    {"cylinder", RC_PRIM_CYLINDER},     {"cone", RC_PRIM_CONE},
+    {"prism", RC_PRIM_PRISM},           {"sphere", RC_PRIM_SPHERE},
+    {"paraboloid", RC_PRIM_PARABOLOID}, {"mesh", RC_PRIM_MESH},
+};
+
+static int caps_value(const xmlNode *node) {
+  char *c = attr_dup(node, "caps");
+  int v = RC_CAPS_NONE;
+  if (c) {
+    v = strcmp(c, "both") == 0     ? RC_CAPS_BOTH
+        : strcmp(c, "top") == 0    ? RC_CAPS_TOP
+        : strcmp(c, "bottom") == 0 ? RC_CAPS_BOTTOM
+                                   : RC_CAPS_NONE;
+  }
+  free(c);
+  return v;
+}
+
+static rc_status read_primitive(reader *r, rc_part *part, const xmlNode *node, rc_prim_kind kind,
+                                double part_max_edge) {
+  rc_status status = RC_OK;
+  rc_error *err = r->err;
+  rc_primitive p;
+  memset(&p, 0, sizeof p);
+  p.kind = kind;
+  p.line = node_line(node);
+  p.file = r->scene->file;
+  p.max_edge = part_max_edge;
+  p.scale = 1.0;
+  RC_TRY(get_double(r, node, "max-edge", &p.max_edge, POSITIVE, 0));
+  rc_xform local;
+  RC_TRY(get_placement(r, node, &local));
+  p.xform = rc_xform_compose(&part->xform, &local);
+  RC_TRY(get_counts(r, node, "segments", &p.segments, 1, 1, 3));
+  RC_TRY(get_counts(r, node, "rings", &p.rings, 1, 1, 1));
+  switch (kind) {
+  case RC_PRIM_RECTANGLE:
+    RC_TRY(get_numbers(r, node, "size", p.size, 2, POSITIVE, 1, NULL));
+    RC_TRY(get_counts(r, node, "divisions", p.divisions, 1, 2, 1));
+    break;
+  case RC_PRIM_BOX:
+    RC_TRY(get_numbers(r, node, "size", p.size, 3, POSITIVE, 1, NULL));
+    RC_TRY(get_counts(r, node, "divisions", p.divisions, 1, 3, 1));
+    p.closed = 1;
+    break;
+  case RC_PRIM_DISK:
+    RC_TRY(get_double(r, node, "radius", &p.radius, POSITIVE, 1));
+    RC_TRY(get_double(r, node, "inner-radius", &p.inner_radius, NONNEG, 0));
+    if (p.inner_radius >= p.radius) {
+      RC_FAIL(RC_ERR_INPUT, r->file, p.line, "<disk>: inner-radius %g must be below radius %g",
+              p.inner_radius, p.radius);
+    }
+    break;
+  case RC_PRIM_POLYGON: {
+    char *text = attr_dup(node, "points");
+    double *pts = NULL;
+    size_t n = 0;
+    RC_CHECK_ALLOC(text, 1);
+    size_t cap = strlen(text) / 2 + 3;
+    pts = malloc(cap * sizeof *pts);
+    if (pts == NULL) {
+      free(text);
+      RC_CHECK_ALLOC(pts, cap * sizeof *pts);
+    }
+    status = parse_numbers(r, node, "points", text, pts, cap, &n);
+    free(text);
+    p.points = pts;
+    if (status != RC_OK) {
+      goto cleanup;
+    }
+    if (n % 3 != 0) {
+      RC_FAIL(RC_ERR_INPUT, r->file, p.line,
+              "<polygon> points: %zu numbers is not a list of x y z triples", n);
+    }
+    p.npoints = n / 3;
+    if (p.npoints < 3) {
+      RC_FAIL(RC_ERR_INPUT, r->file, p.line, "<polygon> needs at least 3 points, got %zu",
+              p.npoints);
+    }
+    break;
+  }
+  case RC_PRIM_CYLINDER:
+    RC_TRY(get_double(r, node, "radius", &p.radius, POSITIVE, 1));
+    RC_TRY(get_double(r, node, "length", &p.length, POSITIVE, 1));
+    RC_TRY(get_counts(r, node, "divisions", p.divisions, 1, 1, 1));
+    p.caps = caps_value(node);
+    p.closed = p.caps == RC_CAPS_BOTH;
+    break;
+  case RC_PRIM_CONE:
+    RC_TRY(get_double(r, node, "radius", &p.radius, NONNEG, 1));
+    RC_TRY(get_double(r, node, "top-radius", &p.top_radius, NONNEG, 1));
+    RC_TRY(get_double(r, node, "length", &p.length, POSITIVE, 1));
+    RC_TRY(get_counts(r, node, "divisions", p.divisions, 1, 1, 1));
+    if (p.radius == 0 && p.top_radius == 0) {
+      RC_FAIL(RC_ERR_INPUT, r->file, p.line, "<cone>: radius and top-radius are both 0");
+    }
+    p.caps = caps_value(node);
+    p.closed = p.caps == RC_CAPS_BOTH || (p.radius == 0 && (p.caps & RC_CAPS_TOP)) ||
+               (p.top_radius == 0 && (p.caps & RC_CAPS_BOTTOM));
+    break;
+  case RC_PRIM_PRISM: {
+    double ns = 0;
+    RC_TRY(get_double(r, node, "sides", &ns, POSITIVE, 1));
+    if (ns != floor(ns) || ns < 3 || ns > 100000) {
+      RC_FAIL(RC_ERR_INPUT, r->file, p.line, "<prism> sides=\"%g\": expected an integer >= 3", ns);
+    }
+    p.nsides = (int)ns;
+    RC_TRY(get_double(r, node, "radius", &p.radius, POSITIVE, 1));
+    RC_TRY(get_double(r, node, "length", &p.length, POSITIVE, 1));
+    RC_TRY(get_counts(r, node, "divisions", p.divisions, 1, 1, 1));
+    p.caps = caps_value(node);
+    p.closed = p.caps == RC_CAPS_BOTH;
+    break;
+  }
+  case RC_PRIM_SPHERE:
+    RC_TRY(get_double(r, node, "radius", &p.radius, POSITIVE, 1));
+    RC_TRY(get_counts(r, node, "divisions", p.divisions, 1, 1, 2));
+    p.closed = 1;
+    break;
+  case RC_PRIM_PARABOLOID:
+    RC_TRY(get_double(r, node, "diameter", &p.diameter, POSITIVE, 1));
+    RC_TRY(get_double(r, node, "focal-length", &p.focal_length, POSITIVE, 1));
+    break;
+  case RC_PRIM_MESH: {
+    char *rel = attr_dup(node, "file");
+    RC_CHECK_ALLOC(rel, 1);
+    p.mesh_file = resolve_path(r->scene->file, rel);
+    if (p.mesh_file == NULL) {
+      free(rel);
+      RC_CHECK_ALLOC(p.mesh_file, 1);
+    }
+    struct stat st;
+    int missing = stat(p.mesh_file, &st) != 0, dir = !missing && S_ISDIR(st.st_mode);
+    if (missing || dir) {
+      rc_error_set(err, RC_ERR_INPUT, r->file, p.line, "mesh file '%s' %s (%s)", rel,
+                   missing ? "not found" : "is a directory", p.mesh_file);
+      free(rel);
+      status = RC_ERR_INPUT;
+      goto cleanup;
+    }
+    free(rel);
+    RC_TRY(get_double(r, node, "scale", &p.scale, POSITIVE, 0));
+    break;
+  }
+  default:
+    RC_FAIL(RC_ERR_INTERNAL, r->file, p.line, "unhandled primitive kind %d", (int)kind);
+  }
+  rc_primitive *a = realloc(part->prims, (part->nprims + 1) * sizeof *a);
+  RC_CHECK_ALLOC(a, (part->nprims + 1) * sizeof *a);
+  part->prims = a;
+  part->prims[part->nprims++] = p;
+  memset(&p, 0, sizeof p);
+cleanup:
+  free(p.points);
+  free(p.mesh_file);
+  return status;
+}
+
+/* Material names of parts are resolved after the whole scene is read (a
+ * part may name a material defined further down). */
+typedef struct pending_refs {
+  char **material;
+  char **back;
+  size_t n; /* entries filled */
+} pending_refs;
+
+static rc_status read_part(reader *r, const xmlNode *node, pending_refs *refs) {
+  rc_status status = RC_OK;
+  rc_error *err = r->err;
+  rc_scene *s = r->scene;
+  rc_part part;
+  memset(&part, 0, sizeof part);
+  char *mat = NULL, *back = NULL, *sides = NULL;
+  part.name = attr_dup(node, "name");
+  part.line = node_line(node);
+  RC_CHECK_ALLOC(part.name, 1);
+  if (part.name[0] == '\0') {
+    RC_FAIL(RC_ERR_INPUT, r->file, part.line, "<part> has an empty name");
+  }
+  size_t prev = rc_scene_find_part(s, part.name);
+  if (prev != (size_t)-1) {
+    RC_FAIL(RC_ERR_INPUT, r->file, part.line, "duplicate part name '%s' (first at line %ld)",
+            part.name, s->parts[prev].line);
+  }
+  mat = attr_dup(node, "material");
+  back = attr_dup(node, "back-material");
+  sides = attr_dup(node, "sides");
+  part.sides = sides == NULL                 ? 0
+               : strcmp(sides, "front") == 0 ? RC_SIDE_FRONT
+               : strcmp(sides, "back") == 0  ? RC_SIDE_BACK
+                                             : RC_SIDE_BOTH;
+  part.power = part.temperature = part.thickness = NAN;
+  RC_TRY(get_double(r, node, "power", &part.power, NONNEG, 0));
+  RC_TRY(get_double(r, node, "temperature", &part.temperature, POSITIVE, 0));
+  RC_TRY(get_double(r, node, "thickness", &part.thickness, POSITIVE, 0));
+  RC_TRY(get_placement(r, node, &part.xform));
+  double max_edge = s->max_edge;
+  RC_TRY(get_double(r, node, "max-edge", &max_edge, POSITIVE, 0));
+  for (const xmlNode *n = node->children; n; n = n->next) {
+    if (n->type != XML_ELEMENT_NODE) {
+      continue;
+    }
+    for (size_t k = 0; k < sizeof prim_names / sizeof prim_names[0]; k++) {
+      if (strcmp(node_name(n), prim_names[k].name) == 0) {
+        RC_TRY(read_primitive(r, &part, n, prim_names[k].kind, max_edge));
+      }
+    }
+  }
+  rc_part *a = realloc(s->parts, (s->nparts + 1) * sizeof *a);
+  char **m1 = realloc(refs->material, (s->nparts + 1) * sizeof *m1);
+  if (m1) {
+    refs->material = m1;
+  }
+  char **m2 = realloc(refs->back, (s->nparts + 1) * sizeof *m2);
+  if (m2) {
+    refs->back = m2;
+  }
+  if (a) {
+    s->parts = a;
+  }
+  RC_CHECK_ALLOC(a && m1 && m2 ? a : NULL, (s->nparts + 1) * sizeof *a);
+  refs->material[s->nparts] = mat;
+  refs->back[s->nparts] = back;
+  refs->n = s->nparts + 1;
+  mat = back = NULL;
+  s->parts[s->nparts++] = part;
+  memset(&part, 0, sizeof part);
+cleanup:
+  free(mat);
+  free(back);
+  free(sides);
+  free(part.name);
+  for (size_t i = 0; i < part.nprims; i++) {
+    free(part.prims[i].points);
+    free(part.prims[i].mesh_file);
+  }
+  free(part.prims);
+  return status;
+}
+
+/* Parse `path`, check its names and schema, and require root `root_name`. */
+static rc_status read_document(reader *r, const char *path, const char *root_name,
+                               xmlDoc **doc_out) {
+  rc_status status = RC_OK;
+  rc_error *err = r->err;
+  xmlDoc *doc = NULL;
+  *doc_out = NULL;
+  RC_TRY(parse_xml(&doc, path, err));
+  const xmlNode *root = xmlDocGetRootElement(doc);
+  if (root == NULL || strcmp(node_name(root), root_name) != 0) {
+    RC_FAIL(RC_ERR_INPUT, path, node_line(root), "root element is <%s>, expected <%s>",
+            root ? node_name(root) : "", root_name);
+  }
+  RC_TRY(check_attributes(&r->schema, root, path, err));
+  RC_TRY(validate_rng(doc, path, err));
+  *doc_out = doc;
+  doc = NULL;
+cleanup:
+  if (doc) {
+    xmlFreeDoc(doc);
+  }
+  return status;
+}
+
+size_t rc_scene_find_part(const rc_scene *scene, const char *name) {
+  for (size_t i = 0; i < scene->nparts; i++) {
+    if (strcmp(scene->parts[i].name, name) == 0) {
+      return i;
+    }
+  }
+  return (size_t)-1;
+}
+
+size_t rc_scene_find_material(const rc_scene *scene, const char *name) {
+  for (size_t i = 0; i < scene->nmaterials; i++) {
+    if (strcmp(scene->materials[i].name, name) == 0) {
+      return i;
+    }
+  }
+  return (size_t)-1;
+}
+
+rc_status rc_scene_read(rc_scene **out, const char *path, rc_error *err) {
+  rc_status status = RC_OK;
+  rc_scene *s = NULL;
+  xmlDoc *doc = NULL;
+  pending_refs refs = {NULL, NULL, 0};
+  reader r;
+  memset(&r, 0, sizeof r);
+  *out = NULL;
+  s = calloc(1, sizeof *s);
+  RC_CHECK_ALLOC(s, sizeof *s);
+  s->file = dup_str(path);
+  RC_CHECK_ALLOC(s->file, strlen(path) + 1);
+  s->mass = NAN;
+  s->sink_temperature = 2.7;
+  s->max_edge = RC_SCENE_DEFAULT_MAX_EDGE;
+  r.scene = s;
+  r.file = s->file;
+  r.err = err;
+  RC_TRY(schema_table_build(&r.schema, err));
+  RC_TRY(read_document(&r, path, "scene", &doc));
+  const xmlNode *root = xmlDocGetRootElement(doc);
+
+  /* Scene-wide settings first: parts depend on mesh-size. */
+  for (const xmlNode *n = root->children; n; n = n->next) {
+    if (is_element(n, "mesh-size")) {
+      RC_TRY(get_double(&r, n, "max-edge", &s->max_edge, POSITIVE, 1));
+    } else if (is_element(n, "spacecraft")) {
+      double c[3] = {0, 0, 0};
+      RC_TRY(get_double(&r, n, "mass", &s->mass, POSITIVE, 0));
+      RC_TRY(get_numbers(&r, n, "center-of-mass", c, 3, ANY, 0, NULL));
+      s->center_of_mass = rc_v3(c[0], c[1], c[2]);
+    } else if (is_element(n, "environment")) {
+      RC_TRY(get_double(&r, n, "sink-temperature", &s->sink_temperature, NONNEG, 0));
+      for (const xmlNode *c = n->children; c; c = c->next) {
+        if (is_element(c, "sun")) {
+          double d[3];
+          RC_TRY(get_numbers(&r, c, "direction", d, 3, ANY, 1, NULL));
+          RC_TRY(get_double(&r, c, "flux", &s->sun_flux, NONNEG, 1));
+          rc_vec3 v = rc_v3(d[0], d[1], d[2]);
+          if (rc_v3_norm(v) == 0) {
+            RC_FAIL(RC_ERR_INPUT, s->file, node_line(c),
+                    "<sun> direction (0 0 0) has no direction");
+          }
+          s->sun_direction = rc_v3_normalize(v);
+          s->has_sun = 1;
+        }
+      }
+    }
+  }
+  for (const xmlNode *n = root->children; n; n = n->next) {
+    if (is_element(n, "materials")) {
+      RC_TRY(read_library(&r, n));
+    } else if (is_element(n, "material")) {
+      RC_TRY(add_material(&r, n));
+    }
+  }
+  for (const xmlNode *n = root->children; n; n = n->next) {
+    if (is_element(n, "part")) {
+      RC_TRY(read_part(&r, n, &refs));
+    }
+  }
+  for (size_t i = 0; i < s->nparts; i++) {
+    rc_part *p = &s->parts[i];
+    const char *names[2] = {refs.material[i], refs.back[i] ? refs.back[i] : refs.material[i]};
+    size_t *slots[2] = {&p->material, &p->back_material};
+    for (int k = 0; k < 2; k++) {
+      size_t m = rc_scene_find_material(s, names[k]);
+      if (m == (size_t)-1) {
+        RC_FAIL(RC_ERR_INPUT, s->file, p->line, "part '%s': unknown %s '%s'", p->name,
+                k ? "back-material" : "material", names[k]);
+      }
+      *slots[k] = m;
+    }
+  }
+  *out = s;
+  s = NULL;
+cleanup:
+  for (size_t i = 0; i < refs.n; i++) {
+    free(refs.material[i]);
+    free(refs.back[i]);
+  }
+  free(refs.material);
+  free(refs.back);
+  if (doc) {
+    xmlFreeDoc(doc);
+  }
+  schema_table_free(&r.schema);
+  rc_scene_destroy(&s);
+  return status;
+}
+
+void rc_scene_destroy(rc_scene **scene) {
+  if (scene == NULL || *scene == NULL) {
+    return;
+  }
+  rc_scene *s = *scene;
+  for (size_t i = 0; i < s->nmaterials; i++) {
+    free(s->materials[i].name);
+    free(s->materials[i].file);
+  }
+  free(s->materials);
+  for (size_t i = 0; i < s->nparts; i++) {
+    for (size_t k = 0; k < s->parts[i].nprims; k++) {
+      free(s->parts[i].prims[k].points);
+      free(s->parts[i].prims[k].mesh_file);
+    }
+    free(s->parts[i].prims);
+    free(s->parts[i].name);
+  }
+  free(s->parts);
+  free(s->file);
+  free(s);
+  *scene = NULL;
+}

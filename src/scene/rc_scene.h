@@ -1,0 +1,147 @@
+/*
+ * rc_scene.h -- the scene: materials, parts and their primitives, the
+ * spacecraft's mass properties and its environment, as read from scene XML.
+ *
+ * An rc_scene owns everything it points to (strings, arrays).  Materials and
+ * parts are arrays indexed by position; parts refer to materials by index,
+ * never by pointer, so the arrays may be reallocated while reading.  Every
+ * primitive carries its full transform to the spacecraft frame (primitive
+ * transform, then part transform) and its resolved resolution, so that the
+ * tessellator needs nothing else from the scene.  All quantities are SI;
+ * absent optional values are NAN (doubles) or 0 (resolution counts).
+ * Invariants after a successful rc_scene_read: names are unique, every
+ * material index is valid, every size is finite and positive, reflectances
+ * lie in [0, 1] with diffuse + specular <= 1.
+ */
+#ifndef RC_SCENE_H
+#define RC_SCENE_H
+
+#include <stddef.h>
+
+#include "../core/rc_error.h"
+#include "../core/rc_vec.h"
+
+/* Which faces of a facet radiate (the other one still blocks rays). */
+enum { RC_SIDE_FRONT = 1, RC_SIDE_BACK = 2, RC_SIDE_BOTH = 3 };
+
+/* Caps of cylinders, cones and prisms: bit 0 = bottom (z = 0), bit 1 = top. */
+enum { RC_CAPS_NONE = 0, RC_CAPS_BOTTOM = 1, RC_CAPS_TOP = 2, RC_CAPS_BOTH = 3 };
+
+typedef enum rc_prim_kind {
+  RC_PRIM_RECTANGLE,
+  RC_PRIM_DISK,
+  RC_PRIM_POLYGON,
+  RC_PRIM_BOX,
+  RC_PRIM_CYLINDER,
+  RC_PRIM_CONE,
+  RC_PRIM_PRISM,
+  RC_PRIM_SPHERE,
+  RC_PRIM_PARABOLOID,
+  RC_PRIM_MESH,
+  RC_PRIM_KIND_COUNT
+} rc_prim_kind;
+
+/* One optical/thermal material. IR absorptance = emissivity = 1 - diffuse -
+ * specular (opaque grey surface). */
+typedef struct rc_material {
+  char *name;
+  double diffuse;           /* hemispherical IR diffuse reflectance, [0,1] */
+  double specular;          /* hemispherical IR specular reflectance, [0,1] */
+  double emissivity;        /* 1 - diffuse - specular */
+  double phong;             /* Phong lobe exponent; default 1e6 (mirror-like) */
+  double solar_absorptance; /* default: the IR absorptance */
+  double conductivity;      /* W/(m K), NAN if not given */
+  double density;           /* kg/m^3, NAN if not given */
+  double specific_heat;     /* J/(kg K), NAN if not given */
+  double thickness;         /* m, NAN if not given */
+  char *file;               /* where it was defined (owned) */
+  long line;
+} rc_material;
+
+typedef struct rc_primitive {
+  rc_prim_kind kind;
+  long line;           /* line of the element in `file` */
+  const char *file;    /* the scene file (points into rc_scene.file) */
+  double size[3];      /* rectangle (a, b), box (a, b, c), m */
+  double radius;       /* disk, cylinder, cone (at z = 0), prism (circumradius), sphere */
+  double inner_radius; /* disk annulus; 0 = full disk */
+  double top_radius;   /* cone at z = length (0 = apex) */
+  double length;       /* cylinder, cone, prism, along +z from z = 0 */
+  double diameter;     /* paraboloid rim diameter */
+  double focal_length; /* paraboloid */
+  int caps;            /* RC_CAPS_* for cylinder, cone, prism */
+  int nsides;          /* prism: number of sides of the regular polygon */
+  int closed;          /* 1 if the primitive encloses a volume (default sides = front) */
+  /* Resolution. 0 = not given: derived from max_edge by the tessellator. */
+  int segments;     /* around the axis */
+  int divisions[3]; /* along a length; rectangle (nu, nv); box (nx, ny, nz) */
+  int rings;        /* radially on disks, caps and dishes */
+  double max_edge;  /* m, the resolved default edge length (always > 0) */
+  double *points;   /* polygon: 3 * npoints coordinates (owned) */
+  size_t npoints;
+  char *mesh_file; /* mesh: path resolved against the scene's folder (owned) */
+  double scale;    /* mesh: coordinate scale, default 1 */
+  rc_xform xform;  /* to the spacecraft frame: part transform after primitive transform */
+} rc_primitive;
+
+typedef struct rc_part {
+  char *name;
+  long line;
+  size_t material;      /* front material index */
+  size_t back_material; /* back material index (default: material) */
+  int sides;            /* RC_SIDE_*; 0 = not given (closed primitives: front, open: both) */
+  double power;         /* W, NAN if not given */
+  double temperature;   /* K, NAN if not given (fixed-temperature part) */
+  double thickness;     /* m, NAN if not given */
+  rc_xform xform;       /* the part's own transform */
+  rc_primitive *prims;
+  size_t nprims;
+} rc_part;
+
+typedef struct rc_scene {
+  char *file; /* path of the scene file as given (owned) */
+  rc_material *materials;
+  size_t nmaterials;
+  rc_part *parts;
+  size_t nparts;
+  double mass;             /* kg, NAN if not given */
+  rc_vec3 center_of_mass;  /* m, default origin */
+  double sink_temperature; /* K, default 2.7 */
+  int has_sun;
+  rc_vec3 sun_direction; /* unit, from the spacecraft towards the Sun */
+  double sun_flux;       /* W/m^2 */
+  double max_edge;       /* m, default RC_SCENE_DEFAULT_MAX_EDGE */
+} rc_scene;
+
+/* Default edge length of primitives when the scene has no <mesh-size>, m. */
+#define RC_SCENE_DEFAULT_MAX_EDGE 0.1
+/* Default Phong exponent (mirror-like). */
+#define RC_MATERIAL_DEFAULT_PHONG 1e6
+
+/*
+ * Read and validate a scene file.
+ *   *out  : on success a new scene owned by the caller (free with
+ *           rc_scene_destroy); NULL on failure.
+ *   path  : the scene XML file; material library files and mesh files are
+ *           resolved relative to its folder.
+ * Validation: well-formedness and the RELAX NG schema (embedded in the
+ * program), then the semantic checks listed in the invariants above.
+ * Failure: RC_ERR_INPUT with err = FILE:LINE of the first problem; RC_ERR_IO
+ * when a file cannot be read; RC_ERR_NOMEM.
+ */
+rc_status rc_scene_read(rc_scene **out, const char *path, rc_error *err);
+
+/* Free a scene and set *scene to NULL. NULL or *scene == NULL is a no-op. */
+void rc_scene_destroy(rc_scene **scene);
+
+/* Index of the part or material with this name, or (size_t)-1. */
+size_t rc_scene_find_part(const rc_scene *scene, const char *name);
+size_t rc_scene_find_material(const rc_scene *scene, const char *name);
+
+/* The libxml2 version this module was built against, e.g. "2.9.14". */
+const char *rc_scene_xml_version(void);
+
+/* The RELAX NG schema of scene files, as text (NUL-terminated, static). */
+const char *rc_scene_schema_text(void);
+
+#endif /* RC_SCENE_H */

@@ -1,0 +1,44 @@
+/*
+ * rc_test.h -- a minimal assertion harness for recoil's C tests.
+ *
+ * Each test program calls its checks from main() and ends with
+ * `return rc_test_summary("name");`, which prints `N passed, N failed` for
+ * that program and returns 0 only if nothing failed.  Checks never abort, so
+ * one run reports every failure with the values involved.
+ */
+#ifndef RC_TEST_H
+#define RC_TEST_H
+
+#include <math.h>
+#include <stdio.h>
+
+static int rc_test_passed = 0;
+static int rc_test_failed = 0;
+
+#define RC_CHECK(cond, ...)                                                                        \
+  do {                                                                                             \
+    if (cond) {                                                                                    \
+      rc_test_passed++;                                                                            \
+    } else {                                                                                       \
+      rc_test_failed++;                                                                            \
+      fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond);                     \
+      fprintf(stderr, __VA_ARGS__);                                                                \
+      fprintf(stderr, "\n");                                                                       \
+    }                                                                                              \
+  } while (0)
+
+/* |got - want| <= tol_rel * |want| + tol_abs */
+#define RC_CHECK_CLOSE(got, want, tol_rel, tol_abs, what)                                          \
+  do {                                                                                             \
+    double g_ = (double)(got), w_ = (double)(want);                                                \
+    double lim_ = (tol_rel)*fabs(w_) + (tol_abs);                                                  \
+    RC_CHECK(isfinite(g_) && fabs(g_ - w_) <= lim_,                                                \
+             "%s: got %.15g, want %.15g (diff %.3g, tol %.3g)", what, g_, w_, g_ - w_, lim_);      \
+  } while (0)
+
+static inline int rc_test_summary(const char *name) {
+  printf("%s: %d passed, %d failed\n", name, rc_test_passed, rc_test_failed);
+  return rc_test_failed == 0 && rc_test_passed > 0 ? 0 : 1;
+}
+
+#endif /* RC_TEST_H */

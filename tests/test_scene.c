@@ -1,0 +1,132 @@
+/*
+ * test_scene.c -- reading scene XML: defaults, derived optics, transforms,
+ * library resolution, against values worked out by hand in this file.
+ * argv[1] = the source root.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "rc_test.h"
+#include "scene/rc_scene.h"
+
+static const char *write_temp(char *path, size_t n, const char *text) {
+  snprintf(path, n, "/tmp/recoil-test-scene-%ld.xml", (long)getpid());
+  FILE *fp = fopen(path, "w");
+  fputs(text, fp);
+  fclose(fp);
+  return path;
+}
+
+static void test_example(const char *root) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/geometry/example-spacecraft.xml", root);
+  rc_scene *s = NULL;
+  rc_error err;
+  rc_error_clear(&err);
+  rc_status st = rc_scene_read(&s, path, &err);
+  RC_CHECK(st == RC_OK, "read %s: %s:%ld: %s", path, err.file, err.line, err.message);
+  if (st != RC_OK) {
+    return;
+  }
+  RC_CHECK(s->nmaterials == 11, "materials: 10 in the library + 1 inline, got %zu", s->nmaterials);
+  size_t k = rc_scene_find_material(s, "black-kapton");
+  RC_CHECK(k != (size_t)-1, "black-kapton present");
+  if (k != (size_t)-1) {
+    /* emissivity 0.80 and specular 0.10 given: diffuse = 1 - 0.8 - 0.1 */
+    RC_CHECK_CLOSE(s->materials[k].diffuse, 0.10, 1e-12, 1e-15, "black-kapton diffuse");
+    RC_CHECK_CLOSE(s->materials[k].phong, 3.0, 0, 0, "black-kapton phong");
+    RC_CHECK_CLOSE(s->materials[k].solar_absorptance, 0.90, 0, 0, "black-kapton alpha");
+  }
+  k = rc_scene_find_material(s, "epoxy-black-paint");
+  if (k != (size_t)-1) {
+    RC_CHECK_CLOSE(s->materials[k].phong, RC_MATERIAL_DEFAULT_PHONG, 0, 0, "default phong");
+    RC_CHECK(isnan(s->materials[k].conductivity), "conductivity absent -> NAN");
+  }
+  RC_CHECK_CLOSE(s->mass, 2500, 0, 0, "mass");
+  RC_CHECK_CLOSE(s->center_of_mass.z, 0.6, 0, 0, "center of mass z");
+  RC_CHECK(s->has_sun, "sun present");
+  RC_CHECK_CLOSE(s->sun_flux, 15, 0, 0, "sun flux");
+  RC_CHECK_CLOSE(s->max_edge, 0.15, 0, 0, "max-edge");
+  size_t p = rc_scene_find_part(s, "rtg2");
+  RC_CHECK(p != (size_t)-1, "rtg2 present");
+  if (p != (size_t)-1) {
+    /* part rotate 120 deg about z after primitive translate (1.2, 0, -1.6):
+     * the local origin lands at (1.2 cos 120, 1.2 sin 120, -1.6). */
+    const rc_primitive *pr = &s->parts[p].prims[0];
+    rc_vec3 o = rc_xform_point(&pr->xform, rc_v3(0, 0, 0));
+    RC_CHECK_CLOSE(o.x, 1.2 * cos(2 * RC_PI / 3), 1e-12, 1e-15, "rtg2 origin x");
+    RC_CHECK_CLOSE(o.y, 1.2 * sin(2 * RC_PI / 3), 1e-12, 1e-15, "rtg2 origin y");
+    RC_CHECK_CLOSE(o.z, -1.6, 1e-12, 0, "rtg2 origin z");
+    RC_CHECK(pr->kind == RC_PRIM_CYLINDER && pr->caps == RC_CAPS_BOTH && pr->closed,
+             "rtg2: closed capped cylinder");
+    RC_CHECK_CLOSE(s->parts[p].power, 4000, 0, 0, "rtg2 power");
+  }
+  p = rc_scene_find_part(s, "hga");
+  if (p != (size_t)-1) {
+    RC_CHECK(s->parts[p].material != s->parts[p].back_material, "hga back material differs");
+    RC_CHECK(s->parts[p].sides == 0, "sides not given -> 0");
+    RC_CHECK(isnan(s->parts[p].power), "power absent -> NAN");
+  }
+  p = rc_scene_find_part(s, "rtg1-cover");
+  if (p != (size_t)-1) {
+    const char *f = s->parts[p].prims[0].mesh_file;
+    RC_CHECK(f && strstr(f, "geometry/rtg-cover.obj") != NULL, "mesh path resolved: %s", f);
+  }
+  rc_scene_destroy(&s);
+  RC_CHECK(s == NULL, "destroy sets NULL");
+}
+
+static void test_optics_forms(void) {
+  char path[256];
+  write_temp(path, sizeof path,
+             "<scene>\n"
+             "  <material name='a' emissivity='0.3'/>\n"
+             "  <material name='b' diffuse='0.25'/>\n"
+             "  <material name='c' specular='0.4'/>\n"
+             "  <material name='d' diffuse='0.2' emissivity='0.7'/>\n"
+             "  <material name='e' diffuse='0.2' specular='0.3' emissivity='0.5'/>\n"
+             "  <part name='p' material='a' back-material='e' sides='back' rotate='1 0 0 90'\n"
+             "        translate='0 0 1'>\n"
+             "    <rectangle size='1 2' divisions='4' rotate='0 0 1 90' translate='1 0 0'/>\n"
+             "  </part>\n"
+             "</scene>\n");
+  rc_scene *s = NULL;
+  rc_error err;
+  rc_error_clear(&err);
+  rc_status st = rc_scene_read(&s, path, &err);
+  RC_CHECK(st == RC_OK, "read: %s:%ld: %s", err.file, err.line, err.message);
+  if (st == RC_OK) {
+    const rc_material *m = s->materials;
+    RC_CHECK_CLOSE(m[0].diffuse, 0.7, 1e-12, 0, "a: emissivity only -> diffuse 1 - e");
+    RC_CHECK_CLOSE(m[0].specular, 0.0, 0, 0, "a: specular 0");
+    RC_CHECK_CLOSE(m[0].solar_absorptance, 0.3, 0, 0, "a: solar absorptance = IR absorptance");
+    RC_CHECK_CLOSE(m[1].emissivity, 0.75, 1e-12, 0, "b: diffuse only -> e = 1 - d");
+    RC_CHECK_CLOSE(m[2].emissivity, 0.6, 1e-12, 0, "c: specular only -> e = 1 - s");
+    RC_CHECK_CLOSE(m[3].specular, 0.1, 1e-9, 0, "d: specular = 1 - d - e");
+    RC_CHECK_CLOSE(m[4].emissivity, 0.5, 0, 0, "e: consistent triple kept");
+    const rc_part *p = &s->parts[0];
+    RC_CHECK(p->sides == RC_SIDE_BACK, "sides back");
+    RC_CHECK(p->back_material == 4, "back material index");
+    const rc_primitive *r = &p->prims[0];
+    RC_CHECK(r->divisions[0] == 4 && r->divisions[1] == 4, "one division count applies to both");
+    /* primitive: rotate 90 about z, translate (1,0,0); then part: rotate 90
+     * about x, translate (0,0,1). Local (1,0,0) -> (0,1,0) -> (1,1,0) ->
+     * rotate about x: (1,0,1) -> (1,0,2). */
+    rc_vec3 q = rc_xform_point(&r->xform, rc_v3(1, 0, 0));
+    RC_CHECK_CLOSE(q.x, 1, 1e-12, 1e-12, "composed x");
+    RC_CHECK_CLOSE(q.y, 0, 0, 1e-12, "composed y");
+    RC_CHECK_CLOSE(q.z, 2, 1e-12, 1e-12, "composed z");
+    RC_CHECK_CLOSE(r->max_edge, RC_SCENE_DEFAULT_MAX_EDGE, 0, 0, "default max-edge");
+  }
+  rc_scene_destroy(&s);
+  remove(path);
+}
+
+int main(int argc, char **argv) {
+  const char *root = argc > 1 ? argv[1] : ".";
+  test_example(root);
+  test_optics_forms();
+  return rc_test_summary("scene");
+}
