@@ -3,6 +3,7 @@ subdir('core')
 subdir('scene')
 subdir('mesh')
 subdir('trace')
+subdir('radiosity')
 
 recoil_lib = static_library('recoil', recoil_sources,
   include_directories : recoil_inc,

@@ -15,22 +15,22 @@
 #include "rc_mesh.h"
 
 typedef struct rc_quality_options {
-  double sliver_quality;   /* facets with q below this are slivers; default 0.01 */
-  double degenerate_area;  /* facets with A below this x (bbox diagonal)^2 are degenerate;
-                              default 1e-14 */
+  double sliver_quality;  /* facets with q below this are slivers; default 0.01 */
+  double degenerate_area; /* facets with A below this x (bbox diagonal)^2 are degenerate;
+                             default 1e-14 */
 } rc_quality_options;
 
 void rc_quality_options_default(rc_quality_options *opt);
 
 typedef struct rc_quality_report {
   size_t facets;
-  size_t degenerate;        /* zero or negligible area */
-  size_t slivers;           /* q < sliver_quality (degenerate ones excluded) */
-  size_t boundary_edges;    /* edges used by one facet */
-  size_t nonmanifold_edges; /* edges used by more than two facets */
+  size_t degenerate;         /* zero or negligible area */
+  size_t slivers;            /* q < sliver_quality (degenerate ones excluded) */
+  size_t boundary_edges;     /* edges used by one facet */
+  size_t nonmanifold_edges;  /* edges used by more than two facets */
   size_t inconsistent_edges; /* shared edges traversed in the same direction twice */
-  double min_quality;       /* smallest q over non-degenerate facets (1 if none) */
-  size_t worst_facet;       /* index of the facet with min_quality */
+  double min_quality;        /* smallest q over non-degenerate facets (1 if none) */
+  size_t worst_facet;        /* index of the facet with min_quality */
 } rc_quality_report;
 
 /* Report on facets [first, first + count) of m (count 0: to the end). */

@@ -32,7 +32,7 @@ def main():
     else:
         path = os.path.join(bad, case)
         first = open(path, encoding="utf-8").readline()
-        m = re.match(r"<!-- expect: (?:(\S+?):)?(\d+): (.*?) -->", first)
+        m = re.match(r"<!-- expect: (?:(\S+?):)?(\d+):\s*(.*?)\s*-->", first)
         if not m:
             print("case %s has no `<!-- expect: LINE: TEXT -->` first line" % case)
             return 1

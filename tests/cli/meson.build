@@ -48,3 +48,9 @@ foreach c : bad_cases
     args : [bad_input, recoil_exe, c],
     suite : ['bad-input', 'sanitize'], timeout : 120)
 endforeach
+
+test('mesh-json', python, args : [files('mesh_json.py'), recoil_exe,
+  files('../scenes/analytic-areas.xml')], suite : ['cli', 'sanitize'], timeout : 120)
+debian_python = find_program('/usr/bin/python3', required : false)
+test('mesh-vtu-vtk', debian_python, args : [files('mesh_vtu.py'), recoil_exe,
+  files('../../geometry/example-spacecraft.xml')], suite : ['cli'], timeout : 300)

@@ -1,0 +1,323 @@
+/*
+ * rc_spd.c -- sparse SPD solves with CHOLMOD, PCG fallback (see rc_spd.h).
+ *
+ * The object keeps its own copy of A (needed by PCG, and by CHOLMOD as a
+ * cholmod_sparse with stype = +1: upper triangle), the CHOLMOD workspace
+ * (cholmod_common, started once per object) and the factor L.  PCG
+ * workspaces are allocated once, at the first PCG solve.
+ */
+#include "rc_spd.h"
+
+#include <cholmod.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+struct rc_spd {
+  size_t n;
+  int64_t *colptr, *row;
+  double *val;
+  double *diag; /* Jacobi preconditioner: the diagonal of A */
+  int use_pcg;
+  cholmod_common cm;
+  int cm_started;
+  cholmod_sparse *a;
+  cholmod_factor *l;
+  rc_spd_options opt;
+  rc_spd_info info;
+  double *work; /* PCG: 4 n doubles (r, z, p, q), allocated on first use */
+};
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void rc_spd_options_default(rc_spd_options *opt) {
+  opt->method = RC_SPD_AUTO;
+  opt->memory_limit = 0.0;
+  opt->pcg_tolerance = 1e-13;
+  opt->pcg_max_iterations = 10000;
+}
+
+const char *rc_spd_cholmod_version(void) {
+  static char v[32];
+  snprintf(v, sizeof v, "%d.%d.%d", CHOLMOD_MAIN_VERSION, CHOLMOD_SUB_VERSION,
+           CHOLMOD_SUBSUB_VERSION);
+  return v;
+}
+
+/* CHOLMOD's Common->status after a call, as an rc_status. */
+static rc_status cholmod_status(const cholmod_common *cm, const char *what, rc_error *err) {
+  switch (cm->status) {
+  case CHOLMOD_OK:
+    return RC_OK;
+  case CHOLMOD_OUT_OF_MEMORY:
+    return rc_error_set(err, RC_ERR_NOMEM, NULL, 0, "CHOLMOD %s: out of memory", what);
+  case CHOLMOD_NOT_POSDEF:
+    return rc_error_set(err, RC_ERR_NUMERIC, NULL, 0, "CHOLMOD %s: matrix is not positive definite",
+                        what);
+  default:
+    if (cm->status > 0) {
+      return RC_OK; /* other warnings (e.g. a tiny diagonal) do not stop us */
+    }
+    return rc_error_set(err, RC_ERR_LIBRARY, NULL, 0, "CHOLMOD %s failed with status %d", what,
+                        cm->status);
+  }
+}
+
+rc_status rc_spd_create(rc_spd **out, const rc_spd_matrix *a, const rc_spd_options *opt,
+                        rc_error *err) {
+  rc_status status = RC_OK;
+  rc_spd *s = NULL;
+  *out = NULL;
+  s = calloc(1, sizeof *s);
+  RC_CHECK_ALLOC(s, sizeof *s);
+  if (opt) {
+    s->opt = *opt;
+  } else {
+    rc_spd_options_default(&s->opt);
+  }
+  size_t n = a->n, nnz = (size_t)a->colptr[n];
+  s->n = n;
+  s->colptr = malloc((n + 1) * sizeof *s->colptr);
+  s->row = malloc((nnz ? nnz : 1) * sizeof *s->row);
+  s->val = malloc((nnz ? nnz : 1) * sizeof *s->val);
+  s->diag = calloc(n ? n : 1, sizeof *s->diag);
+  RC_CHECK_ALLOC(s->colptr && s->row && s->val && s->diag ? s : NULL, nnz * 16 + n * 16);
+  memcpy(s->colptr, a->colptr, (n + 1) * sizeof *s->colptr);
+  memcpy(s->row, a->row, nnz * sizeof *s->row);
+  memcpy(s->val, a->val, nnz * sizeof *s->val);
+  for (size_t j = 0; j < n; j++) {
+    for (int64_t k = a->colptr[j]; k < a->colptr[j + 1]; k++) {
+      if (a->row[k] > (int64_t)j || a->row[k] < 0) {
+        RC_FAIL(RC_ERR_INTERNAL, NULL, 0, "rc_spd: entry (%lld, %zu) is not in the upper triangle",
+                (long long)a->row[k], j);
+      }
+      if (a->row[k] == (int64_t)j) {
+        s->diag[j] = a->val[k];
+      }
+    }
+    if (!(s->diag[j] > 0)) {
+      RC_FAIL(RC_ERR_NUMERIC, NULL, 0, "rc_spd: diagonal entry %zu is %g, not positive", j,
+              s->diag[j]);
+    }
+  }
+  s->info.nnz_a = (double)nnz;
+  if (s->opt.memory_limit <= 0) {
+    long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
+    s->opt.memory_limit = pages > 0 && size > 0 ? 0.5 * (double)pages * (double)size : 4e9;
+  }
+  if (s->opt.method == RC_SPD_PCG) {
+    s->use_pcg = 1;
+    s->info.method = "pcg";
+    snprintf(s->info.message, sizeof s->info.message, "PCG requested");
+    *out = s;
+    s = NULL;
+    goto cleanup;
+  }
+
+  cholmod_l_start(&s->cm);
+  s->cm_started = 1;
+  s->cm.print = 0;
+  s->cm.final_ll = 1; /* LL' also when simplicial, so that an indefinite A is detected */
+  s->a = cholmod_l_allocate_sparse(n, n, nnz, 1, 1, 1, CHOLMOD_REAL, &s->cm);
+  RC_TRY(cholmod_status(&s->cm, "allocate", err));
+  memcpy(s->a->p, s->colptr, (n + 1) * sizeof(int64_t));
+  memcpy(s->a->i, s->row, nnz * sizeof(int64_t));
+  memcpy(s->a->x, s->val, nnz * sizeof(double));
+  double t0 = now_s();
+  s->l = cholmod_l_analyze(s->a, &s->cm);
+  s->info.analyse_s = now_s() - t0;
+  RC_TRY(cholmod_status(&s->cm, "analyse", err));
+  s->info.nnz_l = s->cm.lnz;
+  s->info.flops = s->cm.fl;
+  if (s->opt.method == RC_SPD_AUTO && s->cm.lnz * 8.0 > s->opt.memory_limit) {
+    snprintf(s->info.message, sizeof s->info.message,
+             "the Cholesky factor would need %.3g GB (nnz(L) = %.3g), more than the limit of "
+             "%.3g GB: using preconditioned conjugate gradients",
+             s->cm.lnz * 8e-9, s->cm.lnz, s->opt.memory_limit * 1e-9);
+    s->use_pcg = 1;
+    s->info.method = "pcg";
+    cholmod_l_free_factor(&s->l, &s->cm);
+    *out = s;
+    s = NULL;
+    goto cleanup;
+  }
+  t0 = now_s();
+  cholmod_l_factorize(s->a, s->l, &s->cm);
+  s->info.factorise_s = now_s() - t0;
+  if (s->cm.status == CHOLMOD_NOT_POSDEF) {
+    RC_FAIL(RC_ERR_NUMERIC, NULL, 0,
+            "CHOLMOD factorise: matrix is not positive definite (leading minor %lld of %zu)",
+            (long long)s->l->minor, n);
+  }
+  RC_TRY(cholmod_status(&s->cm, "factorise", err));
+  s->info.method = s->l->is_super ? "cholmod-supernodal" : "cholmod-simplicial";
+  *out = s;
+  s = NULL;
+cleanup:
+  rc_spd_destroy(&s);
+  return status;
+}
+
+/* y = A x with A given by its upper triangle (compressed column). */
+static void sym_matvec(const rc_spd *s, const double *x, double *y) {
+  memset(y, 0, s->n * sizeof *y);
+  for (size_t j = 0; j < s->n; j++) {
+    double xj = x[j], acc = 0.0;
+    for (int64_t k = s->colptr[j]; k < s->colptr[j + 1]; k++) {
+      size_t i = (size_t)s->row[k];
+      if (i == j) {
+        acc += s->val[k] * xj;
+      } else {
+        y[i] += s->val[k] * xj;
+        acc += s->val[k] * x[i];
+      }
+    }
+    y[j] += acc;
+  }
+}
+
+static double dot(const double *a, const double *b, size_t n) {
+  double s = 0.0;
+  for (size_t i = 0; i < n; i++) {
+    s += a[i] * b[i];
+  }
+  return s;
+}
+
+/*
+ * Jacobi-preconditioned conjugate gradients (Hestenes & Stiefel 1952;
+ * Saad, Iterative Methods for Sparse Linear Systems, 2nd ed., Alg. 9.1):
+ * initialise x = 0, r = b, z = D^-1 r, p = z; iterate
+ *   alpha = (r.z)/(p.Ap), x += alpha p, r -= alpha Ap,
+ *   test |r| <= tol |b|, z = D^-1 r, beta = (r.z)_new/(r.z)_old, p = z + beta p.
+ */
+static rc_status pcg_solve(rc_spd *s, double *x, const double *b, rc_error *err) {
+  rc_status status = RC_OK;
+  size_t n = s->n;
+  if (s->work == NULL) {
+    s->work = malloc(4 * n * sizeof *s->work);
+    RC_CHECK_ALLOC(s->work, 4 * n * sizeof *s->work);
+  }
+  double *r = s->work, *z = r + n, *p = z + n, *q = p + n;
+  double bnorm = sqrt(dot(b, b, n));
+  memcpy(r, b, n * sizeof *r);
+  memset(x, 0, n * sizeof *x);
+  if (bnorm == 0.0) {
+    s->info.pcg_iterations = 0;
+    goto cleanup;
+  }
+  for (size_t i = 0; i < n; i++) {
+    z[i] = r[i] / s->diag[i];
+  }
+  memcpy(p, z, n * sizeof *p);
+  double rz = dot(r, z, n), rnorm = bnorm;
+  size_t it = 0;
+  for (it = 0; it < s->opt.pcg_max_iterations; it++) {
+    sym_matvec(s, p, q);
+    double pq = dot(p, q, n);
+    if (!(pq > 0)) {
+      RC_FAIL(RC_ERR_NUMERIC, NULL, 0, "PCG: p.Ap = %g at iteration %zu: matrix not SPD", pq, it);
+    }
+    double alpha = rz / pq;
+    for (size_t i = 0; i < n; i++) {
+      x[i] += alpha * p[i];
+      r[i] -= alpha * q[i];
+    }
+    rnorm = sqrt(dot(r, r, n));
+    if (rnorm <= s->opt.pcg_tolerance * bnorm) {
+      break;
+    }
+    for (size_t i = 0; i < n; i++) {
+      z[i] = r[i] / s->diag[i];
+    }
+    double rz_new = dot(r, z, n);
+    double beta = rz_new / rz;
+    rz = rz_new;
+    for (size_t i = 0; i < n; i++) {
+      p[i] = z[i] + beta * p[i];
+    }
+  }
+  s->info.pcg_iterations = it + 1;
+  if (rnorm > s->opt.pcg_tolerance * bnorm) {
+    RC_FAIL(RC_ERR_NUMERIC, NULL, 0,
+            "PCG did not converge: relative residual %.3g after %zu iterations (tolerance %.3g)",
+            rnorm / bnorm, it, s->opt.pcg_tolerance);
+  }
+cleanup:
+  return status;
+}
+
+rc_status rc_spd_solve(rc_spd *s, double *x, const double *b, size_t nrhs, rc_error *err) {
+  rc_status status = RC_OK;
+  cholmod_dense *bd = NULL, *xd = NULL;
+  size_t n = s->n;
+  if (n == 0 || nrhs == 0) {
+    goto cleanup;
+  }
+  if (s->use_pcg) {
+    double *tmp = NULL;
+    if (x == b) {
+      tmp = malloc(n * sizeof *tmp);
+      RC_CHECK_ALLOC(tmp, n * sizeof *tmp);
+    }
+    for (size_t k = 0; k < nrhs && status == RC_OK; k++) {
+      double *xk = x + k * n;
+      const double *bk = b + k * n;
+      if (tmp) {
+        memcpy(tmp, bk, n * sizeof *tmp);
+        bk = tmp;
+      }
+      status = pcg_solve(s, xk, bk, err);
+    }
+    free(tmp);
+    goto cleanup;
+  }
+  bd = cholmod_l_allocate_dense(n, nrhs, n, CHOLMOD_REAL, &s->cm);
+  RC_TRY(cholmod_status(&s->cm, "allocate", err));
+  memcpy(bd->x, b, n * nrhs * sizeof(double));
+  xd = cholmod_l_solve(CHOLMOD_A, s->l, bd, &s->cm);
+  RC_TRY(cholmod_status(&s->cm, "solve", err));
+  memcpy(x, xd->x, n * nrhs * sizeof(double));
+cleanup:
+  if (bd) {
+    cholmod_l_free_dense(&bd, &s->cm);
+  }
+  if (xd) {
+    cholmod_l_free_dense(&xd, &s->cm);
+  }
+  return status;
+}
+
+void rc_spd_get_info(const rc_spd *spd, rc_spd_info *info) {
+  *info = spd->info;
+}
+
+void rc_spd_destroy(rc_spd **spd) {
+  if (spd == NULL || *spd == NULL) {
+    return;
+  }
+  rc_spd *s = *spd;
+  if (s->cm_started) {
+    if (s->l) {
+      cholmod_l_free_factor(&s->l, &s->cm);
+    }
+    if (s->a) {
+      cholmod_l_free_sparse(&s->a, &s->cm);
+    }
+    cholmod_l_finish(&s->cm);
+  }
+  free(s->colptr);
+  free(s->row);
+  free(s->val);
+  free(s->diag);
+  free(s->work);
+  free(s);
+  *spd = NULL;
+}

@@ -1,0 +1,81 @@
+/*
+ * rc_spd.h -- sparse symmetric positive definite systems A x = b, solved by
+ * CHOLMOD's Cholesky factorisation (analyse and factorise once, solve for
+ * many right-hand sides) or, when the factor would not fit in the memory
+ * limit, by Jacobi-preconditioned conjugate gradients.
+ *
+ * The matrix is given as its upper triangle in compressed-column form (for
+ * column j the rows i <= j, sorted), which is the same as the lower triangle
+ * in compressed-row form.  rc_spd copies what it needs; the caller keeps its
+ * arrays.  This module is the only one that includes cholmod.h; CHOLMOD's
+ * status codes become rc_status (RC_ERR_NUMERIC for a matrix that is not
+ * positive definite, RC_ERR_NOMEM for out of memory, RC_ERR_LIBRARY else).
+ */
+#ifndef RC_SPD_H
+#define RC_SPD_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../core/rc_error.h"
+
+typedef enum rc_spd_method {
+  RC_SPD_AUTO = 0, /* CHOLMOD, or PCG when the factor exceeds memory_limit */
+  RC_SPD_CHOLMOD,  /* always CHOLMOD */
+  RC_SPD_PCG       /* always preconditioned conjugate gradients */
+} rc_spd_method;
+
+typedef struct rc_spd_options {
+  rc_spd_method method;      /* default RC_SPD_AUTO */
+  double memory_limit;       /* bytes the factor may take; default 0 = half the physical memory */
+  double pcg_tolerance;      /* PCG stops at |r| <= tol |b|; default 1e-13 */
+  size_t pcg_max_iterations; /* default 10000 */
+} rc_spd_options;
+
+void rc_spd_options_default(rc_spd_options *opt);
+
+/* Upper triangle of a symmetric n x n matrix, compressed column. */
+typedef struct rc_spd_matrix {
+  size_t n;
+  const int64_t *colptr; /* n + 1 entries */
+  const int64_t *row;    /* colptr[n] row indices, each column sorted, row <= column */
+  const double *val;     /* colptr[n] values */
+} rc_spd_matrix;
+
+typedef struct rc_spd rc_spd;
+
+typedef struct rc_spd_info {
+  const char *method;            /* "cholmod-supernodal", "cholmod-simplicial" or "pcg" */
+  double nnz_a;                  /* entries of the upper triangle of A */
+  double nnz_l;                  /* entries of the factor L (0 for PCG) */
+  double flops;                  /* factorisation flop count (CHOLMOD's estimate) */
+  double analyse_s, factorise_s; /* wall times */
+  size_t pcg_iterations;         /* of the last solve */
+  char message[256];             /* why PCG was chosen, if it was */
+} rc_spd_info;
+
+/*
+ * Analyse and factorise A (CHOLMOD: fill-reducing ordering chosen by
+ * CHOLMOD, supernodal or simplicial as it decides). With RC_SPD_AUTO, if the
+ * analysis predicts nnz(L) * 8 bytes above memory_limit, the factorisation is
+ * skipped and solves use PCG (info.message says so).
+ * *out is owned by the caller (rc_spd_destroy). Failure: RC_ERR_NUMERIC when
+ * A is not positive definite (message gives the failing column),
+ * RC_ERR_NOMEM, RC_ERR_LIBRARY.
+ */
+rc_status rc_spd_create(rc_spd **out, const rc_spd_matrix *a, const rc_spd_options *opt,
+                        rc_error *err);
+
+/* Solve A X = B for nrhs right-hand sides, B and X n x nrhs column-major
+ * (X may alias B). Failure: RC_ERR_NUMERIC if PCG does not converge. */
+rc_status rc_spd_solve(rc_spd *spd, double *x, const double *b, size_t nrhs, rc_error *err);
+
+void rc_spd_get_info(const rc_spd *spd, rc_spd_info *info);
+
+/* Free and set *spd to NULL. */
+void rc_spd_destroy(rc_spd **spd);
+
+/* CHOLMOD's version, e.g. "3.0.14". */
+const char *rc_spd_cholmod_version(void);
+
+#endif /* RC_SPD_H */

@@ -1,0 +1,156 @@
+/*
+ * test_spd.c -- CHOLMOD and PCG solves of SPD systems with a known answer:
+ * A = the 2-D five-point Laplacian on an m x m grid plus a diagonal shift,
+ * x* chosen in the test, b = A x* computed here by a dense-free matvec.
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include "radiosity/rc_spd.h"
+#include "rc_test.h"
+
+typedef struct laplace {
+  size_t n;
+  int64_t *colptr, *row;
+  double *val;
+} laplace;
+
+/* Upper triangle, column j: neighbours i < j (left, below), then the diagonal. */
+static void build(laplace *L, size_t m, double shift) {
+  size_t n = m * m;
+  L->n = n;
+  L->colptr = malloc((n + 1) * sizeof(int64_t));
+  L->row = malloc(3 * n * sizeof(int64_t));
+  L->val = malloc(3 * n * sizeof(double));
+  size_t k = 0;
+  for (size_t j = 0; j < n; j++) {
+    L->colptr[j] = (int64_t)k;
+    size_t gx = j % m, gy = j / m;
+    if (gy > 0) {
+      L->row[k] = (int64_t)(j - m);
+      L->val[k++] = -1.0;
+    }
+    if (gx > 0) {
+      L->row[k] = (int64_t)(j - 1);
+      L->val[k++] = -1.0;
+    }
+    L->row[k] = (int64_t)j;
+    L->val[k++] = 4.0 + shift;
+  }
+  L->colptr[n] = (int64_t)k;
+}
+
+static void matvec(const laplace *L, size_t m, double shift, const double *x, double *y) {
+  for (size_t j = 0; j < L->n; j++) {
+    size_t gx = j % m, gy = j / m;
+    double s = (4.0 + shift) * x[j];
+    s -= gx > 0 ? x[j - 1] : 0.0;
+    s -= gx + 1 < m ? x[j + 1] : 0.0;
+    s -= gy > 0 ? x[j - m] : 0.0;
+    s -= gy + 1 < m ? x[j + m] : 0.0;
+    y[j] = s;
+  }
+}
+
+static void run(rc_spd_method method, const char *name) {
+  const size_t m = 40, nrhs = 3;
+  const double shift = 0.01;
+  laplace L;
+  build(&L, m, shift);
+  size_t n = L.n;
+  double *xs = malloc(n * nrhs * sizeof *xs), *b = malloc(n * nrhs * sizeof *b),
+         *x = malloc(n * nrhs * sizeof *x);
+  for (size_t k = 0; k < nrhs; k++) {
+    for (size_t i = 0; i < n; i++) {
+      xs[k * n + i] = sin(0.1 * (double)i + (double)k) + (double)k;
+    }
+    matvec(&L, m, shift, xs + k * n, b + k * n);
+  }
+  rc_spd_matrix a = {n, L.colptr, L.row, L.val};
+  rc_spd_options opt;
+  rc_spd_options_default(&opt);
+  opt.method = method;
+  rc_spd *s = NULL;
+  rc_error err;
+  rc_error_clear(&err);
+  rc_status st = rc_spd_create(&s, &a, &opt, &err);
+  RC_CHECK(st == RC_OK, "%s create: %s", name, err.message);
+  if (st == RC_OK) {
+    st = rc_spd_solve(s, x, b, nrhs, &err);
+    RC_CHECK(st == RC_OK, "%s solve: %s", name, err.message);
+    double worst = 0;
+    for (size_t i = 0; i < n * nrhs; i++) {
+      worst = fmax(worst, fabs(x[i] - xs[i]) / (1.0 + fabs(xs[i])));
+    }
+    RC_CHECK(worst < 1e-9, "%s: worst error %g", name, worst);
+    rc_spd_info info;
+    rc_spd_get_info(s, &info);
+    RC_CHECK(method != RC_SPD_CHOLMOD || info.nnz_l >= (double)n, "%s: nnz(L) %g", name,
+             info.nnz_l);
+    /* in-place solve (x aliases b) gives the same answer */
+    memcpy(x, b, n * sizeof *x);
+    st = rc_spd_solve(s, x, x, 1, &err);
+    double w2 = 0;
+    for (size_t i = 0; i < n; i++) {
+      w2 = fmax(w2, fabs(x[i] - xs[i]) / (1.0 + fabs(xs[i])));
+    }
+    RC_CHECK(st == RC_OK && w2 < 1e-9, "%s in place: worst %g", name, w2);
+  }
+  rc_spd_destroy(&s);
+  RC_CHECK(s == NULL, "destroy sets NULL");
+  free(xs);
+  free(b);
+  free(x);
+  free(L.colptr);
+  free(L.row);
+  free(L.val);
+}
+
+static void not_spd(void) {
+  /* [[1, 2], [2, 1]] has eigenvalues 3 and -1 */
+  int64_t colptr[3] = {0, 1, 3}, row[3] = {0, 0, 1};
+  double val[3] = {1, 2, 1};
+  rc_spd_matrix a = {2, colptr, row, val};
+  rc_spd *s = NULL;
+  rc_error err;
+  rc_error_clear(&err);
+  rc_spd_options opt;
+  rc_spd_options_default(&opt);
+  opt.method = RC_SPD_CHOLMOD;
+  rc_status st = rc_spd_create(&s, &a, &opt, &err);
+  RC_CHECK(st == RC_ERR_NUMERIC && s == NULL, "indefinite matrix: status %d (%s)", (int)st,
+           err.message);
+}
+
+static void auto_fallback(void) {
+  /* a memory limit of 1 byte forces PCG in AUTO mode, with a message */
+  laplace L;
+  build(&L, 10, 0.5);
+  rc_spd_matrix a = {L.n, L.colptr, L.row, L.val};
+  rc_spd_options opt;
+  rc_spd_options_default(&opt);
+  opt.memory_limit = 1;
+  rc_spd *s = NULL;
+  rc_error err;
+  rc_error_clear(&err);
+  rc_status st = rc_spd_create(&s, &a, &opt, &err);
+  rc_spd_info info;
+  if (st == RC_OK) {
+    rc_spd_get_info(s, &info);
+    RC_CHECK(strcmp(info.method, "pcg") == 0 && info.message[0], "fallback to pcg: %s",
+             info.method);
+  }
+  RC_CHECK(st == RC_OK, "create: %s", err.message);
+  rc_spd_destroy(&s);
+  free(L.colptr);
+  free(L.row);
+  free(L.val);
+}
+
+int main(void) {
+  run(RC_SPD_CHOLMOD, "cholmod");
+  run(RC_SPD_PCG, "pcg");
+  not_spd();
+  auto_fallback();
+  return rc_test_summary("spd");
+}
