@@ -14,18 +14,13 @@ foreach name, src : unit_tests
 endforeach
 
 # VTU output: test_vtu writes a .vtu, vtu_check.py reads it back with VTK
-# (Debian's /usr/bin/python3 has python3-vtk9; the script exits 77 = skip
-# when VTK is missing).
+# (Debian's /usr/bin/python3 with python3-vtk9, from scripts/install-deps;
+# a missing VTK fails the test rather than skipping it).
 test_vtu_exe = executable('test_vtu', files('test_vtu.c'), dependencies : recoil_dep,
   include_directories : recoil_inc)
-vtk_python = find_program('/usr/bin/python3', required : false)
-if vtk_python.found()
-  test('vtu', vtk_python, args : [files('vtu_check.py'), test_vtu_exe], suite : ['unit'],
-    timeout : 300)
-else
-  test('vtu', test_vtu_exe, args : [meson.current_build_dir() / 'test_vtu_out.vtu'],
-    suite : ['unit'], timeout : 300)
-endif
+vtk_python = find_program('/usr/bin/python3')
+test('vtu', vtk_python, args : [files('vtu_check.py'), test_vtu_exe], suite : ['unit'],
+  timeout : 300)
 
 subdir('cli')
 subdir('trace')

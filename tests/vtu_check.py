@@ -10,7 +10,8 @@ from the formulas documented in tests/test_vtu.c: the points, the cells
 front_material, back_material, active_sides, area (= |(b-a) x (c-a)| / 2
 computed here from the points), normal (the normalised cross product) and
 the extra fields.  The XML itself is checked with ElementTree for the array
-types the format promises.  Exit status 0 = pass, 1 = fail, 77 = skipped
+types the format promises.  Exit status 0 = pass, 1 = fail (also when VTK is missing: scripts/install-deps
+installs python3-vtk9, and a skip would hide a missing install step)
 (no VTK in this Python).
 """
 import math
@@ -79,8 +80,8 @@ def main():
     try:
         import vtk
     except ImportError as e:
-        print("vtk is not available in %s: %s (skipping)" % (sys.executable, e))
-        return 77
+        print("vtk is not available in %s: %s (run scripts/install-deps)" % (sys.executable, e))
+        return 1
 
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "mesh.vtu")

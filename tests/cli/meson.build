@@ -51,6 +51,5 @@ endforeach
 
 test('mesh-json', python, args : [files('mesh_json.py'), recoil_exe,
   files('../scenes/analytic-areas.xml')], suite : ['cli', 'sanitize'], timeout : 120)
-debian_python = find_program('/usr/bin/python3', required : false)
-test('mesh-vtu-vtk', debian_python, args : [files('mesh_vtu.py'), recoil_exe,
+test('mesh-vtu-vtk', vtk_python, args : [files('mesh_vtu.py'), recoil_exe,
   files('../../geometry/example-spacecraft.xml')], suite : ['cli'], timeout : 300)
