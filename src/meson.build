@@ -4,6 +4,9 @@ subdir('scene')
 subdir('mesh')
 subdir('trace')
 subdir('radiosity')
+subdir('thermal')
+subdir('force')
+subdir('solve')
 
 recoil_lib = static_library('recoil', recoil_sources,
   include_directories : recoil_inc,

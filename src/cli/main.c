@@ -19,6 +19,20 @@ const rc_cli_command rc_cli_commands[] = {
      "facets, and prints per part the facet count, area (one face counted once) and\n"
      "bounding box, with a mesh-quality report. --vtu writes the mesh for ParaView.",
      rc_cmd_mesh},
+    {"viewfactors", "Ray-trace exchange factors: part-to-part factors, escape, escape momentum.",
+     "SCENE [options]",
+     "Traces rays from every radiating face (Embree) and prints the area-weighted\n"
+     "part-to-part exchange factors F[p][q], the escape fraction and the escape-momentum\n"
+     "vector of every part, with standard errors and the reciprocity/closure defects.",
+     rc_cmd_viewfactors},
+    {"solve", "Radiosity and recoil force, torque and acceleration, with closures.",
+     "SCENE [options]",
+     "Emission mode: every part with a power emits it uniformly (Lambertian) from its\n"
+     "radiating faces; radiation is reflected diffusely and along Phong lobes and\n"
+     "absorbed radiation is not re-emitted. Prints per part the power, absorbed power,\n"
+     "force and force per watt, and the net force, torque and acceleration with the\n"
+     "energy and momentum closures.",
+     rc_cmd_solve},
 };
 const size_t rc_cli_ncommands = sizeof rc_cli_commands / sizeof rc_cli_commands[0];
 

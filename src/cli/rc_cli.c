@@ -5,6 +5,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,6 +27,17 @@ static rc_status parse_value(const rc_cli_option *o, const char *cmd, const char
       break;
     }
     *(size_t *)o->value = (size_t)v;
+    return RC_OK;
+  }
+  case RC_CLI_U64: {
+    if (text[0] == '-') {
+      break;
+    }
+    unsigned long long v = strtoull(text, &end, 10);
+    if (end == text || *end != '\0' || errno == ERANGE) {
+      break;
+    }
+    *(uint64_t *)o->value = (uint64_t)v;
     return RC_OK;
   }
   case RC_CLI_INT: {

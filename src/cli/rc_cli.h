@@ -18,6 +18,7 @@ typedef enum rc_cli_kind {
   RC_CLI_FLAG,   /* int, set to 1 when present */
   RC_CLI_STRING, /* const char * */
   RC_CLI_SIZE,   /* size_t, a non-negative integer */
+  RC_CLI_U64,    /* uint64_t, a non-negative integer */
   RC_CLI_INT,    /* int */
   RC_CLI_DOUBLE  /* double, finite */
 } rc_cli_kind;
@@ -58,5 +59,30 @@ extern const size_t rc_cli_ncommands;
 const rc_cli_command *rc_cli_find(const char *name);
 
 int rc_cmd_mesh(int argc, char **argv);
+int rc_cmd_viewfactors(int argc, char **argv);
+int rc_cmd_solve(int argc, char **argv);
+
+/* The ray-tracing options shared by viewfactors, solve and the commands
+ * built on them; `mo` is an rc_model_options. Defaults in rc_trace.h. */
+#define RC_CLI_MODEL_OPTIONS(mo)                                                                   \
+  {"rays", RC_CLI_SIZE, &(mo).trace.rays, "N", "rays per active face (default 1000)"},             \
+      {"seed", RC_CLI_U64, &(mo).trace.seed, "S",                                                  \
+       "seed of the scrambled ray sequences (default 1)"},                                         \
+      {"threads", RC_CLI_INT, &(mo).trace.threads, "N",                                            \
+       "worker threads, 0 = all cores (default 0)"},                                               \
+      {"tolerance", RC_CLI_DOUBLE, &(mo).trace.tolerance, "T",                                     \
+       "add rays until the per-part factors have relative standard error <= T (default 0: off)"},  \
+      {"max-bounces", RC_CLI_INT, &(mo).trace.max_bounces, "N",                                    \
+       "most specular reflections per ray path (default 8)"},                                      \
+      {"cutoff", RC_CLI_DOUBLE, &(mo).trace.cutoff, "W",                                           \
+       "specular path weight below which a path stops (default 1e-4)"},                            \
+      {"no-specular", RC_CLI_FLAG, &(mo).no_specular, NULL, "do not trace specular paths"},        \
+      {"save", RC_CLI_STRING, &(mo).save, "FILE", "save the facet-level exchange factors"},        \
+      {"load", RC_CLI_STRING, &(mo).load, "FILE",                                                  \
+       "load exchange factors saved with --save (refused if the scene or options differ)"},        \
+  {                                                                                                \
+    "max-facets", RC_CLI_SIZE, &(mo).tess.max_facets, "N",                                         \
+        "refuse scenes with more than N facets (default 10000000)"                                 \
+  }
 
 #endif /* RC_CLI_H */

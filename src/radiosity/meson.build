@@ -1,1 +1,1 @@
-recoil_sources += files('rc_spd.c')
+recoil_sources += files('rc_radiosity.c', 'rc_spd.c')

@@ -1,0 +1,252 @@
+/*
+ * cmd_solve.c -- `recoil solve SCENE`: radiosity, force, torque and
+ * acceleration, with energy and momentum closure (emission mode: the powers
+ * of the parts are prescribed).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../mesh/rc_vtu.h"
+#include "../solve/rc_model.h"
+#include "rc_cli.h"
+#include "rc_json.h"
+
+static void print_vec(const char *label, const double *v, const char *unit) {
+  printf("%-28s [% .6e % .6e % .6e] %s\n", label, v[0], v[1], v[2], unit);
+}
+
+int rc_cmd_solve(int argc, char **argv) {
+  rc_status status = RC_OK;
+  rc_error e, *err = &e;
+  rc_error_clear(err);
+  rc_scene *scene = NULL;
+  rc_model *model = NULL;
+  double *power = NULL, *E = NULL, *J = NULL, *fpw = NULL, *tpw = NULL, *vtu_data = NULL;
+  rc_force_result res;
+  memset(&res, 0, sizeof res);
+  int json = 0, help = 0, force_only = 0;
+  const char *mode = "emission", *vtu = NULL;
+  rc_model_options mo;
+  rc_model_options_default(&mo);
+  const rc_cli_option opts[] = {
+      {"mode", RC_CLI_STRING, &mode, "MODE",
+       "emission: the parts' powers are emitted as given (default: emission)"},
+      {"json", RC_CLI_FLAG, &json, NULL, "print the result as JSON"},
+      {"vtu", RC_CLI_STRING, &vtu, "FILE",
+       "write the mesh with per-face radiosity, irradiation and absorbed flux"},
+      {"force-only", RC_CLI_FLAG, &force_only, NULL,
+       "do not compute accelerations (the scene then needs no mass)"},
+      RC_CLI_MODEL_OPTIONS(mo),
+  };
+  const size_t nopts = sizeof opts / sizeof opts[0];
+  char *pos[1];
+  size_t npos = 0;
+  RC_TRY(rc_cli_parse(argc, argv, opts, nopts, pos, 1, &npos, &help, err));
+  if (help) {
+    rc_cli_print_help(rc_cli_find("solve"), opts, nopts);
+    return 0;
+  }
+  if (npos != 1) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "solve: expected one SCENE file (see --help)");
+  }
+  if (strcmp(mode, "emission") != 0) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "solve: unknown --mode '%s' (available: emission)", mode);
+  }
+  if (mo.trace.rays == 0) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "solve: --rays must be at least 1");
+  }
+  RC_TRY(rc_scene_read(&scene, pos[0], err));
+  size_t np = scene->nparts;
+  power = calloc(np, sizeof *power);
+  RC_CHECK_ALLOC(power, np * sizeof *power);
+  size_t nemit = 0;
+  for (size_t p = 0; p < np; p++) {
+    power[p] = isnan(scene->parts[p].power) ? 0.0 : scene->parts[p].power;
+    nemit += power[p] > 0;
+  }
+  if (nemit == 0) {
+    RC_FAIL(RC_ERR_INPUT, scene->file, scene->parts[0].line,
+            "--mode emission needs at least one part with power > 0 (none of the %zu parts has)",
+            np);
+  }
+  if (!force_only && !(scene->mass > 0)) {
+    RC_FAIL(RC_ERR_INPUT, scene->file, 1,
+            "the acceleration needs the spacecraft's mass: add <spacecraft mass=\"...\"/> "
+            "(or use --force-only)");
+  }
+  RC_TRY(rc_model_create(&model, scene, &mo, err));
+  RC_TRY(rc_model_radiosity(model, RC_TRACE_SPECULAR, err));
+  int which = model->trace->nchannel > 1 ? RC_TRACE_SPECULAR : RC_TRACE_DIRECT;
+  rc_radiosity *rad = model->rad[which];
+  size_t nface = model->trace->nface;
+  /* column 0: the scene's powers; column 1 + k: 1 W from the k-th emitting part */
+  size_t nrhs = 1 + nemit;
+  E = calloc(nface * nrhs, sizeof *E);
+  J = calloc(nface * nrhs, sizeof *J);
+  double *unit = calloc(np, sizeof *unit);
+  RC_CHECK_ALLOC(E && J && unit ? E : NULL, 16 * nface * nrhs);
+  status = rc_model_emission(model, power, E, err);
+  for (size_t p = 0, k = 1; p < np && status == RC_OK; p++) {
+    if (power[p] > 0) {
+      unit[p] = 1.0;
+      status = rc_model_emission(model, unit, E + k * nface, err);
+      unit[p] = 0.0;
+      k++;
+    }
+  }
+  free(unit);
+  RC_TRY(status);
+  RC_TRY(rc_radiosity_solve(rad, J, E, nrhs, err));
+  const double *com = &scene->center_of_mass.x;
+  RC_TRY(rc_force_compute(&res, model->mesh, model->trace, which, &model->optics, E, J, com,
+                          vtu != NULL, err));
+  fpw = calloc(3 * np, sizeof *fpw);
+  tpw = calloc(3 * np, sizeof *tpw);
+  RC_CHECK_ALLOC(fpw && tpw ? fpw : NULL, 48 * np);
+  for (size_t p = 0, k = 1; p < np; p++) {
+    if (power[p] > 0) {
+      rc_force_result r1;
+      RC_TRY(rc_force_compute(&r1, model->mesh, model->trace, which, &model->optics, E + k * nface,
+                              J + k * nface, com, 0, err));
+      memcpy(fpw + 3 * p, r1.force, sizeof r1.force);
+      memcpy(tpw + 3 * p, r1.torque, sizeof r1.torque);
+      rc_force_result_free(&r1);
+      k++;
+    }
+  }
+  if (vtu) {
+    size_t nf = model->mesh->nfacet;
+    vtu_data = calloc(6 * nf, sizeof *vtu_data);
+    RC_CHECK_ALLOC(vtu_data, 48 * nf);
+    for (size_t f = 0; f < nf; f++) {
+      for (int s = 0; s < 2; s++) {
+        vtu_data[(size_t)s * nf + f] = J[2 * f + (size_t)s];
+        vtu_data[(2 + (size_t)s) * nf + f] = res.irradiation[2 * f + (size_t)s];
+        vtu_data[(4 + (size_t)s) * nf + f] = res.absorbed_flux[2 * f + (size_t)s];
+      }
+    }
+    rc_vtu_field fields[6] = {
+        {"radiosity_front_W_m2", 1, vtu_data},
+        {"radiosity_back_W_m2", 1, vtu_data + nf},
+        {"irradiation_front_W_m2", 1, vtu_data + 2 * nf},
+        {"irradiation_back_W_m2", 1, vtu_data + 3 * nf},
+        {"absorbed_front_W_m2", 1, vtu_data + 4 * nf},
+        {"absorbed_back_W_m2", 1, vtu_data + 5 * nf},
+    };
+    RC_TRY(rc_vtu_write(model->mesh, vtu, fields, 6, err));
+  }
+  double mass = scene->mass, acc[3];
+  for (int d = 0; d < 3; d++) {
+    acc[d] = force_only ? NAN : res.force[d] / mass;
+  }
+  if (json) {
+    rc_json j;
+    rc_json_init(&j, stdout);
+    rc_json_object_begin(&j);
+    rc_json_key(&j, "mode");
+    rc_json_string(&j, mode);
+    rc_json_key(&j, "force_N");
+    rc_json_vec3(&j, res.force);
+    rc_json_key(&j, "force_err_N");
+    rc_json_vec3(&j, res.force_err);
+    rc_json_key(&j, "torque_Nm");
+    rc_json_vec3(&j, res.torque);
+    rc_json_key(&j, "acceleration_m_s2");
+    rc_json_vec3(&j, acc);
+    rc_json_key(&j, "energy");
+    rc_json_object_begin(&j);
+    rc_json_key(&j, "emitted_W");
+    rc_json_number(&j, res.emitted);
+    rc_json_key(&j, "absorbed_W");
+    rc_json_number(&j, res.absorbed);
+    rc_json_key(&j, "escaped_W");
+    rc_json_number(&j, res.escaped);
+    rc_json_object_end(&j);
+    rc_json_key(&j, "closure");
+    rc_json_object_begin(&j);
+    rc_json_key(&j, "energy");
+    rc_json_number(&j, res.closure_energy);
+    rc_json_key(&j, "momentum");
+    rc_json_number(&j, res.closure_momentum);
+    rc_json_key(&j, "torque");
+    rc_json_number(&j, res.closure_torque);
+    rc_json_object_end(&j);
+    rc_json_key(&j, "force_parts_N");
+    rc_json_vec3(&j, res.force_parts);
+    rc_json_key(&j, "parts");
+    rc_json_array_begin(&j);
+    for (size_t p = 0; p < np; p++) {
+      rc_json_object_begin(&j);
+      rc_json_key(&j, "name");
+      rc_json_string(&j, scene->parts[p].name);
+      rc_json_key(&j, "area_m2");
+      rc_json_number(&j, res.parts[p].area);
+      rc_json_key(&j, "power_W");
+      rc_json_number(&j, power[p]);
+      rc_json_key(&j, "emitted_W");
+      rc_json_number(&j, res.parts[p].emitted);
+      rc_json_key(&j, "absorbed_W");
+      rc_json_number(&j, res.parts[p].absorbed);
+      rc_json_key(&j, "force_N");
+      rc_json_vec3(&j, res.parts[p].force);
+      rc_json_key(&j, "torque_Nm");
+      rc_json_vec3(&j, res.parts[p].torque);
+      rc_json_key(&j, "force_per_W");
+      double nanv[3] = {NAN, NAN, NAN};
+      rc_json_vec3(&j, power[p] > 0 ? fpw + 3 * p : nanv);
+      rc_json_key(&j, "torque_per_W");
+      rc_json_vec3(&j, power[p] > 0 ? tpw + 3 * p : nanv);
+      rc_json_object_end(&j);
+    }
+    rc_json_array_end(&j);
+    rc_json_key(&j, "rays_per_face");
+    rc_json_integer(&j, (long long)model->trace->rays);
+    rc_json_key(&j, "facets");
+    rc_json_integer(&j, (long long)model->mesh->nfacet);
+    rc_json_object_end(&j);
+    rc_json_end(&j);
+  } else {
+    rc_spd_info info;
+    rc_radiosity_get_info(rad, &info);
+    printf("scene %s: emission mode, %zu facets, %zu radiosity unknowns (%s), %zu rays/face\n\n",
+           scene->file, model->mesh->nfacet, rc_radiosity_unknowns(rad), info.method,
+           model->trace->rays);
+    printf("%-16s %10s %10s %10s %10s  %-40s %s\n", "part", "area_m2", "power_W", "emitted_W",
+           "absorbed_W", "force_N", "force_per_W (N/W)");
+    for (size_t p = 0; p < np; p++) {
+      char f[64], g[64] = "";
+      snprintf(f, sizeof f, "[% .3e % .3e % .3e]", res.parts[p].force[0], res.parts[p].force[1],
+               res.parts[p].force[2]);
+      if (power[p] > 0) {
+        snprintf(g, sizeof g, "[% .3e % .3e % .3e]", fpw[3 * p], fpw[3 * p + 1], fpw[3 * p + 2]);
+      }
+      printf("%-16.16s %10.4g %10.4g %10.4g %10.4g  %-40s %s\n", scene->parts[p].name,
+             res.parts[p].area, power[p], res.parts[p].emitted, res.parts[p].absorbed, f, g);
+    }
+    printf("\n");
+    print_vec("net force (escaping photons)", res.force, "N");
+    print_vec("  standard error", res.force_err, "N");
+    print_vec("sum of part forces", res.force_parts, "N");
+    print_vec("torque about the CoM", res.torque, "N m");
+    if (!force_only) {
+      print_vec("acceleration", acc, "m/s^2");
+    }
+    printf("energy: emitted %.9g W = absorbed %.9g W + escaped %.9g W\n", res.emitted, res.absorbed,
+           res.escaped);
+    printf("closure: energy %.2e, momentum %.2e, torque %.2e\n", res.closure_energy,
+           res.closure_momentum, res.closure_torque);
+  }
+cleanup:
+  rc_force_result_free(&res);
+  free(power);
+  free(E);
+  free(J);
+  free(fpw);
+  free(tpw);
+  free(vtu_data);
+  rc_model_destroy(&model);
+  rc_scene_destroy(&scene);
+  return status == RC_OK ? 0 : rc_cli_report(err);
+}

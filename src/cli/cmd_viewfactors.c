@@ -1,0 +1,172 @@
+/*
+ * cmd_viewfactors.c -- `recoil viewfactors SCENE`: part-to-part exchange
+ * factors, escape fractions and escape momenta, with error estimates.
+ */
+#include <stdio.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include "../solve/rc_model.h"
+#include "rc_cli.h"
+#include "rc_json.h"
+
+int rc_cmd_viewfactors(int argc, char **argv) {
+  rc_status status = RC_OK;
+  rc_error e, *err = &e;
+  rc_error_clear(err);
+  rc_scene *scene = NULL;
+  rc_model *model = NULL;
+  rc_trace_parts *agg = NULL;
+  int json = 0, help = 0, specular = 0;
+  rc_model_options mo;
+  rc_model_options_default(&mo);
+  const rc_cli_option opts[] = {
+      {"json", RC_CLI_FLAG, &json, NULL, "print the factors as JSON"},
+      {"specular", RC_CLI_FLAG, &specular, NULL,
+       "report factors including specular paths (default: direct diffuse only)"},
+      RC_CLI_MODEL_OPTIONS(mo),
+  };
+  const size_t nopts = sizeof opts / sizeof opts[0];
+  char *pos[1];
+  size_t npos = 0;
+  RC_TRY(rc_cli_parse(argc, argv, opts, nopts, pos, 1, &npos, &help, err));
+  if (help) {
+    rc_cli_print_help(rc_cli_find("viewfactors"), opts, nopts);
+    return 0;
+  }
+  if (npos != 1) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "viewfactors: expected one SCENE file (see --help)");
+  }
+  if (mo.trace.rays == 0) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "viewfactors: --rays must be at least 1");
+  }
+  RC_TRY(rc_scene_read(&scene, pos[0], err));
+  RC_TRY(rc_model_create(&model, scene, &mo, err));
+  int which = specular ? RC_TRACE_SPECULAR : RC_TRACE_DIRECT;
+  RC_TRY(rc_trace_aggregate(&agg, model->trace, model->mesh, which, err));
+  size_t np = scene->nparts;
+  const rc_trace_result *tr = model->trace;
+  const rc_trace_sym_report *sym = &model->sym[which == RC_TRACE_SPECULAR && tr->nchannel > 1];
+  if (json) {
+    rc_json j;
+    rc_json_init(&j, stdout);
+    rc_json_object_begin(&j);
+    rc_json_key(&j, "channel");
+    rc_json_string(&j, specular ? "specular" : "direct");
+    rc_json_key(&j, "parts");
+    rc_json_array_begin(&j);
+    for (size_t p = 0; p < np; p++) {
+      rc_json_string(&j, scene->parts[p].name);
+    }
+    rc_json_array_end(&j);
+    const char *keys[2] = {"F", "F_err"};
+    const double *mats[2] = {agg->F, agg->F_err};
+    for (int k = 0; k < 2; k++) {
+      rc_json_key(&j, keys[k]);
+      rc_json_array_begin(&j);
+      for (size_t p = 0; p < np; p++) {
+        rc_json_array_begin(&j);
+        for (size_t q = 0; q < np; q++) {
+          rc_json_number(&j, agg->area[p] > 0 ? mats[k][p * np + q] : NAN);
+        }
+        rc_json_array_end(&j);
+      }
+      rc_json_array_end(&j);
+    }
+    const char *vkeys[2] = {"escape", "escape_err"};
+    const double *vecs[2] = {agg->escape, agg->escape_err};
+    for (int k = 0; k < 2; k++) {
+      rc_json_key(&j, vkeys[k]);
+      rc_json_array_begin(&j);
+      for (size_t p = 0; p < np; p++) {
+        rc_json_number(&j, agg->area[p] > 0 ? vecs[k][p] : NAN);
+      }
+      rc_json_array_end(&j);
+    }
+    const char *mkeys[2] = {"escape_momentum", "escape_momentum_err"};
+    const double *mvecs[2] = {agg->emom, agg->emom_err};
+    for (int k = 0; k < 2; k++) {
+      rc_json_key(&j, mkeys[k]);
+      rc_json_array_begin(&j);
+      for (size_t p = 0; p < np; p++) {
+        double v[3] = {NAN, NAN, NAN};
+        for (int d = 0; d < 3 && agg->area[p] > 0; d++) {
+          v[d] = mvecs[k][3 * p + (size_t)d];
+        }
+        rc_json_vec3(&j, v);
+      }
+      rc_json_array_end(&j);
+    }
+    rc_json_key(&j, "area_m2");
+    rc_json_array_begin(&j);
+    for (size_t p = 0; p < np; p++) {
+      rc_json_number(&j, agg->area[p]);
+    }
+    rc_json_array_end(&j);
+    rc_json_key(&j, "rays");
+    rc_json_integer(&j, (long long)tr->rays_traced);
+    rc_json_key(&j, "rays_per_face");
+    rc_json_integer(&j, (long long)tr->rays);
+    rc_json_key(&j, "facets");
+    rc_json_integer(&j, (long long)model->mesh->nfacet);
+    rc_json_key(&j, "reciprocity");
+    rc_json_object_begin(&j);
+    rc_json_key(&j, "before");
+    rc_json_number(&j, sym->reciprocity_before);
+    rc_json_key(&j, "after");
+    rc_json_number(&j, sym->reciprocity_after);
+    rc_json_object_end(&j);
+    rc_json_key(&j, "closure");
+    rc_json_object_begin(&j);
+    rc_json_key(&j, "before");
+    rc_json_number(&j, sym->closure_before);
+    rc_json_key(&j, "after");
+    rc_json_number(&j, sym->closure_after);
+    rc_json_object_end(&j);
+    rc_json_key(&j, "tolerance_met");
+    rc_json_bool(&j, tr->tolerance_met);
+    rc_json_key(&j, "max_relative_error");
+    rc_json_number(&j, tr->max_rel_error);
+    rc_json_key(&j, "trace_s");
+    rc_json_number(&j, tr->trace_seconds);
+    rc_json_object_end(&j);
+    rc_json_end(&j);
+  } else {
+    printf("scene %s: %zu parts, %zu facets, %zu active faces, %zu rays per face (%s)\n",
+           scene->file, np, model->mesh->nfacet, tr->nactive, tr->rays,
+           specular ? "with specular paths" : "direct diffuse exchange");
+    printf("F[p][q]: fraction of the energy emitted diffusely by part p arriving at part q\n\n");
+    printf("%-16s", "from \\ to");
+    for (size_t q = 0; q < np; q++) {
+      printf(" %11.11s", scene->parts[q].name);
+    }
+    printf(" %11s %28s\n", "escape", "escape momentum e");
+    for (size_t p = 0; p < np; p++) {
+      printf("%-16.16s", scene->parts[p].name);
+      if (!(agg->area[p] > 0)) {
+        printf("  (no radiating face)\n");
+        continue;
+      }
+      for (size_t q = 0; q < np; q++) {
+        printf(" %11.5f", agg->F[p * np + q]);
+      }
+      printf(" %11.5f  [%8.5f %8.5f %8.5f]\n", agg->escape[p], agg->emom[3 * p],
+             agg->emom[3 * p + 1], agg->emom[3 * p + 2]);
+    }
+    double worst = 0;
+    for (size_t k = 0; k < np * np; k++) {
+      worst = agg->F_err[k] > worst ? agg->F_err[k] : worst;
+    }
+    printf("\nlargest standard error of F[p][q]: %.2g\n", worst);
+    printf("reciprocity defect %.2g before, %.2g after; closure defect %.2g before, %.2g after\n",
+           sym->reciprocity_before, sym->reciprocity_after, sym->closure_before,
+           sym->closure_after);
+    printf("%llu rays traced in %.3g s (BVH %.3g s)\n", (unsigned long long)tr->rays_traced,
+           tr->trace_seconds, tr->build_seconds);
+  }
+cleanup:
+  rc_trace_parts_destroy(&agg);
+  rc_model_destroy(&model);
+  rc_scene_destroy(&scene);
+  return status == RC_OK ? 0 : rc_cli_report(err);
+}

@@ -1,0 +1,1 @@
+recoil_sources += files('rc_force.c')

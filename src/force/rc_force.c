@@ -1,0 +1,180 @@
+/*
+ * rc_force.c -- energy and momentum books of a radiosity solution
+ * (rc_force.h; docs/theory.md, Eqs. 13-18).
+ *
+ * One pass over the active faces' rows accumulates deposits per face, the
+ * momentum and moment delivered to every part, and the escaping momentum;
+ * sums use Neumaier compensation so that the closures measure the physics
+ * and the tracer's bookkeeping, not the summation order.
+ */
+#include "rc_force.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Neumaier-compensated accumulator. */
+typedef struct ksum {
+  double s, c;
+} ksum;
+
+static void kadd(ksum *k, double x) {
+  double t = k->s + x;
+  k->c += fabs(k->s) >= fabs(x) ? (k->s - t) + x : (x - t) + k->s;
+  k->s = t;
+}
+
+static double kval(const ksum *k) {
+  return k->s + k->c;
+}
+
+static void cross(const double *a, const double *b, double *out) {
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+void rc_force_result_free(rc_force_result *res) {
+  free(res->parts);
+  free(res->irradiation);
+  free(res->absorbed_flux);
+  memset(res, 0, sizeof *res);
+}
+
+rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trace_result *r,
+                           int which, const rc_face_optics *optics, const double *E,
+                           const double *J, const double *com, int per_face, rc_error *err) {
+  rc_status status = RC_OK;
+  const rc_trace_channel *ch = rc_trace_channel_get(r, which);
+  size_t nface = r->nface, npart = r->npart;
+  double *dep = NULL;
+  ksum *pf = NULL; /* per part: force (3), moment about the origin (3), emitted, absorbed */
+  memset(out, 0, sizeof *out);
+  if (r->nfacet != m->nfacet) {
+    RC_FAIL(RC_ERR_INPUT, NULL, 0, "force: trace result has %zu facets, mesh %zu", r->nfacet,
+            m->nfacet);
+  }
+  out->npart = npart;
+  out->parts = calloc(npart ? npart : 1, sizeof *out->parts);
+  dep = calloc(nface ? nface : 1, sizeof *dep);
+  pf = calloc((npart ? npart : 1) * 8, sizeof *pf);
+  RC_CHECK_ALLOC(out->parts && dep && pf ? dep : NULL, nface * 8 + npart * 200);
+  ksum em = {0, 0}, esc = {0, 0}, gross = {0, 0}, gross_m = {0, 0};
+  ksum fnet[3] = {{0, 0}}, mnet[3] = {{0, 0}};
+  double var[3] = {0, 0, 0};
+  const double c = RC_SPEED_OF_LIGHT;
+  for (size_t i = 0; i < nface; i++) {
+    if (!r->active[i]) {
+      continue;
+    }
+    double A = m->area[i / 2];
+    double P = A * J[i]; /* W leaving face i diffusely */
+    size_t q = m->part[i / 2];
+    kadd(&em, A * E[i]);
+    kadd(&pf[8 * q + 6], A * E[i]);
+    out->parts[q].area += A;
+    if (P == 0.0) {
+      continue;
+    }
+    /* Eq. 13: deposits */
+    for (size_t k = ch->row[i]; k < ch->row[i + 1]; k++) {
+      dep[ch->col[k]] += P * ch->val[k];
+    }
+    /* Eq. 15-16: escape */
+    kadd(&esc, P * ch->escape[i]);
+    for (int d = 0; d < 3; d++) {
+      kadd(&fnet[d], -P * ch->emom[3 * i + (size_t)d] / c);
+      kadd(&mnet[d], -P * ch->etorque[3 * i + (size_t)d] / c);
+      var[d] += (P / c) * (P / c) * ch->emom_var[3 * i + (size_t)d];
+    }
+    /* Eq. 17: recoil of the emitting face (mean initial direction r_i) ... */
+    const double *ri = ch->rmom + 3 * i, *ti = ch->rtorque + 3 * i;
+    kadd(&gross, P * sqrt(ri[0] * ri[0] + ri[1] * ri[1] + ri[2] * ri[2]) / c);
+    kadd(&gross_m, P * sqrt(ti[0] * ti[0] + ti[1] * ti[1] + ti[2] * ti[2]) / c);
+    for (int d = 0; d < 3; d++) {
+      kadd(&pf[8 * q + (size_t)d], -P * ri[d] / c);
+      kadd(&pf[8 * q + 3 + (size_t)d], -P * ti[d] / c);
+    }
+    /* ... and the momentum its photons deliver to every part */
+    for (size_t k = ch->prow[i]; k < ch->prow[i + 1]; k++) {
+      size_t p = ch->pcol[k];
+      for (int d = 0; d < 3; d++) {
+        kadd(&pf[8 * p + (size_t)d], P * ch->pmom[3 * k + (size_t)d] / c);
+        kadd(&pf[8 * p + 3 + (size_t)d], P * ch->ptorque[3 * k + (size_t)d] / c);
+      }
+    }
+  }
+  /* Eq. 14: absorbed */
+  ksum ab = {0, 0};
+  if (per_face) {
+    out->irradiation = calloc(nface ? nface : 1, sizeof(double));
+    out->absorbed_flux = calloc(nface ? nface : 1, sizeof(double));
+    RC_CHECK_ALLOC(out->irradiation && out->absorbed_flux ? dep : NULL, 16 * nface);
+  }
+  for (size_t k = 0; k < nface; k++) {
+    if (dep[k] == 0.0) {
+      continue;
+    }
+    double w = 1.0 - optics->specular[k];
+    int reflects = r->active[k] && w > 0.0;
+    double q = reflects ? optics->emissivity[k] / w * dep[k] : dep[k];
+    kadd(&ab, q);
+    kadd(&pf[8 * (size_t)m->part[k / 2] + 7], q);
+    if (per_face) {
+      double A = m->area[k / 2];
+      out->irradiation[k] = w > 0.0 ? dep[k] / (w * A) : 0.0;
+      out->absorbed_flux[k] = q / A;
+    }
+  }
+  out->emitted = kval(&em);
+  out->absorbed = kval(&ab);
+  out->escaped = kval(&esc);
+  double fp[3] = {0, 0, 0}, mp[3] = {0, 0, 0};
+  for (size_t p = 0; p < npart; p++) {
+    double f[3], mo[3], lever[3];
+    for (int d = 0; d < 3; d++) {
+      f[d] = kval(&pf[8 * p + (size_t)d]);
+      mo[d] = kval(&pf[8 * p + 3 + (size_t)d]);
+      out->parts[p].force[d] = f[d];
+      fp[d] += f[d];
+      mp[d] += mo[d];
+    }
+    /* Eq. 18: tau_c = M_origin - x_c x F */
+    cross(com, f, lever);
+    for (int d = 0; d < 3; d++) {
+      out->parts[p].torque[d] = mo[d] - lever[d];
+    }
+    out->parts[p].emitted = kval(&pf[8 * p + 6]);
+    out->parts[p].absorbed = kval(&pf[8 * p + 7]);
+  }
+  double fn[3], mn[3], lever[3], lp[3];
+  for (int d = 0; d < 3; d++) {
+    fn[d] = kval(&fnet[d]);
+    mn[d] = kval(&mnet[d]);
+    out->force[d] = fn[d];
+    out->force_err[d] = sqrt(var[d]);
+    out->force_parts[d] = fp[d];
+  }
+  cross(com, fn, lever);
+  cross(com, fp, lp);
+  for (int d = 0; d < 3; d++) {
+    out->torque[d] = mn[d] - lever[d];
+    out->torque_parts[d] = mp[d] - lp[d];
+  }
+  double df = 0, dm = 0;
+  for (int d = 0; d < 3; d++) {
+    df += (fn[d] - fp[d]) * (fn[d] - fp[d]);
+    dm += (out->torque[d] - out->torque_parts[d]) * (out->torque[d] - out->torque_parts[d]);
+  }
+  out->closure_energy =
+      out->emitted > 0 ? fabs(out->emitted - out->absorbed - out->escaped) / out->emitted : 0.0;
+  out->closure_momentum = kval(&gross) > 0 ? sqrt(df) / kval(&gross) : 0.0;
+  out->closure_torque = kval(&gross_m) > 0 ? sqrt(dm) / kval(&gross_m) : 0.0;
+cleanup:
+  free(dep);
+  free(pf);
+  if (status != RC_OK) {
+    rc_force_result_free(out);
+  }
+  return status;
+}

@@ -1,0 +1,73 @@
+/*
+ * rc_force.h -- the books of a radiosity solution: energy (emitted, absorbed,
+ * escaped) and momentum (force and torque on every part, and carried away to
+ * space), with their closures (docs/theory.md, Eqs. 13-18).
+ *
+ * Inputs are per-face emission E and radiosity J (W/m^2), the trace channel
+ * the radiosity was solved with, and the face optics.  With P_i = A_i J_i
+ * (W leaving face i diffusely) and c the speed of light:
+ *   deposit       D_k = sum_i P_i F_ik                               (13)
+ *   absorbed      Q_k = (eps_k / w_k) D_k   (active faces with w_k > 0;
+ *                       everything deposited on an inactive face or a
+ *                       perfect mirror is absorbed)                     (14)
+ *   escaped       S   = sum_i P_i E^esc_i                              (15)
+ *   net force     F   = -(1/c) sum_i P_i e_i                           (16)
+ *   part force    F_q = (1/c) [ -sum_{i in q} P_i r_i + sum_i P_i p_iq ] (17)
+ *   torque        about the centre of mass x_c, from the moments about
+ *                 the origin:  tau = M - x_c x F                        (18)
+ * (r_i: mean initial direction of face i's rays; p_iq: momentum delivered
+ * to part q per unit energy from i; e_i: escape momentum, rc_trace.h).
+ * Closures, printed with every result:
+ *   energy   |emitted - absorbed - escaped| / emitted,
+ *   momentum |F - sum_q F_q| / (sum_i P_i |r_i| / c)  (relative to the gross
+ *            momentum flux, so that it stays meaningful when F ~ 0).
+ */
+#ifndef RC_FORCE_H
+#define RC_FORCE_H
+
+#include "../mesh/rc_mesh.h"
+#include "../radiosity/rc_radiosity.h"
+#include "../trace/rc_trace.h"
+
+#define RC_SPEED_OF_LIGHT 299792458.0 /* m/s, exact */
+
+typedef struct rc_force_part {
+  double area;      /* active area, m^2 */
+  double emitted;   /* sum over its faces of A E, W */
+  double absorbed;  /* W */
+  double force[3];  /* N */
+  double torque[3]; /* N m about the centre of mass */
+} rc_force_part;
+
+typedef struct rc_force_result {
+  size_t npart;
+  rc_force_part *parts;              /* npart, owned */
+  double emitted, absorbed, escaped; /* W */
+  double force[3];                   /* net force from the escaping photons, N */
+  double force_err[3];               /* its statistical standard error, N */
+  double torque[3];                  /* net torque from the angular momentum carried away, N m */
+  double force_parts[3];             /* sum over parts, N */
+  double torque_parts[3];
+  double closure_energy;
+  double closure_momentum;
+  double closure_torque; /* like closure_momentum, relative to the gross moment flux */
+  /* per face (2 nfacet), owned; NULL unless asked for */
+  double *irradiation;   /* incident (arriving) flux W/m^2: D_k / (w_k A_k) */
+  double *absorbed_flux; /* Q_k / A_k, W/m^2 */
+} rc_force_result;
+
+/*
+ * Compute the books.
+ *   E, J        : per-face emission and radiosity (nface = 2 nfacet), W/m^2.
+ *   which       : the trace channel J was solved with.
+ *   com         : centre of mass, m (torques are about it).
+ *   per_face    : 1 to fill irradiation and absorbed_flux.
+ * out->parts etc. are owned by *out (rc_force_result_free).
+ */
+rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trace_result *r,
+                           int which, const rc_face_optics *optics, const double *E,
+                           const double *J, const double *com, int per_face, rc_error *err);
+
+void rc_force_result_free(rc_force_result *res);
+
+#endif /* RC_FORCE_H */

@@ -1,0 +1,73 @@
+/*
+ * rc_radiosity.h -- the radiosity system of the faces, factorised once and
+ * solved for many emission vectors.
+ *
+ * Unknowns are the diffuse radiosities J_k (W/m^2) of the active faces with
+ * diffuse reflectance rho_d > 0; active faces with rho_d = 0 have J = E
+ * (known), inactive faces have J = 0.  With F the exchange factors of the
+ * chosen trace channel (deposit convention of rc_trace.h: F_ik is the part of
+ * i's diffuse emission that arrives at k and is not specularly reflected
+ * there) and w_k = 1 - rho_s,k, the system is (docs/theory.md, Eqs. 10-12)
+ *
+ *   J_k = E_k + (rho_d,k / w_k) H_k,     H_k = sum_i A_i F_ik J_i / A_k,
+ *
+ * scaled by A_k / rho_d,k into the symmetric form
+ *
+ *   (A_k / rho_d,k) J_k - sum_l G_kl J_l = A_k E_k / rho_d,k + sum_{i known} G_ik E_i,
+ *   G_kl = A_k F_kl / w_l  (symmetric by reciprocity),
+ *
+ * which is SPD and solved by rc_spd (CHOLMOD).  The object keeps the index
+ * maps, per-face coefficients and the factor; it borrows the mesh and the
+ * trace channel, which must outlive it.  G is symmetrised as
+ * (G_kl + G_lk)/2 during assembly; callers that need exact energy closure
+ * symmetrise the channel first (rc_trace_symmetrize), so that this is a
+ * no-op to rounding.
+ */
+#ifndef RC_RADIOSITY_H
+#define RC_RADIOSITY_H
+
+#include "../mesh/rc_mesh.h"
+#include "../trace/rc_trace.h"
+#include "rc_spd.h"
+
+typedef struct rc_radiosity rc_radiosity;
+
+/* Per-face optics, indexed by face (2 facet + side). */
+typedef struct rc_face_optics {
+  double *diffuse;    /* rho_d */
+  double *specular;   /* rho_s */
+  double *emissivity; /* epsilon = 1 - rho_d - rho_s */
+} rc_face_optics;
+
+/* Fill per-face optics (arrays of 2 nfacet, owned by the caller's struct;
+ * free with rc_face_optics_free) from per-material values indexed by
+ * mesh->mat_front / mat_back. */
+rc_status rc_face_optics_create(rc_face_optics *out, const rc_mesh *m, const double *diffuse,
+                                const double *specular, size_t nmat, rc_error *err);
+void rc_face_optics_free(rc_face_optics *o);
+
+/*
+ * Assemble and factorise the system for the active faces of trace result r
+ * (channel `which`: RC_TRACE_DIRECT or RC_TRACE_SPECULAR) with the given
+ * optics. opt: NULL for rc_spd defaults. *out owned by the caller.
+ * Failure: RC_ERR_NUMERIC (not positive definite), RC_ERR_NOMEM.
+ */
+rc_status rc_radiosity_create(rc_radiosity **out, const rc_mesh *m, const rc_trace_result *r,
+                              int which, const rc_face_optics *optics, const rc_spd_options *opt,
+                              rc_error *err);
+
+/*
+ * Solve for nrhs emission vectors: E (nface x nrhs, column-major, W/m^2 of
+ * diffuse emission per face; entries of inactive faces must be 0) -> J
+ * (nface x nrhs). J may not alias E.
+ */
+rc_status rc_radiosity_solve(rc_radiosity *rad, double *J, const double *E, size_t nrhs,
+                             rc_error *err);
+
+/* Number of unknowns and the solver's report. */
+size_t rc_radiosity_unknowns(const rc_radiosity *rad);
+void rc_radiosity_get_info(const rc_radiosity *rad, rc_spd_info *info);
+
+void rc_radiosity_destroy(rc_radiosity **rad);
+
+#endif /* RC_RADIOSITY_H */
