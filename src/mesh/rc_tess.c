@@ -1134,6 +1134,9 @@ rc_status rc_tess_scene(rc_mesh **out, const rc_scene *scene, const rc_tess_opti
     for (size_t k = 0; k < part->nprims; k++) {
       const rc_primitive *p = &part->prims[k];
       int sides = part->sides ? part->sides : (p->closed ? RC_SIDE_FRONT : RC_SIDE_BOTH);
+      if (sides == RC_SIDE_NONE) {
+        sides = 0; /* neither face radiates */
+      }
       rc_mesh_set_attributes(m, (uint32_t)ip, (uint32_t)part->material,
                              (uint32_t)part->back_material, (uint8_t)sides);
       RC_TRY(rc_tess_primitive(m, p, err));

@@ -925,6 +925,7 @@ static rc_status read_part(reader *r, const xmlNode *node, pending_refs *refs) {
   part.sides = sides == NULL                 ? 0
                : strcmp(sides, "front") == 0 ? RC_SIDE_FRONT
                : strcmp(sides, "back") == 0  ? RC_SIDE_BACK
+               : strcmp(sides, "none") == 0  ? RC_SIDE_NONE
                                              : RC_SIDE_BOTH;
   part.power = part.temperature = part.thickness = NAN;
   RC_TRY(get_double(r, node, "power", &part.power, NONNEG, 0));

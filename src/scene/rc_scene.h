@@ -21,8 +21,10 @@
 #include "../core/rc_error.h"
 #include "../core/rc_vec.h"
 
-/* Which faces of a facet radiate (the other one still blocks rays). */
-enum { RC_SIDE_FRONT = 1, RC_SIDE_BACK = 2, RC_SIDE_BOTH = 3 };
+/* Which faces of a facet radiate (the other one still blocks rays). In a
+ * part, RC_SIDE_NONE (sides="none") marks a part that only blocks and
+ * absorbs; its facets' flags are 0. */
+enum { RC_SIDE_FRONT = 1, RC_SIDE_BACK = 2, RC_SIDE_BOTH = 3, RC_SIDE_NONE = 4 };
 
 /* Caps of cylinders, cones and prisms: bit 0 = bottom (z = 0), bit 1 = top. */
 enum { RC_CAPS_NONE = 0, RC_CAPS_BOTTOM = 1, RC_CAPS_TOP = 2, RC_CAPS_BOTH = 3 };
@@ -89,7 +91,8 @@ typedef struct rc_part {
   long line;
   size_t material;      /* front material index */
   size_t back_material; /* back material index (default: material) */
-  int sides;            /* RC_SIDE_*; 0 = not given (closed primitives: front, open: both) */
+  int sides;            /* RC_SIDE_*; 0 = not given (closed primitives: front, open: both);
+                           RC_SIDE_NONE = neither face radiates */
   double power;         /* W, NAN if not given */
   double temperature;   /* K, NAN if not given (fixed-temperature part) */
   double thickness;     /* m, NAN if not given */

@@ -40,8 +40,10 @@ def main():
         want_line, want_text = m.group(2), m.group(3)
 
     with tempfile.TemporaryDirectory() as out:
-        vtu = os.path.join(out, "out.vtu")
-        proc = subprocess.run([recoil, command, path, "--vtu", vtu, "--json"],
+        # an output file the command would write: it must not be left behind
+        target = os.path.join(out, "out.vtu")
+        outopt = {"viewfactors": ["--save", target]}.get(command, ["--vtu", target])
+        proc = subprocess.run([recoil, command, path] + outopt + ["--json"],
                               capture_output=True, text=True, timeout=120)
         failures = []
         if proc.returncode != 2:

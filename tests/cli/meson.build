@@ -42,10 +42,23 @@ bad_cases = [
   'wrong-root.xml',
   '@empty', '@directory', '@missing',
 ]
+# cases for other commands: [case, command]
+bad_cases_cmd = [
+  ['no-active-face.xml', 'viewfactors'],
+  ['no-active-face.xml', 'solve'],
+  ['solve-no-power.xml', 'solve'],
+  ['solve-no-mass.xml', 'solve'],
+  ['power-infinite.xml', 'solve'],
+]
 bad_input = files('bad_input.py')
 foreach c : bad_cases
   test('bad-' + c.replace('@', '').replace('.xml', ''), python,
     args : [bad_input, recoil_exe, c],
+    suite : ['bad-input', 'sanitize'], timeout : 120)
+endforeach
+foreach c : bad_cases_cmd
+  test('bad-' + c[1] + '-' + c[0].replace('.xml', ''), python,
+    args : [bad_input, recoil_exe, c[0], c[1]],
     suite : ['bad-input', 'sanitize'], timeout : 120)
 endforeach
 
