@@ -139,7 +139,7 @@ int rc_cmd_solve(int argc, char **argv) {
   }
   double mass = scene->mass, acc[3];
   for (int d = 0; d < 3; d++) {
-    acc[d] = force_only ? NAN : res.force[d] / mass;
+    acc[d] = force_only ? (double)NAN : res.force[d] / mass;
   }
   if (json) {
     rc_json j;

@@ -67,7 +67,7 @@ int rc_cmd_viewfactors(int argc, char **argv) {
       for (size_t p = 0; p < np; p++) {
         rc_json_array_begin(&j);
         for (size_t q = 0; q < np; q++) {
-          rc_json_number(&j, agg->area[p] > 0 ? mats[k][p * np + q] : NAN);
+          rc_json_number(&j, agg->area[p] > 0 ? mats[k][p * np + q] : (double)NAN);
         }
         rc_json_array_end(&j);
       }
@@ -79,7 +79,7 @@ int rc_cmd_viewfactors(int argc, char **argv) {
       rc_json_key(&j, vkeys[k]);
       rc_json_array_begin(&j);
       for (size_t p = 0; p < np; p++) {
-        rc_json_number(&j, agg->area[p] > 0 ? vecs[k][p] : NAN);
+        rc_json_number(&j, agg->area[p] > 0 ? vecs[k][p] : (double)NAN);
       }
       rc_json_array_end(&j);
     }

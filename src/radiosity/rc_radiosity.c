@@ -243,6 +243,14 @@ void rc_radiosity_get_info(const rc_radiosity *rad, rc_spd_info *info) {
   }
 }
 
+void rc_radiosity_get_matrix(const rc_radiosity *rad, rc_spd_matrix *a, const size_t **face) {
+  memset(a, 0, sizeof *a);
+  if (rad->spd) {
+    rc_spd_get_matrix(rad->spd, a);
+  }
+  *face = rad->face;
+}
+
 void rc_radiosity_destroy(rc_radiosity **rad) {
   if (rad == NULL || *rad == NULL) {
     return;

@@ -68,6 +68,10 @@ rc_status rc_radiosity_solve(rc_radiosity *rad, double *J, const double *E, size
 size_t rc_radiosity_unknowns(const rc_radiosity *rad);
 void rc_radiosity_get_info(const rc_radiosity *rad, rc_spd_info *info);
 
+/* The factorised matrix (NULL members when there are no unknowns) and the
+ * face of every unknown (nunk entries), for benchmarks and tests. */
+void rc_radiosity_get_matrix(const rc_radiosity *rad, rc_spd_matrix *a, const size_t **face);
+
 void rc_radiosity_destroy(rc_radiosity **rad);
 
 #endif /* RC_RADIOSITY_H */

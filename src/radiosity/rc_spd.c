@@ -299,6 +299,13 @@ void rc_spd_get_info(const rc_spd *spd, rc_spd_info *info) {
   *info = spd->info;
 }
 
+void rc_spd_get_matrix(const rc_spd *spd, rc_spd_matrix *a) {
+  a->n = spd->n;
+  a->colptr = spd->colptr;
+  a->row = spd->row;
+  a->val = spd->val;
+}
+
 void rc_spd_destroy(rc_spd **spd) {
   if (spd == NULL || *spd == NULL) {
     return;

@@ -72,6 +72,9 @@ rc_status rc_spd_solve(rc_spd *spd, double *x, const double *b, size_t nrhs, rc_
 
 void rc_spd_get_info(const rc_spd *spd, rc_spd_info *info);
 
+/* A read-only view of the object's copy of A (valid while spd lives). */
+void rc_spd_get_matrix(const rc_spd *spd, rc_spd_matrix *a);
+
 /* Free and set *spd to NULL. */
 void rc_spd_destroy(rc_spd **spd);
 
