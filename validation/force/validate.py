@@ -164,7 +164,26 @@ def main():
                   5e-3 * np.linalg.norm(e) * Wm, "tol 0.5 % of |F|")
     closures(rep, "mirror45", res)
 
-    # 5. Isothermal closed enclosure, arbitrary reflectances: zero force, all absorbed.
+    # 5. Concentric spheres: radiosity with inter-reflections (Eq. 11) against the
+    #    two-surface balance, F12 = 1, F21 = A1/A2, F22 = 1 - A1/A2 (Siegel & Howell):
+    #    J1 = E1 + rho1 J2,  J2 = rho2 (A1 J1 + A2 F22 J2) / A2.
+    res = recoil(exe, "solve", os.path.join(HERE, "spheres.xml"))
+    A1, A2 = res["parts"][0]["area_m2"], res["parts"][1]["area_m2"]
+    r1, r2 = 0.4, 0.7
+    E1 = W / A1
+    F22 = 1 - A1 / A2
+    M = np.array([[1.0, -r1], [-r2 * A1 / A2, 1.0 - r2 * F22]])
+    J1, J2 = np.linalg.solve(M, [E1, 0.0])
+    Q1 = (1 - r1) * J2 * A1  # absorbed by the inner sphere: eps1 H1 A1, H1 = J2
+    Q2 = (1 - r2) * (A1 * J1 + A2 * F22 * J2)  # by the outer one
+    rep.check("spheres", "absorbed inner (W)", Q1, res["parts"][0]["absorbed_W"], 5e-3 * Q1,
+              "tol 0.5 %")
+    rep.check("spheres", "absorbed outer (W)", Q2, res["parts"][1]["absorbed_W"], 5e-3 * Q2,
+              "tol 0.5 %")
+    rep.check("spheres", "escaped (W)", 0.0, res["energy"]["escaped_W"], 1e-9 * W, "closed")
+    closures(rep, "spheres", res)
+
+    # 6. Isothermal closed enclosure, arbitrary reflectances: zero force, all absorbed.
     res = recoil(exe, "solve", os.path.join(HERE, "enclosure.xml"))
     em = res["energy"]["emitted_W"]
     rep.check("enclosure", "|F| (N)", 0.0, float(np.linalg.norm(res["force_N"])),
