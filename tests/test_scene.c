@@ -124,9 +124,59 @@ static void test_optics_forms(void) {
   remove(path);
 }
 
+static void test_thermal_and_pointlike(void) {
+  char path[256];
+  write_temp(path, sizeof path,
+             "<scene>\n"
+             "  <material name='m' emissivity='0.9'/>\n"
+             "  <part name='a' material='m' power='10'><rectangle size='1 1'/>\n"
+             "    <power half-life='100'/></part>\n"
+             "  <part name='b' material='m'><rectangle size='1 1'/>\n"
+             "    <power><point time='0' power='4'/><point time='10' power='8'/></power></part>\n"
+             "  <conductor from='a' to='b' conductance='2.5'/>\n"
+             "  <pointlike>\n"
+             "    <source name='s' type='lambertian' power='3' position='0 0 1' normal='0 0 2'"
+             " part='b'/>\n"
+             "    <source name='c' type='cylindrical' power='7' from='0 0 0' to='0 0 1'/>\n"
+             "    <sources type='lambertian' part='a' rings='4' per-ring='6' power='24'/>\n"
+             "  </pointlike>\n"
+             "</scene>\n");
+  rc_scene *s = NULL;
+  rc_error err;
+  rc_error_clear(&err);
+  rc_status st = rc_scene_read(&s, path, &err);
+  RC_CHECK(st == RC_OK, "read: %s:%ld: %s", err.file, err.line, err.message);
+  if (st == RC_OK) {
+    /* half-life 100 s on a constant 10 W: W(t) = 10 * 2^(-t/100) */
+    RC_CHECK_CLOSE(rc_part_power_at(&s->parts[0], 0), 10, 1e-15, 0, "W(0)");
+    RC_CHECK_CLOSE(rc_part_power_at(&s->parts[0], 100), 5, 1e-15, 0, "W(T_half)");
+    RC_CHECK_CLOSE(rc_part_power_at(&s->parts[0], 250), 10 * pow(2, -2.5), 1e-14, 0, "W(2.5 T)");
+    /* schedule 4 W at 0 s, 8 W at 10 s: linear between, constant outside */
+    RC_CHECK_CLOSE(rc_part_power_at(&s->parts[1], -5), 4, 0, 0, "before the schedule");
+    RC_CHECK_CLOSE(rc_part_power_at(&s->parts[1], 2.5), 5, 1e-15, 0, "interpolated");
+    RC_CHECK_CLOSE(rc_part_power_at(&s->parts[1], 99), 8, 0, 0, "after the schedule");
+    RC_CHECK(s->nconductors == 1 && s->conductors[0].from == 0 && s->conductors[0].to == 1,
+             "conductor a-b");
+    RC_CHECK_CLOSE(s->conductors[0].conductance, 2.5, 0, 0, "conductance");
+    RC_CHECK(s->has_pointlike && s->npl_sources == 2 && s->npl_generators == 1, "pointlike");
+    if (s->npl_sources == 2) {
+      RC_CHECK_CLOSE(s->pl_sources[0].normal.z, 1.0, 1e-15, 0, "normal normalised");
+      RC_CHECK(s->pl_sources[0].part == 1, "source part index");
+      RC_CHECK(s->pl_sources[1].type == RC_PL_CYLINDRICAL && s->pl_sources[1].part == (size_t)-1,
+               "cylindrical source without part");
+    }
+    if (s->npl_generators == 1) {
+      RC_CHECK(s->pl_generators[0].rings == 4 && s->pl_generators[0].per_ring == 6, "4 rings of 6");
+    }
+  }
+  rc_scene_destroy(&s);
+  remove(path);
+}
+
 int main(int argc, char **argv) {
   const char *root = argc > 1 ? argv[1] : ".";
   test_example(root);
   test_optics_forms();
+  test_thermal_and_pointlike();
   return rc_test_summary("scene");
 }

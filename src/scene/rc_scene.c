@@ -893,6 +893,64 @@ cleanup:
   return status;
 }
 
+/* <power half-life="s"><point time="s" power="W"/>...</power> */
+static rc_status read_power(reader *r, rc_part *part, const xmlNode *node) {
+  rc_status status = RC_OK;
+  rc_error *err = r->err;
+  part->power_line = node_line(node);
+  RC_TRY(get_double(r, node, "half-life", &part->half_life, POSITIVE, 0));
+  size_t n = 0;
+  for (const xmlNode *c = node->children; c; c = c->next) {
+    n += is_element(c, "point");
+  }
+  if (n == 0) {
+    goto cleanup;
+  }
+  part->schedule = calloc(n, sizeof *part->schedule);
+  RC_CHECK_ALLOC(part->schedule, n * sizeof *part->schedule);
+  for (const xmlNode *c = node->children; c; c = c->next) {
+    if (!is_element(c, "point")) {
+      continue;
+    }
+    rc_power_point *pt = &part->schedule[part->nschedule];
+    RC_TRY(get_double(r, c, "time", &pt->time, ANY, 1));
+    RC_TRY(get_double(r, c, "power", &pt->power, NONNEG, 1));
+    if (part->nschedule > 0 && !(pt->time > part->schedule[part->nschedule - 1].time)) {
+      RC_FAIL(RC_ERR_INPUT, r->file, node_line(c),
+              "power schedule of part '%s' is not increasing in time: %g s after %g s", part->name,
+              pt->time, part->schedule[part->nschedule - 1].time);
+    }
+    part->nschedule++;
+  }
+cleanup:
+  return status;
+}
+
+double rc_part_power_at(const rc_part *part, double t) {
+  double w = isnan(part->power) ? 0.0 : part->power;
+  if (part->nschedule > 0) {
+    const rc_power_point *p = part->schedule;
+    size_t n = part->nschedule;
+    if (t <= p[0].time) {
+      w = p[0].power;
+    } else if (t >= p[n - 1].time) {
+      w = p[n - 1].power;
+    } else {
+      size_t k = 1;
+      while (p[k].time < t) {
+        k++;
+      }
+      double u = (t - p[k - 1].time) / (p[k].time - p[k - 1].time);
+      w = p[k - 1].power + u * (p[k].power - p[k - 1].power);
+    }
+  }
+  /* Eq. 19: exponential decay W(t) = W_base(t) 2^(-t / T_half) */
+  if (!isnan(part->half_life)) {
+    w *= exp2(-t / part->half_life);
+  }
+  return w;
+}
+
 /* Material names of parts are resolved after the whole scene is read (a
  * part may name a material defined further down). */
 typedef struct pending_refs {
@@ -934,7 +992,12 @@ static rc_status read_part(reader *r, const xmlNode *node, pending_refs *refs) {
   RC_TRY(get_placement(r, node, &part.xform));
   double max_edge = s->max_edge;
   RC_TRY(get_double(r, node, "max-edge", &max_edge, POSITIVE, 0));
+  part.half_life = NAN;
   for (const xmlNode *n = node->children; n; n = n->next) {
+    if (is_element(n, "power")) {
+      RC_TRY(read_power(r, &part, n));
+      continue;
+    }
     if (n->type != XML_ELEMENT_NODE) {
       continue;
     }
@@ -973,6 +1036,7 @@ cleanup:
     free(part.prims[i].mesh_file);
   }
   free(part.prims);
+  free(part.schedule);
   return status;
 }
 
@@ -1016,6 +1080,172 @@ size_t rc_scene_find_material(const rc_scene *scene, const char *name) {
     }
   }
   return (size_t)-1;
+}
+
+/* Index of the part named by attribute `attr`, or an error naming it. */
+static rc_status part_ref(reader *r, const xmlNode *node, const char *attr, size_t *out) {
+  rc_status status = RC_OK;
+  rc_error *err = r->err;
+  char *name = attr_dup(node, attr);
+  RC_CHECK_ALLOC(name, 1);
+  *out = rc_scene_find_part(r->scene, name);
+  if (*out == (size_t)-1) {
+    RC_FAIL(RC_ERR_INPUT, r->file, node_line(node), "<%s> %s=\"%s\": no part of that name",
+            node_name(node), attr, name);
+  }
+cleanup:
+  free(name);
+  return status;
+}
+
+static rc_status read_conductor(reader *r, const xmlNode *node) {
+  rc_status status = RC_OK;
+  rc_error *err = r->err;
+  rc_scene *s = r->scene;
+  rc_conductor c;
+  c.line = node_line(node);
+  RC_TRY(part_ref(r, node, "from", &c.from));
+  RC_TRY(part_ref(r, node, "to", &c.to));
+  RC_TRY(get_double(r, node, "conductance", &c.conductance, NONNEG, 1));
+  if (c.from == c.to) {
+    RC_FAIL(RC_ERR_INPUT, r->file, c.line, "<conductor> connects part '%s' to itself",
+            s->parts[c.from].name);
+  }
+  rc_conductor *a = realloc(s->conductors, (s->nconductors + 1) * sizeof *a);
+  RC_CHECK_ALLOC(a, (s->nconductors + 1) * sizeof *a);
+  s->conductors = a;
+  s->conductors[s->nconductors++] = c;
+cleanup:
+  return status;
+}
+
+static rc_pl_type pl_type(const xmlNode *node) {
+  char *t = attr_dup(node, "type");
+  rc_pl_type v = RC_PL_ISOTROPIC;
+  if (t && strcmp(t, "lambertian") == 0) {
+    v = RC_PL_LAMBERTIAN;
+  } else if (t && strcmp(t, "cylindrical") == 0) {
+    v = RC_PL_CYLINDRICAL;
+  }
+  free(t);
+  return v;
+}
+
+static rc_status read_pl_source(reader *r, const xmlNode *node) {
+  rc_status status = RC_OK;
+  rc_error *err = r->err;
+  rc_scene *s = r->scene;
+  rc_pl_source src;
+  memset(&src, 0, sizeof src);
+  src.line = node_line(node);
+  src.part = (size_t)-1;
+  src.type = pl_type(node);
+  src.name = attr_dup(node, "name");
+  RC_CHECK_ALLOC(src.name, 1);
+  RC_TRY(get_double(r, node, "power", &src.power, ANY, 1));
+  if (!(src.power > 0)) {
+    RC_FAIL(RC_ERR_INPUT, r->file, src.line, "source '%s': power must be > 0 W, got %g", src.name,
+            src.power);
+  }
+  double v[3];
+  int has_pos = 0, has_n = 0, has_from = 0, has_to = 0;
+  RC_TRY(get_numbers(r, node, "position", v, 3, ANY, 0, &has_pos));
+  if (has_pos) {
+    src.position = rc_v3(v[0], v[1], v[2]);
+  }
+  RC_TRY(get_numbers(r, node, "normal", v, 3, ANY, 0, &has_n));
+  if (has_n) {
+    src.normal = rc_v3(v[0], v[1], v[2]);
+  }
+  RC_TRY(get_numbers(r, node, "from", v, 3, ANY, 0, &has_from));
+  if (has_from) {
+    src.from = rc_v3(v[0], v[1], v[2]);
+  }
+  RC_TRY(get_numbers(r, node, "to", v, 3, ANY, 0, &has_to));
+  if (has_to) {
+    src.to = rc_v3(v[0], v[1], v[2]);
+  }
+  if (src.type != RC_PL_CYLINDRICAL && !has_pos) {
+    RC_FAIL(RC_ERR_INPUT, r->file, src.line, "source '%s' needs a position", src.name);
+  }
+  if (src.type == RC_PL_LAMBERTIAN) {
+    if (!has_n || rc_v3_norm(src.normal) == 0) {
+      RC_FAIL(RC_ERR_INPUT, r->file, src.line,
+              "lambertian source '%s' needs a nonzero normal (got %g %g %g)", src.name,
+              src.normal.x, src.normal.y, src.normal.z);
+    }
+    src.normal = rc_v3_normalize(src.normal);
+  }
+  if (src.type == RC_PL_CYLINDRICAL) {
+    if (!has_from || !has_to) {
+      RC_FAIL(RC_ERR_INPUT, r->file, src.line, "cylindrical source '%s' needs from and to",
+              src.name);
+    }
+    if (rc_v3_norm(rc_v3_sub(src.to, src.from)) == 0) {
+      RC_FAIL(RC_ERR_INPUT, r->file, src.line,
+              "cylindrical source '%s': from = to = (%g %g %g), the line has no length", src.name,
+              src.from.x, src.from.y, src.from.z);
+    }
+  }
+  if (xmlHasProp(node, (const xmlChar *)"part")) {
+    RC_TRY(part_ref(r, node, "part", &src.part));
+  }
+  for (size_t i = 0; i < s->npl_sources; i++) {
+    if (strcmp(s->pl_sources[i].name, src.name) == 0) {
+      RC_FAIL(RC_ERR_INPUT, r->file, src.line, "duplicate source name '%s' (first at line %ld)",
+              src.name, s->pl_sources[i].line);
+    }
+  }
+  rc_pl_source *a = realloc(s->pl_sources, (s->npl_sources + 1) * sizeof *a);
+  RC_CHECK_ALLOC(a, (s->npl_sources + 1) * sizeof *a);
+  s->pl_sources = a;
+  s->pl_sources[s->npl_sources++] = src;
+  src.name = NULL;
+cleanup:
+  free(src.name);
+  return status;
+}
+
+static rc_status read_pl_generator(reader *r, const xmlNode *node) {
+  rc_status status = RC_OK;
+  rc_error *err = r->err;
+  rc_scene *s = r->scene;
+  rc_pl_generator g;
+  memset(&g, 0, sizeof g);
+  g.line = node_line(node);
+  g.type = pl_type(node);
+  RC_TRY(part_ref(r, node, "part", &g.part));
+  g.name = attr_dup(node, "name");
+  if (g.name == NULL) {
+    g.name = dup_str(s->parts[g.part].name);
+  }
+  RC_CHECK_ALLOC(g.name, 1);
+  RC_TRY(get_double(r, node, "power", &g.power, ANY, 1));
+  if (!(g.power > 0)) {
+    RC_FAIL(RC_ERR_INPUT, r->file, g.line, "<sources> for part '%s': power must be > 0 W, got %g",
+            s->parts[g.part].name, g.power);
+  }
+  char *at = attr_dup(node, "at");
+  g.at_centroids = at != NULL;
+  free(at);
+  RC_TRY(get_counts(r, node, "rings", &g.rings, 1, 1, 1));
+  RC_TRY(get_counts(r, node, "per-ring", &g.per_ring, 1, 1, 1));
+  if (!g.at_centroids && g.rings == 0 && g.type != RC_PL_CYLINDRICAL) {
+    RC_FAIL(RC_ERR_INPUT, r->file, g.line,
+            "<sources> for part '%s' needs at=\"facet-centroids\" or rings (and per-ring)",
+            s->parts[g.part].name);
+  }
+  if (g.rings > 0 && g.per_ring == 0) {
+    g.per_ring = g.type == RC_PL_LAMBERTIAN ? 6 : 1;
+  }
+  rc_pl_generator *a = realloc(s->pl_generators, (s->npl_generators + 1) * sizeof *a);
+  RC_CHECK_ALLOC(a, (s->npl_generators + 1) * sizeof *a);
+  s->pl_generators = a;
+  s->pl_generators[s->npl_generators++] = g;
+  g.name = NULL;
+cleanup:
+  free(g.name);
+  return status;
 }
 
 rc_status rc_scene_read(rc_scene **out, const char *path, rc_error *err) {
@@ -1092,6 +1322,20 @@ rc_status rc_scene_read(rc_scene **out, const char *path, rc_error *err) {
       *slots[k] = m;
     }
   }
+  for (const xmlNode *n = root->children; n; n = n->next) {
+    if (is_element(n, "conductor")) {
+      RC_TRY(read_conductor(&r, n));
+    } else if (is_element(n, "pointlike")) {
+      s->has_pointlike = 1;
+      for (const xmlNode *c = n->children; c; c = c->next) {
+        if (is_element(c, "source")) {
+          RC_TRY(read_pl_source(&r, c));
+        } else if (is_element(c, "sources")) {
+          RC_TRY(read_pl_generator(&r, c));
+        }
+      }
+    }
+  }
   *out = s;
   s = NULL;
 cleanup:
@@ -1126,8 +1370,18 @@ void rc_scene_destroy(rc_scene **scene) {
     }
     free(s->parts[i].prims);
     free(s->parts[i].name);
+    free(s->parts[i].schedule);
   }
   free(s->parts);
+  free(s->conductors);
+  for (size_t i = 0; i < s->npl_sources; i++) {
+    free(s->pl_sources[i].name);
+  }
+  free(s->pl_sources);
+  for (size_t i = 0; i < s->npl_generators; i++) {
+    free(s->pl_generators[i].name);
+  }
+  free(s->pl_generators);
   free(s->file);
   free(s);
   *scene = NULL;

@@ -86,6 +86,12 @@ typedef struct rc_primitive {
   rc_xform xform;  /* to the spacecraft frame: part transform after primitive transform */
 } rc_primitive;
 
+/* One point of a part's power schedule. */
+typedef struct rc_power_point {
+  double time;  /* s */
+  double power; /* W */
+} rc_power_point;
+
 typedef struct rc_part {
   char *name;
   long line;
@@ -99,7 +105,46 @@ typedef struct rc_part {
   rc_xform xform;       /* the part's own transform */
   rc_primitive *prims;
   size_t nprims;
+  /* <power> child: W(t) = W_base(t) 2^(-t / half_life), W_base the
+   * piecewise-linear schedule (held constant outside its points) or, with no
+   * points, the `power` attribute (rc_part_power_at). */
+  rc_power_point *schedule; /* nschedule points, strictly increasing in time */
+  size_t nschedule;
+  double half_life; /* s, NAN if none */
+  long power_line;  /* line of the <power> element, 0 if none */
 } rc_part;
+
+/* <conductor>: a thermal conductance between two parts. */
+typedef struct rc_conductor {
+  size_t from, to;    /* part indices, different */
+  double conductance; /* W/K, >= 0 */
+  long line;
+} rc_conductor;
+
+/* Pointlike sources (the seed paper's method), section <pointlike>. */
+typedef enum rc_pl_type { RC_PL_ISOTROPIC, RC_PL_LAMBERTIAN, RC_PL_CYLINDRICAL } rc_pl_type;
+
+typedef struct rc_pl_source {
+  char *name;
+  rc_pl_type type;
+  double power;     /* W, > 0 */
+  rc_vec3 position; /* m: isotropic and lambertian */
+  rc_vec3 normal;   /* unit: lambertian */
+  rc_vec3 from, to; /* m: ends of a cylindrical (line) source, distinct */
+  size_t part;      /* the part it models, (size_t)-1 if none */
+  long line;
+} rc_pl_source;
+
+/* <sources>: sources generated from a part's geometry (rc_pointlike). */
+typedef struct rc_pl_generator {
+  char *name; /* prefix of the generated names (default: the part's name) */
+  rc_pl_type type;
+  size_t part;
+  double power;        /* W in total, shared equally, > 0 */
+  int at_centroids;    /* at="facet-centroids" */
+  int rings, per_ring; /* rings x per-ring sources (0 if not given) */
+  long line;
+} rc_pl_generator;
 
 typedef struct rc_scene {
   char *file; /* path of the scene file as given (owned) */
@@ -114,7 +159,20 @@ typedef struct rc_scene {
   rc_vec3 sun_direction; /* unit, from the spacecraft towards the Sun */
   double sun_flux;       /* W/m^2 */
   double max_edge;       /* m, default RC_SCENE_DEFAULT_MAX_EDGE */
+  rc_conductor *conductors;
+  size_t nconductors;
+  int has_pointlike; /* a <pointlike> element is present */
+  rc_pl_source *pl_sources;
+  size_t npl_sources;
+  rc_pl_generator *pl_generators;
+  size_t npl_generators;
 } rc_scene;
+
+/* Power of a part at time t (s), W: the schedule interpolated linearly
+ * (constant before the first and after the last point) or the `power`
+ * attribute (0 if absent), times 2^(-t / half_life) when a half-life is
+ * given (docs/theory.md, Eq. 19). */
+double rc_part_power_at(const rc_part *part, double t);
 
 /* Default edge length of primitives when the scene has no <mesh-size>, m. */
 #define RC_SCENE_DEFAULT_MAX_EDGE 0.1

@@ -40,6 +40,14 @@ bad_cases = [
   'unknown-element.xml',
   'unknown-material.xml',
   'wrong-root.xml',
+  'schedule-decreasing.xml',
+  'conductor-unknown-part.xml',
+  'conductor-negative.xml',
+  'source-zero-power.xml',
+  'source-zero-normal.xml',
+  'source-cylinder-degenerate.xml',
+  'source-unknown-part.xml',
+  'sources-unknown-part.xml',
   '@empty', '@directory', '@missing',
 ]
 # cases for other commands: [case, command]
