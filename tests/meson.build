@@ -6,6 +6,7 @@ unit_tests = {
   'quality' : files('test_quality.c'),
   'scene' : files('test_scene.c'),
   'spd' : files('test_spd.c'),
+  'radiosity' : files('test_radiosity.c'),
 }
 foreach name, src : unit_tests
   exe = executable('test_' + name, src, dependencies : recoil_dep, include_directories : recoil_inc)
@@ -24,6 +25,7 @@ test('vtu', vtk_python, args : [files('vtu_check.py'), test_vtu_exe], suite : ['
 
 subdir('cli')
 subdir('trace')
+subdir('thermal')
 
 test('format', files('../scripts/check-format'), args : [meson.project_build_root()],
   suite : ['lint'], timeout : 600)

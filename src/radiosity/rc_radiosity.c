@@ -81,6 +81,13 @@ static int triplet_cmp(const void *a, const void *b) {
 rc_status rc_radiosity_create(rc_radiosity **out, const rc_mesh *m, const rc_trace_result *r,
                               int which, const rc_face_optics *optics, const rc_spd_options *opt,
                               rc_error *err) {
+  return rc_radiosity_create_channel(out, m, r, rc_trace_channel_get(r, which), optics, opt, err);
+}
+
+rc_status rc_radiosity_create_channel(rc_radiosity **out, const rc_mesh *m,
+                                      const rc_trace_result *r, const rc_trace_channel *ch,
+                                      const rc_face_optics *optics, const rc_spd_options *opt,
+                                      rc_error *err) {
   rc_status status = RC_OK;
   rc_radiosity *rad = NULL;
   triplet *t = NULL;
@@ -94,7 +101,7 @@ rc_status rc_radiosity_create(rc_radiosity **out, const rc_mesh *m, const rc_tra
   rad = calloc(1, sizeof *rad);
   RC_CHECK_ALLOC(rad, sizeof *rad);
   rad->mesh = m;
-  rad->ch = rc_trace_channel_get(r, which);
+  rad->ch = ch;
   size_t nface = r->nface;
   rad->nface = nface;
   rad->unk = malloc(nface * sizeof *rad->unk);
@@ -120,7 +127,6 @@ rc_status rc_radiosity_create(rc_radiosity **out, const rc_mesh *m, const rc_tra
     }
   }
   size_t n = rad->nunk;
-  const rc_trace_channel *ch = rad->ch;
   /* triplets: diagonal + two halves of each off-diagonal coupling */
   size_t cap = n;
   for (size_t u = 0; u < n; u++) {

@@ -56,6 +56,14 @@ rc_status rc_radiosity_create(rc_radiosity **out, const rc_mesh *m, const rc_tra
                               int which, const rc_face_optics *optics, const rc_spd_options *opt,
                               rc_error *err);
 
+/* The same with an explicit channel (e.g. one made by rc_trace_reweight for
+ * other specular reflectances); r gives the active faces. ch must outlive
+ * the object. */
+rc_status rc_radiosity_create_channel(rc_radiosity **out, const rc_mesh *m,
+                                      const rc_trace_result *r, const rc_trace_channel *ch,
+                                      const rc_face_optics *optics, const rc_spd_options *opt,
+                                      rc_error *err);
+
 /*
  * Solve for nrhs emission vectors: E (nface x nrhs, column-major, W/m^2 of
  * diffuse emission per face; entries of inactive faces must be 0) -> J

@@ -4,6 +4,7 @@
 #include "rc_model.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -112,6 +113,133 @@ rc_status rc_model_emission(const rc_model *md, const double *power, double *E, 
   }
 cleanup:
   free(area);
+  return status;
+}
+
+/* Net force (Eq. 16) per column of E for the given per-material optics and
+ * channel: F = -(1/c) sum_i A_i J_i e_i. */
+static rc_status net_force(double *F, const rc_model *md, const rc_trace_channel *ch,
+                           const double *diffuse, const double *specular, const double *E,
+                           size_t nrhs, rc_error *err) {
+  rc_status status = RC_OK;
+  rc_face_optics optics;
+  memset(&optics, 0, sizeof optics);
+  rc_radiosity *rad = NULL;
+  size_t nface = md->trace->nface;
+  double *J = malloc(nface * nrhs * sizeof *J);
+  RC_CHECK_ALLOC(J, nface * nrhs * sizeof *J);
+  RC_TRY(rc_face_optics_create(&optics, md->mesh, diffuse, specular, md->nmat, err));
+  RC_TRY(rc_radiosity_create_channel(&rad, md->mesh, md->trace, ch, &optics, &md->opt.spd, err));
+  RC_TRY(rc_radiosity_solve(rad, J, E, nrhs, err));
+  for (size_t c = 0; c < nrhs; c++) {
+    double f[3] = {0, 0, 0};
+    for (size_t i = 0; i < nface; i++) {
+      double P = md->mesh->area[i / 2] * J[c * nface + i];
+      for (int d = 0; d < 3; d++) {
+        f[d] -= P * ch->emom[3 * i + (size_t)d] / RC_SPEED_OF_LIGHT;
+      }
+    }
+    memcpy(F + 3 * c, f, sizeof f);
+  }
+cleanup:
+  rc_radiosity_destroy(&rad);
+  rc_face_optics_free(&optics);
+  free(J);
+  return status;
+}
+
+/* Net force with material `mat` at specular reflectance ks: the traced
+ * channel (ks unchanged), a reweighted one, or a retrace. */
+static rc_status net_force_ks(double *F, rc_model *md, size_t mat, double ks, const double *E,
+                              size_t nrhs, int retrace, rc_error *err) {
+  rc_status status = RC_OK;
+  double *spec = malloc(md->nmat * sizeof *spec);
+  rc_trace_channel ch;
+  memset(&ch, 0, sizeof ch);
+  rc_trace_result *tr = NULL;
+  RC_CHECK_ALLOC(spec, md->nmat * sizeof *spec);
+  memcpy(spec, md->specular, md->nmat * sizeof *spec);
+  spec[mat] = ks;
+  if (retrace) {
+    rc_trace_options to = md->opt.trace;
+    to.record_paths = 0;
+    to.tolerance = 0;
+    to.rays = md->trace->rays;
+    RC_TRY(rc_trace_compute(&tr, md->mesh, spec, md->phong, md->nmat, &to, err));
+    RC_TRY(rc_trace_symmetrize(tr, md->mesh, spec, md->nmat, (int)tr->nchannel - 1, NULL, err));
+    /* the face set and optics come from the model; the channel from the retrace */
+    RC_TRY(net_force(F, md, rc_trace_channel_get(tr, RC_TRACE_SPECULAR), md->diffuse, spec, E, nrhs,
+                     err));
+  } else {
+    RC_TRY(rc_trace_reweight(&ch, md->trace, md->mesh, spec, md->nmat, err));
+    RC_TRY(net_force(F, md, &ch, md->diffuse, spec, E, nrhs, err));
+  }
+cleanup:
+  rc_trace_channel_free(&ch);
+  rc_trace_destroy(&tr);
+  free(spec);
+  return status;
+}
+
+rc_status rc_model_coefficients(rc_model *md, size_t mat, double h, const double *E, size_t nrhs,
+                                double *value, double *d_kd, double *d_ks, char *method_kd,
+                                char *method_ks, size_t method_len, rc_error *err) {
+  rc_status status = RC_OK;
+  double *dif = NULL, *Fa = NULL, *Fb = NULL;
+  if (h <= 0) {
+    h = 1e-3;
+  }
+  const rc_trace_channel *ch = rc_trace_channel_get(md->trace, RC_TRACE_SPECULAR);
+  double kd = md->diffuse[mat], ks = md->specular[mat];
+  dif = malloc(md->nmat * sizeof *dif);
+  Fa = malloc(3 * nrhs * sizeof *Fa);
+  Fb = malloc(3 * nrhs * sizeof *Fb);
+  RC_CHECK_ALLOC(dif && Fa && Fb ? dif : NULL, md->nmat * 8 + 48 * nrhs);
+  RC_TRY(net_force(value, md, ch, md->diffuse, md->specular, E, nrhs, err));
+  /* d/dk_d: the same channel, only the radiosity changes */
+  memcpy(dif, md->diffuse, md->nmat * sizeof *dif);
+  double lo = kd - h >= 0 ? kd - h : kd, hi = kd + h + ks <= 1 ? kd + h : kd;
+  if (hi == lo) {
+    RC_FAIL(RC_ERR_INPUT, NULL, 0, "coefficients: no room for a k_d step of %g around %g", h, kd);
+  }
+  dif[mat] = lo;
+  RC_TRY(net_force(Fa, md, ch, dif, md->specular, E, nrhs, err));
+  dif[mat] = hi;
+  RC_TRY(net_force(Fb, md, ch, dif, md->specular, E, nrhs, err));
+  for (size_t k = 0; k < 3 * nrhs; k++) {
+    d_kd[k] = (Fb[k] - Fa[k]) / (hi - lo);
+  }
+  if (method_kd) {
+    snprintf(method_kd, method_len, "%s difference, k_d %g..%g, same rays",
+             hi - kd == kd - lo ? "central" : "one-sided", lo, hi);
+  }
+  /* d/dk_s */
+  double slo = ks - h >= 0 ? ks - h : ks, shi = ks + h + kd <= 1 ? ks + h : ks;
+  if (shi == slo) {
+    RC_FAIL(RC_ERR_INPUT, NULL, 0, "coefficients: no room for a k_s step of %g around %g", h, ks);
+  }
+  int reweight = ks > h && md->trace->paths.npath > 0;
+  if (reweight) {
+    RC_TRY(net_force_ks(Fa, md, mat, slo, E, nrhs, 0, err));
+    RC_TRY(net_force_ks(Fb, md, mat, shi, E, nrhs, 0, err));
+  } else {
+    /* retrace both ends with the same seed, so that the difference sees the same rays */
+    slo = ks;
+    RC_TRY(net_force_ks(Fa, md, mat, slo, E, nrhs, 1, err));
+    RC_TRY(net_force_ks(Fb, md, mat, shi, E, nrhs, 1, err));
+  }
+  for (size_t k = 0; k < 3 * nrhs; k++) {
+    d_ks[k] = (Fb[k] - Fa[k]) / (shi - slo);
+  }
+  if (method_ks) {
+    snprintf(method_ks, method_len, "%s difference, k_s %g..%g, %s",
+             shi - ks == ks - slo ? "central" : "one-sided", slo, shi,
+             reweight ? "recorded specular paths reweighted" : "retraced with the same seed");
+  }
+cleanup:
+  free(dif);
+  free(Fa);
+  free(Fb);
   return status;
 }
 

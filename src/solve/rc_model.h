@@ -64,6 +64,26 @@ rc_status rc_model_emission(const rc_model *model, const double *power, double *
 /* Active area of every part, m^2 (npart values into area). */
 void rc_model_part_area(const rc_model *model, double *area);
 
+/*
+ * Derivatives of the net force per watt with respect to one material's
+ * diffuse and specular reflectance, for nrhs unit emission vectors E
+ * (nface x nrhs; e.g. 1 W from each emitting part). With F(k_d, k_s) the net
+ * force (Eq. 16) of a solve at those values of material `mat`,
+ *   value = F(k_d, k_s),  d_kd = dF/dk_d,  d_ks = dF/dk_s   (N/W per unit k),
+ * by finite differences with step h (default 1e-3), central where both
+ * neighbours are physical (0 <= k, k_d + k_s <= 1), one-sided otherwise.
+ * The rays are the same: a k_d change only re-solves the radiosity; a k_s
+ * change reweights the recorded specular paths (rc_trace_reweight, needs
+ * trace.record_paths) when k_s > h, and otherwise retraces with the same
+ * seed (identical primary rays) at k_s = h, since a surface that did not
+ * reflect when traced has no paths to reweight. method_kd / method_ks
+ * (may be NULL) receive a one-line description of what was done.
+ * value, d_kd, d_ks: 3 nrhs each.
+ */
+rc_status rc_model_coefficients(rc_model *model, size_t mat, double h, const double *E, size_t nrhs,
+                                double *value, double *d_kd, double *d_ks, char *method_kd,
+                                char *method_ks, size_t method_len, rc_error *err);
+
 void rc_model_destroy(rc_model **model);
 
 #endif /* RC_MODEL_H */

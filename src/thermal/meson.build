@@ -1,0 +1,2 @@
+# src/thermal: conduction network and the SUNDIALS (KINSOL, CVODE) layer
+recoil_sources += files('rc_conduct.c', 'rc_sundials.c')

@@ -1,0 +1,12 @@
+# tests/thermal: conduction network, KINSOL steady and CVODE transient solves
+thermal_tests = {
+  'thermal_conduct' : files('test_conduct.c'),
+  'thermal_steady' : files('test_steady.c'),
+  'thermal_transient' : files('test_transient.c'),
+}
+foreach name, src : thermal_tests
+  exe = executable('test_' + name, src, dependencies : recoil_dep,
+    include_directories : [recoil_inc, include_directories('..')])
+  test(name, exe, args : [meson.project_source_root()], suite : ['unit', 'sanitize', 'thermal'],
+    timeout : 300)
+endforeach
