@@ -17,6 +17,44 @@ static void print_vec(const char *label, const double *v, const char *unit) {
   printf("%-28s [% .6e % .6e % .6e] %s\n", label, v[0], v[1], v[2], unit);
 }
 
+/* The paper's form F/W = (1/c)(a + b k_d + c k_s) per component d, from the
+ * value and derivatives at the material's (k_d, k_s): b = c dF/dk_d,
+ * c = c dF/dk_s, a = c F/W - b k_d - c k_s (dimensionless). */
+static void paper_form(const double *v, const double *dkd, const double *dks, const rc_material *m,
+                       int d, double *a, double *b, double *c) {
+  *b = RC_SPEED_OF_LIGHT * dkd[d];
+  *c = RC_SPEED_OF_LIGHT * dks[d];
+  *a = RC_SPEED_OF_LIGHT * v[d] - *b * m->diffuse - *c * m->specular;
+}
+
+static void write_coefficients(rc_json *j, const rc_scene *scene, size_t mat, const double *v,
+                               const double *dkd, const double *dks) {
+  const rc_material *m = &scene->materials[mat];
+  double a[3], b[3], c[3];
+  for (int d = 0; d < 3; d++) {
+    paper_form(v, dkd, dks, m, d, &a[d], &b[d], &c[d]);
+  }
+  rc_json_key(j, "coefficients");
+  rc_json_object_begin(j);
+  rc_json_key(j, "material");
+  rc_json_string(j, m->name);
+  rc_json_key(j, "k_d");
+  rc_json_number(j, m->diffuse);
+  rc_json_key(j, "k_s");
+  rc_json_number(j, m->specular);
+  rc_json_key(j, "dF_dkd_N_per_W");
+  rc_json_vec3(j, dkd);
+  rc_json_key(j, "dF_dks_N_per_W");
+  rc_json_vec3(j, dks);
+  rc_json_key(j, "a");
+  rc_json_vec3(j, a);
+  rc_json_key(j, "b_kd");
+  rc_json_vec3(j, b);
+  rc_json_key(j, "c_ks");
+  rc_json_vec3(j, c);
+  rc_json_object_end(j);
+}
+
 int rc_cmd_solve(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
@@ -27,7 +65,10 @@ int rc_cmd_solve(int argc, char **argv) {
   rc_force_result res;
   memset(&res, 0, sizeof res);
   int json = 0, help = 0, force_only = 0;
-  const char *mode = "emission", *vtu = NULL;
+  const char *mode = "emission", *vtu = NULL, *coeff = NULL;
+  double coeff_step = 1e-3;
+  double *cval = NULL, *cdkd = NULL, *cdks = NULL;
+  char mkd[160] = "", mks[160] = "";
   rc_model_options mo;
   rc_model_options_default(&mo);
   const rc_cli_option opts[] = {
@@ -38,6 +79,11 @@ int rc_cmd_solve(int argc, char **argv) {
        "write the mesh with per-face radiosity, irradiation and absorbed flux"},
       {"force-only", RC_CLI_FLAG, &force_only, NULL,
        "do not compute accelerations (the scene then needs no mass)"},
+      {"coefficients", RC_CLI_STRING, &coeff, "MATERIAL",
+       "also the derivatives of every part's force per watt with respect to MATERIAL's diffuse "
+       "and specular reflectance (finite differences on the same rays)"},
+      {"coefficient-step", RC_CLI_DOUBLE, &coeff_step, "H",
+       "reflectance step of those finite differences (default 1e-3)"},
       RC_CLI_MODEL_OPTIONS(mo),
   };
   const size_t nopts = sizeof opts / sizeof opts[0];
@@ -57,8 +103,21 @@ int rc_cmd_solve(int argc, char **argv) {
   if (mo.trace.rays == 0) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "solve: --rays must be at least 1");
   }
+  if (!(coeff_step > 0 && coeff_step < 0.5)) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "solve: --coefficient-step must be in (0, 0.5), got %g",
+            coeff_step);
+  }
   RC_TRY(rc_scene_read(&scene, pos[0], err));
   size_t np = scene->nparts;
+  size_t cmat = (size_t)-1;
+  if (coeff) {
+    cmat = rc_scene_find_material(scene, coeff);
+    if (cmat == (size_t)-1) {
+      RC_FAIL(RC_ERR_USAGE, NULL, 0, "solve: --coefficients: no material '%s' in %s", coeff,
+              scene->file);
+    }
+    mo.trace.record_paths = 1;
+  }
   power = calloc(np, sizeof *power);
   RC_CHECK_ALLOC(power, np * sizeof *power);
   size_t nemit = 0;
@@ -115,6 +174,14 @@ int rc_cmd_solve(int argc, char **argv) {
       rc_force_result_free(&r1);
       k++;
     }
+  }
+  if (coeff) {
+    cval = calloc(3 * nemit, sizeof *cval);
+    cdkd = calloc(3 * nemit, sizeof *cdkd);
+    cdks = calloc(3 * nemit, sizeof *cdks);
+    RC_CHECK_ALLOC(cval && cdkd && cdks ? cval : NULL, 72 * nemit);
+    RC_TRY(rc_model_coefficients(model, cmat, coeff_step, E + nface, nemit, cval, cdkd, cdks, mkd,
+                                 mks, sizeof mkd, err));
   }
   if (vtu) {
     size_t nf = model->mesh->nfacet;
@@ -198,6 +265,13 @@ int rc_cmd_solve(int argc, char **argv) {
       rc_json_vec3(&j, power[p] > 0 ? fpw + 3 * p : nanv);
       rc_json_key(&j, "torque_per_W");
       rc_json_vec3(&j, power[p] > 0 ? tpw + 3 * p : nanv);
+      if (coeff && power[p] > 0) {
+        size_t k = 0;
+        for (size_t q = 0; q < p; q++) {
+          k += power[q] > 0;
+        }
+        write_coefficients(&j, scene, cmat, cval + 3 * k, cdkd + 3 * k, cdks + 3 * k);
+      }
       rc_json_object_end(&j);
     }
     rc_json_array_end(&j);
@@ -237,6 +311,25 @@ int rc_cmd_solve(int argc, char **argv) {
            res.escaped);
     printf("closure: energy %.2e, momentum %.2e, torque %.2e\n", res.closure_energy,
            res.closure_momentum, res.closure_torque);
+    if (coeff) {
+      const rc_material *mt = &scene->materials[cmat];
+      printf("\nforce per watt as F = (W/c)[(a + b k_d + c k_s) e_x + ...], k_d = %g, k_s = %g "
+             "of '%s'\n  d/dk_d: %s\n  d/dk_s: %s\n",
+             mt->diffuse, mt->specular, mt->name, mkd, mks);
+      for (size_t p = 0, k = 0; p < np; p++) {
+        if (!(power[p] > 0)) {
+          continue;
+        }
+        printf("  %-16s", scene->parts[p].name);
+        for (int d = 0; d < 3; d++) {
+          double a, b, c;
+          paper_form(cval + 3 * k, cdkd + 3 * k, cdks + 3 * k, mt, d, &a, &b, &c);
+          printf(" (%+.4f %+.4f k_d %+.4f k_s) e_%c", a, b, c, "xyz"[d]);
+        }
+        printf("\n");
+        k++;
+      }
+    }
   }
 cleanup:
   rc_force_result_free(&res);
@@ -246,6 +339,9 @@ cleanup:
   free(fpw);
   free(tpw);
   free(vtu_data);
+  free(cval);
+  free(cdkd);
+  free(cdks);
   rc_model_destroy(&model);
   rc_scene_destroy(&scene);
   return status == RC_OK ? 0 : rc_cli_report(err);

@@ -191,6 +191,19 @@ def main():
     rep.check("enclosure", "absorbed/emitted", 1.0, res["energy"]["absorbed_W"] / em, 1e-9)
     closures(rep, "enclosure", res)
 
+    # 7. Coefficients: at (k_d, k_s) = (0.4, 0.1) the force per watt is linear in
+    #    both (one reflection), so a + b k_d + c k_s must predict a solve at (0.6, 0.2).
+    res = recoil(exe, "solve", os.path.join(HERE, "coeff-0.4-0.1.xml"), "--coefficients",
+                 "receiver")
+    co = res["parts"][0]["coefficients"]
+    far = recoil(exe, "solve", os.path.join(HERE, "coeff-0.6-0.2.xml"))
+    Wc1 = 1.0 / C_LIGHT
+    fmag = float(np.linalg.norm(far["parts"][0]["force_per_W"]))
+    for d, axis in enumerate("xyz"):
+        pred = (co["a"][d] + co["b_kd"][d] * 0.6 + co["c_ks"][d] * 0.2) * Wc1
+        rep.check("coefficients", "F/W_%s at (0.6, 0.2)" % axis, far["force_N"][d] / 100.0, pred,
+                  5e-3 * fmag, "predicted from (0.4, 0.1); tol 0.5 % of |F/W|")
+
     # Convergence: the black parallel case against rays per face.
     rows = []
     ref = refs["black"] * Wc
