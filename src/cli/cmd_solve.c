@@ -55,7 +55,31 @@ static void write_coefficients(rc_json *j, const rc_scene *scene, size_t mat, co
   rc_json_object_end(j);
 }
 
+/* --mode as given on the command line (NULL if absent). */
+static const char *mode_arg(int argc, char **argv) {
+  for (int i = 1; i < argc; i++) {
+    if (strcmp(argv[i], "--mode") == 0 && i + 1 < argc) {
+      return argv[i + 1];
+    }
+    if (strncmp(argv[i], "--mode=", 7) == 0) {
+      return argv[i] + 7;
+    }
+  }
+  return NULL;
+}
+
 int rc_cmd_solve(int argc, char **argv) {
+  const char *m = mode_arg(argc, argv);
+  if (m == NULL) {
+    m = RC_SOLVE_DEFAULT_MODE;
+  }
+  if (strcmp(m, "thermal") == 0) {
+    return rc_cmd_solve_thermal(argc, argv);
+  }
+  return rc_cmd_solve_emission(argc, argv);
+}
+
+int rc_cmd_solve_emission(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
   rc_error_clear(err);
@@ -98,7 +122,8 @@ int rc_cmd_solve(int argc, char **argv) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "solve: expected one SCENE file (see --help)");
   }
   if (strcmp(mode, "emission") != 0) {
-    RC_FAIL(RC_ERR_USAGE, NULL, 0, "solve: unknown --mode '%s' (available: emission)", mode);
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "solve: unknown --mode '%s' (available: thermal, emission)",
+            mode);
   }
   if (mo.trace.rays == 0) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "solve: --rays must be at least 1");

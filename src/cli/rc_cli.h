@@ -61,6 +61,10 @@ const rc_cli_command *rc_cli_find(const char *name);
 int rc_cmd_mesh(int argc, char **argv);
 int rc_cmd_viewfactors(int argc, char **argv);
 int rc_cmd_solve(int argc, char **argv);
+/* `solve` dispatches on --mode (default RC_SOLVE_DEFAULT_MODE) to: */
+int rc_cmd_solve_emission(int argc, char **argv);
+int rc_cmd_solve_thermal(int argc, char **argv); /* cmd_thermal.c */
+#define RC_SOLVE_DEFAULT_MODE "emission"
 
 /* The ray-tracing options shared by viewfactors, solve and the commands
  * built on them; `mo` is an rc_model_options. Defaults in rc_trace.h. */
