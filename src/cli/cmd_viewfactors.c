@@ -17,13 +17,15 @@ int rc_cmd_viewfactors(int argc, char **argv) {
   rc_scene *scene = NULL;
   rc_model *model = NULL;
   rc_trace_parts *agg = NULL;
-  int json = 0, help = 0, specular = 0;
+  int json = 0, help = 0, specular = 0, raw = 0;
   rc_model_options mo;
   rc_model_options_default(&mo);
   const rc_cli_option opts[] = {
       {"json", RC_CLI_FLAG, &json, NULL, "print the factors as JSON"},
       {"specular", RC_CLI_FLAG, &specular, NULL,
        "report factors including specular paths (default: direct diffuse only)"},
+      {"raw", RC_CLI_FLAG, &raw, NULL,
+       "report the traced factors as they are, without enforcing reciprocity"},
       RC_CLI_MODEL_OPTIONS(mo),
   };
   const size_t nopts = sizeof opts / sizeof opts[0];
@@ -40,6 +42,7 @@ int rc_cmd_viewfactors(int argc, char **argv) {
   if (mo.trace.rays == 0) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "viewfactors: --rays must be at least 1");
   }
+  mo.symmetrize = !raw;
   RC_TRY(rc_scene_read(&scene, pos[0], err));
   RC_TRY(rc_model_create(&model, scene, &mo, err));
   int which = specular ? RC_TRACE_SPECULAR : RC_TRACE_DIRECT;
