@@ -18,6 +18,8 @@
 typedef struct rc_vec3 {
   double x, y, z;
 } rc_vec3;
+/* &v.x may be used as double[3] (I/O, JSON): no padding. */
+_Static_assert(sizeof(rc_vec3) == 3 * sizeof(double), "rc_vec3 must be three packed doubles");
 
 typedef struct rc_xform {
   double r[3][3]; /* rotation, row-major */

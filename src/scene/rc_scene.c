@@ -90,6 +90,20 @@ static char *resolve_path(const char *dir_of, const char *rel) {
   return p;
 }
 
+/* Append one element of `size` bytes (copied from elem) to the array *arr
+ * of *n elements, growing it by one. 0 on allocation failure (unchanged). */
+static int append(void *arr, size_t *n, const void *elem, size_t size) {
+  void **a = arr;
+  char *q = realloc(*a, (*n + 1) * size);
+  if (q == NULL) {
+    return 0;
+  }
+  memcpy(q + *n * size, elem, size);
+  *a = q;
+  (*n)++;
+  return 1;
+}
+
 /* ------------------------------------------------------------------ */
 /* libxml2 errors -> rc_error                                           */
 
@@ -680,10 +694,9 @@ static rc_status add_material(reader *r, const xmlNode *node) {
   RC_TRY(get_double(r, node, "density", &m.density, POSITIVE, 0));
   RC_TRY(get_double(r, node, "specific-heat", &m.specific_heat, POSITIVE, 0));
   RC_TRY(get_double(r, node, "thickness", &m.thickness, POSITIVE, 0));
-  rc_material *a = realloc(s->materials, (s->nmaterials + 1) * sizeof *a);
-  RC_CHECK_ALLOC(a, (s->nmaterials + 1) * sizeof *a);
-  s->materials = a;
-  s->materials[s->nmaterials++] = m;
+  if (!append(&s->materials, &s->nmaterials, &m, sizeof m)) {
+    RC_CHECK_ALLOC(NULL, (s->nmaterials + 1) * sizeof m);
+  }
   memset(&m, 0, sizeof m);
 cleanup:
   free(m.name);
@@ -882,10 +895,9 @@ static rc_status read_primitive(reader *r, rc_part *part, const xmlNode *node, r
   default:
     RC_FAIL(RC_ERR_INTERNAL, r->file, p.line, "unhandled primitive kind %d", (int)kind);
   }
-  rc_primitive *a = realloc(part->prims, (part->nprims + 1) * sizeof *a);
-  RC_CHECK_ALLOC(a, (part->nprims + 1) * sizeof *a);
-  part->prims = a;
-  part->prims[part->nprims++] = p;
+  if (!append(&part->prims, &part->nprims, &p, sizeof p)) {
+    RC_CHECK_ALLOC(NULL, (part->nprims + 1) * sizeof p);
+  }
   memset(&p, 0, sizeof p);
 cleanup:
   free(p.points);
@@ -1111,10 +1123,9 @@ static rc_status read_conductor(reader *r, const xmlNode *node) {
     RC_FAIL(RC_ERR_INPUT, r->file, c.line, "<conductor> connects part '%s' to itself",
             s->parts[c.from].name);
   }
-  rc_conductor *a = realloc(s->conductors, (s->nconductors + 1) * sizeof *a);
-  RC_CHECK_ALLOC(a, (s->nconductors + 1) * sizeof *a);
-  s->conductors = a;
-  s->conductors[s->nconductors++] = c;
+  if (!append(&s->conductors, &s->nconductors, &c, sizeof c)) {
+    RC_CHECK_ALLOC(NULL, (s->nconductors + 1) * sizeof c);
+  }
 cleanup:
   return status;
 }
@@ -1147,24 +1158,11 @@ static rc_status read_pl_source(reader *r, const xmlNode *node) {
     RC_FAIL(RC_ERR_INPUT, r->file, src.line, "source '%s': power must be > 0 W, got %g", src.name,
             src.power);
   }
-  double v[3];
   int has_pos = 0, has_n = 0, has_from = 0, has_to = 0;
-  RC_TRY(get_numbers(r, node, "position", v, 3, ANY, 0, &has_pos));
-  if (has_pos) {
-    src.position = rc_v3(v[0], v[1], v[2]);
-  }
-  RC_TRY(get_numbers(r, node, "normal", v, 3, ANY, 0, &has_n));
-  if (has_n) {
-    src.normal = rc_v3(v[0], v[1], v[2]);
-  }
-  RC_TRY(get_numbers(r, node, "from", v, 3, ANY, 0, &has_from));
-  if (has_from) {
-    src.from = rc_v3(v[0], v[1], v[2]);
-  }
-  RC_TRY(get_numbers(r, node, "to", v, 3, ANY, 0, &has_to));
-  if (has_to) {
-    src.to = rc_v3(v[0], v[1], v[2]);
-  }
+  RC_TRY(get_numbers(r, node, "position", &src.position.x, 3, ANY, 0, &has_pos));
+  RC_TRY(get_numbers(r, node, "normal", &src.normal.x, 3, ANY, 0, &has_n));
+  RC_TRY(get_numbers(r, node, "from", &src.from.x, 3, ANY, 0, &has_from));
+  RC_TRY(get_numbers(r, node, "to", &src.to.x, 3, ANY, 0, &has_to));
   if (src.type != RC_PL_CYLINDRICAL && !has_pos) {
     RC_FAIL(RC_ERR_INPUT, r->file, src.line, "source '%s' needs a position", src.name);
   }
@@ -1196,10 +1194,9 @@ static rc_status read_pl_source(reader *r, const xmlNode *node) {
               src.name, s->pl_sources[i].line);
     }
   }
-  rc_pl_source *a = realloc(s->pl_sources, (s->npl_sources + 1) * sizeof *a);
-  RC_CHECK_ALLOC(a, (s->npl_sources + 1) * sizeof *a);
-  s->pl_sources = a;
-  s->pl_sources[s->npl_sources++] = src;
+  if (!append(&s->pl_sources, &s->npl_sources, &src, sizeof src)) {
+    RC_CHECK_ALLOC(NULL, (s->npl_sources + 1) * sizeof src);
+  }
   src.name = NULL;
 cleanup:
   free(src.name);
@@ -1238,10 +1235,9 @@ static rc_status read_pl_generator(reader *r, const xmlNode *node) {
   if (g.rings > 0 && g.per_ring == 0) {
     g.per_ring = g.type == RC_PL_LAMBERTIAN ? 6 : 1;
   }
-  rc_pl_generator *a = realloc(s->pl_generators, (s->npl_generators + 1) * sizeof *a);
-  RC_CHECK_ALLOC(a, (s->npl_generators + 1) * sizeof *a);
-  s->pl_generators = a;
-  s->pl_generators[s->npl_generators++] = g;
+  if (!append(&s->pl_generators, &s->npl_generators, &g, sizeof g)) {
+    RC_CHECK_ALLOC(NULL, (s->npl_generators + 1) * sizeof g);
+  }
   g.name = NULL;
 cleanup:
   free(g.name);
