@@ -1,0 +1,455 @@
+/*
+ * cmd_compare.c -- `recoil compare SCENE`: the pointlike source method and
+ * the finite-element emission mode side by side, with the same emitted
+ * powers.
+ *
+ * Every pointlike source must name the part it models (part=); the
+ * finite-element run gives each such part the summed power of its sources
+ * (the parts' own `power` attributes are not used) and emits it uniformly
+ * (Lambertian) from the part's radiating faces.  Columns:
+ *   pointlike       rc_pointlike_compute with --reflections N (default 1);
+ *   FE (all refl.)  the radiosity solution: every diffuse and specular
+ *                   reflection (as `recoil solve`);
+ *   FE (N refl.)    the finite-element model truncated to N <= 1
+ *                   reflections, which is what the pointlike method
+ *                   computes: with unit emission E of part p and c the speed
+ *                   of light,
+ *                     N = 0:  F = -(1/c) sum_i A_i E_i e_i(direct),
+ *                     N = 1:  F = -(1/c) [ sum_i A_i E_i e_i(<= 1 specular)
+ *                                         + sum_k A_k J1_k e_k(direct) ],
+ *                             J1_k = rho_d,k (1/A_k) sum_i A_i E_i F_ik(direct),
+ *                   e_i the escape momentum of face i (docs/theory.md, Eq.
+ *                   10d) from the direct channel, or from a trace with
+ *                   --max-bounces 1 (one specular reflection, then the path
+ *                   deposits where it lands); J1 the diffuse reflection of
+ *                   the first hits, not reflected again.  The light after
+ *                   the N-th reflection is absorbed, as in the pointlike
+ *                   method.  (n/a for N > 1.)
+ *   FE thermal      reserved for the finite-element thermal mode (n/a).
+ * Illuminated fractions: pointlike, the power-weighted fraction of the
+ * part's sources first arriving at part q; FE, the exchange factor F[p][q]
+ * of the direct channel (rc_trace_aggregate).  Relative differences are
+ * (pointlike - FE) / FE for fractions and |pointlike - FE| / |FE| for vectors.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../pointlike/rc_pointlike.h"
+#include "../solve/rc_model.h"
+#include "rc_cli.h"
+#include "rc_json.h"
+
+/* Force per unit emission vector E of the truncated FE model (see above). */
+static void fe_truncated(const rc_model *md, const rc_model *md1, int nrefl, const double *E,
+                         double *J1, double F[3]) {
+  const rc_mesh *m = md->mesh;
+  const rc_trace_result *tr = md->trace;
+  const rc_trace_channel *dir = rc_trace_channel_get(tr, RC_TRACE_DIRECT);
+  const rc_trace_channel *one = rc_trace_channel_get(md1->trace, RC_TRACE_SPECULAR);
+  size_t nface = tr->nface;
+  double c = RC_SPEED_OF_LIGHT;
+  F[0] = F[1] = F[2] = 0.0;
+  const rc_trace_channel *first = nrefl == 0 ? dir : one;
+  for (size_t i = 0; i < nface; i++) {
+    double P = E[i] * m->area[i / 2];
+    if (P != 0.0) {
+      for (int d = 0; d < 3; d++) {
+        F[d] -= P * first->emom[3 * i + (size_t)d] / c;
+      }
+    }
+  }
+  if (nrefl == 0) {
+    return;
+  }
+  memset(J1, 0, nface * sizeof *J1);
+  for (size_t i = 0; i < nface; i++) {
+    double P = E[i] * m->area[i / 2];
+    if (P == 0.0) {
+      continue;
+    }
+    for (size_t k = dir->row[i]; k < dir->row[i + 1]; k++) {
+      J1[dir->col[k]] += P * dir->val[k]; /* W deposited at face col[k] */
+    }
+  }
+  for (size_t k = 0; k < nface; k++) {
+    double rd = tr->active[k] ? md->optics.diffuse[k] : 0.0, P = rd * J1[k];
+    if (P != 0.0) {
+      for (int d = 0; d < 3; d++) {
+        F[d] -= P * dir->emom[3 * k + (size_t)d] / c;
+      }
+    }
+  }
+}
+
+static double vrel(const double *a, const double *b) {
+  double d = 0.0, n = 0.0;
+  for (int k = 0; k < 3; k++) {
+    d += (a[k] - b[k]) * (a[k] - b[k]);
+    n += b[k] * b[k];
+  }
+  return n > 0.0 ? sqrt(d / n) : (d > 0.0 ? (double)INFINITY : 0.0);
+}
+
+static void cell_num(char *buf, size_t n, double v, int pct) {
+  if (isnan(v)) {
+    snprintf(buf, n, "n/a");
+  } else if (pct) {
+    snprintf(buf, n, "%+.2f%%", 100.0 * v);
+  } else {
+    snprintf(buf, n, "% .5e", v);
+  }
+}
+
+static void row(const char *label, double pl, double fe, double fe1, double rel, double rel1) {
+  char a[32], b[32], c1[32], d[32], e[32];
+  cell_num(a, sizeof a, pl, 0);
+  cell_num(b, sizeof b, fe, 0);
+  cell_num(c1, sizeof c1, fe1, 0);
+  cell_num(d, sizeof d, rel, 1);
+  cell_num(e, sizeof e, rel1, 1);
+  printf("%-30.30s %13s %13s %13s %10s %10s %11s\n", label, a, b, c1, d, e, "n/a");
+}
+
+static void json_vec_or_null(rc_json *j, const double *v, int ok) {
+  double nanv[3] = {NAN, NAN, NAN};
+  rc_json_vec3(j, ok ? v : nanv);
+}
+
+int rc_cmd_compare(int argc, char **argv) {
+  rc_status status = RC_OK;
+  rc_error e, *err = &e;
+  rc_error_clear(err);
+  rc_scene *scene = NULL;
+  rc_pointlike_result *pl = NULL;
+  rc_model *model = NULL, *model1 = NULL;
+  rc_trace_parts *agg = NULL;
+  double *power = NULL, *E = NULL, *J = NULL, *J1 = NULL, *unit = NULL;
+  double *fpw_fe = NULL, *fpw_fe1 = NULL, *fpw_pl = NULL, *frac_pl = NULL;
+  rc_force_result res;
+  memset(&res, 0, sizeof res);
+  int json = 0, help = 0;
+  const char *norm = "paper";
+  rc_pointlike_options po;
+  rc_pointlike_options_default(&po);
+  rc_model_options mo;
+  rc_model_options_default(&mo);
+  const rc_cli_option opts[] = {
+      {"reflections", RC_CLI_INT, &po.reflections, "N",
+       "pointlike reflection steps (default 1); the truncated FE column uses the same N"},
+      {"phong-normalisation", RC_CLI_STRING, &norm, "NORM",
+       "pointlike specular lobe: paper or energy (default paper)"},
+      {"quad-tolerance", RC_CLI_DOUBLE, &po.quad.tolerance, "T",
+       "relative tolerance of the pointlike facet quadrature (default 1e-5)"},
+      {"max-cells", RC_CLI_SIZE, &po.quad.max_cells, "N",
+       "most pointlike quadrature cells per source and facet (default 4000)"},
+      {"json", RC_CLI_FLAG, &json, NULL, "print the result as JSON"},
+      RC_CLI_MODEL_OPTIONS(mo),
+  };
+  const size_t nopts = sizeof opts / sizeof opts[0];
+  char *pos[1];
+  size_t npos = 0;
+  RC_TRY(rc_cli_parse(argc, argv, opts, nopts, pos, 1, &npos, &help, err));
+  if (help) {
+    rc_cli_print_help(rc_cli_find("compare"), opts, nopts);
+    return 0;
+  }
+  if (npos != 1) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: expected one SCENE file (see --help)");
+  }
+  if (po.reflections < 0) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: --reflections must be >= 0, got %d", po.reflections);
+  }
+  if (!(po.quad.tolerance > 0.0 && po.quad.tolerance < 1.0) || po.quad.max_cells < 16) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0,
+            "compare: --quad-tolerance must lie in (0, 1) and --max-cells be >= 16 (got %g, %zu)",
+            po.quad.tolerance, po.quad.max_cells);
+  }
+  if (mo.trace.rays == 0) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: --rays must be at least 1");
+  }
+  if (strcmp(norm, "paper") == 0) {
+    po.phong_norm = RC_PL_NORM_PAPER;
+  } else if (strcmp(norm, "energy") == 0) {
+    po.phong_norm = RC_PL_NORM_ENERGY;
+  } else {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: unknown --phong-normalisation '%s' (paper or energy)",
+            norm);
+  }
+  po.quad.threads = mo.trace.threads;
+  po.tess = mo.tess;
+  RC_TRY(rc_scene_read(&scene, pos[0], err));
+  for (size_t k = 0; k < scene->npl_sources; k++) {
+    if (scene->pl_sources[k].part == (size_t)-1) {
+      RC_FAIL(RC_ERR_INPUT, scene->file, scene->pl_sources[k].line,
+              "compare: source '%s' names no part (part=\"...\": the finite-element run needs "
+              "the part it models)",
+              scene->pl_sources[k].name);
+    }
+  }
+  RC_TRY(rc_pointlike_compute(&pl, scene, &po, err));
+  size_t np = scene->nparts;
+  power = calloc(np, sizeof *power);
+  fpw_pl = calloc(3 * np, sizeof *fpw_pl);
+  frac_pl = calloc(np * np, sizeof *frac_pl);
+  RC_CHECK_ALLOC(power && fpw_pl && frac_pl ? power : NULL, (4 + np) * np * sizeof(double));
+  for (size_t k = 0; k < pl->nentry; k++) {
+    const rc_pointlike_entry *en = &pl->entry[k];
+    size_t p = en->part;
+    power[p] += en->power;
+    for (int d = 0; d < 3; d++) {
+      fpw_pl[3 * p + (size_t)d] += en->force[d];
+    }
+    for (size_t q = 0; q < np; q++) {
+      frac_pl[p * np + q] += en->power * en->illuminated[q];
+    }
+  }
+  size_t nemit = 0;
+  for (size_t p = 0; p < np; p++) {
+    if (power[p] > 0) {
+      nemit++;
+      for (int d = 0; d < 3; d++) {
+        fpw_pl[3 * p + (size_t)d] /= power[p];
+      }
+      for (size_t q = 0; q < np; q++) {
+        frac_pl[p * np + q] /= power[p];
+      }
+    }
+  }
+  /* finite-element emission mode with these powers */
+  RC_TRY(rc_model_create(&model, scene, &mo, err));
+  RC_TRY(rc_model_radiosity(model, RC_TRACE_SPECULAR, err));
+  int which = model->trace->nchannel > 1 ? RC_TRACE_SPECULAR : RC_TRACE_DIRECT;
+  size_t nface = model->trace->nface, nrhs = 1 + nemit;
+  E = calloc(nface * nrhs, sizeof *E);
+  J = calloc(nface * nrhs, sizeof *J);
+  J1 = calloc(nface, sizeof *J1);
+  unit = calloc(np, sizeof *unit);
+  fpw_fe = calloc(3 * np, sizeof *fpw_fe);
+  fpw_fe1 = calloc(3 * np, sizeof *fpw_fe1);
+  RC_CHECK_ALLOC(E && J && J1 && unit && fpw_fe && fpw_fe1 ? E : NULL,
+                 (2 * nrhs + 1) * nface * sizeof(double));
+  RC_TRY(rc_model_emission(model, power, E, err));
+  for (size_t p = 0, k = 1; p < np; p++) {
+    if (power[p] > 0) {
+      unit[p] = 1.0;
+      RC_TRY(rc_model_emission(model, unit, E + k * nface, err));
+      unit[p] = 0.0;
+      k++;
+    }
+  }
+  RC_TRY(rc_radiosity_solve(model->rad[which], J, E, nrhs, err));
+  const double *com = &scene->center_of_mass.x;
+  RC_TRY(
+      rc_force_compute(&res, model->mesh, model->trace, which, &model->optics, E, J, com, 0, err));
+  for (size_t p = 0, k = 1; p < np; p++) {
+    if (power[p] > 0) {
+      rc_force_result r1;
+      RC_TRY(rc_force_compute(&r1, model->mesh, model->trace, which, &model->optics, E + k * nface,
+                              J + k * nface, com, 0, err));
+      memcpy(fpw_fe + 3 * p, r1.force, sizeof r1.force);
+      rc_force_result_free(&r1);
+      k++;
+    }
+  }
+  /* truncated FE: one specular bounce needs its own trace unless it is what was traced */
+  int have_trunc = po.reflections <= 1;
+  double force_fe1[3] = {0, 0, 0};
+  if (have_trunc) {
+    const rc_model *m1 = model;
+    if (po.reflections == 1 && model->trace->nchannel > 1 && mo.trace.max_bounces != 1) {
+      rc_model_options mo1 = mo;
+      mo1.trace.max_bounces = 1;
+      mo1.load = NULL;
+      mo1.save = NULL;
+      RC_TRY(rc_model_create(&model1, scene, &mo1, err));
+      m1 = model1;
+    }
+    for (size_t p = 0, k = 1; p < np; p++) {
+      if (power[p] > 0) {
+        fe_truncated(model, m1, po.reflections, E + k * nface, J1, fpw_fe1 + 3 * p);
+        for (int d = 0; d < 3; d++) {
+          force_fe1[d] += power[p] * fpw_fe1[3 * p + (size_t)d];
+        }
+        k++;
+      }
+    }
+  }
+  RC_TRY(rc_trace_aggregate(&agg, model->trace, model->mesh, RC_TRACE_DIRECT, err));
+  int has_mass = scene->mass > 0;
+  double acc_pl[3], acc_fe[3], acc_fe1[3];
+  for (int d = 0; d < 3; d++) {
+    acc_pl[d] = has_mass ? pl->force[d] / scene->mass : (double)NAN;
+    acc_fe[d] = has_mass ? res.force[d] / scene->mass : (double)NAN;
+    acc_fe1[d] = has_mass && have_trunc ? force_fe1[d] / scene->mass : (double)NAN;
+  }
+  const double frac_floor = 1e-6; /* fractions below this in both methods are not listed */
+  if (json) {
+    rc_json j;
+    rc_json_init(&j, stdout);
+    rc_json_object_begin(&j);
+    rc_json_key(&j, "reflections");
+    rc_json_integer(&j, po.reflections);
+    rc_json_key(&j, "phong_normalisation");
+    rc_json_string(&j, norm);
+    rc_json_key(&j, "parts");
+    rc_json_array_begin(&j);
+    for (size_t p = 0; p < np; p++) {
+      if (!(power[p] > 0)) {
+        continue;
+      }
+      rc_json_object_begin(&j);
+      rc_json_key(&j, "name");
+      rc_json_string(&j, scene->parts[p].name);
+      rc_json_key(&j, "power_W");
+      rc_json_number(&j, power[p]);
+      rc_json_key(&j, "illuminated");
+      rc_json_object_begin(&j);
+      for (size_t q = 0; q < np; q++) {
+        rc_json_key(&j, scene->parts[q].name);
+        rc_json_object_begin(&j);
+        rc_json_key(&j, "pointlike");
+        rc_json_number(&j, frac_pl[p * np + q]);
+        rc_json_key(&j, "fe");
+        rc_json_number(&j, agg->F[p * np + q]);
+        rc_json_key(&j, "fe_err");
+        rc_json_number(&j, agg->F_err[p * np + q]);
+        rc_json_object_end(&j);
+      }
+      rc_json_object_end(&j);
+      rc_json_key(&j, "force_per_W");
+      rc_json_object_begin(&j);
+      rc_json_key(&j, "pointlike");
+      rc_json_vec3(&j, fpw_pl + 3 * p);
+      rc_json_key(&j, "fe");
+      rc_json_vec3(&j, fpw_fe + 3 * p);
+      rc_json_key(&j, "fe_reflections");
+      json_vec_or_null(&j, fpw_fe1 + 3 * p, have_trunc);
+      rc_json_key(&j, "thermal");
+      json_vec_or_null(&j, NULL, 0);
+      rc_json_object_end(&j);
+      rc_json_object_end(&j);
+    }
+    rc_json_array_end(&j);
+    rc_json_key(&j, "force_N");
+    rc_json_object_begin(&j);
+    rc_json_key(&j, "pointlike");
+    rc_json_vec3(&j, pl->force);
+    rc_json_key(&j, "fe");
+    rc_json_vec3(&j, res.force);
+    rc_json_key(&j, "fe_err");
+    rc_json_vec3(&j, res.force_err);
+    rc_json_key(&j, "fe_reflections");
+    json_vec_or_null(&j, force_fe1, have_trunc);
+    rc_json_key(&j, "thermal");
+    json_vec_or_null(&j, NULL, 0);
+    rc_json_object_end(&j);
+    rc_json_key(&j, "acceleration_m_s2");
+    rc_json_object_begin(&j);
+    rc_json_key(&j, "pointlike");
+    rc_json_vec3(&j, acc_pl);
+    rc_json_key(&j, "fe");
+    rc_json_vec3(&j, acc_fe);
+    rc_json_key(&j, "fe_reflections");
+    rc_json_vec3(&j, acc_fe1);
+    rc_json_key(&j, "thermal");
+    json_vec_or_null(&j, NULL, 0);
+    rc_json_object_end(&j);
+    rc_json_key(&j, "relative_difference");
+    rc_json_object_begin(&j);
+    rc_json_key(&j, "force_fe");
+    rc_json_number(&j, vrel(pl->force, res.force));
+    rc_json_key(&j, "force_fe_reflections");
+    rc_json_number(&j, have_trunc ? vrel(pl->force, force_fe1) : (double)NAN);
+    rc_json_object_end(&j);
+    rc_json_key(&j, "rays_per_face");
+    rc_json_integer(&j, (long long)model->trace->rays);
+    rc_json_key(&j, "facets");
+    rc_json_integer(&j, (long long)model->mesh->nfacet);
+    rc_json_object_end(&j);
+    rc_json_end(&j);
+  } else {
+    char h1[32];
+    snprintf(h1, sizeof h1, "FE (%d refl.)", po.reflections);
+    printf("scene %s: pointlike (%d reflection step%s, %s lobe) vs finite-element emission "
+           "mode (%zu facets, %zu rays/face)\n\n",
+           scene->file, po.reflections, po.reflections == 1 ? "" : "s", norm, model->mesh->nfacet,
+           model->trace->rays);
+    printf("%-30s %13s %13s %13s %10s %10s %11s\n", "quantity", "pointlike", "FE (all)", h1,
+           "diff all", "diff trunc", "FE thermal");
+    for (size_t p = 0; p < np; p++) {
+      if (!(power[p] > 0)) {
+        continue;
+      }
+      printf("-- part %s: %.6g W\n", scene->parts[p].name, power[p]);
+      for (size_t q = 0; q < np; q++) {
+        double a = frac_pl[p * np + q], b = agg->F[p * np + q];
+        if (!(a > frac_floor) && !(b > frac_floor)) {
+          continue;
+        }
+        char label[64];
+        snprintf(label, sizeof label, "fraction %s -> %s", scene->parts[p].name,
+                 scene->parts[q].name);
+        double rel = b > 0 ? (a - b) / b : (double)NAN;
+        row(label, q == p ? (double)NAN : a, b, b, q == p ? (double)NAN : rel,
+            q == p ? (double)NAN : rel);
+      }
+      static const char ax[3] = {'x', 'y', 'z'};
+      for (int d = 0; d < 3; d++) {
+        char label[64];
+        snprintf(label, sizeof label, "force/W %s %c (N/W)", scene->parts[p].name, ax[d]);
+        double a = fpw_pl[3 * p + (size_t)d], b = fpw_fe[3 * p + (size_t)d];
+        double b1 = have_trunc ? fpw_fe1[3 * p + (size_t)d] : (double)NAN;
+        row(label, a, b, b1, b != 0 ? (a - b) / fabs(b) : (double)NAN,
+            have_trunc && b1 != 0 ? (a - b1) / fabs(b1) : (double)NAN);
+      }
+      char label[64];
+      snprintf(label, sizeof label, "|force/W| %s (vector diff)", scene->parts[p].name);
+      double nb1 = have_trunc ? vrel(fpw_pl + 3 * p, fpw_fe1 + 3 * p) : (double)NAN;
+      row(label, NAN, NAN, NAN, vrel(fpw_pl + 3 * p, fpw_fe + 3 * p), nb1);
+    }
+    printf("-- net\n");
+    static const char ax[3] = {'x', 'y', 'z'};
+    for (int d = 0; d < 3; d++) {
+      char label[64];
+      snprintf(label, sizeof label, "force %c (N)", ax[d]);
+      double b1 = have_trunc ? force_fe1[d] : (double)NAN;
+      row(label, pl->force[d], res.force[d], b1,
+          res.force[d] != 0 ? (pl->force[d] - res.force[d]) / fabs(res.force[d]) : (double)NAN,
+          have_trunc && b1 != 0 ? (pl->force[d] - b1) / fabs(b1) : (double)NAN);
+    }
+    row("|force| (vector diff)", NAN, NAN, NAN, vrel(pl->force, res.force),
+        have_trunc ? vrel(pl->force, force_fe1) : (double)NAN);
+    for (int d = 0; d < 3; d++) {
+      char label[64];
+      snprintf(label, sizeof label, "acceleration %c (m/s^2)", ax[d]);
+      row(label, acc_pl[d], acc_fe[d], acc_fe1[d],
+          acc_fe[d] != 0 ? (acc_pl[d] - acc_fe[d]) / fabs(acc_fe[d]) : (double)NAN,
+          acc_fe1[d] != 0 ? (acc_pl[d] - acc_fe1[d]) / fabs(acc_fe1[d]) : (double)NAN);
+    }
+    printf("\nFE net force standard error [% .3e % .3e % .3e] N; FE thermal mode: not yet "
+           "available (n/a)\n",
+           res.force_err[0], res.force_err[1], res.force_err[2]);
+    if (!have_trunc) {
+      printf("the truncated FE column is computed for --reflections 0 and 1 only\n");
+    }
+  }
+cleanup:
+  rc_force_result_free(&res);
+  rc_trace_parts_destroy(&agg);
+  free(power);
+  free(E);
+  free(J);
+  free(J1);
+  free(unit);
+  free(fpw_fe);
+  free(fpw_fe1);
+  free(fpw_pl);
+  free(frac_pl);
+  rc_model_destroy(&model1);
+  rc_model_destroy(&model);
+  rc_pointlike_destroy(&pl);
+  rc_scene_destroy(&scene);
+  return status == RC_OK ? 0 : rc_cli_report(err);
+}

@@ -1,0 +1,324 @@
+/*
+ * cmd_pointlike.c -- `recoil pointlike SCENE`: the pointlike source method
+ * (src/pointlike/rc_pointlike.h) on the scene's <pointlike> sources: the
+ * fraction of each source's power reaching each part, its force per watt,
+ * the force written as the seed paper does (linear in the reflection
+ * coefficients of each material), the net force and acceleration.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../force/rc_force.h"
+#include "../mesh/rc_vtu.h"
+#include "../pointlike/rc_pointlike.h"
+#include "rc_cli.h"
+#include "rc_json.h"
+
+static const char *type_name(rc_pl_type t) {
+  return t == RC_PL_LAMBERTIAN ? "lambertian"
+                               : (t == RC_PL_CYLINDRICAL ? "cylindrical" : "isotropic");
+}
+
+/* Parse --phong-normalisation. */
+static rc_status parse_norm(const char *text, rc_pl_norm *norm, rc_error *err) {
+  if (strcmp(text, "paper") == 0) {
+    *norm = RC_PL_NORM_PAPER;
+    return RC_OK;
+  }
+  if (strcmp(text, "energy") == 0) {
+    *norm = RC_PL_NORM_ENERGY;
+    return RC_OK;
+  }
+  return rc_error_set(err, RC_ERR_USAGE, NULL, 0,
+                      "pointlike: unknown --phong-normalisation '%s' (paper or energy)", text);
+}
+
+static void print_coefficients(const rc_scene *s, const rc_pointlike_result *r,
+                               const rc_pointlike_entry *en) {
+  static const char axis[3] = {'x', 'y', 'z'};
+  printf("F[%s] = (W/c) [", en->name);
+  for (int d = 0; d < 3; d++) {
+    printf("%s(%+.4f", d ? "\n    + " : " ", en->coef_a[d]);
+    for (size_t m = 0; m < r->nmat; m++) {
+      if (en->coef_mat[m]) {
+        printf(" %+.4f kd(%s) %+.4f ks(%s)", en->coef_d[3 * m + (size_t)d], s->materials[m].name,
+               en->coef_s[3 * m + (size_t)d], s->materials[m].name);
+      }
+    }
+    printf(") e_%c", axis[d]);
+  }
+  printf(" ]\n");
+}
+
+static void json_entry(rc_json *j, const rc_scene *s, const rc_pointlike_result *r,
+                       const rc_pointlike_entry *en) {
+  rc_json_object_begin(j);
+  rc_json_key(j, "name");
+  rc_json_string(j, en->name);
+  rc_json_key(j, "type");
+  rc_json_string(j, type_name(en->type));
+  rc_json_key(j, "generated");
+  rc_json_bool(j, en->generated);
+  rc_json_key(j, "line");
+  rc_json_integer(j, en->line);
+  rc_json_key(j, "part");
+  if (en->part == (size_t)-1) {
+    rc_json_number(j, NAN);
+  } else {
+    rc_json_string(j, s->parts[en->part].name);
+  }
+  rc_json_key(j, "emitters");
+  rc_json_integer(j, (long long)en->count);
+  rc_json_key(j, "power_W");
+  rc_json_number(j, en->power);
+  rc_json_key(j, "illuminated");
+  rc_json_object_begin(j);
+  for (size_t p = 0; p < r->npart; p++) {
+    rc_json_key(j, s->parts[p].name);
+    rc_json_number(j, en->illuminated[p]);
+  }
+  rc_json_object_end(j);
+  double fpw[3];
+  for (int d = 0; d < 3; d++) {
+    fpw[d] = en->force[d] / en->power;
+  }
+  rc_json_key(j, "force_per_W");
+  rc_json_vec3(j, fpw);
+  rc_json_key(j, "force_N");
+  rc_json_vec3(j, en->force);
+  rc_json_key(j, "force_direct_N");
+  rc_json_vec3(j, en->force_direct);
+  rc_json_key(j, "recoil_N");
+  rc_json_vec3(j, en->recoil);
+  rc_json_key(j, "absorbed_W");
+  rc_json_number(j, en->absorbed);
+  rc_json_key(j, "escaped_W");
+  rc_json_number(j, en->escaped);
+  rc_json_key(j, "coefficients");
+  if (!r->has_coefficients) {
+    rc_json_number(j, NAN);
+  } else {
+    rc_json_object_begin(j);
+    rc_json_key(j, "a");
+    rc_json_vec3(j, en->coef_a);
+    rc_json_key(j, "materials");
+    rc_json_object_begin(j);
+    for (size_t m = 0; m < r->nmat; m++) {
+      if (!en->coef_mat[m]) {
+        continue;
+      }
+      rc_json_key(j, s->materials[m].name);
+      rc_json_object_begin(j);
+      rc_json_key(j, "diffuse");
+      rc_json_vec3(j, en->coef_d + 3 * m);
+      rc_json_key(j, "specular");
+      rc_json_vec3(j, en->coef_s + 3 * m);
+      rc_json_object_end(j);
+    }
+    rc_json_object_end(j);
+    rc_json_object_end(j);
+  }
+  rc_json_object_end(j);
+}
+
+int rc_cmd_pointlike(int argc, char **argv) {
+  rc_status status = RC_OK;
+  rc_error e, *err = &e;
+  rc_error_clear(err);
+  rc_scene *scene = NULL;
+  rc_pointlike_result *res = NULL;
+  double *vtu_data = NULL;
+  int json = 0, help = 0;
+  const char *norm = "paper", *vtu = NULL;
+  rc_pointlike_options po;
+  rc_pointlike_options_default(&po);
+  const rc_cli_option opts[] = {
+      {"reflections", RC_CLI_INT, &po.reflections, "N",
+       "reflection steps through pointlike reflectors (default 1, as in the paper)"},
+      {"phong-normalisation", RC_CLI_STRING, &norm, "NORM",
+       "specular lobe: paper ((1+a)/(2 pi) cos^a) or energy (modified Phong BRDF, "
+       "(a+2)/(2 pi) cos^a cos); default paper"},
+      {"tolerance", RC_CLI_DOUBLE, &po.quad.tolerance, "T",
+       "relative tolerance of the adaptive facet quadrature (default 1e-5)"},
+      {"max-cells", RC_CLI_SIZE, &po.quad.max_cells, "N",
+       "most quadrature cells per source and facet (default 4000)"},
+      {"threads", RC_CLI_INT, &po.quad.threads, "N", "worker threads, 0 = all cores (default 0)"},
+      {"json", RC_CLI_FLAG, &json, NULL, "print the result as JSON"},
+      {"vtu", RC_CLI_STRING, &vtu, "FILE",
+       "write the mesh with the incident and absorbed flux of both faces (W/m^2)"},
+      {"max-facets", RC_CLI_SIZE, &po.tess.max_facets, "N",
+       "refuse scenes with more than N facets (default 10000000)"},
+  };
+  const size_t nopts = sizeof opts / sizeof opts[0];
+  char *pos[1];
+  size_t npos = 0;
+  RC_TRY(rc_cli_parse(argc, argv, opts, nopts, pos, 1, &npos, &help, err));
+  if (help) {
+    rc_cli_print_help(rc_cli_find("pointlike"), opts, nopts);
+    return 0;
+  }
+  if (npos != 1) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "pointlike: expected one SCENE file (see --help)");
+  }
+  if (po.reflections < 0) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "pointlike: --reflections must be >= 0, got %d", po.reflections);
+  }
+  if (!(po.quad.tolerance > 0.0 && po.quad.tolerance < 1.0)) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "pointlike: --tolerance must lie in (0, 1), got %g",
+            po.quad.tolerance);
+  }
+  if (po.quad.max_cells < 16) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "pointlike: --max-cells must be at least 16, got %zu",
+            po.quad.max_cells);
+  }
+  if (po.quad.threads < 0) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "pointlike: --threads must be >= 0, got %d", po.quad.threads);
+  }
+  RC_TRY(parse_norm(norm, &po.phong_norm, err));
+  RC_TRY(rc_scene_read(&scene, pos[0], err));
+  RC_TRY(rc_pointlike_compute(&res, scene, &po, err));
+  if (vtu) {
+    size_t nf = res->mesh->nfacet;
+    vtu_data = calloc(4 * nf + 1, sizeof *vtu_data);
+    RC_CHECK_ALLOC(vtu_data, 32 * nf);
+    for (size_t f = 0; f < nf; f++) {
+      for (size_t sd = 0; sd < 2; sd++) {
+        vtu_data[sd * nf + f] = res->face_incident[2 * f + sd];
+        vtu_data[(2 + sd) * nf + f] = res->face_absorbed[2 * f + sd];
+      }
+    }
+    rc_vtu_field fields[4] = {
+        {"incident_front_W_m2", 1, vtu_data},
+        {"incident_back_W_m2", 1, vtu_data + nf},
+        {"absorbed_front_W_m2", 1, vtu_data + 2 * nf},
+        {"absorbed_back_W_m2", 1, vtu_data + 3 * nf},
+    };
+    RC_TRY(rc_vtu_write(res->mesh, vtu, fields, 4, err));
+  }
+  if (json) {
+    rc_json j;
+    rc_json_init(&j, stdout);
+    rc_json_object_begin(&j);
+    rc_json_key(&j, "sources");
+    rc_json_array_begin(&j);
+    for (size_t k = 0; k < res->nentry; k++) {
+      json_entry(&j, scene, res, &res->entry[k]);
+    }
+    rc_json_array_end(&j);
+    rc_json_key(&j, "parts");
+    rc_json_array_begin(&j);
+    for (size_t p = 0; p < res->npart; p++) {
+      rc_json_object_begin(&j);
+      rc_json_key(&j, "name");
+      rc_json_string(&j, scene->parts[p].name);
+      rc_json_key(&j, "incident_W");
+      rc_json_number(&j, res->part_incident[p]);
+      rc_json_key(&j, "absorbed_W");
+      rc_json_number(&j, res->part_absorbed[p]);
+      rc_json_key(&j, "force_N");
+      rc_json_vec3(&j, res->part_force + 3 * p);
+      rc_json_object_end(&j);
+    }
+    rc_json_array_end(&j);
+    rc_json_key(&j, "force_N");
+    rc_json_vec3(&j, res->force);
+    rc_json_key(&j, "acceleration_m_s2");
+    rc_json_vec3(&j, res->acceleration);
+    rc_json_key(&j, "energy");
+    rc_json_object_begin(&j);
+    rc_json_key(&j, "emitted_W");
+    rc_json_number(&j, res->emitted);
+    rc_json_key(&j, "absorbed_W");
+    rc_json_number(&j, res->absorbed);
+    rc_json_key(&j, "escaped_W");
+    rc_json_number(&j, res->escaped);
+    rc_json_object_end(&j);
+    rc_json_key(&j, "reflections");
+    rc_json_integer(&j, res->reflections);
+    rc_json_key(&j, "phong_normalisation");
+    rc_json_string(&j, norm);
+    rc_json_key(&j, "tolerance");
+    rc_json_number(&j, po.quad.tolerance);
+    rc_json_key(&j, "quadrature");
+    rc_json_object_begin(&j);
+    rc_json_key(&j, "pairs");
+    rc_json_integer(&j, (long long)res->stats.pairs);
+    rc_json_key(&j, "rule_evaluations");
+    rc_json_integer(&j, (long long)res->stats.cells);
+    rc_json_key(&j, "shadow_rays");
+    rc_json_integer(&j, (long long)res->stats.rays);
+    rc_json_key(&j, "capped");
+    rc_json_integer(&j, (long long)res->stats.capped);
+    rc_json_key(&j, "max_rel_err");
+    rc_json_number(&j, res->stats.max_rel_err);
+    rc_json_key(&j, "max_emitter_err");
+    rc_json_number(&j, res->stats.max_emitter_err);
+    rc_json_object_end(&j);
+    rc_json_key(&j, "reflectors");
+    rc_json_integer(&j, (long long)res->reflectors);
+    rc_json_key(&j, "emitters");
+    rc_json_integer(&j, (long long)res->nemitter);
+    rc_json_key(&j, "facets");
+    rc_json_integer(&j, (long long)res->mesh->nfacet);
+    rc_json_object_end(&j);
+    rc_json_end(&j);
+  } else {
+    printf("scene %s: pointlike method, %zu sources (%zu emitters), %zu facets, %d reflection "
+           "step%s, Phong normalisation %s\n\n",
+           scene->file, res->nentry, res->nemitter, res->mesh->nfacet, res->reflections,
+           res->reflections == 1 ? "" : "s", norm);
+    printf("%-16s %-11s %10s %-14s %s\n", "source", "type", "power_W", "part",
+           "illuminated (fraction of its power first arriving at each part)");
+    for (size_t k = 0; k < res->nentry; k++) {
+      const rc_pointlike_entry *en = &res->entry[k];
+      printf("%-16.16s %-11s %10.4g %-14.14s", en->name, type_name(en->type), en->power,
+             en->part == (size_t)-1 ? "-" : scene->parts[en->part].name);
+      int any = 0;
+      for (size_t p = 0; p < res->npart; p++) {
+        if (en->illuminated[p] > 0.0) {
+          printf("%s%s %.4f", any ? ", " : " ", scene->parts[p].name, en->illuminated[p]);
+          any = 1;
+        }
+      }
+      printf("%s\n", any ? "" : " (none)");
+    }
+    printf("\n%-16s %-40s %-40s\n", "source", "force_per_W (N/W)", "force_N");
+    for (size_t k = 0; k < res->nentry; k++) {
+      const rc_pointlike_entry *en = &res->entry[k];
+      printf("%-16.16s [% .4e % .4e % .4e] [% .4e % .4e % .4e]\n", en->name,
+             en->force[0] / en->power, en->force[1] / en->power, en->force[2] / en->power,
+             en->force[0], en->force[1], en->force[2]);
+    }
+    if (res->has_coefficients) {
+      printf("\nforce per source, linear in the reflection coefficients (one reflection step):\n");
+      for (size_t k = 0; k < res->nentry; k++) {
+        print_coefficients(scene, res, &res->entry[k]);
+      }
+    }
+    printf("\n%-28s [% .6e % .6e % .6e] N\n", "net force", res->force[0], res->force[1],
+           res->force[2]);
+    if (scene->mass > 0) {
+      printf("%-28s [% .6e % .6e % .6e] m/s^2 (mass %g kg)\n", "acceleration", res->acceleration[0],
+             res->acceleration[1], res->acceleration[2], scene->mass);
+    } else {
+      printf("%-28s n/a (the scene gives no <spacecraft mass>)\n", "acceleration");
+    }
+    printf("energy: emitted %.9g W = absorbed %.9g W + escaped %.9g W\n", res->emitted,
+           res->absorbed, res->escaped);
+    printf("quadrature: tolerance %.1e, %llu source-facet pairs, %llu rule evaluations, %llu "
+           "shadow rays, %llu pairs capped at --max-cells\n",
+           po.quad.tolerance, (unsigned long long)res->stats.pairs,
+           (unsigned long long)res->stats.cells, (unsigned long long)res->stats.rays,
+           (unsigned long long)res->stats.capped);
+    printf("largest error estimates: %.2e of what one facet receives, %.2e of one emitter's "
+           "power (all facets)\n",
+           res->stats.max_rel_err, res->stats.max_emitter_err);
+  }
+cleanup:
+  free(vtu_data);
+  rc_pointlike_destroy(&res);
+  rc_scene_destroy(&scene);
+  return status == RC_OK ? 0 : rc_cli_report(err);
+}

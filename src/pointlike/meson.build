@@ -1,0 +1,2 @@
+# src/pointlike: the pointlike source method (owned by the pointlike work)
+recoil_sources += files('rc_plquad.c', 'rc_pointlike.c')

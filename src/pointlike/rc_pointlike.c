@@ -1,0 +1,552 @@
+/*
+ * rc_pointlike.c -- the pointlike source method on a scene (rc_pointlike.h).
+ *
+ * One pass per entry: its primary emitters are integrated over the mesh
+ * into the per-face arrays E (2 nfacet, W) and M (6 nfacet, W); every
+ * reflection step turns the current arrays into reflectors, integrates
+ * each reflector at unit reflectance into scratch arrays and adds them,
+ * scaled by the face's k_d or k_s, into the next step's arrays.  All
+ * work arrays are allocated once per call.
+ */
+#include "rc_pointlike.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../force/rc_force.h"
+
+void rc_pointlike_options_default(rc_pointlike_options *opt) {
+  memset(opt, 0, sizeof *opt);
+  opt->reflections = 1;
+  opt->phong_norm = RC_PL_NORM_PAPER;
+  opt->reflector_floor = 1e-9;
+  opt->lobe_tolerance = 1e-10;
+  rc_pl_quad_options_default(&opt->quad);
+  rc_tess_options_default(&opt->tess);
+}
+
+/* ------------------------------------------------------------- expansion */
+
+typedef struct entry_ref {
+  long line;
+  int generated;
+  size_t index;
+} entry_ref;
+
+static int entry_cmp(const void *a, const void *b) {
+  const entry_ref *x = a, *y = b;
+  if (x->line != y->line) {
+    return x->line < y->line ? -1 : 1;
+  }
+  return x->generated != y->generated ? x->generated - y->generated
+                                      : (x->index < y->index ? -1 : (x->index > y->index));
+}
+
+/* Entries in document order: refs[nsrc + ngen]. */
+static entry_ref *entry_order(const rc_scene *s) {
+  size_t n = s->npl_sources + s->npl_generators;
+  entry_ref *r = malloc((n ? n : 1) * sizeof *r);
+  if (r == NULL) {
+    return NULL;
+  }
+  for (size_t i = 0; i < s->npl_sources; i++) {
+    r[i] = (entry_ref){s->pl_sources[i].line, 0, i};
+  }
+  for (size_t i = 0; i < s->npl_generators; i++) {
+    r[s->npl_sources + i] = (entry_ref){s->pl_generators[i].line, 1, i};
+  }
+  qsort(r, n, sizeof *r, entry_cmp);
+  return r;
+}
+
+static rc_pl_emitter emitter_init(rc_pl_kind kind, double power, size_t part) {
+  rc_pl_emitter e;
+  memset(&e, 0, sizeof e);
+  e.kind = kind;
+  e.power = power;
+  e.skip_part = part == (size_t)-1 ? RC_PL_NONE : (uint32_t)part;
+  e.skip_facet = RC_PL_NONE;
+  return e;
+}
+
+static rc_status push(rc_pl_emitter **em, size_t *n, size_t *cap, rc_pl_emitter e, rc_error *err) {
+  rc_status status = RC_OK;
+  if (*n == *cap) {
+    size_t c = *cap ? 2 * *cap : 16;
+    rc_pl_emitter *a = realloc(*em, c * sizeof *a);
+    RC_CHECK_ALLOC(a, c * sizeof *a);
+    *em = a;
+    *cap = c;
+  }
+  (*em)[(*n)++] = e;
+cleanup:
+  return status;
+}
+
+static rc_status expand_generator(const rc_scene *s, const rc_mesh *m, const rc_pl_generator *g,
+                                  rc_pl_emitter **em, size_t *n, size_t *cap, rc_error *err) {
+  rc_status status = RC_OK;
+  const rc_part *part = &s->parts[g->part];
+  size_t n0 = *n;
+  if (g->at_centroids) {
+    if (g->type == RC_PL_CYLINDRICAL) {
+      RC_FAIL(RC_ERR_INPUT, s->file, g->line,
+              "<sources> for part '%s': cylindrical sources cannot be placed at facet centroids "
+              "(use rings, or type lambertian or isotropic)",
+              part->name);
+    }
+    double total = 0.0;
+    size_t f0 = m->part_first[g->part], f1 = m->part_first[g->part + 1];
+    for (size_t f = f0; f < f1; f++) {
+      if (!(m->area[f] > 0.0)) {
+        continue;
+      }
+      rc_vec3 c = rc_v3_load(m->centroid + 3 * f), nrm = rc_v3_load(m->normal + 3 * f);
+      if (g->type == RC_PL_ISOTROPIC) {
+        rc_pl_emitter e = emitter_init(RC_PL_EM_ISOTROPIC, m->area[f], g->part);
+        e.pos = c;
+        RC_TRY(push(em, n, cap, e, err));
+        total += m->area[f];
+        continue;
+      }
+      for (int side = 0; side < 2; side++) {
+        if (m->sides[f] & (side ? RC_SIDE_BACK : RC_SIDE_FRONT)) {
+          rc_pl_emitter e = emitter_init(RC_PL_EM_LAMBERTIAN, m->area[f], g->part);
+          e.pos = c;
+          e.normal = side ? rc_v3_scale(nrm, -1.0) : nrm;
+          RC_TRY(push(em, n, cap, e, err));
+          total += m->area[f];
+        }
+      }
+    }
+    if (!(total > 0.0)) {
+      RC_FAIL(RC_ERR_INPUT, s->file, g->line,
+              "<sources> for part '%s' at facet centroids: the part has no radiating face",
+              part->name);
+    }
+    /* power in proportion to the area: W A_f / sum A */
+    for (size_t k = n0; k < *n; k++) {
+      (*em)[k].power = g->power * (*em)[k].power / total;
+    }
+    goto cleanup;
+  }
+  const rc_primitive *p = part->nprims ? &part->prims[0] : NULL;
+  if (p == NULL || (p->kind != RC_PRIM_CYLINDER && p->kind != RC_PRIM_PRISM)) {
+    RC_FAIL(RC_ERR_INPUT, s->file, g->line,
+            "<sources> for part '%s': rings of sources need a cylinder or prism as the part's "
+            "first primitive (line %ld)",
+            part->name, p ? p->line : part->line);
+  }
+  double radius = p->kind == RC_PRIM_PRISM ? p->radius * cos(RC_PI / p->nsides) : p->radius;
+  double L = p->length;
+  rc_vec3 o = rc_xform_point(&p->xform, rc_v3(0, 0, 0));
+  rc_vec3 axis = rc_v3_normalize(rc_xform_vector(&p->xform, rc_v3(0, 0, 1)));
+  if (g->type == RC_PL_CYLINDRICAL) {
+    rc_pl_emitter e = emitter_init(RC_PL_EM_LINE, g->power, g->part);
+    e.pos = o;
+    e.axis = axis;
+    e.length = L;
+    RC_TRY(push(em, n, cap, e, err));
+    goto cleanup;
+  }
+  int rings = g->rings > 0 ? g->rings : 1;
+  int per = g->per_ring > 0 ? g->per_ring : 1;
+  int on_axis = g->type == RC_PL_ISOTROPIC && per == 1;
+  double w = g->power / ((double)rings * (double)per);
+  for (int i = 0; i < rings; i++) {
+    double z = ((double)i + 0.5) * L / rings;
+    for (int j = 0; j < per; j++) {
+      double phi = 2.0 * RC_PI * ((double)j + 0.5) / per;
+      rc_vec3 radial = rc_v3(cos(phi), sin(phi), 0.0);
+      rc_vec3 local = on_axis ? rc_v3(0, 0, z) : rc_v3(radius * radial.x, radius * radial.y, z);
+      rc_pl_emitter e = emitter_init(
+          g->type == RC_PL_LAMBERTIAN ? RC_PL_EM_LAMBERTIAN : RC_PL_EM_ISOTROPIC, w, g->part);
+      e.pos = rc_xform_point(&p->xform, local);
+      e.normal = rc_v3_normalize(rc_xform_vector(&p->xform, radial));
+      RC_TRY(push(em, n, cap, e, err));
+    }
+  }
+cleanup:
+  return status;
+}
+
+rc_status rc_pointlike_expand(const rc_scene *s, const rc_mesh *m, rc_pl_emitter **em, size_t *nem,
+                              size_t *first, rc_error *err) {
+  rc_status status = RC_OK;
+  rc_pl_emitter *a = NULL;
+  size_t n = 0, cap = 0, nentry = s->npl_sources + s->npl_generators;
+  entry_ref *ord = entry_order(s);
+  RC_CHECK_ALLOC(ord, nentry * sizeof *ord);
+  *em = NULL;
+  *nem = 0;
+  for (size_t k = 0; k < nentry; k++) {
+    first[k] = n;
+    if (!ord[k].generated) {
+      const rc_pl_source *src = &s->pl_sources[ord[k].index];
+      rc_pl_kind kind = src->type == RC_PL_LAMBERTIAN
+                            ? RC_PL_EM_LAMBERTIAN
+                            : (src->type == RC_PL_CYLINDRICAL ? RC_PL_EM_LINE : RC_PL_EM_ISOTROPIC);
+      rc_pl_emitter e = emitter_init(kind, src->power, src->part);
+      if (kind == RC_PL_EM_LINE) {
+        rc_vec3 d = rc_v3_sub(src->to, src->from);
+        e.pos = src->from;
+        e.length = rc_v3_norm(d);
+        e.axis = rc_v3_scale(d, 1.0 / e.length);
+      } else {
+        e.pos = src->position;
+        e.normal = src->normal;
+      }
+      RC_TRY(push(&a, &n, &cap, e, err));
+    } else {
+      RC_TRY(expand_generator(s, m, &s->pl_generators[ord[k].index], &a, &n, &cap, err));
+    }
+  }
+  first[nentry] = n;
+  *em = a;
+  *nem = n;
+  a = NULL;
+cleanup:
+  free(a);
+  free(ord);
+  return status;
+}
+
+/* ------------------------------------------------------------- the method */
+
+void rc_pointlike_destroy(rc_pointlike_result **res) {
+  if (res == NULL || *res == NULL) {
+    return;
+  }
+  rc_pointlike_result *r = *res;
+  for (size_t k = 0; k < r->nentry; k++) {
+    free(r->entry[k].illuminated);
+    free(r->entry[k].coef_d);
+    free(r->entry[k].coef_s);
+    free(r->entry[k].coef_mat);
+  }
+  free(r->entry);
+  free(r->emitters);
+  free(r->part_force);
+  free(r->part_incident);
+  free(r->part_absorbed);
+  free(r->face_incident);
+  free(r->face_absorbed);
+  rc_mesh_destroy(&r->mesh);
+  free(r);
+  *res = NULL;
+}
+
+/* Work arrays of one computation. */
+typedef struct work {
+  double *E, *M;         /* current step, 2 nf and 6 nf */
+  double *En, *Mn;       /* next step */
+  double *tE, *tM;       /* one emitter */
+  double *absorbed_face; /* 2 nf, W, of the current entry */
+} work;
+
+static void add_vec(double *dst, const double *src, double s) {
+  dst[0] += s * src[0];
+  dst[1] += s * src[1];
+  dst[2] += s * src[2];
+}
+
+/* Integrate emitter e; returns in F (N) the force it causes at unit scale:
+ * its recoil plus the momentum of its absorbed radiation, and adds that
+ * radiation, scaled by `scale`, to the books: next-step arrays (En, Mn),
+ * part forces, part incident power.  *emitted_W: the power it sends out. */
+static rc_status run_emitter(rc_pl_context *ctx, const rc_pointlike_options *opt,
+                             rc_pointlike_result *r, work *w, const rc_pl_emitter *e,
+                             uint32_t emitter_part, double scale, double F[3], double *emitted_W,
+                             rc_error *err) {
+  rc_status status = RC_OK;
+  const rc_mesh *m = r->mesh;
+  size_t nf = m->nfacet;
+  RC_TRY(rc_pl_illuminate(ctx, e, w->tE, w->tM, &r->stats, err));
+  double pw;
+  rc_vec3 mom;
+  rc_pl_emitted(e, opt->lobe_tolerance, &pw, &mom);
+  *emitted_W = pw;
+  double c = RC_SPEED_OF_LIGHT;
+  F[0] = -mom.x / c;
+  F[1] = -mom.y / c;
+  F[2] = -mom.z / c;
+  if (scale != 0.0 && emitter_part != RC_PL_NONE) {
+    add_vec(r->part_force + 3 * (size_t)emitter_part, F, scale);
+  }
+  for (size_t i = 0; i < 2 * nf; i++) {
+    if (w->tE[i] == 0.0) {
+      continue;
+    }
+    const double *mi = w->tM + 3 * i;
+    double fi[3] = {mi[0] / c, mi[1] / c, mi[2] / c};
+    F[0] += fi[0];
+    F[1] += fi[1];
+    F[2] += fi[2];
+    if (scale != 0.0) {
+      size_t p = m->part[i / 2];
+      add_vec(r->part_force + 3 * p, fi, scale);
+      r->part_incident[p] += scale * w->tE[i];
+      r->face_incident[i] += scale * w->tE[i] / m->area[i / 2];
+      w->En[i] += scale * w->tE[i];
+      add_vec(w->Mn + 3 * i, mi, scale);
+    }
+  }
+cleanup:
+  return status;
+}
+
+/* Absorb what face i keeps of its incident power Ein after emitting `out` W. */
+static void absorb(rc_pointlike_result *r, work *w, size_t i, double kept) {
+  size_t f = i / 2;
+  r->part_absorbed[r->mesh->part[f]] += kept;
+  r->face_absorbed[i] += kept / r->mesh->area[f];
+  w->absorbed_face[i] += kept;
+}
+
+static rc_status run_entry(rc_pl_context *ctx, const rc_scene *s, const rc_pointlike_options *opt,
+                           rc_pointlike_result *r, work *w, rc_pointlike_entry *en, rc_error *err) {
+  rc_status status = RC_OK;
+  const rc_mesh *m = r->mesh;
+  size_t nf = m->nfacet, nface = 2 * nf;
+  double c = RC_SPEED_OF_LIGHT, W = en->power;
+  uint32_t epart = en->part == (size_t)-1 ? RC_PL_NONE : (uint32_t)en->part;
+  memset(w->En, 0, nface * sizeof(double));
+  memset(w->Mn, 0, 3 * nface * sizeof(double));
+  memset(w->absorbed_face, 0, nface * sizeof(double));
+  double emitted_total = 0.0, incident_total = 0.0;
+  /* step 0: the primary emitters */
+  for (size_t k = en->first; k < en->first + en->count; k++) {
+    double F[3], pw;
+    RC_TRY(run_emitter(ctx, opt, r, w, &r->emitters[k], epart, 1.0, F, &pw, err));
+    rc_vec3 mom;
+    rc_pl_emitted(&r->emitters[k], opt->lobe_tolerance, &pw, &mom);
+    en->recoil[0] -= mom.x / c;
+    en->recoil[1] -= mom.y / c;
+    en->recoil[2] -= mom.z / c;
+    add_vec(en->force_direct, F, 1.0);
+    emitted_total += pw;
+  }
+  for (size_t i = 0; i < nface; i++) {
+    en->illuminated[m->part[i / 2]] += w->En[i] / W;
+  }
+  memcpy(en->force, en->force_direct, sizeof en->force);
+  for (int d = 0; d < 3; d++) {
+    en->coef_a[d] = en->force_direct[d] * c / W;
+  }
+  int coef = opt->reflections == 1;
+  for (int step = 1; step <= opt->reflections + 1; step++) {
+    /* the current step's incident arrays */
+    double *t = w->E;
+    w->E = w->En;
+    w->En = t;
+    t = w->M;
+    w->M = w->Mn;
+    w->Mn = t;
+    memset(w->En, 0, nface * sizeof(double));
+    memset(w->Mn, 0, 3 * nface * sizeof(double));
+    for (size_t i = 0; i < nface; i++) {
+      incident_total += w->E[i];
+    }
+    if (step > opt->reflections) {
+      /* the last light is absorbed where it lands */
+      for (size_t i = 0; i < nface; i++) {
+        if (w->E[i] > 0.0) {
+          absorb(r, w, i, w->E[i]);
+        }
+      }
+      break;
+    }
+    for (size_t i = 0; i < nface; i++) {
+      double Ein = w->E[i];
+      if (!(Ein > opt->reflector_floor * W)) {
+        if (Ein > 0.0) {
+          absorb(r, w, i, Ein);
+        }
+        continue;
+      }
+      size_t f = i / 2, side = i % 2;
+      size_t mat = side ? m->mat_back[f] : m->mat_front[f];
+      int active = (m->sides[f] & (side ? RC_SIDE_BACK : RC_SIDE_FRONT)) != 0;
+      double kd = active ? s->materials[mat].diffuse : 0.0, ks = s->materials[mat].specular;
+      rc_vec3 n = rc_v3_load(m->normal + 3 * f);
+      if (side) {
+        n = rc_v3_scale(n, -1.0);
+      }
+      rc_vec3 ctr = rc_v3_load(m->centroid + 3 * f);
+      double out = 0.0; /* W the face's reflectors send out */
+      if (kd > 0.0 || (coef && active)) {
+        rc_pl_emitter e = emitter_init(RC_PL_EM_LAMBERTIAN, Ein, (size_t)-1);
+        e.pos = ctr;
+        e.normal = n;
+        e.skip_facet = (uint32_t)f;
+        double F[3], pw;
+        RC_TRY(run_emitter(ctx, opt, r, w, &e, m->part[f], kd, F, &pw, err));
+        r->reflectors++;
+        add_vec(en->force, F, kd);
+        out += kd * pw;
+        if (coef) {
+          add_vec(en->coef_d + 3 * mat, F, c / W);
+          en->coef_mat[mat] = 1;
+        }
+      }
+      rc_vec3 din = rc_v3_normalize(rc_v3_load(w->M + 3 * i));
+      double dn = rc_v3_dot(din, n);
+      if ((ks > 0.0 || coef) && dn < 0.0) {
+        rc_pl_emitter e = emitter_init(RC_PL_EM_PHONG, Ein, (size_t)-1);
+        e.pos = ctr;
+        e.normal = n;
+        e.axis = rc_v3_normalize(rc_v3_sub(din, rc_v3_scale(n, 2.0 * dn))); /* mirror */
+        e.alpha = s->materials[mat].phong;
+        e.norm = opt->phong_norm;
+        e.skip_facet = (uint32_t)f;
+        double F[3], pw;
+        RC_TRY(run_emitter(ctx, opt, r, w, &e, m->part[f], ks, F, &pw, err));
+        r->reflectors++;
+        add_vec(en->force, F, ks);
+        out += ks * pw;
+        if (coef) {
+          add_vec(en->coef_s + 3 * mat, F, c / W);
+          en->coef_mat[mat] = 1;
+        }
+      }
+      emitted_total += out;
+      absorb(r, w, i, Ein - out);
+    }
+  }
+  double ab = 0.0;
+  for (size_t i = 0; i < nface; i++) {
+    ab += w->absorbed_face[i];
+  }
+  en->absorbed = ab;
+  en->escaped = emitted_total - incident_total;
+cleanup:
+  return status;
+}
+
+rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *s,
+                               const rc_pointlike_options *opt, rc_error *err) {
+  rc_status status = RC_OK;
+  rc_pointlike_result *r = NULL;
+  rc_embree *bvh = NULL;
+  rc_pl_context *ctx = NULL;
+  size_t *first = NULL;
+  work w;
+  memset(&w, 0, sizeof w);
+  *out = NULL;
+  rc_pointlike_options o;
+  if (opt) {
+    o = *opt;
+  } else {
+    rc_pointlike_options_default(&o);
+  }
+  if (o.reflections < 0) {
+    RC_FAIL(RC_ERR_INPUT, NULL, 0, "reflections must be >= 0, got %d", o.reflections);
+  }
+  if (!(o.reflector_floor >= 0.0) || !(o.lobe_tolerance > 0.0)) {
+    RC_FAIL(RC_ERR_INPUT, NULL, 0, "bad options: reflector_floor %g, lobe_tolerance %g",
+            o.reflector_floor, o.lobe_tolerance);
+  }
+  size_t nentry = s->npl_sources + s->npl_generators;
+  if (nentry == 0) {
+    RC_FAIL(RC_ERR_INPUT, s->file, 1,
+            "the scene has no pointlike sources: add a <pointlike> section with <source> or "
+            "<sources> elements");
+  }
+  r = calloc(1, sizeof *r);
+  RC_CHECK_ALLOC(r, sizeof *r);
+  RC_TRY(rc_tess_scene(&r->mesh, s, &o.tess, err));
+  const rc_mesh *m = r->mesh;
+  size_t nf = m->nfacet, np = s->nparts, nmat = s->nmaterials;
+  r->npart = np;
+  r->nmat = nmat;
+  r->reflections = o.reflections;
+  r->has_coefficients = o.reflections == 1;
+  first = malloc((nentry + 1) * sizeof *first);
+  RC_CHECK_ALLOC(first, (nentry + 1) * sizeof *first);
+  RC_TRY(rc_pointlike_expand(s, m, &r->emitters, &r->nemitter, first, err));
+  r->entry = calloc(nentry, sizeof *r->entry);
+  RC_CHECK_ALLOC(r->entry, nentry * sizeof *r->entry);
+  r->nentry = nentry;
+  entry_ref *ord = entry_order(s);
+  RC_CHECK_ALLOC(ord, nentry * sizeof *ord);
+  for (size_t k = 0; k < nentry; k++) {
+    rc_pointlike_entry *en = &r->entry[k];
+    if (ord[k].generated) {
+      const rc_pl_generator *g = &s->pl_generators[ord[k].index];
+      en->name = g->name;
+      en->generated = 1;
+      en->type = g->type;
+      en->line = g->line;
+      en->part = g->part;
+      en->power = g->power;
+    } else {
+      const rc_pl_source *src = &s->pl_sources[ord[k].index];
+      en->name = src->name;
+      en->type = src->type;
+      en->line = src->line;
+      en->part = src->part;
+      en->power = src->power;
+    }
+    en->first = first[k];
+    en->count = first[k + 1] - first[k];
+    en->illuminated = calloc(np ? np : 1, sizeof(double));
+    en->coef_d = calloc(3 * (nmat ? nmat : 1), sizeof(double));
+    en->coef_s = calloc(3 * (nmat ? nmat : 1), sizeof(double));
+    en->coef_mat = calloc(nmat ? nmat : 1, 1);
+    if (!en->illuminated || !en->coef_d || !en->coef_s || !en->coef_mat) {
+      free(ord);
+      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for the results of %zu entries", nentry);
+    }
+  }
+  free(ord);
+  r->part_force = calloc(3 * (np ? np : 1), sizeof(double));
+  r->part_incident = calloc(np ? np : 1, sizeof(double));
+  r->part_absorbed = calloc(np ? np : 1, sizeof(double));
+  r->face_incident = calloc(2 * nf + 1, sizeof(double));
+  r->face_absorbed = calloc(2 * nf + 1, sizeof(double));
+  RC_CHECK_ALLOC(r->part_force && r->part_incident && r->part_absorbed && r->face_incident &&
+                         r->face_absorbed
+                     ? r
+                     : NULL,
+                 (3 * np + 2 * np + 4 * nf) * sizeof(double));
+  w.E = calloc(2 * nf + 1, sizeof(double));
+  w.En = calloc(2 * nf + 1, sizeof(double));
+  w.tE = calloc(2 * nf + 1, sizeof(double));
+  w.absorbed_face = calloc(2 * nf + 1, sizeof(double));
+  w.M = calloc(6 * nf + 1, sizeof(double));
+  w.Mn = calloc(6 * nf + 1, sizeof(double));
+  w.tM = calloc(6 * nf + 1, sizeof(double));
+  RC_CHECK_ALLOC(w.E && w.En && w.tE && w.absorbed_face && w.M && w.Mn && w.tM ? r : NULL,
+                 26 * nf * sizeof(double));
+  if (nf > 0) {
+    RC_TRY(rc_embree_create(&bvh, m, o.quad.threads, err));
+  }
+  RC_TRY(rc_pl_context_create(&ctx, m, bvh, &o.quad, err));
+  for (size_t k = 0; k < nentry; k++) {
+    rc_pointlike_entry *en = &r->entry[k];
+    RC_TRY(run_entry(ctx, s, &o, r, &w, en, err));
+    add_vec(r->force, en->force, 1.0);
+    r->emitted += en->power;
+    r->absorbed += en->absorbed;
+    r->escaped += en->escaped;
+  }
+  for (int d = 0; d < 3; d++) {
+    r->acceleration[d] = s->mass > 0 ? r->force[d] / s->mass : (double)NAN;
+  }
+  *out = r;
+  r = NULL;
+cleanup:
+  free(w.E);
+  free(w.En);
+  free(w.tE);
+  free(w.absorbed_face);
+  free(w.M);
+  free(w.Mn);
+  free(w.tM);
+  free(first);
+  rc_pl_context_destroy(&ctx);
+  rc_embree_destroy(&bvh);
+  rc_pointlike_destroy(&r);
+  return status;
+}

@@ -1,0 +1,146 @@
+/*
+ * rc_pointlike.h -- the pointlike source method on a scene: the sources of
+ * its <pointlike> section, their illumination of the tessellated parts (with
+ * shadows), the recoil force, Phong reflection steps through pointlike
+ * reflectors, and the force per watt written as the seed paper does, linear
+ * in the reflection coefficients of each material (paper, sections II-III).
+ *
+ * Entries.  Each <source> and each <sources> generator of the scene is one
+ * entry (in document order); an entry expands into one or more primary
+ * emitters (rc_plquad.h), all of which model the entry's part (if it names
+ * one): that part neither receives nor shadows their radiation.  Generators:
+ *   at="facet-centroids": one emitter per radiating face of the part's
+ *     facets, at the facet's centroid (Lambertian: normal = the face's
+ *     normal; isotropic: one per facet), the power shared in proportion to
+ *     the facets' areas (uniform emission over the part's surface);
+ *   rings x per-ring (part's first primitive a cylinder or prism, axis +z of
+ *     its transform from z = 0 to its length L, radius r: the cylinder's
+ *     radius or the prism's apothem): Lambertian: rings of per-ring sources
+ *     at z_i = (i + 1/2) L / rings, angles phi_j = 2 pi (j + 1/2) / per-ring
+ *     on the circle of radius r, outward radial normals; isotropic: with
+ *     per-ring = 1 `rings` sources on the centre line at the z_i (the paper's
+ *     "four isotropic sources"), with per-ring > 1 on the circle as above;
+ *     cylindrical: one line source along the whole axis (rings ignored).
+ *   The power is shared equally except at facet centroids.
+ *
+ * Steps.  Step 0: the primary emitters illuminate the scene; the incident
+ * power E_i and momentum flux M_i of every face i are integrated
+ * (rc_pl_illuminate).  Step s = 1 .. reflections: every face with E_i >
+ * reflector_floor * W (W the entry's power) becomes two pointlike reflectors
+ * at its facet's centroid: a diffuse one, a Lambertian emitter of power
+ * k_d E_i with the face's normal (paper, Eq. S_rd), and a specular one, a
+ * Phong emitter of power k_s E_i about the mirror direction of the face's
+ * mean incident direction M_i / |M_i| with exponent alpha = the material's
+ * `phong` (paper, Eq. S_rs; normalisation `phong_norm`).  k_d and k_s are the
+ * material's diffuse and specular reflectance; as in the finite-element
+ * solver (docs/theory.md, section 6), a face that does not radiate (sides)
+ * reflects nothing diffusely.  The reflectors illuminate the scene (their
+ * own facet excluded) to give the incident powers of step s.  The light of
+ * the last step is absorbed where it lands.
+ *
+ * Books, per entry (c = speed of light):
+ *   recoil   = -(1/c) sum over its emitters of their momentum flux (0 for
+ *              isotropic and line sources, -(2/3) W n / c for Lambertian);
+ *   force    = recoil + (1/c) sum_steps sum_i M_i (absorbed radiation,
+ *              paper Eq. force_integration) - (1/c) sum over reflectors of
+ *              their momentum flux (their recoil);
+ *   illuminated[p] = sum over the faces of part p of E_i (step 0) / W;
+ *   absorbed = sum over steps and faces of E_i minus what the face's
+ *              reflectors emit (the part of a Phong lobe pointing into the
+ *              surface is absorbed by the face); escaped = W - absorbed.
+ *   Coefficients (reflections = 1): the force is exactly linear in the
+ *   (k_d, k_s) of every material m,
+ *     force = (W/c) [a + sum_m (k_d,m b_m + k_s,m c_m)],
+ *   a = the force without reflections, b_m (c_m) = the force of unit-k
+ *   diffuse (specular) reflectors on the illuminated faces of material m,
+ *   computed from those reflectors (so also for materials whose k is 0).
+ */
+#ifndef RC_POINTLIKE_H
+#define RC_POINTLIKE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../mesh/rc_mesh.h"
+#include "../mesh/rc_tess.h"
+#include "../scene/rc_scene.h"
+#include "rc_plquad.h"
+
+typedef struct rc_pointlike_options {
+  int reflections;         /* --reflections: reflection steps, default 1, >= 0 */
+  rc_pl_norm phong_norm;   /* --phong-normalisation: default RC_PL_NORM_PAPER */
+  double reflector_floor;  /* faces receiving <= this times the entry's power get no
+                            * reflectors; default 1e-9 */
+  double lobe_tolerance;   /* absolute tolerance of rc_pl_lobe_moments; default 1e-10 */
+  rc_pl_quad_options quad; /* --tolerance sets quad.tolerance, --threads quad.threads */
+  rc_tess_options tess;    /* --max-facets */
+} rc_pointlike_options;
+
+void rc_pointlike_options_default(rc_pointlike_options *opt);
+
+typedef struct rc_pointlike_entry {
+  const char *name; /* the source's name or the generator's prefix (borrowed from the scene) */
+  int generated;    /* 1 for a <sources> generator */
+  rc_pl_type type;
+  long line;                /* its line in the scene file */
+  size_t part;              /* the part it models, (size_t)-1 if none */
+  double power;             /* W */
+  size_t first, count;      /* its emitters: rc_pointlike_result.emitters[first .. first+count) */
+  double *illuminated;      /* npart fractions of its power first arriving at each part */
+  double recoil[3];         /* N, its emitters' own recoil */
+  double force_direct[3];   /* N, recoil + absorbed radiation of step 0 */
+  double force[3];          /* N, all steps */
+  double absorbed, escaped; /* W */
+  double coef_a[3];         /* force / (W/c) without reflections */
+  double *coef_d, *coef_s;  /* 3 nmat: b_m, c_m (only with reflections = 1) */
+  uint8_t *coef_mat;        /* nmat: 1 if faces of material m reflect this entry's light */
+} rc_pointlike_entry;
+
+typedef struct rc_pointlike_result {
+  rc_mesh *mesh; /* the tessellated scene (owned) */
+  size_t npart, nmat;
+  size_t nentry;
+  rc_pointlike_entry *entry;
+  size_t nemitter;
+  rc_pl_emitter *emitters; /* primary emitters of all entries */
+  int reflections;
+  int has_coefficients;   /* reflections == 1 */
+  double *part_force;     /* 3 npart: force on each part (absorbed radiation and the recoil
+                           * of the emitters and reflectors on it), N */
+  double *part_incident;  /* npart: power arriving at each part, all steps, W */
+  double *part_absorbed;  /* npart, W */
+  double *face_incident;  /* 2 nfacet: W/m^2 arriving at each face, all steps */
+  double *face_absorbed;  /* 2 nfacet: W/m^2 */
+  double force[3];        /* N, sum over entries */
+  double acceleration[3]; /* m/s^2, force / mass; NAN without a mass */
+  double emitted, absorbed, escaped; /* W */
+  size_t reflectors;                 /* reflectors integrated */
+  rc_pl_stats stats;
+} rc_pointlike_result;
+
+/*
+ * Expand the scene's <pointlike> entries into primary emitters on mesh m
+ * (the scene's tessellation, rc_tess_scene).  *em (owned by the caller,
+ * free()) receives *nem emitters; first (nentry + 1 offsets, caller-provided
+ * array of scene->npl_sources + scene->npl_generators + 1) the emitters of
+ * each entry in document order (entries ordered by line).  Failure:
+ * RC_ERR_INPUT at the generator's line for rings on a part whose first
+ * primitive is not a cylinder or prism, facet-centroid sources of a
+ * cylindrical type or on a part without radiating faces; RC_ERR_NOMEM.
+ */
+rc_status rc_pointlike_expand(const rc_scene *scene, const rc_mesh *m, rc_pl_emitter **em,
+                              size_t *nem, size_t *first, rc_error *err);
+
+/*
+ * Run the method on a scene (see the top of this file).
+ * Failure: RC_ERR_INPUT at FILE:1 when the scene has no pointlike sources,
+ * a bad option (message names it), the failures of rc_pointlike_expand,
+ * rc_tess_scene and rc_embree_create; RC_ERR_NOMEM.  *out owned by the
+ * caller (rc_pointlike_destroy); NULL on failure.
+ */
+rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *scene,
+                               const rc_pointlike_options *opt, rc_error *err);
+
+void rc_pointlike_destroy(rc_pointlike_result **r);
+
+#endif /* RC_POINTLIKE_H */

@@ -1,0 +1,14 @@
+# tests/pointlike: the pointlike source method (src/pointlike). Each program
+# checks against closed forms or quadratures computed in the test itself.
+pointlike_tests = {
+  'pointlike_quadrature' : files('test_pl_quadrature.c'),
+  'pointlike_sources' : files('test_pl_sources.c'),
+}
+foreach name, src : pointlike_tests
+  exe = executable('test_' + name, src, dependencies : recoil_dep,
+    include_directories : [recoil_inc, include_directories('..')])
+  test(name, exe, args : [meson.project_source_root()], suite : ['unit', 'sanitize'],
+    timeout : 300)
+endforeach
+test('pointlike-usage', python, args : [files('usage.py'), recoil_exe],
+  suite : ['cli', 'sanitize'], timeout : 120)
