@@ -7,6 +7,7 @@ subdir('radiosity')
 subdir('thermal')
 subdir('force')
 subdir('solve')
+subdir('pointlike')
 
 recoil_lib = static_library('recoil', recoil_sources,
   include_directories : recoil_inc,

@@ -26,6 +26,7 @@ test('vtu', vtk_python, args : [files('vtu_check.py'), test_vtu_exe], suite : ['
 subdir('cli')
 subdir('trace')
 subdir('thermal')
+subdir('pointlike')
 
 test('format', files('../scripts/check-format'), args : [meson.project_build_root()],
   suite : ['lint'], timeout : 600)

@@ -97,7 +97,8 @@ int rc_cmd_solve_emission(int argc, char **argv) {
   rc_model_options_default(&mo);
   const rc_cli_option opts[] = {
       {"mode", RC_CLI_STRING, &mode, "MODE",
-       "emission: the parts' powers are emitted as given (default: emission)"},
+       "thermal (default; see --mode thermal --help) or emission: the parts' powers are "
+       "emitted as given"},
       {"json", RC_CLI_FLAG, &json, NULL, "print the result as JSON"},
       {"vtu", RC_CLI_STRING, &vtu, "FILE",
        "write the mesh with per-face radiosity, irradiation and absorbed flux"},

@@ -1,14 +1,934 @@
 /*
- * cmd_thermal.c -- `recoil solve --mode thermal` and `recoil transient`
- * (being written).
+ * cmd_thermal.c -- `recoil solve --mode thermal` (steady state) and
+ * `recoil transient` (time series): the thin-shell heat balance of
+ * src/solve/rc_thermal.h with the thermal recoil force, the solar pressure,
+ * part temperatures and the heat books.
+ *
+ * Both commands read the scene, check what can be checked before tracing
+ * (mass, heat capacities), build the model (rays) and the thermal model,
+ * solve, and only then write anything: stdout, --vtu, --save-state, the CSV
+ * (--output) and the VTU series (--vtu-prefix).  The VTU files of a series
+ * are written as the run goes (each atomically) and removed again if the
+ * run fails, so that a failure leaves no partial output.
  */
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 
+#include "../core/rc_io.h"
+#include "../mesh/rc_vtu.h"
+#include "../solve/rc_thermal.h"
 #include "rc_cli.h"
+#include "rc_json.h"
+
+/* Most output times of one transient (bad input beyond). */
+#define RC_TRANSIENT_MAX_OUTPUTS ((size_t)10000000)
+
+static void print_vec(const char *label, const double *v, const char *unit) {
+  printf("%-30s [% .6e % .6e % .6e] %s\n", label, v[0], v[1], v[2], unit);
+}
+
+/* Options shared by both commands. */
+typedef struct thermal_cli {
+  rc_model_options mo;
+  rc_thermal_options to;
+  int json, force_only, no_sun_specular;
+  size_t max_newton;
+  double heat_tol, guess;
+  int sun_points;
+  const char *save_state;
+} thermal_cli;
+
+static void thermal_cli_default(thermal_cli *c) {
+  memset(c, 0, sizeof *c);
+  rc_model_options_default(&c->mo);
+  rc_thermal_options_default(&c->to);
+  c->max_newton = c->to.steady.max_iterations;
+  c->heat_tol = c->to.steady.ftol;
+  c->sun_points = c->to.solar_subdivision;
+}
+
+#define THERMAL_CLI_OPTIONS(c)                                                                     \
+  {"json", RC_CLI_FLAG, &(c).json, NULL, "print the result as JSON"},                              \
+      {"force-only", RC_CLI_FLAG, &(c).force_only, NULL,                                           \
+       "do not compute accelerations (the scene then needs no mass)"},                             \
+      {"save-state", RC_CLI_STRING, &(c).save_state, "FILE",                                       \
+       "write the facet temperatures (CSV facet,part,temperature_K) for --initial FILE"},          \
+      {"max-newton", RC_CLI_SIZE, &(c).max_newton, "N",                                            \
+       "most Newton iterations of a steady solve (default 50)"},                                   \
+      {"heat-tolerance", RC_CLI_DOUBLE, &(c).heat_tol, "R",                                        \
+       "steady state: largest facet heat residual, and their sum, relative to the total power "    \
+       "(default 1e-9)"},                                                                          \
+      {"guess", RC_CLI_DOUBLE, &(c).guess, "K",                                                    \
+       "initial Newton temperature of every free facet (default 0: automatic)"},                   \
+      {"sun-points", RC_CLI_INT, &(c).sun_points, "M",                                             \
+       "M x M shadow rays per facet for the sunlight (default 4)"},                                \
+      {"no-sun-specular", RC_CLI_FLAG, &(c).no_sun_specular, NULL,                                 \
+       "fold the specularly reflected sunlight into the diffuse part (default: trace its first "   \
+       "bounce)"},                                                                                 \
+      RC_CLI_MODEL_OPTIONS((c).mo)
+
+/* Validate the shared options and copy them into the thermal options. */
+static rc_status thermal_cli_apply(thermal_cli *c, const char *cmd, rc_error *err) {
+  rc_status status = RC_OK;
+  if (c->mo.trace.rays == 0) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "%s: --rays must be at least 1", cmd);
+  }
+  if (c->max_newton < 1) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "%s: --max-newton must be at least 1", cmd);
+  }
+  if (!(c->heat_tol > 0.0 && c->heat_tol < 1.0)) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "%s: --heat-tolerance must be in (0, 1), got %g", cmd,
+            c->heat_tol);
+  }
+  if (!(c->guess >= 0.0)) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "%s: --guess must be >= 0 K (0: automatic), got %g", cmd,
+            c->guess);
+  }
+  if (c->sun_points < 1 || c->sun_points > 64) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "%s: --sun-points must be in [1, 64], got %d", cmd,
+            c->sun_points);
+  }
+  c->to.steady.max_iterations = c->max_newton;
+  c->to.steady.ftol = c->heat_tol;
+  c->to.guess = c->guess;
+  c->to.solar_subdivision = c->sun_points;
+  c->to.specular_sun = !c->no_sun_specular;
+cleanup:
+  return status;
+}
+
+/* Checks before tracing: the mass. */
+static rc_status check_mass(const rc_scene *scene, int force_only, rc_error *err) {
+  if (!force_only && !(scene->mass > 0)) {
+    return rc_error_set(err, RC_ERR_INPUT, scene->file, 1,
+                        "the acceleration needs the spacecraft's mass: add <spacecraft "
+                        "mass=\"...\"/> (or use --force-only)");
+  }
+  return RC_OK;
+}
+
+/* Remove a file we wrote (best effort). */
+static void remove_file(const char *path) {
+  if (path != NULL) {
+    unlink(path);
+  }
+}
+
+/* ------------------------------------------------------------ steady */
+
+static void json_part(rc_json *j, const rc_scene *scene, const rc_thermal *th,
+                      const rc_thermal_books *b, size_t p) {
+  const rc_thermal_part *tp = &b->parts[p];
+  rc_json_object_begin(j);
+  rc_json_key(j, "name");
+  rc_json_string(j, scene->parts[p].name);
+  rc_json_key(j, "fixed");
+  rc_json_bool(j, tp->fixed);
+  rc_json_key(j, "area_m2");
+  rc_json_number(j, b->ir.parts[p].area);
+  rc_json_key(j, "power_W");
+  rc_json_number(j, tp->internal);
+  rc_json_key(j, "emitted_W");
+  rc_json_number(j, b->ir.parts[p].emitted);
+  rc_json_key(j, "absorbed_W");
+  rc_json_number(j, b->ir.parts[p].absorbed);
+  rc_json_key(j, "solar_absorbed_W");
+  rc_json_number(j, tp->solar_absorbed);
+  rc_json_key(j, "sink_absorbed_W");
+  rc_json_number(j, tp->sink_absorbed);
+  rc_json_key(j, "conducted_in_W");
+  rc_json_number(j, tp->conducted_in);
+  rc_json_key(j, "supply_W");
+  rc_json_number(j, tp->supply);
+  rc_json_key(j, "temperature_K");
+  rc_json_number(j, tp->T_mean);
+  rc_json_key(j, "temperature_min_K");
+  rc_json_number(j, tp->T_min);
+  rc_json_key(j, "temperature_max_K");
+  rc_json_number(j, tp->T_max);
+  rc_json_key(j, "force_N");
+  rc_json_vec3(j, b->ir.parts[p].force);
+  rc_json_key(j, "torque_Nm");
+  rc_json_vec3(j, b->ir.parts[p].torque);
+  rc_json_key(j, "force_per_W");
+  rc_json_vec3(j, tp->force_per_W);
+  rc_json_key(j, "torque_per_W");
+  rc_json_vec3(j, tp->torque_per_W);
+  rc_json_key(j, "solar_pressure_N");
+  rc_json_vec3(j, th->solar.part_force + 3 * p);
+  rc_json_key(j, "solar_torque_Nm");
+  rc_json_vec3(j, th->solar.part_torque + 3 * p);
+  rc_json_key(j, "solar_incident_W");
+  rc_json_number(j, th->solar.part_incident[p]);
+  rc_json_object_end(j);
+}
+
+static void print_steady_json(const rc_scene *scene, const rc_thermal *th,
+                              const rc_thermal_books *b, const rc_thermal_steady_report *rep,
+                              const double *acc, const double *sacc) {
+  const rc_force_result *r = &b->ir;
+  const rc_thermal_solar *so = &th->solar;
+  rc_json j;
+  rc_json_init(&j, stdout);
+  rc_json_object_begin(&j);
+  rc_json_key(&j, "mode");
+  rc_json_string(&j, "thermal");
+  rc_json_key(&j, "force_N");
+  rc_json_vec3(&j, r->force);
+  rc_json_key(&j, "force_err_N");
+  rc_json_vec3(&j, r->force_err);
+  rc_json_key(&j, "torque_Nm");
+  rc_json_vec3(&j, r->torque);
+  rc_json_key(&j, "acceleration_m_s2");
+  rc_json_vec3(&j, acc);
+  rc_json_key(&j, "solar_pressure_N");
+  rc_json_vec3(&j, so->force);
+  rc_json_key(&j, "solar_torque_Nm");
+  rc_json_vec3(&j, so->torque);
+  rc_json_key(&j, "solar_acceleration_m_s2");
+  rc_json_vec3(&j, sacc);
+  rc_json_key(&j, "energy");
+  rc_json_object_begin(&j);
+  rc_json_key(&j, "emitted_W");
+  rc_json_number(&j, r->emitted);
+  rc_json_key(&j, "absorbed_W");
+  rc_json_number(&j, r->absorbed);
+  rc_json_key(&j, "escaped_W");
+  rc_json_number(&j, r->escaped);
+  rc_json_object_end(&j);
+  rc_json_key(&j, "heat");
+  rc_json_object_begin(&j);
+  rc_json_key(&j, "internal_W");
+  rc_json_number(&j, b->internal);
+  rc_json_key(&j, "solar_absorbed_W");
+  rc_json_number(&j, b->solar_absorbed);
+  rc_json_key(&j, "ir_absorbed_W");
+  rc_json_number(&j, b->ir_absorbed);
+  rc_json_key(&j, "sink_absorbed_W");
+  rc_json_number(&j, b->sink_absorbed);
+  rc_json_key(&j, "conducted_from_fixed_W");
+  rc_json_number(&j, b->conducted_from_fixed);
+  rc_json_key(&j, "emitted_W");
+  rc_json_number(&j, b->emitted);
+  rc_json_key(&j, "total_power_W");
+  rc_json_number(&j, b->total_power);
+  rc_json_key(&j, "max_residual_W");
+  rc_json_number(&j, b->max_residual);
+  rc_json_object_end(&j);
+  rc_json_key(&j, "solar");
+  rc_json_object_begin(&j);
+  rc_json_key(&j, "incident_W");
+  rc_json_number(&j, so->incident);
+  rc_json_key(&j, "absorbed_W");
+  rc_json_number(&j, so->absorbed);
+  rc_json_key(&j, "escaped_W");
+  rc_json_number(&j, so->escaped);
+  rc_json_key(&j, "shadow_rays");
+  rc_json_integer(&j, (long long)th->shadow_rays);
+  rc_json_object_end(&j);
+  rc_json_key(&j, "closure");
+  rc_json_object_begin(&j);
+  rc_json_key(&j, "energy");
+  rc_json_number(&j, r->closure_energy);
+  rc_json_key(&j, "momentum");
+  rc_json_number(&j, r->closure_momentum);
+  rc_json_key(&j, "torque");
+  rc_json_number(&j, r->closure_torque);
+  rc_json_key(&j, "heat");
+  rc_json_number(&j, b->closure_heat);
+  rc_json_key(&j, "solar_energy");
+  rc_json_number(&j, so->closure_energy);
+  rc_json_key(&j, "solar_momentum");
+  rc_json_number(&j, so->closure_momentum);
+  rc_json_object_end(&j);
+  rc_json_key(&j, "newton");
+  rc_json_object_begin(&j);
+  rc_json_key(&j, "iterations");
+  rc_json_integer(&j, (long long)rep->newton.iterations);
+  rc_json_key(&j, "linear_iterations");
+  rc_json_integer(&j, (long long)rep->newton.linear_iterations);
+  rc_json_key(&j, "residual_evaluations");
+  rc_json_integer(&j, (long long)rep->newton.residual_evaluations);
+  rc_json_key(&j, "jvp_evaluations");
+  rc_json_integer(&j, (long long)rep->newton.jvp_evaluations);
+  rc_json_key(&j, "solves");
+  rc_json_integer(&j, (long long)rep->solves);
+  rc_json_key(&j, "max_residual_W");
+  rc_json_number(&j, b->max_residual);
+  rc_json_key(&j, "tolerance_W");
+  rc_json_number(&j, th->opt.steady.ftol * b->total_power);
+  rc_json_object_end(&j);
+  rc_json_key(&j, "force_parts_N");
+  rc_json_vec3(&j, r->force_parts);
+  rc_json_key(&j, "parts");
+  rc_json_array_begin(&j);
+  for (size_t p = 0; p < scene->nparts; p++) {
+    json_part(&j, scene, th, b, p);
+  }
+  rc_json_array_end(&j);
+  rc_json_key(&j, "rays_per_face");
+  rc_json_integer(&j, (long long)th->model->trace->rays);
+  rc_json_key(&j, "facets");
+  rc_json_integer(&j, (long long)th->nfacet);
+  rc_json_key(&j, "unknowns");
+  rc_json_integer(&j, (long long)th->nu);
+  rc_json_object_end(&j);
+  rc_json_end(&j);
+}
+
+static void print_steady_table(const rc_scene *scene, const rc_thermal *th,
+                               const rc_thermal_books *b, const rc_thermal_steady_report *rep,
+                               const double *acc, const double *sacc, int force_only) {
+  const rc_force_result *r = &b->ir;
+  const rc_thermal_solar *so = &th->solar;
+  rc_spd_info info;
+  rc_radiosity_get_info(th->rad, &info);
+  printf("scene %s: thermal mode, %zu facets (%zu free nodes), %zu radiosity unknowns (%s), %zu "
+         "rays/face\n",
+         scene->file, th->nfacet, th->nu, rc_radiosity_unknowns(th->rad), info.method,
+         th->model->trace->rays);
+  printf("steady state: %zu Newton iterations (%zu linear), max heat residual %.3e W "
+         "(tolerance %.3e W)\n\n",
+         rep->newton.iterations, rep->newton.linear_iterations, b->max_residual,
+         th->opt.steady.ftol * b->total_power);
+  printf("%-16s %10s %10s %10s %10s %10s %10s %10s %10s  %s\n", "part", "T_K", "T_min_K", "T_max_K",
+         "power_W", "solar_W", "emitted_W", "absorbed_W", "supply_W", "force_N");
+  for (size_t p = 0; p < scene->nparts; p++) {
+    const rc_thermal_part *tp = &b->parts[p];
+    printf("%-16.16s %10.4f %10.4f %10.4f %10.4g %10.4g %10.4g %10.4g %10.4g  [% .3e % .3e "
+           "% .3e]%s\n",
+           scene->parts[p].name, tp->T_mean, tp->T_min, tp->T_max, tp->internal, tp->solar_absorbed,
+           r->parts[p].emitted, r->parts[p].absorbed, tp->supply, r->parts[p].force[0],
+           r->parts[p].force[1], r->parts[p].force[2], tp->fixed ? " (fixed)" : "");
+  }
+  printf("\n");
+  print_vec("thermal recoil force", r->force, "N");
+  print_vec("  standard error", r->force_err, "N");
+  print_vec("sum of part forces", r->force_parts, "N");
+  print_vec("torque about the CoM", r->torque, "N m");
+  if (!force_only) {
+    print_vec("acceleration", acc, "m/s^2");
+  }
+  print_vec("solar pressure", so->force, "N");
+  print_vec("solar torque", so->torque, "N m");
+  if (!force_only) {
+    print_vec("solar acceleration", sacc, "m/s^2");
+  }
+  printf("infrared: emitted %.9g W = absorbed %.9g W + escaped %.9g W\n", r->emitted, r->absorbed,
+         r->escaped);
+  printf("sunlight: incident %.9g W = absorbed %.9g W + escaped %.9g W\n", so->incident,
+         so->absorbed, so->escaped);
+  printf("heat (free nodes): internal %.9g + solar %.9g + infrared %.9g + sink %.3g + from fixed "
+         "%.9g = emitted %.9g W\n",
+         b->internal, b->solar_absorbed, b->ir_absorbed, b->sink_absorbed, b->conducted_from_fixed,
+         b->emitted);
+  printf("closure: energy %.2e, momentum %.2e, torque %.2e, heat %.2e, solar energy %.2e, solar "
+         "momentum %.2e\n",
+         r->closure_energy, r->closure_momentum, r->closure_torque, b->closure_heat,
+         so->closure_energy, so->closure_momentum);
+}
+
+/* Write the steady VTU: temperatures and the per-face fluxes. */
+static rc_status write_steady_vtu(const rc_thermal *th, const rc_thermal_books *b, const char *path,
+                                  rc_error *err) {
+  rc_status status = RC_OK;
+  size_t nf = th->nfacet;
+  double *d = calloc(9 * (nf ? nf : 1), sizeof *d);
+  RC_CHECK_ALLOC(d, 72 * nf);
+  for (size_t f = 0; f < nf; f++) {
+    d[f] = b->temperature[f];
+    for (int s = 0; s < 2; s++) {
+      size_t k = 2 * f + (size_t)s;
+      double A = th->mesh->area[f];
+      d[(1 + (size_t)s) * nf + f] = th->J[k];
+      d[(3 + (size_t)s) * nf + f] = b->ir.irradiation[k];
+      d[(5 + (size_t)s) * nf + f] = b->ir.absorbed_flux[k];
+      d[(7 + (size_t)s) * nf + f] = A > 0.0 ? th->sol_abs[k] / A : 0.0;
+    }
+  }
+  rc_vtu_field fields[9] = {
+      {"temperature_K", 1, d},
+      {"radiosity_front_W_m2", 1, d + nf},
+      {"radiosity_back_W_m2", 1, d + 2 * nf},
+      {"irradiation_front_W_m2", 1, d + 3 * nf},
+      {"irradiation_back_W_m2", 1, d + 4 * nf},
+      {"absorbed_front_W_m2", 1, d + 5 * nf},
+      {"absorbed_back_W_m2", 1, d + 6 * nf},
+      {"solar_absorbed_front_W_m2", 1, d + 7 * nf},
+      {"solar_absorbed_back_W_m2", 1, d + 8 * nf},
+  };
+  RC_TRY(rc_vtu_write(th->mesh, path, fields, 9, err));
+cleanup:
+  free(d);
+  return status;
+}
 
 int rc_cmd_solve_thermal(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  fprintf(stderr, "recoil: solve: --mode thermal is not available yet\n");
-  return 2;
+  rc_status status = RC_OK;
+  rc_error e, *err = &e;
+  rc_error_clear(err);
+  rc_scene *scene = NULL;
+  rc_model *model = NULL;
+  rc_thermal *th = NULL;
+  double *T = NULL;
+  rc_thermal_books books;
+  memset(&books, 0, sizeof books);
+  int help = 0, vtu_written = 0;
+  const char *mode = "thermal", *vtu = NULL;
+  thermal_cli c;
+  thermal_cli_default(&c);
+  const rc_cli_option opts[] = {
+      {"mode", RC_CLI_STRING, &mode, "MODE",
+       "thermal: the heat balance sets the temperatures (default " RC_SOLVE_DEFAULT_MODE
+       "); emission: the parts' powers are emitted as given"},
+      {"vtu", RC_CLI_STRING, &vtu, "FILE",
+       "write the mesh with temperatures and per-face radiosity, irradiation and absorbed "
+       "infrared and solar flux"},
+      THERMAL_CLI_OPTIONS(c),
+  };
+  const size_t nopts = sizeof opts / sizeof opts[0];
+  char *pos[1];
+  size_t npos = 0;
+  RC_TRY(rc_cli_parse(argc, argv, opts, nopts, pos, 1, &npos, &help, err));
+  if (help) {
+    rc_cli_print_help(rc_cli_find("solve"), opts, nopts);
+    return 0;
+  }
+  if (npos != 1) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "solve: expected one SCENE file (see --help)");
+  }
+  if (strcmp(mode, "thermal") != 0) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "solve: unknown --mode '%s' (available: thermal, emission)",
+            mode);
+  }
+  RC_TRY(thermal_cli_apply(&c, "solve", err));
+  RC_TRY(rc_scene_read(&scene, pos[0], err));
+  RC_TRY(check_mass(scene, c.force_only, err));
+  RC_TRY(rc_model_create(&model, scene, &c.mo, err));
+  RC_TRY(rc_thermal_create(&th, model, &c.to, err));
+  T = calloc(th->nfacet ? th->nfacet : 1, sizeof *T);
+  RC_CHECK_ALLOC(T, th->nfacet * sizeof *T);
+  rc_thermal_steady_report rep;
+  RC_TRY(rc_thermal_steady(th, T, 0, &rep, err));
+  RC_TRY(rc_thermal_books_compute(&books, th, T, vtu != NULL, 1, err));
+  if (vtu) {
+    RC_TRY(write_steady_vtu(th, &books, vtu, err));
+    vtu_written = 1;
+  }
+  if (c.save_state) {
+    RC_TRY(rc_thermal_save_state(th, T, c.save_state, err));
+  }
+  double acc[3], sacc[3];
+  for (int d = 0; d < 3; d++) {
+    acc[d] = c.force_only ? (double)NAN : books.ir.force[d] / scene->mass;
+    sacc[d] = c.force_only ? (double)NAN : th->solar.force[d] / scene->mass;
+  }
+  if (c.json) {
+    print_steady_json(scene, th, &books, &rep, acc, sacc);
+  } else {
+    print_steady_table(scene, th, &books, &rep, acc, sacc, c.force_only);
+  }
+cleanup:
+  if (status != RC_OK && vtu_written) {
+    remove_file(vtu);
+  }
+  rc_thermal_books_free(&books);
+  free(T);
+  rc_thermal_destroy(&th);
+  rc_model_destroy(&model);
+  rc_scene_destroy(&scene);
+  return status == RC_OK ? 0 : rc_cli_report(err);
+}
+
+/* ---------------------------------------------------------- transient */
+
+/* "2700 kg/m^3", or "not given" for NAN. */
+static void fmt_given(char *buf, size_t n, double v, const char *unit) {
+  if (isnan(v)) {
+    snprintf(buf, n, "not given");
+  } else {
+    snprintf(buf, n, "%g %s", v, unit);
+  }
+}
+
+/* Heat capacity of every free part, from the scene (before tracing). */
+static rc_status check_capacity(const rc_scene *scene, rc_error *err) {
+  for (size_t p = 0; p < scene->nparts; p++) {
+    const rc_part *pt = &scene->parts[p];
+    if (!isnan(pt->temperature)) {
+      continue;
+    }
+    const rc_material *mt = &scene->materials[pt->material];
+    double t = !isnan(pt->thickness) ? pt->thickness : mt->thickness;
+    if (!(t > 0.0) || !(mt->density > 0.0) || !(mt->specific_heat > 0.0)) {
+      char vt[32], vd[32], vc[32];
+      fmt_given(vt, sizeof vt, t, "m");
+      fmt_given(vd, sizeof vd, mt->density, "kg/m^3");
+      fmt_given(vc, sizeof vc, mt->specific_heat, "J/(kg K)");
+      return rc_error_set(err, RC_ERR_INPUT, scene->file, pt->line,
+                          "part '%s' has zero heat capacity (thickness %s; material '%s': "
+                          "density %s, specific-heat %s): a transient needs rho c t > 0 on "
+                          "every part without a fixed temperature",
+                          pt->name, vt, mt->name, vd, vc);
+    }
+  }
+  return RC_OK;
+}
+
+typedef struct series {
+  rc_thermal *th;
+  const rc_scene *scene;
+  int force_only;
+  size_t ncol, nrow, cap;
+  double *rows; /* nrow x ncol */
+  const char *vtu_prefix;
+  size_t nvtu; /* VTU files written */
+  double *vtu_times;
+  double *vtu_buf; /* nfacet */
+  rc_thermal_books last;
+} series;
+
+static void vtu_name(char *buf, size_t n, const char *prefix, size_t i) {
+  snprintf(buf, n, "%s_%06zu.vtu", prefix, i);
+}
+
+static rc_status series_output(void *ctx, double t, const double *T, rc_error *err) {
+  rc_status status = RC_OK;
+  series *s = ctx;
+  rc_thermal_books_free(&s->last);
+  RC_TRY(rc_thermal_books_compute(&s->last, s->th, T, 0, 0, err));
+  if (s->nrow == s->cap) {
+    RC_FAIL(RC_ERR_INTERNAL, NULL, 0, "transient: more outputs (%zu) than output times",
+            s->nrow + 1);
+  }
+  double *r = s->rows + s->nrow * s->ncol;
+  size_t c = 0;
+  r[c++] = t;
+  for (int d = 0; d < 3; d++) {
+    r[c++] = s->last.ir.force[d];
+  }
+  for (int d = 0; d < 3; d++) {
+    r[c++] = s->last.ir.torque[d];
+  }
+  if (!s->force_only) {
+    for (int d = 0; d < 3; d++) {
+      r[c++] = s->last.ir.force[d] / s->scene->mass;
+    }
+  }
+  r[c++] = s->last.internal;
+  r[c++] = s->last.ir.emitted;
+  for (size_t p = 0; p < s->scene->nparts; p++) {
+    r[c++] = s->last.parts[p].T_mean;
+  }
+  s->nrow++;
+  if (s->vtu_prefix) {
+    char name[4096];
+    vtu_name(name, sizeof name, s->vtu_prefix, s->nvtu);
+    memcpy(s->vtu_buf, T, s->th->nfacet * sizeof *T);
+    rc_vtu_field f = {"temperature_K", 1, s->vtu_buf};
+    RC_TRY(rc_vtu_write(s->th->mesh, name, &f, 1, err));
+    s->vtu_times[s->nvtu++] = t;
+  }
+cleanup:
+  return status;
+}
+
+/* Name of column c of the series (the CSV header). */
+static void column_name(const series *s, size_t c, char *buf, size_t n) {
+  static const char *const head[] = {"time_s",      "force_x_N",   "force_y_N",  "force_z_N",
+                                     "torque_x_Nm", "torque_y_Nm", "torque_z_Nm"};
+  static const char *const acc[] = {"acceleration_x_m_s2", "acceleration_y_m_s2",
+                                    "acceleration_z_m_s2"};
+  static const char *const tail[] = {"internal_W", "emitted_W"};
+  if (c < 7) {
+    snprintf(buf, n, "%s", head[c]);
+    return;
+  }
+  c -= 7;
+  if (!s->force_only) {
+    if (c < 3) {
+      snprintf(buf, n, "%s", acc[c]);
+      return;
+    }
+    c -= 3;
+  }
+  if (c < 2) {
+    snprintf(buf, n, "%s", tail[c]);
+    return;
+  }
+  c -= 2;
+  snprintf(buf, n, "temperature_K:%s", s->scene->parts[c].name);
+}
+
+static void csv_header(FILE *fp, const series *s) {
+  for (size_t c = 0; c < s->ncol; c++) {
+    char name[1200];
+    column_name(s, c, name, sizeof name);
+    fprintf(fp, c ? ",%s" : "%s", name);
+  }
+  fprintf(fp, "\n");
+}
+
+static void csv_rows(FILE *fp, const series *s) {
+  for (size_t i = 0; i < s->nrow; i++) {
+    for (size_t c = 0; c < s->ncol; c++) {
+      fprintf(fp, c ? ",%.17g" : "%.17g", s->rows[i * s->ncol + c]);
+    }
+    fprintf(fp, "\n");
+  }
+}
+
+/* The ParaView collection of the series: PREFIX.pvd. */
+static rc_status write_pvd(const series *s, char *pvd, size_t n, rc_error *err) {
+  rc_status status = RC_OK;
+  rc_outfile of;
+  memset(&of, 0, sizeof of);
+  snprintf(pvd, n, "%s.pvd", s->vtu_prefix);
+  RC_TRY(rc_outfile_open(&of, pvd, err));
+  fprintf(of.fp, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
+                 "byte_order=\"LittleEndian\">\n  <Collection>\n");
+  for (size_t i = 0; i < s->nvtu; i++) {
+    char name[4096];
+    vtu_name(name, sizeof name, s->vtu_prefix, i);
+    const char *base = strrchr(name, '/');
+    fprintf(of.fp, "    <DataSet timestep=\"%.17g\" group=\"\" part=\"0\" file=\"%s\"/>\n",
+            s->vtu_times[i], base ? base + 1 : name);
+  }
+  fprintf(of.fp, "  </Collection>\n</VTKFile>\n");
+  RC_TRY(rc_outfile_commit(&of, err));
+cleanup:
+  rc_outfile_abort(&of);
+  return status;
+}
+
+/* Output times t0, t0 + dt, ..., t0 + duration (the last one added if the
+ * interval does not divide the duration). */
+static rc_status output_times(double t0, double duration, double dt, double **times, size_t *n,
+                              rc_error *err) {
+  rc_status status = RC_OK;
+  *times = NULL;
+  *n = 0;
+  double k = floor(duration / dt * (1.0 + 1e-12));
+  if (!(k + 2.0 <= (double)RC_TRANSIENT_MAX_OUTPUTS)) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0,
+            "transient: --duration %g / --output-interval %g gives more than %zu outputs", duration,
+            dt, RC_TRANSIENT_MAX_OUTPUTS);
+  }
+  size_t cnt = (size_t)k + 1;
+  int extra = (double)(cnt - 1) * dt < duration * (1.0 - 1e-12);
+  double *t = malloc((cnt + 1) * sizeof *t);
+  RC_CHECK_ALLOC(t, (cnt + 1) * sizeof *t);
+  for (size_t i = 0; i < cnt; i++) {
+    t[i] = t0 + (double)i * dt;
+  }
+  if (extra) {
+    t[cnt++] = t0 + duration;
+  } else {
+    t[cnt - 1] = t0 + duration;
+  }
+  *times = t;
+  *n = cnt;
+cleanup:
+  return status;
+}
+
+static void print_transient_json(const series *s, const rc_thermal *th,
+                                 const rc_sundials_transient_report *tr, const char *initial,
+                                 double t0, double t1, const char *csv, const double *acc) {
+  rc_json j;
+  rc_json_init(&j, stdout);
+  rc_json_object_begin(&j);
+  rc_json_key(&j, "mode");
+  rc_json_string(&j, "transient");
+  rc_json_key(&j, "initial");
+  rc_json_string(&j, initial);
+  rc_json_key(&j, "start_s");
+  rc_json_number(&j, t0);
+  rc_json_key(&j, "end_s");
+  rc_json_number(&j, t1);
+  rc_json_key(&j, "outputs");
+  rc_json_integer(&j, (long long)s->nrow);
+  rc_json_key(&j, "steps");
+  rc_json_integer(&j, (long long)tr->steps);
+  rc_json_key(&j, "rhs_evaluations");
+  rc_json_integer(&j, (long long)tr->rhs_evaluations);
+  rc_json_key(&j, "jvp_evaluations");
+  rc_json_integer(&j, (long long)tr->jvp_evaluations);
+  rc_json_key(&j, "nonlinear_iterations");
+  rc_json_integer(&j, (long long)tr->nonlinear_iterations);
+  rc_json_key(&j, "linear_iterations");
+  rc_json_integer(&j, (long long)tr->linear_iterations);
+  rc_json_key(&j, "error_test_failures");
+  rc_json_integer(&j, (long long)tr->error_test_failures);
+  rc_json_key(&j, "force_N");
+  rc_json_vec3(&j, s->last.ir.force);
+  rc_json_key(&j, "torque_Nm");
+  rc_json_vec3(&j, s->last.ir.torque);
+  rc_json_key(&j, "acceleration_m_s2");
+  rc_json_vec3(&j, acc);
+  rc_json_key(&j, "solar_pressure_N");
+  rc_json_vec3(&j, th->solar.force);
+  rc_json_key(&j, "closure");
+  rc_json_object_begin(&j);
+  rc_json_key(&j, "energy");
+  rc_json_number(&j, s->last.ir.closure_energy);
+  rc_json_key(&j, "momentum");
+  rc_json_number(&j, s->last.ir.closure_momentum);
+  rc_json_object_end(&j);
+  rc_json_key(&j, "parts");
+  rc_json_array_begin(&j);
+  for (size_t p = 0; p < s->scene->nparts; p++) {
+    rc_json_object_begin(&j);
+    rc_json_key(&j, "name");
+    rc_json_string(&j, s->scene->parts[p].name);
+    rc_json_key(&j, "temperature_K");
+    rc_json_number(&j, s->last.parts[p].T_mean);
+    rc_json_key(&j, "temperature_min_K");
+    rc_json_number(&j, s->last.parts[p].T_min);
+    rc_json_key(&j, "temperature_max_K");
+    rc_json_number(&j, s->last.parts[p].T_max);
+    rc_json_object_end(&j);
+  }
+  rc_json_array_end(&j);
+  rc_json_key(&j, "csv");
+  if (csv) {
+    rc_json_string(&j, csv);
+  } else {
+    rc_json_number(&j, (double)NAN);
+  }
+  rc_json_key(&j, "columns");
+  rc_json_array_begin(&j);
+  for (size_t c = 0; c < s->ncol; c++) {
+    char name[1200];
+    column_name(s, c, name, sizeof name);
+    rc_json_string(&j, name);
+  }
+  rc_json_array_end(&j);
+  rc_json_key(&j, "rows");
+  rc_json_array_begin(&j);
+  for (size_t i = 0; i < s->nrow; i++) {
+    rc_json_array_begin(&j);
+    for (size_t c = 0; c < s->ncol; c++) {
+      rc_json_number(&j, s->rows[i * s->ncol + c]);
+    }
+    rc_json_array_end(&j);
+  }
+  rc_json_array_end(&j);
+  rc_json_object_end(&j);
+  rc_json_end(&j);
+}
+
+int rc_cmd_transient(int argc, char **argv) {
+  rc_status status = RC_OK;
+  rc_error e, *err = &e;
+  rc_error_clear(err);
+  rc_scene *scene = NULL;
+  rc_model *model = NULL;
+  rc_thermal *th = NULL;
+  double *T = NULL, *times = NULL;
+  size_t ntimes = 0;
+  series s;
+  memset(&s, 0, sizeof s);
+  int help = 0, csv_written = 0, state_written = 0, pvd_written = 0;
+  char pvd[4096] = "";
+  double duration = (double)NAN, interval = (double)NAN, t0 = 0.0, rtol = (double)NAN,
+         atol = (double)NAN, max_step = 0.0;
+  size_t max_steps = 0;
+  const char *initial = "steady", *output = NULL, *vtu_prefix = NULL, *linear = "direct";
+  thermal_cli c;
+  thermal_cli_default(&c);
+  const rc_cli_option opts[] = {
+      {"duration", RC_CLI_DOUBLE, &duration, "S", "length of the run, s (required)"},
+      {"output-interval", RC_CLI_DOUBLE, &interval, "S",
+       "time between outputs, s (required; the end time is always an output)"},
+      {"start", RC_CLI_DOUBLE, &t0, "S",
+       "time of the initial state on the power schedules, s (default 0)"},
+      {"initial", RC_CLI_STRING, &initial, "STATE",
+       "steady (the steady state at the start time), a temperature in K, or a state FILE "
+       "written by --save-state (default steady)"},
+      {"output", RC_CLI_STRING, &output, "FILE",
+       "write the time series as CSV (default: on stdout, or in the JSON with --json)"},
+      {"vtu-prefix", RC_CLI_STRING, &vtu_prefix, "PREFIX",
+       "write PREFIX_NNNNNN.vtu (temperatures) at every output time and the ParaView "
+       "collection PREFIX.pvd"},
+      {"rtol", RC_CLI_DOUBLE, &rtol, "R", "relative error tolerance of CVODE (default 1e-6)"},
+      {"atol", RC_CLI_DOUBLE, &atol, "K", "absolute error tolerance of CVODE, K (default 1e-6)"},
+      {"max-step", RC_CLI_DOUBLE, &max_step, "S", "largest time step, s (default 0: unlimited)"},
+      {"max-steps", RC_CLI_SIZE, &max_steps, "N",
+       "most time steps between two outputs (default 100000)"},
+      {"linear", RC_CLI_STRING, &linear, "METHOD",
+       "direct (Newton with KLU on conduction and emission, default) or krylov (GMRES with the "
+       "exact J v: fewer steps where radiation couples strongly)"},
+      THERMAL_CLI_OPTIONS(c),
+  };
+  const size_t nopts = sizeof opts / sizeof opts[0];
+  char *pos[1];
+  size_t npos = 0;
+  RC_TRY(rc_cli_parse(argc, argv, opts, nopts, pos, 1, &npos, &help, err));
+  if (help) {
+    rc_cli_print_help(rc_cli_find("transient"), opts, nopts);
+    return 0;
+  }
+  if (npos != 1) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: expected one SCENE file (see --help)");
+  }
+  if (!(duration > 0.0)) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: --duration S (> 0) is required");
+  }
+  if (!(interval > 0.0)) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: --output-interval S (> 0) is required");
+  }
+  if (strcmp(linear, "krylov") == 0) {
+    c.to.transient.method = RC_SUNDIALS_BDF_KRYLOV;
+  } else if (strcmp(linear, "direct") == 0) {
+    c.to.transient.method = RC_SUNDIALS_BDF_DIRECT;
+  } else {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: --linear must be krylov or direct, got '%s'",
+            linear);
+  }
+  if (!isnan(rtol)) {
+    if (!(rtol > 0.0 && rtol < 1.0)) {
+      RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: --rtol must be in (0, 1), got %g", rtol);
+    }
+    c.to.transient.rtol = rtol;
+  }
+  if (!isnan(atol)) {
+    if (!(atol > 0.0)) {
+      RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: --atol must be > 0, got %g", atol);
+    }
+    c.to.transient.atol = atol;
+  }
+  if (!(max_step >= 0.0)) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: --max-step must be >= 0, got %g", max_step);
+  }
+  c.to.transient.max_step = max_step;
+  if (max_steps > 0) {
+    c.to.transient.max_steps = max_steps;
+  }
+  /* --initial: steady, a number or a file */
+  double T_init = (double)NAN;
+  int init_steady = strcmp(initial, "steady") == 0;
+  if (!init_steady) {
+    char *end = NULL;
+    double v = strtod(initial, &end);
+    if (end != initial && *end == '\0') {
+      if (!(v > 0.0) || !isfinite(v)) {
+        RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: --initial %s: a temperature must be > 0 K",
+                initial);
+      }
+      T_init = v;
+    }
+  }
+  RC_TRY(thermal_cli_apply(&c, "transient", err));
+  RC_TRY(output_times(t0, duration, interval, &times, &ntimes, err));
+  RC_TRY(rc_scene_read(&scene, pos[0], err));
+  RC_TRY(check_mass(scene, c.force_only, err));
+  RC_TRY(check_capacity(scene, err));
+  RC_TRY(rc_model_create(&model, scene, &c.mo, err));
+  RC_TRY(rc_thermal_create(&th, model, &c.to, err));
+  size_t nf = th->nfacet;
+  T = calloc(nf ? nf : 1, sizeof *T);
+  RC_CHECK_ALLOC(T, nf * sizeof *T);
+  rc_thermal_set_time(th, t0);
+  if (init_steady) {
+    rc_thermal_steady_report srep;
+    RC_TRY(rc_thermal_steady(th, T, 0, &srep, err));
+  } else if (!isnan(T_init)) {
+    for (size_t f = 0; f < nf; f++) {
+      T[f] = th->unknown[f] < 0 && th->mesh->area[f] > 0.0 ? th->T[f] : T_init;
+    }
+  } else {
+    RC_TRY(rc_thermal_load_state(th, T, initial, err));
+  }
+  /* the series */
+  s.th = th;
+  s.scene = scene;
+  s.force_only = c.force_only;
+  s.ncol = 1 + 6 + (c.force_only ? 0 : 3) + 2 + scene->nparts;
+  s.cap = ntimes;
+  s.rows = malloc(ntimes * s.ncol * sizeof *s.rows);
+  RC_CHECK_ALLOC(s.rows, ntimes * s.ncol * sizeof *s.rows);
+  if (vtu_prefix) {
+    s.vtu_prefix = vtu_prefix;
+    s.vtu_times = malloc(ntimes * sizeof *s.vtu_times);
+    s.vtu_buf = malloc((nf ? nf : 1) * sizeof *s.vtu_buf);
+    RC_CHECK_ALLOC(s.vtu_times && s.vtu_buf ? s.vtu_buf : NULL, (ntimes + nf) * 8);
+  }
+  rc_sundials_transient_report tr;
+  memset(&tr, 0, sizeof tr);
+  RC_TRY(rc_thermal_transient(th, T, t0, times, ntimes, series_output, &s, &tr, err));
+  /* everything computed: write the files, then stdout */
+  if (vtu_prefix) {
+    RC_TRY(write_pvd(&s, pvd, sizeof pvd, err));
+    pvd_written = 1;
+  }
+  if (output) {
+    rc_outfile of;
+    memset(&of, 0, sizeof of);
+    status = rc_outfile_open(&of, output, err);
+    if (status == RC_OK) {
+      csv_header(of.fp, &s);
+      csv_rows(of.fp, &s);
+      status = rc_outfile_commit(&of, err);
+    }
+    rc_outfile_abort(&of);
+    RC_TRY(status);
+    csv_written = 1;
+  }
+  if (c.save_state) {
+    RC_TRY(rc_thermal_save_state(th, T, c.save_state, err));
+    state_written = 1;
+  }
+  double acc[3];
+  for (int d = 0; d < 3; d++) {
+    acc[d] = c.force_only ? (double)NAN : s.last.ir.force[d] / scene->mass;
+  }
+  if (c.json) {
+    print_transient_json(&s, th, &tr, initial, t0, times[ntimes - 1], output, acc);
+  } else if (!output) {
+    csv_header(stdout, &s);
+    csv_rows(stdout, &s);
+  } else {
+    printf("scene %s: transient %g s .. %g s, %zu outputs, %zu steps (%zu rhs, %zu Newton, %zu "
+           "GMRES, %zu error-test failures); CSV in %s\n",
+           scene->file, t0, times[ntimes - 1], s.nrow, tr.steps, tr.rhs_evaluations,
+           tr.nonlinear_iterations, tr.linear_iterations, tr.error_test_failures, output);
+    printf("%-16s %10s %10s %10s\n", "part", "T_K", "T_min_K", "T_max_K");
+    for (size_t p = 0; p < scene->nparts; p++) {
+      printf("%-16.16s %10.4f %10.4f %10.4f\n", scene->parts[p].name, s.last.parts[p].T_mean,
+             s.last.parts[p].T_min, s.last.parts[p].T_max);
+    }
+    print_vec("final thermal recoil force", s.last.ir.force, "N");
+    print_vec("solar pressure", th->solar.force, "N");
+  }
+cleanup:
+  if (status != RC_OK) {
+    for (size_t i = 0; i < s.nvtu; i++) {
+      char name[4096];
+      vtu_name(name, sizeof name, vtu_prefix, i);
+      remove_file(name);
+    }
+    if (pvd_written) {
+      remove_file(pvd);
+    }
+    if (csv_written) {
+      remove_file(output);
+    }
+    if (state_written) {
+      remove_file(c.save_state);
+    }
+  }
+  rc_thermal_books_free(&s.last);
+  free(s.rows);
+  free(s.vtu_times);
+  free(s.vtu_buf);
+  free(T);
+  free(times);
+  rc_thermal_destroy(&th);
+  rc_model_destroy(&model);
+  rc_scene_destroy(&scene);
+  return status == RC_OK ? 0 : rc_cli_report(err);
 }

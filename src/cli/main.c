@@ -27,12 +27,39 @@ const rc_cli_command rc_cli_commands[] = {
      rc_cmd_viewfactors},
     {"solve", "Radiosity and recoil force, torque and acceleration, with closures.",
      "SCENE [options]",
-     "Emission mode: every part with a power emits it uniformly (Lambertian) from its\n"
+     "--mode thermal (default): steady-state temperatures of every facet (KINSOL) from\n"
+     "internal power, sunlight, conduction and radiation; the infrared recoil of the\n"
+     "resulting emission and its reflections, and the solar pressure separately.\n"
+     "--mode emission: every part with a power emits it uniformly (Lambertian) from its\n"
      "radiating faces; radiation is reflected diffusely and along Phong lobes and\n"
-     "absorbed radiation is not re-emitted. Prints per part the power, absorbed power,\n"
-     "force and force per watt, and the net force, torque and acceleration with the\n"
-     "energy and momentum closures.",
+     "absorbed radiation is not re-emitted. Both print per part the power, absorbed\n"
+     "power, force and force per watt, and the net force, torque and acceleration with\n"
+     "the energy and momentum closures. Run recoil solve --mode thermal --help for the\n"
+     "thermal options.",
      rc_cmd_solve},
+    {"transient", "Thermal transient: temperatures, recoil force and torque over time (CVODE).",
+     "SCENE --duration S --output-interval S [options]",
+     "Integrates the thin-shell heat balance (radiation through the radiosity system,\n"
+     "conduction, internal power schedules, sunlight, sink) in time by BDF from the\n"
+     "steady state, a uniform temperature or a saved state, and writes the time series\n"
+     "of force, torque, acceleration and part temperatures as CSV, with optional VTU\n"
+     "files and a ParaView .pvd collection.",
+     rc_cmd_transient},
+    {"pointlike", "Pointlike source method: illuminated fractions, force per watt, coefficients.",
+     "SCENE [options]",
+     "Integrates the fields of the scene's <pointlike> sources (isotropic, Lambertian,\n"
+     "cylindrical) over the facets by adaptive quadrature with shadows, adds Phong\n"
+     "reflection steps through pointlike reflectors, and prints the fraction of each\n"
+     "source's power reaching each part, its force per watt, the force written linearly\n"
+     "in the reflection coefficients of each material, and the net force and acceleration.",
+     rc_cmd_pointlike},
+    {"compare", "Pointlike method beside the finite-element emission mode, side by side.",
+     "SCENE [options]",
+     "Runs the pointlike method and the finite-element emission mode with the same\n"
+     "emitted powers (each source's power given to the part it models) and prints the\n"
+     "illuminated fractions, force per watt and net acceleration of both, with relative\n"
+     "differences (a column is kept for the finite-element thermal mode).",
+     rc_cmd_compare},
 };
 const size_t rc_cli_ncommands = sizeof rc_cli_commands / sizeof rc_cli_commands[0];
 

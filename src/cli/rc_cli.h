@@ -64,7 +64,10 @@ int rc_cmd_solve(int argc, char **argv);
 /* `solve` dispatches on --mode (default RC_SOLVE_DEFAULT_MODE) to: */
 int rc_cmd_solve_emission(int argc, char **argv);
 int rc_cmd_solve_thermal(int argc, char **argv); /* cmd_thermal.c */
-#define RC_SOLVE_DEFAULT_MODE "emission"
+int rc_cmd_transient(int argc, char **argv);     /* cmd_thermal.c */
+#define RC_SOLVE_DEFAULT_MODE "thermal"
+int rc_cmd_pointlike(int argc, char **argv); /* cmd_pointlike.c */
+int rc_cmd_compare(int argc, char **argv);   /* cmd_compare.c */
 
 /* The ray-tracing options shared by viewfactors, solve and the commands
  * built on them; `mo` is an rc_model_options. Defaults in rc_trace.h. */

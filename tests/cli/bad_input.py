@@ -42,8 +42,12 @@ def main():
     with tempfile.TemporaryDirectory() as out:
         # an output file the command would write: it must not be left behind
         target = os.path.join(out, "out.vtu")
-        outopt = {"viewfactors": ["--save", target]}.get(command, ["--vtu", target])
-        proc = subprocess.run([recoil, command, path] + outopt + ["--json"],
+        outopt = {"viewfactors": ["--save", target],
+                  "transient": ["--output", target, "--duration", "60", "--output-interval", "60"],
+                  }.get(command, ["--vtu", target])
+        argv = {"solve": ["solve", "--mode", "emission"],
+                "solve-thermal": ["solve", "--mode", "thermal"]}.get(command, [command])
+        proc = subprocess.run([recoil] + argv + [path] + outopt + ["--json"],
                               capture_output=True, text=True, timeout=120)
         failures = []
         if proc.returncode != 2:

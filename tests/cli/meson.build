@@ -57,6 +57,19 @@ bad_cases_cmd = [
   ['solve-no-power.xml', 'solve'],
   ['solve-no-mass.xml', 'solve'],
   ['power-infinite.xml', 'solve'],
+  ['no-active-face.xml', 'solve-thermal'],
+  ['solve-no-mass.xml', 'solve-thermal'],
+  ['power-infinite.xml', 'solve-thermal'],
+  ['thermal-conductivity-negative.xml', 'solve-thermal'],
+  ['thermal-thickness-negative.xml', 'solve-thermal'],
+  ['thermal-heat-capacity-negative.xml', 'transient'],
+  ['thermal-no-heat-path.xml', 'solve-thermal'],
+  ['thermal-nothing-heats.xml', 'solve-thermal'],
+  ['transient-no-capacity.xml', 'transient'],
+  ['solve-no-mass.xml', 'transient'],
+  ['pointlike-no-sources.xml', 'pointlike'],
+  ['pointlike-rings-box.xml', 'pointlike'],
+  ['pointlike-centroids-cylindrical.xml', 'pointlike'],
 ]
 bad_input = files('bad_input.py')
 foreach c : bad_cases

@@ -3,6 +3,7 @@ thermal_tests = {
   'thermal_conduct' : files('test_conduct.c'),
   'thermal_steady' : files('test_steady.c'),
   'thermal_transient' : files('test_transient.c'),
+  'thermal_model' : files('test_thermal_model.c'),
 }
 foreach name, src : thermal_tests
   exe = executable('test_' + name, src, dependencies : recoil_dep,

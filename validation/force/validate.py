@@ -110,7 +110,7 @@ def main():
     Wc = W / C_LIGHT
 
     # 1. Lambertian plate: F = -(2/3) W/c n (Eq. 9), zero torque about its centre.
-    res = recoil(exe, "solve", os.path.join(HERE, "plate.xml"))
+    res = recoil(exe, "solve", "--mode", "emission", os.path.join(HERE, "plate.xml"))
     rep.check("plate", "F_z (N)", -2.0 / 3.0 * Wc, res["force_N"][2], 2e-3 * 2 / 3 * Wc,
               "tol 0.2 %")
     rep.check("plate", "|F_xy| (N)", 0.0, math.hypot(*res["force_N"][:2]), 2e-3 * 2 / 3 * Wc)
@@ -120,7 +120,7 @@ def main():
 
     # 2. Closed or convex bodies emitting uniformly: zero force to 5 standard errors.
     for name in ("sphere", "box", "cylinder"):
-        res = recoil(exe, "solve", os.path.join(HERE, name + ".xml"))
+        res = recoil(exe, "solve", "--mode", "emission", os.path.join(HERE, name + ".xml"))
         for d, axis in enumerate("xyz"):
             sig = res["force_err_N"][d]
             rep.check(name, "F_%s (N)" % axis, 0.0, res["force_N"][d], 5 * sig + 1e-6 * Wc,
@@ -144,7 +144,8 @@ def main():
     rep.check("parallel (quadrature)", "view factor F12", 0.41525, F12, 5e-5,
               "catalogue C-11, X = Y = 2")
     for kind, ref in refs.items():
-        res = recoil(exe, "solve", os.path.join(HERE, "parallel-%s.xml" % kind))
+        res = recoil(exe, "solve", "--mode", "emission",
+                     os.path.join(HERE, "parallel-%s.xml" % kind))
         rep.check("parallel-" + kind, "F_z (N)", ref * Wc, res["force_N"][2], 5e-3 * abs(ref) * Wc,
                   "tol 0.5 %")
         closures(rep, "parallel-" + kind, res)
@@ -157,7 +158,7 @@ def main():
 
     # 4. Mirror at 45 degrees in front of a small emitter.
     e = mirror_reference()
-    res = recoil(exe, "solve", os.path.join(HERE, "mirror45.xml"))
+    res = recoil(exe, "solve", "--mode", "emission", os.path.join(HERE, "mirror45.xml"))
     Wm = 1.0 / C_LIGHT
     for d, axis in enumerate("xyz"):
         rep.check("mirror45", "F_%s (N)" % axis, -e[d] * Wm, res["force_N"][d],
@@ -167,7 +168,7 @@ def main():
     # 5. Concentric spheres: radiosity with inter-reflections (Eq. 11) against the
     #    two-surface balance, F12 = 1, F21 = A1/A2, F22 = 1 - A1/A2 (Siegel & Howell):
     #    J1 = E1 + rho1 J2,  J2 = rho2 (A1 J1 + A2 F22 J2) / A2.
-    res = recoil(exe, "solve", os.path.join(HERE, "spheres.xml"))
+    res = recoil(exe, "solve", "--mode", "emission", os.path.join(HERE, "spheres.xml"))
     A1, A2 = res["parts"][0]["area_m2"], res["parts"][1]["area_m2"]
     r1, r2 = 0.4, 0.7
     E1 = W / A1
@@ -184,7 +185,7 @@ def main():
     closures(rep, "spheres", res)
 
     # 6. Isothermal closed enclosure, arbitrary reflectances: zero force, all absorbed.
-    res = recoil(exe, "solve", os.path.join(HERE, "enclosure.xml"))
+    res = recoil(exe, "solve", "--mode", "emission", os.path.join(HERE, "enclosure.xml"))
     em = res["energy"]["emitted_W"]
     rep.check("enclosure", "|F| (N)", 0.0, float(np.linalg.norm(res["force_N"])),
               1e-12 * em / C_LIGHT, "exact: nothing escapes")
@@ -193,10 +194,10 @@ def main():
 
     # 7. Coefficients: at (k_d, k_s) = (0.4, 0.1) the force per watt is linear in
     #    both (one reflection), so a + b k_d + c k_s must predict a solve at (0.6, 0.2).
-    res = recoil(exe, "solve", os.path.join(HERE, "coeff-0.4-0.1.xml"), "--coefficients",
+    res = recoil(exe, "solve", "--mode", "emission", os.path.join(HERE, "coeff-0.4-0.1.xml"), "--coefficients",
                  "receiver")
     co = res["parts"][0]["coefficients"]
-    far = recoil(exe, "solve", os.path.join(HERE, "coeff-0.6-0.2.xml"))
+    far = recoil(exe, "solve", "--mode", "emission", os.path.join(HERE, "coeff-0.6-0.2.xml"))
     Wc1 = 1.0 / C_LIGHT
     fmag = float(np.linalg.norm(far["parts"][0]["force_per_W"]))
     for d, axis in enumerate("xyz"):
@@ -209,7 +210,7 @@ def main():
     ref = refs["black"] * Wc
     errs = []
     for rays in (100, 400, 1600, 6400):
-        res = recoil(exe, "solve", os.path.join(HERE, "parallel-black.xml"), "--rays", rays)
+        res = recoil(exe, "solve", "--mode", "emission", os.path.join(HERE, "parallel-black.xml"), "--rays", rays)
         err = abs(res["force_N"][2] - ref)
         errs.append(err)
         rows.append((rays, "%.6e" % res["force_N"][2], "%.2e" % (err / abs(ref)),

@@ -143,7 +143,7 @@ def main():
     #    source, emitting onto a black plate.  Tolerance: 3 standard errors of
     #    the finite-element force plus the quadrature tolerance.
     rays = 200000
-    fe = recoil(exe, "solve", scene("fe-plate.xml"), "--rays", rays)
+    fe = recoil(exe, "solve", scene("fe-plate.xml"), "--mode", "emission", "--rays", rays)
     pl = recoil(exe, "pointlike", scene("fe-plate.xml"))
     cmp_ = recoil(exe, "compare", scene("fe-plate.xml"), "--rays", rays)
     Wp = 10.0

@@ -1,0 +1,267 @@
+/*
+ * bench_thermal.c -- the thermal mode (not a test): the steady solve after
+ * the rays (Newton-Krylov with the exact J v through the radiosity factor)
+ * on 10^4 and 10^5 faces, and a 24 h transient with 1 min outputs on 10^4
+ * faces with both linear methods.
+ *
+ * Scene: the rough plate of bench_radiosity (a height field
+ * z = a sin(k x) sin(k y) over an m x m grid, 2 m^2 facets, front faces up,
+ * radiating from the front), written as an OBJ mesh with a scene file in a
+ * temporary folder: an aluminium shell (k = 200 W/(m K), t = 1 mm,
+ * rho_d = 0.3, rho_s = 0.1), 50 W of internal power that a schedule switches
+ * on and off every 45 minutes (for the transient), and the Sun at 60 degrees
+ * so that the bumps shadow each other.  Every facet sees its neighbours in
+ * the bumps, as on a spacecraft.  Rays per face: 64.
+ *
+ * Reported per size: tracing and factorisation time (before the solve),
+ * Newton and GMRES iterations, residual and J v evaluations (one radiosity
+ * solve each), the steady solve's wall time, the peak resident memory of
+ * the process so far; for the transient: steps, right-hand sides, Newton
+ * and GMRES iterations, wall time.
+ *
+ * usage: bench_thermal [--sizes N,N,...] [--rays R] [--transient N] [--hours H]
+ * Defaults: sizes 1e4,1e5 faces; transient on 1e4 faces over 24 h.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "solve/rc_thermal.h"
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double peak_mib(void) {
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  return (double)ru.ru_maxrss / 1024.0; /* ru_maxrss is in KiB on Linux */
+}
+
+static void die(rc_status st, const rc_error *err) {
+  if (st != RC_OK) {
+    char buf[2048];
+    rc_error_format(buf, sizeof buf, err);
+    fprintf(stderr, "%s\n", buf);
+    exit(1);
+  }
+}
+
+/* Write the rough plate (m x m cells) as OBJ and a scene referring to it. */
+static void write_scene(const char *dir, size_t m, size_t nparts, char *scene_path, size_t n) {
+  const double L = 1.0, amp = 0.08, k = 2.0 * RC_PI * 6.0 / L;
+  char obj[600];
+  for (size_t p = 0; p < nparts; p++) {
+    snprintf(obj, sizeof obj, "%s/plate%zu.obj", dir, p);
+    FILE *fp = fopen(obj, "w");
+    if (fp == NULL) {
+      fprintf(stderr, "cannot write %s\n", obj);
+      exit(1);
+    }
+    size_t i0 = p * m / nparts, i1 = (p + 1) * m / nparts, w = i1 - i0;
+    for (size_t j = 0; j <= m; j++) {
+      for (size_t i = i0; i <= i1; i++) {
+        double x = L * (double)i / (double)m, y = L * (double)j / (double)m;
+        fprintf(fp, "v %.17g %.17g %.17g\n", x, y, amp * sin(k * x) * sin(k * y));
+      }
+    }
+    for (size_t j = 0; j < m; j++) {
+      for (size_t i = 0; i < w; i++) {
+        size_t a = j * (w + 1) + i + 1, b = a + 1, c = a + w + 1, d = c + 1;
+        fprintf(fp, "f %zu %zu %zu\nf %zu %zu %zu\n", a, b, d, a, d, c);
+      }
+    }
+    fclose(fp);
+  }
+  snprintf(scene_path, n, "%s/rough.xml", dir);
+  FILE *fp = fopen(scene_path, "w");
+  if (fp == NULL) {
+    fprintf(stderr, "cannot write %s\n", scene_path);
+    exit(1);
+  }
+  fprintf(fp, "<scene>\n"
+              "  <material name='al' diffuse='0.3' specular='0.1' phong='20' "
+              "solar-absorptance='0.4' conductivity='200' density='2700' specific-heat='900' "
+              "thickness='0.001'/>\n"
+              "  <spacecraft mass='100'/>\n"
+              "  <environment><sun direction='0.5 0.3 0.8124' flux='1361'/></environment>\n");
+  for (size_t p = 0; p < nparts; p++) {
+    fprintf(fp,
+            "  <part name='strip%zu' material='al' sides='front' power='%g'>\n"
+            "    <mesh file='plate%zu.obj'/>\n",
+            p, 50.0 / (double)nparts, p);
+    /* 45 min on, 45 min off, over 24 h */
+    fprintf(fp, "    <power>");
+    for (int q = 0; q <= 32; q++) {
+      double t0 = 2700.0 * q, W = 50.0 / (double)nparts;
+      double level = q % 2 == 0 ? W : 0.0, prev = q % 2 == 0 ? 0.0 : W;
+      fprintf(fp, " <point time='%g' power='%g'/> <point time='%g' power='%g'/>", t0, prev,
+              t0 + 60.0, level);
+    }
+    fprintf(fp, " </power>\n  </part>\n");
+  }
+  for (size_t p = 0; p + 1 < nparts; p++) {
+    fprintf(fp, "  <conductor from='strip%zu' to='strip%zu' conductance='5'/>\n", p, p + 1);
+  }
+  fprintf(fp, "</scene>\n");
+  fclose(fp);
+}
+
+typedef struct built {
+  rc_scene *scene;
+  rc_model *model;
+  rc_thermal *th;
+  double trace_s, create_s;
+} built;
+
+static void build(built *b, const char *dir, size_t faces, size_t rays, rc_thermal_options *to) {
+  rc_error err;
+  rc_error_clear(&err);
+  size_t m = (size_t)ceil(sqrt((double)faces / 2.0));
+  char path[700];
+  write_scene(dir, m, 4, path, sizeof path);
+  memset(b, 0, sizeof *b);
+  die(rc_scene_read(&b->scene, path, &err), &err);
+  rc_model_options mo;
+  rc_model_options_default(&mo);
+  mo.trace.rays = rays;
+  double t = now();
+  die(rc_model_create(&b->model, b->scene, &mo, &err), &err);
+  b->trace_s = now() - t;
+  t = now();
+  die(rc_thermal_create(&b->th, b->model, to, &err), &err);
+  b->create_s = now() - t;
+}
+
+static void unbuild(built *b) {
+  rc_thermal_destroy(&b->th);
+  rc_model_destroy(&b->model);
+  rc_scene_destroy(&b->scene);
+}
+
+static void run_steady(const char *dir, size_t faces, size_t rays) {
+  rc_error err;
+  rc_error_clear(&err);
+  built b;
+  build(&b, dir, faces, rays, NULL);
+  rc_spd_info info;
+  rc_radiosity_get_info(b.th->rad, &info);
+  double *T = calloc(b.th->nfacet, sizeof *T);
+  rc_thermal_steady_report rep;
+  double t = now();
+  die(rc_thermal_steady(b.th, T, 0, &rep, &err), &err);
+  double solve_s = now() - t;
+  rc_thermal_books books;
+  t = now();
+  die(rc_thermal_books_compute(&books, b.th, T, 0, 1, &err), &err);
+  double books_s = now() - t;
+  printf("steady  faces %7zu  unknowns %6zu  nnz(F) %9zu  nnz(L) %.3g (%s)  rays %.2fs  "
+         "factor+sun %.2fs | Newton %2zu  GMRES %3zu  residuals %3zu  Jv %3zu  solve %.3fs  "
+         "books %.3fs  max residual %.2e W (P_tot %.4g W)  heat closure %.1e  peak %.0f MiB\n",
+         b.th->nface / 2 * 1, rc_radiosity_unknowns(b.th->rad), b.th->ch->nnz, info.nnz_l,
+         info.method, b.trace_s, b.create_s, rep.newton.iterations, rep.newton.linear_iterations,
+         rep.newton.residual_evaluations, rep.newton.jvp_evaluations, solve_s, books_s,
+         books.max_residual, books.total_power, books.closure_heat, peak_mib());
+  fflush(stdout);
+  rc_thermal_books_free(&books);
+  free(T);
+  unbuild(&b);
+}
+
+typedef struct counter {
+  size_t n;
+} counter;
+
+static rc_status count_out(void *ctx, double t, const double *T, rc_error *err) {
+  (void)t;
+  (void)T;
+  (void)err;
+  ((counter *)ctx)->n++;
+  return RC_OK;
+}
+
+static void run_transient(const char *dir, size_t faces, size_t rays, double hours,
+                          rc_sundials_transient_method method) {
+  rc_error err;
+  rc_error_clear(&err);
+  rc_thermal_options to;
+  rc_thermal_options_default(&to);
+  to.transient.method = method;
+  built b;
+  build(&b, dir, faces, rays, &to);
+  double *T = calloc(b.th->nfacet, sizeof *T);
+  die(rc_thermal_steady(b.th, T, 0, NULL, &err), &err);
+  size_t nout = (size_t)(hours * 60.0) + 1;
+  double *times = malloc(nout * sizeof *times);
+  for (size_t i = 0; i < nout; i++) {
+    times[i] = 60.0 * (double)i;
+  }
+  counter c = {0};
+  rc_sundials_transient_report rep;
+  double t = now();
+  die(rc_thermal_transient(b.th, T, 0.0, times, nout, count_out, &c, &rep, &err), &err);
+  double run_s = now() - t;
+  printf("transient %s  faces %zu  %.0f h, %zu outputs | steps %zu  rhs %zu  Newton %zu  GMRES %zu "
+         " Jv %zu  preconditioner setups %zu  error-test failures %zu  time %.2fs  peak %.0f MiB\n",
+         method == RC_SUNDIALS_BDF_KRYLOV ? "krylov" : "direct", b.th->nfacet, hours, c.n,
+         rep.steps, rep.rhs_evaluations, rep.nonlinear_iterations, rep.linear_iterations,
+         rep.jvp_evaluations, rep.matrix_evaluations, rep.error_test_failures, run_s, peak_mib());
+  fflush(stdout);
+  free(times);
+  free(T);
+  unbuild(&b);
+}
+
+int main(int argc, char **argv) {
+  size_t sizes[16] = {10000, 100000}, nsizes = 2, rays = 64, tfaces = 10000;
+  double hours = 24.0;
+  for (int i = 1; i < argc; i++) {
+    if (strcmp(argv[i], "--sizes") == 0 && i + 1 < argc) {
+      nsizes = 0;
+      char *s = argv[++i];
+      while (*s && nsizes < 16) {
+        sizes[nsizes++] = (size_t)strtod(s, &s);
+        if (*s == ',') {
+          s++;
+        }
+      }
+    } else if (strcmp(argv[i], "--rays") == 0 && i + 1 < argc) {
+      rays = (size_t)strtoul(argv[++i], NULL, 10);
+    } else if (strcmp(argv[i], "--transient") == 0 && i + 1 < argc) {
+      tfaces = (size_t)strtod(argv[++i], NULL);
+    } else if (strcmp(argv[i], "--hours") == 0 && i + 1 < argc) {
+      hours = strtod(argv[++i], NULL);
+    } else {
+      fprintf(stderr, "usage: bench_thermal [--sizes N,N,...] [--rays R] [--transient N] "
+                      "[--hours H]\n");
+      return 2;
+    }
+  }
+  char dir[] = "/tmp/bench_thermal_XXXXXX";
+  if (mkdtemp(dir) == NULL) {
+    fprintf(stderr, "cannot create a temporary folder\n");
+    return 1;
+  }
+  for (size_t i = 0; i < nsizes; i++) {
+    run_steady(dir, sizes[i], rays);
+  }
+  if (tfaces > 0) {
+    run_transient(dir, tfaces, rays, hours, RC_SUNDIALS_BDF_KRYLOV);
+    run_transient(dir, tfaces, rays, hours, RC_SUNDIALS_BDF_DIRECT);
+  }
+  char p[700];
+  for (size_t q = 0; q < 4; q++) {
+    snprintf(p, sizeof p, "%s/plate%zu.obj", dir, q);
+    unlink(p);
+  }
+  snprintf(p, sizeof p, "%s/rough.xml", dir);
+  unlink(p);
+  rmdir(dir);
+  return 0;
+}

@@ -1,0 +1,349 @@
+/*
+ * rc_thermal.h -- the thermal mode: the thin-shell heat balance of a model
+ * (rc_model.h) with radiation through the factorised radiosity system,
+ * conduction through rc_conduct, internal power, sunlight with shadows and
+ * the environment sink; steady state by Newton-Krylov (KINSOL), transients
+ * by BDF (CVODE), and the books of the result (thermal recoil force, solar
+ * pressure, temperatures, heat balance).
+ *
+ * Data.  One thermal node per facet: a thin shell whose two faces share the
+ * facet's temperature T_f (K).  Node f is an *unknown* when its part has no
+ * fixed `temperature` and the facet has a positive area; facets of a
+ * fixed-temperature part keep that temperature; degenerate facets (area 0)
+ * take no part in anything and are shown at their part's mean temperature.
+ * rc_thermal borrows the model (which must outlive it, with the scene) and
+ * owns everything else: per-facet properties, the conduction network and
+ * its Jacobian pattern over the unknowns, the constant loads (solar and
+ * sink), the KINSOL/CVODE objects and all workspaces, which are allocated
+ * once at create: residuals, Jacobian-vector products and the books
+ * allocate nothing.  An rc_thermal is not thread-safe (shared workspaces).
+ *
+ * Properties of facet f of part p (front material m = p's `material`):
+ *   thickness t_f = p.thickness if given, else m.thickness, else 0;
+ *   conductivity k_f, density rho_f, specific heat c_f from m, else 0.
+ * k t = 0 means no in-plane conduction (the steady state needs none);
+ * rho c t = 0 is refused by a transient on a free facet.
+ *
+ * Equations (symbols and units; numbered for docs/theory.md; faces
+ * k = 2f + s as in rc_trace.h, A_f the facet area, sigma the
+ * Stefan-Boltzmann constant, c the speed of light, s the unit vector
+ * towards the Sun, S the solar flux W/m^2):
+ *
+ *   (H1) emission of active face k of facet f, W/m^2:
+ *          E_k = eps_k sigma T_f^4,   a_f = sum_{k of f, active} eps_k A_f  (m^2)
+ *   (H2) absorbed infrared, W: Q_k = beta_k D_k (Eqs. 13-14), D_k the
+ *          deposit of J = radiosity(E) (Eq. 12), beta_k = eps_k / w_k on an
+ *          active face with w_k = 1 - rho_s,k > 0, beta_k = 1 otherwise
+ *          (inactive faces and perfect mirrors absorb what is deposited).
+ *   (H3) sunlight on the face of f that faces the Sun (n_k . s > 0):
+ *          Phi_k = S (n_k . s) A_f u_f,
+ *          u_f = (1/m^2) sum_{p=1}^{m^2} [shadow ray from x_p + delta n_k
+ *                 along s hits nothing],
+ *          x_p the centroids of the m^2 congruent sub-triangles of the
+ *          facet's m-fold subdivision (deterministic, equal weights; m =
+ *          solar_subdivision), delta = trace.offset_epsilon x scene size.
+ *   (H4) single-band optics of the sunlit face: alpha = solar absorptance;
+ *          rho_d,sun = (1 - alpha) rho_d / (rho_d + rho_s),
+ *          rho_s,sun = (1 - alpha) rho_s / (rho_d + rho_s)
+ *          (all diffuse when rho_d + rho_s = 0): the infrared split of the
+ *          reflected part.  An inactive face absorbs all of Phi_k.
+ *   (H5) first specular bounce: from each lit point, rho_s,sun Phi_k / m^2
+ *          leaves along the exact mirror direction r = -s + 2 (n_k . s) n_k
+ *          (the Phong lobe is not sampled for sunlight); where it arrives at face j
+ *          (the first hit) alpha_j of it is absorbed and (1 - alpha_j) is
+ *          reflected diffusely (later specular bounces folded into the
+ *          diffuse part; an inactive j absorbs all); if it hits nothing it
+ *          escapes.  With specular_sun = 0 the whole reflected part
+ *          (1 - alpha) Phi_k is diffuse.
+ *   (H6) the diffusely reflected sunlight enters the radiosity system as an
+ *          emission  E^sun_k = [rho_d,sun,k Phi_k + (1 - alpha_k) R_k] / A_f
+ *          (R_k the specular arrivals at k), traced and absorbed with the
+ *          infrared exchange factors and absorptances (Eq. 12, (H2)).
+ *   (H7) sink: a black environment at T_s returns, by reciprocity
+ *          (A_sink F_sink,k = w_k A_k E^esc_k), the deposit
+ *          D^sink_k = w_k sigma T_s^4 A_f E^esc_k on every active face
+ *          (E^esc_k its escape fraction, Eq. 10b): absorbed directly
+ *          eps_k sigma T_s^4 A_f E^esc_k, and reflected diffusely as the
+ *          emission E^sink_k = rho_d,k sigma T_s^4 E^esc_k.  An isothermal
+ *          scene at T_s is then in exact equilibrium.  Inactive faces
+ *          exchange nothing with the sink.
+ *   (H8) balance of node f (W):
+ *          R_f = P_f(t) + Q^c_f + sum_{k of f} beta_k D_k[T] - sigma a_f T_f^4
+ *                + sum_g G_fg (T_g - T_f)
+ *          P_f(t) = W_p(t) A_f / A_p (rc_part_power_at, spread by area over
+ *          p's facets of positive area A_p; 0 on fixed parts),
+ *          Q^c_f the constant absorbed power (solar (H3)-(H6), sink (H7)),
+ *          G from rc_conduct (T0)-(T4), <conductor> elements as couplings.
+ *          Steady: R_f = 0 for every unknown; transient: C_f dT_f/dt = R_f,
+ *          C_f = rho_f c_f t_f A_f (T5).
+ *   (H9) exact Jacobian-vector product (one more radiosity solve):
+ *          (dR v)_f = sum_k beta_k D_k[J(dE)] - 4 sigma a_f T_f^3 v_f
+ *                     + sum_g G_fg (v_g - v_f),  dE_k = 4 eps_k sigma T_f^3 v_f
+ *          (v = 0 on fixed nodes); the KLU preconditioner is its sparse part
+ *          -L - diag(4 sigma a_f T_f^3) (L the conduction Laplacian).
+ *   (H10) convergence: max_f |R_f| <= ftol P_tot (rc_sundials (T6)) and
+ *          |sum_f R_f| <= ftol P_tot (the global balance), with
+ *          the total power
+ *          P_tot = sum_free (P_f + Q^c_f) + sum_fixed sigma a_f T_f^4
+ *                  + sum_{free f, fixed g} G_fg |T_g - T_f|,
+ *          internal, absorbed solar and sink power plus what the fixed
+ *          nodes radiate and conduct, taken at the solution (the solve is
+ *          repeated from there while the scale grew: at the guess, the heat
+ *          that fixed parts conduct is not yet seen).
+ *   (H11) thermal recoil: Eqs. 13-18 (rc_force_compute) with E of (H1);
+ *          force per watt of part p: the same with E restricted to p's
+ *          faces, divided by p's emitted power.
+ *   (H12) solar pressure: F_sun = sum_lit points (Phi_p / c)(-s)
+ *          - sum_escaping bounces (Phi^s_p / c) r + F[E^sun] (Eq. 16 of the
+ *          diffuse solar radiosity); per part, the incident momentum and the
+ *          specular recoil on the lit part, the arriving bounce on the part
+ *          hit, and Eq. 17 of the diffuse part.  For an unshadowed plate
+ *          this is F = -(S A cos th / c)[(alpha + rho_d)s + 2(rho_s cos th
+ *          + rho_d / 3) n].
+ *   (H13) heat closure: |sum_free (P_f + Q^c_f + Q^IR_f + q_f) -
+ *          sum_free sigma a_f T_f^4| / P_tot, q_f the conduction into f
+ *          (over all free nodes only the exchange with fixed nodes remains).
+ *   (H14) per part: T_mean = sum A_f T_f / sum A_f, T_min, T_max over its
+ *          facets of positive area; a part's supply = emitted - internal
+ *          - absorbed (IR, solar, sink) - conducted in, W: the heat that
+ *          holds a fixed part, ~0 on a free one.
+ */
+#ifndef RC_THERMAL_H
+#define RC_THERMAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../thermal/rc_conduct.h"
+#include "../thermal/rc_sundials.h"
+#include "rc_model.h"
+
+#define RC_STEFAN_BOLTZMANN 5.670374419e-8 /* W/(m^2 K^4), CODATA 2018 (exact in SI 2019) */
+
+typedef struct rc_thermal_options {
+  rc_conduct_options conduct;              /* conduction network (rc_conduct defaults) */
+  rc_sundials_steady_options steady;       /* defaults: Newton-Krylov, ftol 1e-9, 50 iterations,
+                                              x_typical 300 K, positive 1 */
+  rc_sundials_transient_options transient; /* defaults: BDF, Newton with KLU on the sparse part
+                                              of (H9) (RC_SUNDIALS_BDF_DIRECT: measured faster
+                                              than GMRES with the exact J v on the benchmark),
+                                              rtol 1e-6, atol 1e-6 K */
+  int solar_subdivision;                   /* m in (H3): m^2 shadow rays per facet; default 4 */
+  int specular_sun;                        /* 1: trace the first specular bounce (H5)
+                                              (default); 0: fold it into the diffuse part */
+  double guess;                            /* initial Newton temperature of every unknown, K;
+                                              0 = automatic (rc_thermal_guess); default 0 */
+  int exact_jvp;                           /* 1: (H9) by one radiosity solve (default);
+                                              0: KINSOL/CVODE difference quotients */
+} rc_thermal_options;
+
+void rc_thermal_options_default(rc_thermal_options *opt);
+
+/* Books of the sunlight (H3)-(H6), (H12); W, N, N m about the centre of mass. */
+typedef struct rc_thermal_solar {
+  double incident;         /* sum Phi_k */
+  double absorbed;         /* absorbed anywhere: directly, after the bounce, diffusely */
+  double escaped;          /* specular bounces that escaped + diffuse escape */
+  double force[3];         /* net solar pressure (momentum delivered minus carried away) */
+  double torque[3];        /* its torque about the centre of mass */
+  double force_sum[3];     /* sum of the part forces (momentum closure) */
+  double closure_energy;   /* |incident - absorbed - escaped| / incident (0 without sun) */
+  double closure_momentum; /* |force - force_sum| / (incident / c) */
+  double *part_force;      /* 3 npart, N */
+  double *part_torque;     /* 3 npart, N m */
+  double *part_incident;   /* npart, W */
+  double *part_absorbed;   /* npart, W */
+} rc_thermal_solar;
+
+/* Per-part results of rc_thermal_books. */
+typedef struct rc_thermal_part {
+  int fixed;                   /* 1: a fixed-temperature part */
+  double area;                 /* facets of positive area, one face, m^2 */
+  double T_mean, T_min, T_max; /* (H14), K */
+  double internal;             /* P (W), 0 on fixed parts */
+  double emitted;              /* infrared emitted, W */
+  double ir_absorbed;          /* W */
+  double solar_absorbed;       /* W */
+  double sink_absorbed;        /* W */
+  double conducted_in;         /* net conduction into the part, W */
+  double supply;               /* emitted - internal - absorbed (IR, solar, sink) - conducted_in:
+                                  the heat that holds a fixed part (H14); ~0 on a free one */
+  double force_per_W[3];       /* (H11); NAN when the part emits nothing or it was not asked */
+  double torque_per_W[3];
+} rc_thermal_part;
+
+typedef struct rc_thermal_books {
+  rc_force_result ir; /* thermal recoil: Eqs. 13-18 on the infrared emission (H11) */
+  size_t npart;
+  rc_thermal_part *parts; /* npart, owned */
+  /* heat balance of the free nodes (H13), W */
+  double internal, solar_absorbed, ir_absorbed, sink_absorbed, conducted_from_fixed, emitted;
+  double total_power;  /* P_tot of (H10) */
+  double max_residual; /* max_f |R_f| over the unknowns, W */
+  size_t worst_facet;  /* where (SIZE_MAX if no unknown) */
+  double closure_heat; /* (H13) */
+  double *temperature; /* nfacet, K (degenerate facets: their part's mean), owned */
+} rc_thermal_books;
+
+void rc_thermal_books_free(rc_thermal_books *b);
+
+typedef struct rc_thermal {
+  rc_model *model;
+  const rc_scene *scene;
+  const rc_mesh *mesh;
+  rc_thermal_options opt;
+  int which; /* trace channel of the radiosity */
+  const rc_trace_channel *ch;
+  rc_radiosity *rad; /* the model's factor (borrowed) */
+  size_t nfacet, nface, npart;
+  size_t nu;         /* unknowns */
+  int64_t *unknown;  /* nfacet: index among the unknowns, or -1 */
+  size_t *facet_of;  /* nu: facet of each unknown */
+  double *T;         /* nfacet: the current temperatures (fixed ones held), K */
+  double *emis;      /* nface: eps_k on active faces, 0 else */
+  double *beta;      /* nface: (H2) */
+  double *a;         /* nfacet: (H1), m^2 */
+  double *part_area; /* npart: A_p of (H8) */
+  double *thickness, *conductivity, *density, *specific_heat, *cap; /* nfacet */
+  rc_conduct_matrix *G;
+  int64_t *rowptr, *col; /* Jacobian pattern over the unknowns */
+  size_t nnz;
+  /* constant loads, W per face */
+  double *sol_abs;  /* nface: absorbed sunlight (H3)-(H6) */
+  double *sink_abs; /* nface: absorbed sink radiation (H7) */
+  double *E_sun;    /* nface: (H6), W/m^2 */
+  double *E_sink;   /* nface: (H7), W/m^2 */
+  double *Qc;       /* nfacet: Q^c_f */
+  rc_thermal_solar solar;
+  size_t shadow_rays; /* rays traced for the sunlight (shadow and bounce) */
+  /* time-dependent internal power */
+  double time; /* s */
+  double *P;   /* nfacet, W */
+  /* workspaces */
+  double *E, *J, *dep, *q, *vs;
+  const char **part_names;
+  rc_sundials_steady *steady;
+  rc_sundials_transient *transient;
+} rc_thermal;
+
+/*
+ * Build the thermal model of `model` (its radiosity is factorised here if it
+ * was not): per-facet properties, the conduction network with the scene's
+ * <conductor>s as couplings (T4), the unknowns, the sunlight (shadow rays
+ * through rc_embree, (H3)-(H6)) and the sink (H7), and the power at t = 0.
+ * opt NULL: defaults.  *out owned by the caller (rc_thermal_destroy).
+ * Failure: RC_ERR_INPUT with FILE:LINE of the part for a set of free facets
+ * that can lose no heat (they neither radiate nor conduct, directly or
+ * through their neighbours, to a radiating or fixed facet) and for options
+ * out of range; RC_ERR_LIBRARY (Embree), RC_ERR_NUMERIC (radiosity),
+ * RC_ERR_NOMEM.
+ */
+rc_status rc_thermal_create(rc_thermal **out, rc_model *model, const rc_thermal_options *opt,
+                            rc_error *err);
+
+void rc_thermal_destroy(rc_thermal **th);
+
+/* Set the time (s) of the internal powers: P_f = W_p(t) A_f / A_p (H8). */
+void rc_thermal_set_time(rc_thermal *th, double t);
+
+/*
+ * (H8): r[i] = R_f for the unknowns x (K, nu values; f = facet_of[i]) at the
+ * current time; th->T receives x.  Costs one radiosity solve.  Failure: the
+ * radiosity solver's status.
+ */
+rc_status rc_thermal_residual(rc_thermal *th, const double *x, double *r, rc_error *err);
+
+/* (H9): jv = dR/dx (x) v, one radiosity solve. */
+rc_status rc_thermal_jvp(rc_thermal *th, const double *x, const double *v, double *jv,
+                         rc_error *err);
+
+/* The preconditioner of (H9) in the pattern (th->rowptr, th->col); val
+ * (th->nnz values) must be zeroed by the caller; entries are added. */
+rc_status rc_thermal_matrix(rc_thermal *th, const double *x, double *val, rc_error *err);
+
+/* P_tot of (H10) at the unknowns x (th->T is updated). */
+double rc_thermal_total_power(rc_thermal *th, const double *x);
+
+/*
+ * Initial guess (K) for every unknown i: with T_g = ((sum_free (P_f + Q^c_f)
+ * + sum_fixed sigma a_f T_f^4) / (sigma sum_all a_f))^(1/4), raised to the
+ * area-weighted mean fixed temperature when there are fixed parts, and
+ * T_sink at least, x_i = max(T_g, ((P_f + Q^c_f) / (sigma a_f))^(1/4)); or
+ * opt.guess when it is > 0.  Without any heat (T_g = 0) 300 K.
+ */
+void rc_thermal_guess(rc_thermal *th, double *x);
+
+typedef struct rc_thermal_steady_report {
+  rc_sundials_steady_report newton; /* the last KINSOL run, with the iteration and evaluation
+                                       counts summed over all runs and max_residual /
+                                       worst_index at the returned temperatures */
+  size_t solves;                    /* KINSOL runs (more than 1 when the scale was refined) */
+  double total_power;               /* P_tot at the solution, W */
+  double sum_residual;              /* |sum_f R_f| at the solution, W */
+} rc_thermal_steady_report;
+
+/*
+ * Steady state (H8) = 0 at the current time by KINSOL (opt.steady, (H9)),
+ * converged when max_f |R_f| <= ftol P_tot and |sum_f R_f| <= ftol P_tot
+ * (H10), (H13).
+ * T (nfacet): in, the start on the unknowns when use_T != 0 (else
+ * rc_thermal_guess); out, the solution (fixed facets at their temperature,
+ * degenerate ones at their part's mean).  rep may be NULL.
+ * Failure: RC_ERR_INPUT for non-convergence, with FILE:LINE of the part of
+ * the worst facet and the iterations, residual, tolerance, facet and its
+ * temperature in the message (bad input by the issue's contract: exit
+ * status 2), and for a scene where nothing supplies heat (P_tot = 0);
+ * a callback's status (radiosity); RC_ERR_NOMEM, RC_ERR_LIBRARY.
+ */
+rc_status rc_thermal_steady(rc_thermal *th, double *T, int use_T, rc_thermal_steady_report *rep,
+                            rc_error *err);
+
+/* Called at every output time with all nfacet temperatures (K). */
+typedef rc_status (*rc_thermal_output_fn)(void *ctx, double t, const double *T, rc_error *err);
+
+/*
+ * Transient C_f dT_f/dt = R_f(t, T) (H8) by CVODE (opt.transient) from
+ * (t0, T) (nfacet values; fixed facets are held) through the ntimes output
+ * times (increasing, times[0] >= t0), calling output at each.  On return T
+ * holds the state at the last time reached.  Heat capacities are checked
+ * first (rc_conduct_check_transient): a free facet with rho c t = 0 is
+ * RC_ERR_INPUT with FILE:LINE of its part.  Failure: RC_ERR_INPUT (the
+ * scene file, line 0) when CVODE gives up (RC_ERR_NUMERIC of
+ * rc_sundials_transient_run: too many steps, error-test or Newton
+ * failures), with its message; otherwise as rc_sundials_transient_run (a
+ * callback's status, RC_ERR_NOMEM, RC_ERR_LIBRARY); rep may be NULL.
+ */
+rc_status rc_thermal_transient(rc_thermal *th, double *T, double t0, const double *times,
+                               size_t ntimes, rc_thermal_output_fn output, void *ctx,
+                               rc_sundials_transient_report *rep, rc_error *err);
+
+/*
+ * The books of temperatures T (nfacet, K) at the current time: the thermal
+ * recoil (rc_force_compute on (H1); per_face fills its irradiation and
+ * absorbed_flux), per part (H14) and the heat balance (H13).
+ * force_per_W: 1 to compute (H11) for every part that emits (one more
+ * radiosity solve with one right-hand side per such part).  *out owned by
+ * the caller (rc_thermal_books_free).  Failure: radiosity, RC_ERR_NOMEM.
+ */
+rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const double *T,
+                                   int per_face, int force_per_W, rc_error *err);
+
+/*
+ * Facet temperatures as CSV (the state file of --save-state / --initial):
+ * a header line `facet,part,temperature_K`, then one line `f,PART,T` per
+ * facet in mesh order (T with 17 significant digits, so it reads back
+ * bit-identical).  Written atomically (rc_outfile).  Failure: RC_ERR_IO.
+ */
+rc_status rc_thermal_save_state(const rc_thermal *th, const double *T, const char *path,
+                                rc_error *err);
+
+/*
+ * Read a state file written by rc_thermal_save_state into T (nfacet).
+ * Every facet must appear once, in order, with its part's name and a
+ * finite temperature > 0; fixed facets keep their part's temperature.
+ * Failure: RC_ERR_INPUT with FILE:LINE (wrong header, facet count or order,
+ * part name, bad number), RC_ERR_IO.
+ */
+rc_status rc_thermal_load_state(const rc_thermal *th, double *T, const char *path, rc_error *err);
+
+#endif /* RC_THERMAL_H */

@@ -1,0 +1,352 @@
+#!/usr/bin/python3
+"""Validation of the thermal mode (recoil solve --mode thermal, recoil transient).
+
+Every reference below is computed here from a closed-form result or a
+finite-difference solution written in this file (rc_thermal.h, (H1)-(H14);
+docs/theory.md, section 9), never from recoil's output.  Tolerances are
+stated per case; the infrared energy and momentum closures and the heat
+closure must be <= 1e-9 on every steady case.
+
+usage: validate.py RECOIL [--write]   (--write regenerates RESULTS.md)
+"""
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from vlib import C_LIGHT, SIGMA, Report, recoil  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+TMP = tempfile.mkdtemp(prefix="recoil-thermal-")
+
+
+def scene(name):
+    return os.path.join(HERE, name)
+
+
+def variant(name, subs, tag):
+    """A copy of scene `name` in the temporary folder with each (old, new) of
+    subs replaced (the scenes here refer to no other files)."""
+    text = open(scene(name)).read()
+    for old, new in subs:
+        assert old in text, (name, old)
+        text = text.replace(old, new)
+    path = os.path.join(TMP, "%s-%s" % (tag, name))
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def solve(exe, path, *args):
+    return recoil(exe, "solve", path, "--mode", "thermal", *args)
+
+
+def closures(rep, case, res):
+    rep.check(case, "IR energy closure", 0.0, res["closure"]["energy"], 1e-9)
+    rep.check(case, "IR momentum closure", 0.0, res["closure"]["momentum"], 1e-9)
+    rep.check(case, "heat closure", 0.0, res["closure"]["heat"], 1e-9)
+    rep.check(case, "max heat residual / P_tot", 0.0,
+              res["heat"]["max_residual_W"] / res["heat"]["total_power_W"], 1e-9)
+
+
+def read_vtu(path):
+    """Triangles (n x 3 x 3 points) and the cell arrays of a recoil VTU (ASCII)."""
+    root = ET.parse(path).getroot()
+    arrays = {}
+    points = None
+    conn = None
+    for da in root.iter("DataArray"):
+        vals = np.array(da.text.split(), dtype=float)
+        name = da.get("Name")
+        if name is None:
+            points = vals.reshape(-1, 3)
+        elif name == "connectivity":
+            conn = vals.astype(int).reshape(-1, 3)
+        else:
+            ncomp = int(da.get("NumberOfComponents", "1"))
+            arrays[name] = vals.reshape(-1, ncomp) if ncomp > 1 else vals
+    return points[conn], arrays
+
+
+def circumcentres(tri):
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    la = np.sum((b - c) ** 2, axis=1)
+    lb = np.sum((c - a) ** 2, axis=1)
+    lc = np.sum((a - b) ** 2, axis=1)
+    wa, wb, wc = la * (lb + lc - la), lb * (lc + la - lb), lc * (la + lb - lc)
+    s = wa + wb + wc
+    return (a * wa[:, None] + b * wb[:, None] + c * wc[:, None]) / s[:, None]
+
+
+def fin_fd(N, L, kt, eps, T0, Ts):
+    """k t T'' = 2 eps sigma (T^4 - Ts^4) on [0, L], T(0) = T0, T'(L) = 0:
+    second-order differences on N intervals (ghost node at L), Newton with
+    the tridiagonal (Thomas) solver.  Returns x, T (N + 1 values)."""
+    h = L / N
+    x = np.linspace(0.0, L, N + 1)
+    T = np.full(N + 1, float(T0))
+    c = kt / h ** 2
+    for _ in range(100):
+        Tp = np.append(T[2:], T[N - 1])
+        r = c * (T[:N] - 2.0 * T[1:] + Tp) - 2.0 * eps * SIGMA * (T[1:] ** 4 - Ts ** 4)
+        b = -2.0 * c - 8.0 * eps * SIGMA * T[1:] ** 3
+        a = np.full(N, c)
+        a[-1] = 2.0 * c
+        cc = np.full(N, c)
+        rhs = -r
+        for i in range(1, N):
+            w = a[i] / b[i - 1]
+            b[i] -= w * cc[i - 1]
+            rhs[i] -= w * rhs[i - 1]
+        d = np.zeros(N)
+        d[-1] = rhs[-1] / b[-1]
+        for i in range(N - 2, -1, -1):
+            d[i] = (rhs[i] - cc[i] * d[i + 1]) / b[i]
+        T[1:] += d
+        if np.max(np.abs(d)) < 1e-12 * T0:
+            break
+    return x, T
+
+
+def part(res, name):
+    return next(p for p in res["parts"] if p["name"] == name)
+
+
+def main():
+    exe = sys.argv[1]
+    rep = Report("thermal", HERE)
+
+    # 1. Sphere with internal power in deep space.  T from the exact area
+    #    (the inscribed mesh has less area: error ~ h^2) and from the mesh's
+    #    own area (exact to rounding); zero force to 5 standard errors.
+    P, eps, r, Ts = 100.0, 0.8, 0.5, 2.7
+    A = 4.0 * math.pi * r * r
+    T_exact = ((P / A + eps * SIGMA * Ts ** 4) / (eps * SIGMA)) ** 0.25
+    rows, errs = [], []
+    for seg, div in ((12, 6), (24, 12), (48, 24), (96, 48)):
+        path = variant("sphere.xml", [('segments="24" divisions="12"',
+                                       'segments="%d" divisions="%d"' % (seg, div))], "s%d" % seg)
+        res = solve(exe, path, "--rays", 400)
+        ball = part(res, "ball")
+        Am = ball["area_m2"]
+        T_mesh = ((P / Am + eps * SIGMA * Ts ** 4) / (eps * SIGMA)) ** 0.25
+        e = abs(ball["temperature_K"] - T_exact) / T_exact
+        errs.append(e)
+        rows.append((seg, res["facets"], "%.6f" % ball["temperature_K"], "%.3e" % e,
+                     "%.2e" % (ball["temperature_max_K"] - ball["temperature_min_K"]),
+                     res["newton"]["iterations"]))
+        case = "sphere %d" % seg
+        rep.check(case, "T vs mesh area (K)", T_mesh, ball["temperature_K"], 1e-9 * T_mesh,
+                  "exact to rounding")
+        sig = max(res["force_err_N"])
+        rep.check(case, "norm of F (N)", 0.0, float(np.linalg.norm(res["force_N"])),
+                  5.0 * math.sqrt(3.0) * sig + 1e-6 * P / C_LIGHT, "5 sigma")
+        closures(rep, case, res)
+    rep.table("Convergence, sphere temperature against T = ((P/A + eps sigma Ts^4)/(eps sigma))^1/4 "
+              "= %.6f K (A = 4 pi r^2)" % T_exact,
+              ["segments", "facets", "T (K)", "relative error", "T_max - T_min (K)", "Newton"],
+              rows)
+    rep.check("sphere 96", "T vs exact area", T_exact, T_exact * (1 + errs[-1]), 5e-4 * T_exact,
+              "tol 5e-4 (inscribed mesh)")
+    rep.check("sphere", "error(96)/error(12)", 0.0, errs[-1] / errs[0], 2.0 / 64.0,
+              "must fall like h^2 (factor 64) with slack 2")
+
+    # 2. Plate in sunlight, different emissivities on its two faces.
+    S, th, alpha, e1, e2 = 1361.0, math.radians(30.0), 0.6, 0.8, 0.3
+    rd_ir, rs_ir = 0.1, 0.1
+    rd = (1 - alpha) * rd_ir / (rd_ir + rs_ir)
+    rs = (1 - alpha) * rs_ir / (rd_ir + rs_ir)
+    s = np.array([0.0, math.sin(th), math.cos(th)])
+    n = np.array([0.0, 0.0, 1.0])
+    Ap = 1.0
+    T_plate = (alpha * S * math.cos(th) / ((e1 + e2) * SIGMA)) ** 0.25
+    F_ir = -(2.0 / 3.0) * (SIGMA * Ap / C_LIGHT) * (e1 - e2) * T_plate ** 4 * n
+    F_sun = -(S * Ap * math.cos(th) / C_LIGHT) * ((alpha + rd) * s + 2 * (rs * math.cos(th) + rd / 3) * n)
+    res = solve(exe, scene("plate-sun.xml"), "--rays", 4000)
+    pl = part(res, "plate")
+    rep.check("plate-sun", "T (K)", T_plate, pl["temperature_K"], 1e-9 * T_plate, "exact")
+    rep.check("plate-sun", "T_max - T_min (K)", 0.0, pl["temperature_max_K"] - pl["temperature_min_K"],
+              1e-9 * T_plate)
+    for d, axis in enumerate("xyz"):
+        rep.check("plate-sun", "recoil F_%s (N)" % axis, F_ir[d], res["force_N"][d],
+                  5 * res["force_err_N"][d] + 1e-6 * abs(F_ir[2]), "5 sigma")
+    for d, axis in enumerate("xyz"):
+        rep.check("plate-sun", "solar F_%s (N)" % axis, F_sun[d], res["solar_pressure_N"][d],
+                  1e-3 * float(np.linalg.norm(F_sun)), "data.md formula; tol 0.1 % of |F|")
+    inc = S * Ap * math.cos(th)
+    rep.check("plate-sun", "incident (W)", inc, res["solar"]["incident_W"], 1e-12 * inc)
+    rep.check("plate-sun", "solar absorbed (W)", alpha * inc, res["solar"]["absorbed_W"],
+              1e-9 * inc, "the reflection escapes")
+    rep.check("plate-sun", "solar energy closure", 0.0, res["closure"]["solar_energy"], 1e-12)
+    rep.check("plate-sun", "solar momentum closure", 0.0, res["closure"]["solar_momentum"], 1e-9)
+    closures(rep, "plate-sun", res)
+    rows = []
+    for rays in (250, 1000, 4000, 16000):
+        rr = solve(exe, scene("plate-sun.xml"), "--rays", rays)
+        rows.append((rays, "%.6e" % rr["force_N"][2], "%.2e" % abs(rr["force_N"][2] / F_ir[2] - 1),
+                     "%.2e" % (rr["force_err_N"][2] / abs(F_ir[2])),
+                     "%.2e" % abs(rr["solar_pressure_N"][2] / F_sun[2] - 1)))
+    rep.table("Convergence, plate-sun recoil F_z (reference %.6e N) and solar F_z (%.6e N)"
+              % (F_ir[2], F_sun[2]),
+              ["rays per face", "F_z (N)", "relative error", "relative standard error",
+               "solar F_z relative error"], rows)
+
+    # 3. Shadows: a blocker's shadow covers exactly 4 of the plate's 64 cells.
+    res = solve(exe, scene("shadow.xml"))
+    inc = 1000.0 * math.cos(math.radians(30.0))
+    rep.check("shadow", "plate incident (W)", inc * (1 - 0.0625),
+              part(res, "plate")["solar_incident_W"], 1e-12 * inc, "exact: shadow on cell lines")
+    rep.check("shadow", "blocker incident (W)", inc * 0.0625,
+              part(res, "blocker")["solar_incident_W"], 1e-12 * inc)
+    closures(rep, "shadow", res)
+
+    # 3b. The first specular bounce of sunlight: a 45-degree mirror onto a black plate.
+    res = solve(exe, scene("mirror-sun.xml"))
+    P = 1000.0 / math.sqrt(2.0)
+    Pc = P / C_LIGHT
+    for name, want in (("mirror", (Pc, 0.0, -Pc)), ("plate", (-Pc, 0.0, 0.0))):
+        got = part(res, name)["solar_pressure_N"]
+        for d, axis in enumerate("xyz"):
+            rep.check("mirror-sun", "%s solar F_%s (N)" % (name, axis), want[d], got[d], 1e-12 * Pc,
+                      "exact")
+    rep.check("mirror-sun", "plate absorbs the bounce (W)", P,
+              part(res, "plate")["solar_absorbed_W"], 1e-12 * P, "exact")
+    rep.check("mirror-sun", "solar escaped (W)", 0.0, res["solar"]["escaped_W"], 1e-12 * P)
+    closures(rep, "mirror-sun", res)
+
+    # 4. Parallel grey plates closed by mirrors (infinite plates).
+    e1, e2, T2, A = 0.8, 0.5, 200.0, 1.0
+    R = 1 / e1 + 1 / e2 - 1
+    P = 100.0
+    T1 = (T2 ** 4 + P * R / (SIGMA * A)) ** 0.25
+    res = solve(exe, scene("parallel-heated.xml"), "--rays", 4000, "--max-bounces", 64)
+    hot = part(res, "hot")
+    rep.check("parallel-heated", "T_hot (K)", T1, hot["temperature_K"], 1e-3 * T1, "tol 0.1 %")
+    rep.check("parallel-heated", "cold plate removes P (W)", -P, part(res, "cold")["supply_W"],
+              2e-3 * P, "tol 0.2 % (wall losses)")
+    closures(rep, "parallel-heated", res)
+    T1f = 350.0
+    q = A * SIGMA * (T1f ** 4 - T2 ** 4) / R
+    res = solve(exe, scene("parallel-fixed.xml"), "--rays", 4000, "--max-bounces", 64)
+    rep.check("parallel-fixed", "heat to hold 'hot' (W)", q, part(res, "hot")["supply_W"], 2e-3 * q,
+              "sigma (T1^4 - T2^4) / (1/e1 + 1/e2 - 1); tol 0.2 %")
+    rep.check("parallel-fixed", "heat removed from 'cold' (W)", -q, part(res, "cold")["supply_W"],
+              2e-3 * q, "tol 0.2 %")
+
+    # 5. Radiating strip held at 300 K at one end, against 1-D finite differences.
+    kt, eps, T0, Ts, L, w = 400.0 * 0.01, 0.8, 300.0, 2.7, 1.0, 0.01
+    xf, Tf = fin_fd(20000, L, kt, eps, T0, Ts)
+    Q_fd = kt * w * (-(-3 * Tf[0] + 4 * Tf[1] - Tf[2]) / (2 * (xf[1] - xf[0])))
+    def strip_run(nx, ny, tag):
+        subs = [('divisions="40 20"', 'divisions="%d %d"' % (nx, ny))]
+        if ny != 20:
+            subs += [('divisions="1 20"', 'divisions="1 %d"' % ny),
+                     ('divisions="20 20"', 'divisions="%d %d"' % (ny, ny)),
+                     ('divisions="16 20"', 'divisions="16 %d"' % ny)]
+        path = variant("strip.xml", subs, tag)
+        vtu = os.path.join(TMP, "strip-%s.vtu" % tag)
+        res = solve(exe, path, "--rays", 16, "--vtu", vtu)
+        tri, arr = read_vtu(vtu)
+        strip = arr["part_id"] == 1
+        xc = circumcentres(tri[strip])[:, 0]
+        T = arr["temperature_K"][strip]
+        ref = np.interp(xc, xf, Tf)
+        far = xc > 0.1
+        err = float(np.max(np.abs(T - ref) / ref))
+        err_far = float(np.max(np.abs(T[far] - ref[far]) / ref[far]))
+        closures(rep, "strip %s" % tag, res)
+        return res, err, err_far
+
+    rows, serr = [], []
+    for nx in (20, 40, 80, 160):
+        res, e, ef = strip_run(nx, 20, "n%d" % nx)
+        serr.append(e)
+        Q = part(res, "root")["supply_W"]
+        rows.append((nx, "0.5", res["facets"], "%.3e" % e, "%.3e" % ef, "%.6f" % Q,
+                     "%.2e" % abs(Q / Q_fd - 1), res["newton"]["iterations"]))
+    res, e_fine, ef_fine = strip_run(80, 40, "f80")
+    Q = part(res, "root")["supply_W"]
+    rows.append((80, "0.25", res["facets"], "%.3e" % e_fine, "%.3e" % ef_fine, "%.6f" % Q,
+                 "%.2e" % abs(Q / Q_fd - 1), res["newton"]["iterations"]))
+    rep.table("Convergence, strip temperatures against the 1-D finite-difference fin "
+              "(20000 intervals; root heat %.6f W).  The error is set by the root: the (T4) "
+              "coupling holds the strip's first ~2 cell columns at 300 K, which shifts the "
+              "profile by about a root cell; halving the root cells halves it" % Q_fd,
+              ["cells beyond the 5 cm graded zone", "root cells (mm)", "facets",
+               "max relative T error", "same for x > 0.1 m", "root heat (W)", "relative error",
+               "Newton"], rows)
+    rep.check("strip", "max rel. T error, 160 cells", 0.0, serr[3], 5e-4,
+              "floor: the (T4) root coupling pins ~1 mm")
+    rep.check("strip", "error with 0.25 mm / 0.5 mm root cells", 0.0, e_fine / serr[2], 0.6,
+              "the floor is the root (about halves)")
+    rep.check("strip", "root heat (W), 160 cells", Q_fd, float(rows[3][5]), 2e-3 * Q_fd,
+              "tol 0.2 %")
+
+    # 6. Transient cooling of an isolated isothermal cube.
+    rho_c_t, eps, T0 = 2700.0 * 900.0 * 0.002, 0.85, 400.0
+    res = recoil(exe, "transient", scene("cube-cooling.xml"), "--initial", T0, "--duration", 36000,
+                 "--output-interval", 3600, "--rtol", 1e-9, "--atol", 1e-9)
+    col = res["columns"].index("temperature_K:cube")
+    worst = 0.0
+    for row in res["rows"]:
+        t, T = row[0], row[col]
+        want = (T0 ** -3 + 3 * eps * SIGMA * t / rho_c_t) ** (-1.0 / 3.0)
+        worst = max(worst, abs(T - want) / want)
+    rep.check("cube-cooling", "max rel. T error over 10 h", 0.0, worst, 1e-6,
+              "t = rho c t (T^-3 - T0^-3) / (3 eps sigma); %d outputs" % len(res["rows"]))
+    t_end = res["rows"][-1][0]
+    T_end = (T0 ** -3 + 3 * eps * SIGMA * t_end / rho_c_t) ** (-1.0 / 3.0)
+    rep.check("cube-cooling", "T(10 h) (K)", T_end, res["rows"][-1][col], 1e-6 * T_end)
+    W_end = eps * SIGMA * T_end ** 4 * 6 * 0.04
+    rep.check("cube-cooling", "norm of F(10 h) (N)", 0.0, float(np.linalg.norm(res["force_N"])),
+              5e-3 * W_end / C_LIGHT, "isothermal convex body: zero to the rays' error")
+
+    # 7. A transient run for many time constants ends at the steady state.
+    st_a = os.path.join(TMP, "steady.csv")
+    st_b = os.path.join(TMP, "transient.csv")
+    solve(exe, scene("settle.xml"), "--save-state", st_a, "--rays", 500)
+    recoil(exe, "transient", scene("settle.xml"), "--initial", 250, "--duration", 60000,
+           "--output-interval", 20000, "--rtol", 1e-10, "--atol", 1e-10, "--save-state", st_b,
+           "--rays", 500)
+    Ta = np.loadtxt(st_a, delimiter=",", skiprows=1, usecols=2)
+    Tb = np.loadtxt(st_b, delimiter=",", skiprows=1, usecols=2)
+    rep.check("settle", "max abs(T_transient - T_steady) (K)", 0.0, float(np.max(np.abs(Ta - Tb))),
+              1e-5, "after 60000 s (> 30 time constants)")
+
+    # 8. Isothermal closed enclosure of fixed-temperature walls.
+    res = solve(exe, scene("enclosure.xml"))
+    em = res["energy"]["emitted_W"]
+    rep.check("enclosure", "norm of F (N)", 0.0, float(np.linalg.norm(res["force_N"])),
+              1e-12 * em / C_LIGHT, "exact: nothing escapes")
+    worst = max(abs(p["supply_W"]) / p["emitted_W"] for p in res["parts"])
+    rep.check("enclosure", "max abs(supply) / emitted", 0.0, worst, 1e-9, "Kirchhoff: no net heat")
+    rep.check("enclosure", "IR energy closure", 0.0, res["closure"]["energy"], 1e-9)
+
+    # 9. Non-convergence is bad input: exit status 2, one FILE:LINE: line, no output.
+    vtu = os.path.join(TMP, "never.vtu")
+    proc = subprocess.run([exe, "solve", scene("settle.xml"), "--mode", "thermal", "--max-newton",
+                           "1", "--guess", "40", "--vtu", vtu, "--json"],
+                          capture_output=True, text=True, timeout=600)
+    lines = proc.stderr.splitlines()
+    ok = (proc.returncode == 2 and len(lines) == 1 and proc.stdout == "" and not os.path.exists(vtu)
+          and re.match(r"^.*settle\.xml:\d+: the thermal steady state did not converge", lines[0])
+          is not None)
+    print("non-convergence: %s" % (lines[0] if lines else ""))
+    rep.check("non-convergence", "exit 2, one line, no output", 1.0, 1.0 if ok else 0.0, 0.0)
+
+    return rep.write("Thermal mode: steady state, transients, thermal recoil and solar pressure "
+                     "(scenes in this folder; references and derivations in validate.py).")
+
+
+if __name__ == "__main__":
+    status = main()
+    for f in os.listdir(TMP):
+        os.unlink(os.path.join(TMP, f))
+    os.rmdir(TMP)
+    sys.exit(status)
