@@ -8,7 +8,10 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "../radiosity/rc_spd.h"
 #include "../scene/rc_scene.h"
+#include "../thermal/rc_sundials.h"
+#include "../trace/rc_embree.h"
 #include "rc_cli.h"
 #include "rc_config.h"
 
@@ -93,7 +96,9 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (strcmp(argv[1], "--version") == 0) {
-    printf("recoil %s\nlibxml2 %s\n", RC_VERSION, rc_scene_xml_version());
+    printf("recoil %s\nlibxml2 %s\nEmbree %s\nCHOLMOD %s\nSUNDIALS %s\nMPI %s\n", RC_VERSION,
+           rc_scene_xml_version(), rc_embree_version(), rc_spd_cholmod_version(),
+           rc_sundials_version(), RC_HAVE_MPI ? "enabled" : "disabled");
     return 0;
   }
   const rc_cli_command *cmd = rc_cli_find(argv[1]);
