@@ -25,7 +25,21 @@
  *                   the first hits, not reflected again.  The light after
  *                   the N-th reflection is absorbed, as in the pointlike
  *                   method.  (n/a for N > 1.)
- *   FE thermal      reserved for the finite-element thermal mode (n/a).
+ *   FE thermal      the finite-element thermal mode (rc_thermal, default
+ *                   options) on the same model (the rays are traced once):
+ *                   each part's internal power is the summed power of its
+ *                   sources (the scene's `power` attributes and <power>
+ *                   schedules are replaced by these constants, 0 on parts
+ *                   without sources; fixed-temperature parts keep their
+ *                   temperature), the steady state (H8) = 0, and its
+ *                   infrared recoil force (H11) and force per emitted watt
+ *                   of each part.  The solar pressure (H12) is left out.
+ *                   The thermal mode re-emits what the parts absorb
+ *                   (infrared, sunlight, the sink), so it differs from the
+ *                   other columns by design.  When the thermal model cannot
+ *                   be built or solved (RC_ERR_INPUT or RC_ERR_NUMERIC: no
+ *                   convergence, a part that can lose no heat) the column is
+ *                   n/a with the reason; the command still succeeds.
  * Illuminated fractions: pointlike, the power-weighted fraction of the
  * part's sources first arriving at part q; FE, the exchange factor F[p][q]
  * of the direct channel (rc_trace_aggregate).  Relative differences are
@@ -38,6 +52,7 @@
 
 #include "../pointlike/rc_pointlike.h"
 #include "../solve/rc_model.h"
+#include "../solve/rc_thermal.h"
 #include "rc_cli.h"
 #include "rc_json.h"
 
@@ -102,14 +117,65 @@ static void cell_num(char *buf, size_t n, double v, int pct) {
   }
 }
 
-static void row(const char *label, double pl, double fe, double fe1, double rel, double rel1) {
-  char a[32], b[32], c1[32], d[32], e[32];
+static void row(const char *label, double pl, double fe, double fe1, double rel, double rel1,
+                double th) {
+  char a[32], b[32], c1[32], d[32], e[32], t[32];
   cell_num(a, sizeof a, pl, 0);
   cell_num(b, sizeof b, fe, 0);
   cell_num(c1, sizeof c1, fe1, 0);
   cell_num(d, sizeof d, rel, 1);
   cell_num(e, sizeof e, rel1, 1);
-  printf("%-30.30s %13s %13s %13s %10s %10s %11s\n", label, a, b, c1, d, e, "n/a");
+  cell_num(t, sizeof t, th, 0);
+  printf("%-30.30s %13s %13s %13s %10s %10s %13s\n", label, a, b, c1, d, e, t);
+}
+
+/*
+ * The FE thermal column: every part's internal power becomes the constant
+ * power[p] (W; the scene's `power`, schedule and half-life are overridden in
+ * `scene`, which the caller owns and `model` borrows), then rc_thermal_create
+ * on `model` with default options, rc_thermal_steady from the automatic
+ * guess and rc_thermal_books_compute with the force per watt of every
+ * emitting part.  On success *ok = 1 and *books (owned by the caller,
+ * rc_thermal_books_free) and *rep hold the result.  A thermal model that
+ * cannot be built or does not converge (RC_ERR_INPUT, RC_ERR_NUMERIC) is
+ * not a failure: *ok = 0, `reason` receives the formatted error and RC_OK is
+ * returned.  Other failures (RC_ERR_NOMEM, RC_ERR_LIBRARY, ...) are returned.
+ */
+static rc_status thermal_column(rc_scene *scene, rc_model *model, const double *power,
+                                rc_thermal_books *books, rc_thermal_steady_report *rep, int *ok,
+                                char *reason, size_t nreason, rc_error *err) {
+  rc_status status = RC_OK;
+  rc_thermal *th = NULL;
+  double *T = NULL;
+  *ok = 0;
+  reason[0] = '\0';
+  for (size_t p = 0; p < scene->nparts; p++) {
+    rc_part *pt = &scene->parts[p];
+    pt->power = power[p];
+    pt->nschedule = 0; /* the schedule stays allocated; rc_scene_destroy frees it */
+    pt->half_life = (double)NAN;
+  }
+  rc_thermal_options to;
+  rc_thermal_options_default(&to);
+  status = rc_thermal_create(&th, model, &to, err);
+  if (status == RC_OK) {
+    T = calloc(th->nfacet ? th->nfacet : 1, sizeof *T);
+    RC_CHECK_ALLOC(T, th->nfacet * sizeof *T);
+    status = rc_thermal_steady(th, T, 0, rep, err);
+  }
+  if (status == RC_ERR_INPUT || status == RC_ERR_NUMERIC) {
+    rc_error_format(reason, nreason, err);
+    rc_error_clear(err);
+    status = RC_OK;
+    goto cleanup;
+  }
+  RC_TRY(status);
+  RC_TRY(rc_thermal_books_compute(books, th, T, 0, 1, err));
+  *ok = 1;
+cleanup:
+  free(T);
+  rc_thermal_destroy(&th);
+  return status;
 }
 
 static void json_vec_or_null(rc_json *j, const double *v, int ok) {
@@ -129,6 +195,12 @@ int rc_cmd_compare(int argc, char **argv) {
   double *fpw_fe = NULL, *fpw_fe1 = NULL, *fpw_pl = NULL, *frac_pl = NULL;
   rc_force_result res;
   memset(&res, 0, sizeof res);
+  rc_thermal_books books;
+  memset(&books, 0, sizeof books);
+  rc_thermal_steady_report trep;
+  memset(&trep, 0, sizeof trep);
+  int th_ok = 0;
+  char th_reason[RC_ERROR_MSG_MAX + RC_ERROR_FILE_MAX + 32];
   int json = 0, help = 0;
   const char *norm = "paper";
   rc_pointlike_options po;
@@ -277,12 +349,17 @@ int rc_cmd_compare(int argc, char **argv) {
     }
   }
   RC_TRY(rc_trace_aggregate(&agg, model->trace, model->mesh, RC_TRACE_DIRECT, err));
+  /* finite-element thermal mode on the same model (last: it overrides the scene's powers) */
+  RC_TRY(
+      thermal_column(scene, model, power, &books, &trep, &th_ok, th_reason, sizeof th_reason, err));
   int has_mass = scene->mass > 0;
-  double acc_pl[3], acc_fe[3], acc_fe1[3];
+  double acc_pl[3], acc_fe[3], acc_fe1[3], force_th[3], acc_th[3];
   for (int d = 0; d < 3; d++) {
     acc_pl[d] = has_mass ? pl->force[d] / scene->mass : (double)NAN;
     acc_fe[d] = has_mass ? res.force[d] / scene->mass : (double)NAN;
     acc_fe1[d] = has_mass && have_trunc ? force_fe1[d] / scene->mass : (double)NAN;
+    force_th[d] = th_ok ? books.ir.force[d] : (double)NAN;
+    acc_th[d] = has_mass ? force_th[d] / scene->mass : (double)NAN;
   }
   const double frac_floor = 1e-6; /* fractions below this in both methods are not listed */
   if (json) {
@@ -327,7 +404,12 @@ int rc_cmd_compare(int argc, char **argv) {
       rc_json_key(&j, "fe_reflections");
       json_vec_or_null(&j, fpw_fe1 + 3 * p, have_trunc);
       rc_json_key(&j, "thermal");
-      json_vec_or_null(&j, NULL, 0);
+      json_vec_or_null(&j, th_ok ? books.parts[p].force_per_W : NULL, th_ok);
+      rc_json_object_end(&j);
+      rc_json_key(&j, "temperature_K");
+      rc_json_object_begin(&j);
+      rc_json_key(&j, "thermal");
+      rc_json_number(&j, th_ok ? books.parts[p].T_mean : (double)NAN);
       rc_json_object_end(&j);
       rc_json_object_end(&j);
     }
@@ -343,7 +425,7 @@ int rc_cmd_compare(int argc, char **argv) {
     rc_json_key(&j, "fe_reflections");
     json_vec_or_null(&j, force_fe1, have_trunc);
     rc_json_key(&j, "thermal");
-    json_vec_or_null(&j, NULL, 0);
+    rc_json_vec3(&j, force_th);
     rc_json_object_end(&j);
     rc_json_key(&j, "acceleration_m_s2");
     rc_json_object_begin(&j);
@@ -354,7 +436,28 @@ int rc_cmd_compare(int argc, char **argv) {
     rc_json_key(&j, "fe_reflections");
     rc_json_vec3(&j, acc_fe1);
     rc_json_key(&j, "thermal");
-    json_vec_or_null(&j, NULL, 0);
+    rc_json_vec3(&j, acc_th);
+    rc_json_object_end(&j);
+    rc_json_key(&j, "thermal");
+    rc_json_object_begin(&j);
+    rc_json_key(&j, "available");
+    rc_json_bool(&j, th_ok);
+    rc_json_key(&j, "reason");
+    if (th_ok) {
+      rc_json_number(&j, (double)NAN);
+    } else {
+      rc_json_string(&j, th_reason);
+    }
+    rc_json_key(&j, "newton_iterations");
+    rc_json_integer(&j, th_ok ? (long long)trep.newton.iterations : 0);
+    rc_json_key(&j, "internal_W");
+    rc_json_number(&j, th_ok ? books.internal : (double)NAN);
+    rc_json_key(&j, "emitted_W");
+    rc_json_number(&j, th_ok ? books.emitted : (double)NAN);
+    rc_json_key(&j, "closure_energy");
+    rc_json_number(&j, th_ok ? books.ir.closure_energy : (double)NAN);
+    rc_json_key(&j, "closure_heat");
+    rc_json_number(&j, th_ok ? books.closure_heat : (double)NAN);
     rc_json_object_end(&j);
     rc_json_key(&j, "relative_difference");
     rc_json_object_begin(&j);
@@ -376,7 +479,7 @@ int rc_cmd_compare(int argc, char **argv) {
            "mode (%zu facets, %zu rays/face)\n\n",
            scene->file, po.reflections, po.reflections == 1 ? "" : "s", norm, model->mesh->nfacet,
            model->trace->rays);
-    printf("%-30s %13s %13s %13s %10s %10s %11s\n", "quantity", "pointlike", "FE (all)", h1,
+    printf("%-30s %13s %13s %13s %10s %10s %13s\n", "quantity", "pointlike", "FE (all)", h1,
            "diff all", "diff trunc", "FE thermal");
     for (size_t p = 0; p < np; p++) {
       if (!(power[p] > 0)) {
@@ -393,7 +496,7 @@ int rc_cmd_compare(int argc, char **argv) {
                  scene->parts[q].name);
         double rel = b > 0 ? (a - b) / b : (double)NAN;
         row(label, q == p ? (double)NAN : a, b, b, q == p ? (double)NAN : rel,
-            q == p ? (double)NAN : rel);
+            q == p ? (double)NAN : rel, (double)NAN);
       }
       static const char ax[3] = {'x', 'y', 'z'};
       for (int d = 0; d < 3; d++) {
@@ -402,12 +505,15 @@ int rc_cmd_compare(int argc, char **argv) {
         double a = fpw_pl[3 * p + (size_t)d], b = fpw_fe[3 * p + (size_t)d];
         double b1 = have_trunc ? fpw_fe1[3 * p + (size_t)d] : (double)NAN;
         row(label, a, b, b1, b != 0 ? (a - b) / fabs(b) : (double)NAN,
-            have_trunc && b1 != 0 ? (a - b1) / fabs(b1) : (double)NAN);
+            have_trunc && b1 != 0 ? (a - b1) / fabs(b1) : (double)NAN,
+            th_ok ? books.parts[p].force_per_W[d] : (double)NAN);
       }
       char label[64];
       snprintf(label, sizeof label, "|force/W| %s (vector diff)", scene->parts[p].name);
       double nb1 = have_trunc ? vrel(fpw_pl + 3 * p, fpw_fe1 + 3 * p) : (double)NAN;
-      row(label, NAN, NAN, NAN, vrel(fpw_pl + 3 * p, fpw_fe + 3 * p), nb1);
+      row(label, NAN, NAN, NAN, vrel(fpw_pl + 3 * p, fpw_fe + 3 * p), nb1, NAN);
+      snprintf(label, sizeof label, "temperature %s (K)", scene->parts[p].name);
+      row(label, NAN, NAN, NAN, NAN, NAN, th_ok ? books.parts[p].T_mean : (double)NAN);
     }
     printf("-- net\n");
     static const char ax[3] = {'x', 'y', 'z'};
@@ -417,26 +523,37 @@ int rc_cmd_compare(int argc, char **argv) {
       double b1 = have_trunc ? force_fe1[d] : (double)NAN;
       row(label, pl->force[d], res.force[d], b1,
           res.force[d] != 0 ? (pl->force[d] - res.force[d]) / fabs(res.force[d]) : (double)NAN,
-          have_trunc && b1 != 0 ? (pl->force[d] - b1) / fabs(b1) : (double)NAN);
+          have_trunc && b1 != 0 ? (pl->force[d] - b1) / fabs(b1) : (double)NAN, force_th[d]);
     }
     row("|force| (vector diff)", NAN, NAN, NAN, vrel(pl->force, res.force),
-        have_trunc ? vrel(pl->force, force_fe1) : (double)NAN);
+        have_trunc ? vrel(pl->force, force_fe1) : (double)NAN, NAN);
     for (int d = 0; d < 3; d++) {
       char label[64];
       snprintf(label, sizeof label, "acceleration %c (m/s^2)", ax[d]);
       row(label, acc_pl[d], acc_fe[d], acc_fe1[d],
           acc_fe[d] != 0 ? (acc_pl[d] - acc_fe[d]) / fabs(acc_fe[d]) : (double)NAN,
-          acc_fe1[d] != 0 ? (acc_pl[d] - acc_fe1[d]) / fabs(acc_fe1[d]) : (double)NAN);
+          acc_fe1[d] != 0 ? (acc_pl[d] - acc_fe1[d]) / fabs(acc_fe1[d]) : (double)NAN, acc_th[d]);
     }
-    printf("\nFE net force standard error [% .3e % .3e % .3e] N; FE thermal mode: not yet "
-           "available (n/a)\n",
-           res.force_err[0], res.force_err[1], res.force_err[2]);
+    printf("\nFE net force standard error [% .3e % .3e % .3e] N\n", res.force_err[0],
+           res.force_err[1], res.force_err[2]);
+    if (th_ok) {
+      printf("FE thermal: steady state in %zu Newton iterations, internal %.6g W, emitted %.6g W "
+             "(closure: energy %.2e, heat %.2e); infrared recoil only (no solar pressure); force/W "
+             "per emitted watt\n",
+             trep.newton.iterations, books.internal, books.emitted, books.ir.closure_energy,
+             books.closure_heat);
+    } else {
+      printf("FE thermal: n/a (%s)\n", th_reason);
+    }
+    printf("note: the thermal mode re-emits the radiation the parts absorb (and any sunlight "
+           "and sink heat), so it differs from the other columns by design\n");
     if (!have_trunc) {
       printf("the truncated FE column is computed for --reflections 0 and 1 only\n");
     }
   }
 cleanup:
   rc_force_result_free(&res);
+  rc_thermal_books_free(&books);
   rc_trace_parts_destroy(&agg);
   free(power);
   free(E);

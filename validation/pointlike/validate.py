@@ -156,6 +156,14 @@ def main():
         rep.check("fe-plate", "F_%s compare FE 1 refl. (N)" % axis, fe["force_N"][d],
                   cmp_["force_N"]["fe_reflections"][d], 1e-12 * Wp / C_LIGHT,
                   "black: nothing reflects")
+    # The FE thermal column: the receiver here only absorbs (sides="none"), so
+    # it can lose no heat and the steady state does not exist; the column must
+    # say so (n/a with the reason) instead of failing the command.
+    th = cmp_["thermal"]
+    rep.check("fe-plate", "thermal column n/a, reason names receiver", 1.0,
+              1.0 if (not th["available"] and "receiver" in th["reason"]
+                      and cmp_["force_N"]["thermal"][2] is None) else 0.0, 0.0,
+              "absorb-only part: no steady state")
     ill = cmp_["parts"][0]["illuminated"]["receiver"]
     rep.check("fe-plate", "fraction pointlike vs FE F[p][q]", ill["fe"], ill["pointlike"],
               3 * ill["fe_err"] + TOL * ill["fe"], "3 sigma + quadrature")
@@ -172,6 +180,18 @@ def main():
     for d, axis in enumerate("xyz"):
         rep.check("fe-plate-grey", "F_%s pointlike vs FE 1 refl. (N)" % axis, fe1[d], fpl[d],
                   3 * err[d] + 1e-3 * scale, "3 sigma + 0.1 % |F|")
+    # The FE thermal column on the grey receiver (which radiates): the heat
+    # books close, the emitter's 10 W are its internal power, and the net
+    # infrared recoil is finite and points away from the emitter's front (-z).
+    th = cmp_["thermal"]
+    fth = cmp_["force_N"]["thermal"]
+    rep.check("fe-plate-grey", "thermal: internal power (W)", Wp, th["internal_W"] if
+              th["available"] else float("nan"), 1e-12 * Wp, "summed source power")
+    rep.check("fe-plate-grey", "thermal: heat closure", 0.0, th["closure_heat"], 1e-6,
+              "steady-state heat balance (H13)")
+    ok = fth[2] is not None and all(math.isfinite(v) for v in fth) and fth[2] < 0.0
+    rep.check("fe-plate-grey", "thermal: F_z finite and < 0", 1.0, 1.0 if ok else 0.0, 0.0,
+              "front +z emits: recoil -z")
     # ... and without reflections (the light absorbed where it first lands)
     cmp0 = recoil(exe, "compare", scene("fe-plate-grey.xml"), "--rays", rays, "--reflections", 0)
     fpl, fe0 = cmp0["force_N"]["pointlike"], cmp0["force_N"]["fe_reflections"]

@@ -9,5 +9,5 @@
   <part name="blocker" material="black" sides="none" translate="0 0 0.5">
     <disk radius="0.2" segments="256" rings="4"/></part>
   <part name="target" material="black" sides="front" rotate="1 0 0 180" translate="0 0 1">
-    <disk radius="1" segments="256" rings="10"/></part>
+    <disk radius="1" segments="256" rings="2"/></part>
 </scene>

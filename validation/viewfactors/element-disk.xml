@@ -7,5 +7,5 @@
   <part name="off-axis" material="black" sides="front" translate="0.4 0 0">
     <rectangle size="0.002 0.002"/></part>
   <part name="disk" material="black" sides="front" rotate="1 0 0 180" translate="0 0 0.5">
-    <disk radius="0.7" segments="256" rings="8"/></part>
+    <disk radius="0.7" segments="256" rings="2"/></part>
 </scene>

@@ -185,7 +185,7 @@ def main():
     rep.check("momentum: free plate", "e_y (2/3 n, n = -y)", -2.0 / 3.0, e[1], 2e-3)
     rep.check("momentum: free plate", "|e_xz|", 0.0, math.hypot(e[0], e[2]), 2e-3)
     i = res["parts"].index("box")
-    rep.check("momentum: closed box", "escape", 0.0, res["escape"][i], 1e-15, "exact")
+    rep.check("momentum: closed box", "escape", 0.0, res["escape"][i], 1e-12, "exact to rounding")
     rep.check("momentum: closed box", "|e|", 0.0, float(np.linalg.norm(res["escape_momentum"][i])), 1e-15)
     i = res["parts"].index("emitter")
     ref = 2.0 / 3.0 - square_momentum(1.0, 0.5)

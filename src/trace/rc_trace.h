@@ -1,0 +1,393 @@
+/*
+ * rc_trace.h -- radiative exchange factors, escape fractions and momentum by
+ * Monte Carlo ray tracing (quasi-random, Owen-scrambled Sobol' rays, traced
+ * by Embree).
+ *
+ * Faces.  Facet f of the mesh has two faces: face 2f (front, normal
+ * mesh->normal[f]) and face 2f + 1 (back, normal reversed).  A face is
+ * *active* (it radiates and gets a row of results) when its bit is set in
+ * mesh->sides[f] (RC_SIDE_FRONT for the front, RC_SIDE_BACK for the back) and
+ * the facet has a positive area.  Both faces of every facet are opaque and
+ * are hit whether active or not: a ray arriving at facet f with direction d
+ * hits the front face if dot(d, normal_f) < 0, else the back face.
+ *
+ * Emission.  Each active face i emits N rays (options.rays, rounded up to a
+ * multiple of options.batches).  They come in B = options.batches batches of
+ * n = N / B rays; batch b is an independent Owen scramble (seed
+ * hash(options.seed, i, b)) of the first n 4-D Sobol' points, walked in
+ * Gray-code order: dimensions 0-1 give the point on the triangle (area-
+ * preserving map of Heitz 2019), dimensions 2-3 the cosine-weighted direction
+ * about the face normal (concentric map + Malley's method).  A ray starts at
+ * its point moved off the face along its normal by
+ * options.offset_epsilon * L, L the largest of the scene's bounding-box
+ * diagonal and the largest coordinate magnitude, and hits on the emitting * facet itself are
+ * skipped (re-traced from just past the hit, at most 4 times, then counted as escaping), so that
+ * rounding of the float geometry never makes a face see itself.  Everything depends only on (mesh,
+ * materials, options minus threads): results are bit-identical at any thread count.
+ *
+ * Two channels (rc_trace_result.chan[]):
+ *   RC_TRACE_DIRECT: diffuse exchange without reflections.  F_ij = fraction
+ *     of the energy emitted diffusely by i whose first hit is face j;
+ *     E_i = fraction leaving to space directly; sum_j F_ij + E_i = 1 ray by
+ *     ray.
+ *   RC_TRACE_SPECULAR: with specular paths.  A ray of weight w hitting face
+ *     j of specular reflectance rho_s = specular[material of face j] > 0
+ *     deposits w (1 - rho_s) at j (energy that arrives at j and is not
+ *     specularly reflected there: absorbed or diffusely re-emitted) and
+ *     continues with w rho_s in a direction drawn from the normalised Phong *     lobe about the
+ * mirror direction r = d - 2 (d.n) n, exponent phong[material] (cos psi = u^(1/(n+1))), from the
+ * 2-D point k of a shuffled Owen-scrambled Sobol' sequence seeded by hash(hash(seed, i, b), 1000,
+ * bounce) for ray k of batch b (Burley's "padding": stratified over the rays of a batch,
+ * independent across bounces).  The path stops, depositing its whole remaining weight w at the
+ * current face, when the continued weight w rho_s would fall below options.cutoff, when
+ * options.max_bounces reflections have been made, or when the drawn direction points into the
+ * surface (dot(omega, n) <= 0; the lobe is not clipped or renormalised).  A path leaving the scene
+ * adds its weight to E_i.  So again sum_j F_ij + E_i = 1 ray by ray.  The directions drawn depend
+ * on the phong exponents and on which faces reflect (rho_s > 0), never on the rho_s values, so that
+ * recorded paths can be reweighted (rc_trace_reweight).  When options.specular is 0 or no face that
+ * can be hit has rho_s > 0, nchannel is 1 and the specular channel is the direct one
+ * (rc_trace_channel_get).
+ *
+ * Per active face i and channel the result holds:
+ *   - F_ij as CSR over faces (row i: columns j ascending, only nonzero);
+ *   - E_i and e_i, the escape-momentum vector
+ *       e_i = (1/(pi A_i)) int_{A_i} int_{escaping} cos(theta) omega dw dA,
+ *     omega the final direction, estimated by (1/N) sum over escaping rays of
+ *     w omega (the cosine-weighted sampling makes the estimator that simple;
+ *     an unobstructed flat face has e_i = (2/3) n_i);
+ *   - face-to-part rows: F_iq = sum_{j in part q} F_ij, and the momentum p_iq
+ *     and its moment about the origin m_iq delivered to part q per unit
+ *     energy emitted by i:
+ *       p_iq = (1/N) sum over hits on q of (w_in omega_in - w_out omega_out),
+ *       m_iq = (1/N) sum over hits on q of x_hit x (w_in omega_in - w_out omega_out),
+ *     w_out omega_out the specularly reflected part (0 in the direct channel).
+ *     The emitting face's own recoil is kept apart: r_i = (1/N) sum over its
+ *     rays of omega_initial (-> (2/3) n_i), with its moment
+ *     (1/N) sum x_0 x omega_initial.  Because a ray's momentum telescopes
+ *     along its path, r_i = sum_q p_iq + e_i holds ray by ray (to rounding),
+ *     and so does the moment balance: moments are taken at the ray's own
+ *     points (x_0 the ray origin; the hit point x_0 + t omega computed in
+ *     double from the same origin and direction; the reflected segment's
+ *     origin for the outgoing part), and the escaping moment etorque uses
+ *     the start of the last segment (docs/theory.md, Eqs. 10a-10f).
+ *   - variances: the B batches are independent, so for any per-face mean
+ *     x = (1/B) sum_b x_b (x_b the estimate from batch b alone) the variance
+ *     of x is estimated by s^2 = sum_b (x_b - x)^2 / (B (B - 1)), reported
+ *     for E_i (which is also the variance of the row sum sum_j F_ij = 1 - E_i),
+ *     for each component of e_i and for each F_iq.
+ * Inactive faces have empty rows and zeros.
+ *
+ * Memory is O(nnz + faces + parts per face): no dense face x face array.
+ */
+#ifndef RC_TRACE_H
+#define RC_TRACE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../core/rc_error.h"
+#include "../mesh/rc_mesh.h"
+
+/* Channels. */
+enum { RC_TRACE_DIRECT = 0, RC_TRACE_SPECULAR = 1 };
+
+typedef struct rc_trace_options {
+  size_t rays;            /* --rays: rays per active face, default 1000; rounded up to a
+                           * multiple of batches */
+  uint64_t seed;          /* --seed: scramble seed, default 1 */
+  int threads;            /* --threads: worker threads, 0 (default) = all online cores */
+  int specular;           /* --specular: 1 (default) trace specular paths, 0 do not */
+  double cutoff;          /* path weight below which a specular path stops, default 1e-4 */
+  int max_bounces;        /* most specular reflections per path, default 8 */
+  double tolerance;       /* --tolerance: target relative standard error of the per-part
+                           * factors F[p][q] and escape[p] (all channels); 0 (default) =
+                           * off. When > 0, rays are added in rounds until
+                           * err(F[p][q]) <= tolerance * max(F[p][q], tolerance_floor)
+                           * for every p, q (and the same for escape[p]), or max_rays is
+                           * reached. A round adds k more sets of `batches` batches of
+                           * ceil(rays / batches) rays (new, independent scrambles b = B,
+                           * B + 1, ...), k estimated from err ~ N^(-1/2); the result is
+                           * the sum over all batches (rc_trace_result.rounds, .rays,
+                           * .tolerance_met, .max_rel_error report what happened) */
+  double tolerance_floor; /* factors below this are judged by absolute error
+                           * tolerance * tolerance_floor; default 1e-3 */
+  size_t max_rays;        /* cap on rays per face with tolerance; default 0 = 64 * rays */
+  int batches;            /* independent scrambles per face (error estimate), default 4, >= 2 */
+  double offset_epsilon;  /* ray-origin offset along the normal, relative to the scene size L
+                           * (see above); default 1e-5 */
+  int record_paths;       /* 1: record specular paths for rc_trace_reweight; default 0 */
+  int intersect;          /* rc_embree_mode: 1 (default) rtcIntersect1M streams of 64 rays
+                           * (measured 3-5 % more rays per CPU second than rtcIntersect1 in
+                           * the whole computation on 2e4- and 1e5-facet scenes), 0
+                           * rtcIntersect1, 2 rtcIntersect16 packets (slowest); the results
+                           * are the same in every mode */
+} rc_trace_options;
+
+/* Fill *opt with the defaults listed above. */
+void rc_trace_options_default(rc_trace_options *opt);
+
+/* Results of one channel; all arrays owned by the enclosing rc_trace_result. */
+typedef struct rc_trace_channel {
+  size_t nnz;         /* entries of the face CSR */
+  size_t *row;        /* nface + 1 offsets into col/val */
+  uint32_t *col;      /* nnz face indices j, ascending within a row */
+  double *val;        /* nnz factors F_ij */
+  double *escape;     /* nface: E_i */
+  double *escape_var; /* nface: variance estimate of E_i (= of sum_j F_ij) */
+  double *emom;       /* 3 nface: e_i */
+  double *emom_var;   /* 3 nface: variance estimates of the components of e_i */
+  double *etorque;    /* 3 nface: moment about the origin of the escaping momentum,
+                       * (1/N) sum_escaping w x_last x omega_final, m */
+  double *rmom;       /* 3 nface: emission recoil r_i = (1/N) sum_rays omega_initial */
+  double *rtorque;    /* 3 nface: its moment, (1/N) sum_rays x_0 x omega_initial, m */
+  size_t pnnz;        /* entries of the face-to-part CSR */
+  size_t *prow;       /* nface + 1 offsets into pcol/... */
+  uint32_t *pcol;     /* pnnz part indices q, ascending within a row */
+  double *pval;       /* pnnz: F_iq */
+  double *pvar;       /* pnnz: variance estimate of F_iq */
+  double *pmom;       /* 3 pnnz: p_iq, momentum delivered to part q per unit energy of i */
+  double *ptorque;    /* 3 pnnz: m_iq, its moment about the origin, m */
+} rc_trace_channel;
+
+/* Recorded specular paths (options.record_paths): every ray of face i whose
+ * path made at least one specular reflection.  Path k of the list emitted by
+ * face i (paths face_first[i] .. face_first[i+1]-1) hit faces
+ * events[event_first[k] .. event_first[k+1]-1] in order, reflecting at all
+ * but the last; end[k] says what happened after the last event:
+ * RC_TRACE_PATH_STOP (the remaining weight was deposited there: cutoff,
+ * max_bounces or a direction into the surface) or RC_TRACE_PATH_ESCAPE (it
+ * reflected there and left the scene in direction dir[3k..3k+2]).  Each ray
+ * carries weight 1/N of its face. */
+enum { RC_TRACE_PATH_STOP = 0, RC_TRACE_PATH_ESCAPE = 1 };
+typedef struct rc_trace_paths {
+  size_t npath;
+  size_t nevent;
+  size_t *face_first;  /* nface + 1 */
+  size_t *event_first; /* npath + 1 */
+  uint32_t *events;    /* nevent face indices */
+  uint8_t *end;        /* npath RC_TRACE_PATH_* */
+  float *dir;          /* 3 npath escape directions (0 for STOP) */
+} rc_trace_paths;
+
+typedef struct rc_trace_result {
+  size_t nfacet;   /* facets of the mesh */
+  size_t nface;    /* 2 nfacet */
+  size_t npart;    /* parts (max(mesh->npart, largest part index + 1)) */
+  size_t nactive;  /* active faces */
+  uint8_t *active; /* nface flags */
+  size_t rays;     /* rays traced per active face (all rounds) */
+  int batches;     /* batches per face (all rounds) */
+  size_t nchannel; /* 1 or 2 (see above) */
+  rc_trace_channel chan[2];
+  rc_trace_paths paths; /* all zero/NULL unless record_paths */
+  uint64_t hash;        /* rc_trace_hash of the inputs */
+  /* statistics */
+  uint64_t rays_traced; /* Embree queries made (primary, specular, self-hit retries) */
+  double build_seconds; /* BVH build */
+  double trace_seconds; /* tracing and assembly */
+  int rounds;           /* tolerance rounds (1 without tolerance) */
+  int tolerance_met;    /* 1 if tolerance is off or was met */
+  double max_rel_error; /* with tolerance: largest err / max(value, floor) over the parts'
+                         * F[p][q] and escape[p] of all channels when it stopped; else 0 */
+} rc_trace_result;
+
+/*
+ * Trace the exchange of all active faces of m.
+ *   specular, phong : per-material specular reflectance rho_s in [0, 1] and
+ *                     Phong exponent >= 0, indexed by mesh->mat_front[f] /
+ *                     mat_back[f]; nmat entries. specular may be NULL (no
+ *                     specular surfaces; phong is then ignored).
+ *   opt             : NULL for defaults.
+ *   *out            : new result owned by the caller (rc_trace_destroy).
+ * Failure: RC_ERR_INPUT for bad options (message names the option and its
+ * value), a material index >= nmat or a bad rho_s / phong value; RC_ERR_LIMIT
+ * for too many facets; RC_ERR_LIBRARY for Embree errors; RC_ERR_NOMEM.
+ * *out is NULL on failure.
+ */
+rc_status rc_trace_compute(rc_trace_result **out, const rc_mesh *m, const double *specular,
+                           const double *phong, size_t nmat, const rc_trace_options *opt,
+                           rc_error *err);
+
+/* Free a result and set *r to NULL (NULL-safe). */
+void rc_trace_destroy(rc_trace_result **r);
+
+/* The channel RC_TRACE_DIRECT or RC_TRACE_SPECULAR (the direct one when no
+ * specular paths were traced). */
+const rc_trace_channel *rc_trace_channel_get(const rc_trace_result *r, int which);
+
+/* Factor F_ij of channel c (0 when absent; binary search in row i). */
+double rc_trace_factor(const rc_trace_channel *c, size_t i, size_t j);
+
+/*
+ * 64-bit hash (SplitMix64-chained) of everything the result depends on:
+ * the mesh's vertices, facets, parts, materials and sides, rho_s and phong of
+ * the materials, and the options other than threads and intersect.  Stored
+ * in the result and in saved files.
+ */
+uint64_t rc_trace_hash(const rc_mesh *m, const double *specular, const double *phong, size_t nmat,
+                       const rc_trace_options *opt);
+
+/* Per-part aggregation of one channel. */
+typedef struct rc_trace_parts {
+  size_t npart;
+  double *area;       /* npart: active area of part p (sum of A_i over its active faces) */
+  double *F;          /* npart^2: F[p npart + q] */
+  double *F_err;      /* npart^2: standard error */
+  double *escape;     /* npart: 1 - sum_q F[p][q] */
+  double *escape_err; /* npart */
+  double *emom;       /* 3 npart: escape-momentum vector of p */
+  double *emom_err;   /* 3 npart */
+  double *mom;        /* 3 npart^2: momentum delivered to q per unit energy emitted by p */
+  double *torque;     /* 3 npart^2: its moment about the origin, m */
+} rc_trace_parts;
+
+/*
+ * Aggregate channel `which` over parts: with A_p = sum of A_i over the active
+ * faces i of part p (A_i = area of the facet),
+ *   F[p][q]   = sum_{i in p} A_i F_iq / A_p,
+ *   escape[p] = 1 - sum_q F[p][q],
+ *   emom[p]   = sum_{i in p} A_i e_i / A_p,
+ *   mom/torque likewise from p_iq / m_iq,
+ * i.e. the values for a uniform emissive power per unit area over p.
+ * Standard errors: the faces' batches are independent, so
+ *   err(F[p][q])^2 = sum_{i in p} (A_i / A_p)^2 var(F_iq),
+ * and the same for escape (from var(E_i)) and emom. A part without active
+ * faces has area 0 and zero rows. *out is owned by the caller
+ * (rc_trace_parts_destroy). Failure: RC_ERR_INPUT if m does not match r
+ * (facet count), RC_ERR_NOMEM.
+ */
+rc_status rc_trace_aggregate(rc_trace_parts **out, const rc_trace_result *r, const rc_mesh *m,
+                             int which, rc_error *err);
+
+void rc_trace_parts_destroy(rc_trace_parts **p);
+
+/* Stopping rule of the proportional fitting in rc_trace_symmetrize: stop
+ * when every fitted row sum is within RC_TRACE_SYM_TOL (relative) of its
+ * target, when the largest deviation has not halved over the last
+ * RC_TRACE_SYM_STALL sweeps (the targets cannot all be met: e.g. two
+ * surfaces that see only each other, whose traced totals A_i (1 - E_i)
+ * differ by sampling noise), or after RC_TRACE_SYM_MAX_ITER sweeps. */
+#define RC_TRACE_SYM_TOL 1e-13
+/* Floor of 1 - F_ij in the weights of the reciprocity mean (step 1 below). */
+#define RC_TRACE_SYM_MIN_MISS 1e-12
+#define RC_TRACE_SYM_STALL 50
+#define RC_TRACE_SYM_MAX_ITER 1000
+
+/* Defects reported by rc_trace_symmetrize. */
+typedef struct rc_trace_sym_report {
+  double reciprocity_before; /* max over active i, j of |G_ij - G_ji| / max(A_i, A_j),
+                              * G_ij = A_i F_ij / w_j */
+  double reciprocity_after;
+  double closure_before; /* max over active i of |sum_j F_ij + E_i - 1| */
+  double closure_after;
+  int iterations;       /* proportional-fitting sweeps made */
+  double target_defect; /* max relative deviation of the fitted row sums from the traced
+                         * ones when the fitting stopped */
+  size_t scaled_rows;   /* rows scaled down afterwards to keep E_i >= 0 */
+} rc_trace_sym_report;
+
+/*
+ * Enforce reciprocity and closure on channel `which`, in place.
+ * Weights: w_j = 1 in the direct channel, w_j = 1 - rho_s(j) in the specular
+ * one (F_ij counts only the part of the arriving energy not reflected
+ * specularly at j, so the arrival factor F_ij / w_j is the reciprocal one,
+ * docs/theory.md Eq. 10g). An entry (i, j) is *symmetric* when both faces
+ * are active and w_i, w_j > 0; other entries are left as traced.
+ *   1. Mean: G_ij = A_i F_ij / w_j; both G_ij and G_ji are replaced by
+ *      their inverse-variance weighted mean (a_i G_ij + a_j G_ji)/(a_i + a_j),
+ *      a_i = 1 / (A_i max(1 - F_ij, RC_TRACE_SYM_MIN_MISS)) (binomial
+ *      variance A_i G (1 - F_ij)/N of each estimate, N rays per face), i.e.
+ *        F_ij <- w_j (a_i G_ij + a_j G_ji) / ((a_i + a_j) A_i),
+ *      creating the transposed entry where only one side was hit. The
+ *      plain mean (G_ij + G_ji)/2 would let a large face's few hits on a
+ *      small one override the small face's accurate estimate.
+ *   2. Closure by symmetric proportional fitting: find s_i > 0 with
+ *      F_ij <- s_i F_ij s_j on the symmetric entries (G stays symmetric)
+ *      such that every row sum equals the traced one, sum_j F_ij = 1 - E_i
+ *      (the ray-by-ray closure of the trace), by the sweeps
+ *        s_i <- s_i sqrt(T_i / R_i(s)),  T_i = target, R_i = fitted row sum,
+ *      until max_i |R_i / T_i - 1| <= RC_TRACE_SYM_TOL, or it stalls, or
+ *      RC_TRACE_SYM_MAX_ITER sweeps (see the stopping rule above: the
+ *      targets need not be reachable).
+ *      So a closed enclosure (E_i = 0) stays closed.
+ *   3. Any row still over-full (sum > 1 + RC_TRACE_SYM_TOL) is scaled, with its column, by
+ *      1 / (row sum), in index order (one pass suffices: it only lowers
+ *      other rows).
+ *   4. E_i <- 1 - sum_j F_ij (clamped at 0 against rounding), so that
+ *      closure holds to rounding.
+ * Face-to-part factors F_iq are recomputed from the new rows; escape
+ * vectors, momenta and variances are left as traced.  specular (nmat
+ * entries) gives rho_s for the specular channel (ignored for the direct one;
+ * NULL: w = 1).  rep (may be NULL) receives the defects before and after.
+ * Cost: O(nnz log(row length)) plus O(nnz) per fitting sweep; memory: the
+ * new rows (the union pattern, up to 2 nnz entries of 12 bytes), 4 bytes per
+ * transposed entry and O(faces) while it runs.
+ * Failure: RC_ERR_INPUT if m does not match r or a material index is out of
+ * range, RC_ERR_NOMEM (r unchanged).
+ */
+rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double *specular,
+                              size_t nmat, int which, rc_trace_sym_report *rep, rc_error *err);
+
+/*
+ * Recompute the specular channel for new reflectances from the recorded
+ * paths (options.record_paths), without tracing: with rho'_j = specular[...]
+ * of the new values, each recorded path deposits 1 - rho'_{j1} at its first
+ * event j1, rho'_{j1} (1 - rho'_{j2}) at the second, ..., and at its last
+ * event everything left (STOP) or (1 - rho'_jk) with the rest escaping along
+ * dir (ESCAPE); every other ray counts as in the direct channel:
+ *   F'_ij = F^direct_ij + (1/N) sum_paths (deposit'_j - [j = j1]),
+ *   E'_i = E^direct_i + (1/N) sum_escaping paths w'_end,
+ *   e'_i = e^direct_i + (1/N) sum_escaping paths w'_end dir.
+ * Exact for the new values wherever the traced ones were > 0 (the paths are
+ * the same); a face that did not reflect when traced (rho_s = 0 or a path
+ * cut off) cannot start reflecting.  It reads the direct channel's traced
+ * ray counts: call it before symmetrising the direct channel.  Escape
+ * directions are stored in single precision, so e'_i is good to ~1e-7.
+ * *out receives a new channel with row, col, val, escape, emom, rmom and
+ * rtorque filled (rmom/rtorque copied from the direct channel; variances,
+ * etorque zero; part rows NULL), owned by the caller
+ * (rc_trace_channel_free). Failure: RC_ERR_INPUT when no paths were
+ * recorded or specular is out of range, RC_ERR_NOMEM.
+ */
+rc_status rc_trace_reweight(rc_trace_channel *out, const rc_trace_result *r, const rc_mesh *m,
+                            const double *specular, size_t nmat, rc_error *err);
+
+/* Free the arrays of a channel made by rc_trace_reweight and zero it. */
+void rc_trace_channel_free(rc_trace_channel *c);
+
+/*
+ * Save the full facet-level result (both channels, face-to-part rows,
+ * variances, paths) to `path` (binary, little-endian as written by this
+ * machine; written atomically through rc_outfile).  Layout: header
+ * {magic "RCTRACE1", u32 version 1, u32 byte-order mark 0x01020304, u64
+ * nfacet, u64 npart, u64 hash, u64 rays, u32 batches, u32 nchannel, u64
+ * nnz/pnnz per channel, u64 npath, u64 nevent}, the arrays in declaration
+ * order, and a trailing u64 hash of all preceding bytes.
+ * Failure: RC_ERR_IO.
+ */
+rc_status rc_trace_save(const rc_trace_result *r, const char *path, rc_error *err);
+
+/*
+ * Load a result saved by rc_trace_save.  expected_hash is rc_trace_hash of
+ * the current scene and options; a file with another hash is refused with
+ * RC_ERR_INPUT "FILE:0: saved factors were computed for another scene or
+ * options (hash H_file vs H_expected)".  A file that is not a saved result,
+ * truncated or corrupt (bad magic/version, checksum mismatch, inconsistent
+ * offsets or indices) gives RC_ERR_INPUT naming the problem; a missing file
+ * RC_ERR_INPUT; a read error RC_ERR_IO. *out owned by the caller.
+ */
+rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expected_hash,
+                        rc_error *err);
+
+/*
+ * The primary rays of active faces [face_begin, face_end) exactly as
+ * rc_trace_compute traces them (for benchmarks): ray k of a face (k < N in
+ * batch-major order) is written to org[3 (base + k)], dir[...], base counting
+ * over the active faces of the range.  Writes at most cap rays; returns how
+ * many were written in *nrays. Failure: RC_ERR_INPUT for bad options.
+ */
+rc_status rc_trace_primary_rays(const rc_mesh *m, const rc_trace_options *opt, size_t face_begin,
+                                size_t face_end, float *org, float *dir, size_t cap, size_t *nrays,
+                                rc_error *err);
+
+#endif /* RC_TRACE_H */

@@ -1,0 +1,731 @@
+/*
+ * rc_trace_post.c -- what is done with traced results: normalisation of the
+ * raw sums, per-part aggregation, reciprocity/closure enforcement and
+ * reweighting of recorded specular paths (formulas in rc_trace.h).
+ *
+ * All of it works on the CSR arrays of a channel; scratch is O(faces +
+ * nnz) and allocated once per call.  Sums run in index order, so results are
+ * deterministic.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rc_trace.h"
+#include "rc_trace_impl.h"
+
+/* Variance of the mean of B batch means from raw sum S (N rays) and M2. */
+static inline double raw_var(double s, double m2, double n_total, int nb) {
+  double mean = s / n_total;
+  double b = (double)nb;
+  double v = (m2 - b * mean * mean) / (b * (b - 1.0));
+  return v > 0.0 ? v : 0.0;
+}
+
+void rc_trace__finalize(rc_trace_result *r) {
+  double n = (double)r->rays, inv = 1.0 / n;
+  int nb = r->batches;
+  for (size_t c = 0; c < r->nchannel; c++) {
+    rc_trace_channel *ch = &r->chan[c];
+    for (size_t e = 0; e < ch->nnz; e++) {
+      ch->val[e] *= inv;
+    }
+    for (size_t i = 0; i < r->nface; i++) {
+      ch->escape_var[i] = raw_var(ch->escape[i], ch->escape_var[i], n, nb);
+      ch->escape[i] *= inv;
+      for (int d = 0; d < 3; d++) {
+        size_t k = 3 * i + (size_t)d;
+        ch->emom_var[k] = raw_var(ch->emom[k], ch->emom_var[k], n, nb);
+        ch->emom[k] *= inv;
+        ch->etorque[k] *= inv;
+        ch->rmom[k] *= inv;
+        ch->rtorque[k] *= inv;
+      }
+    }
+    for (size_t e = 0; e < ch->pnnz; e++) {
+      ch->pvar[e] = raw_var(ch->pval[e], ch->pvar[e], n, nb);
+      ch->pval[e] *= inv;
+      for (int d = 0; d < 3; d++) {
+        ch->pmom[3 * e + (size_t)d] *= inv;
+        ch->ptorque[3 * e + (size_t)d] *= inv;
+      }
+    }
+  }
+}
+
+void rc_trace_parts_destroy(rc_trace_parts **pp) {
+  if (pp == NULL || *pp == NULL) {
+    return;
+  }
+  rc_trace_parts *p = *pp;
+  free(p->area);
+  free(p->F);
+  free(p->F_err);
+  free(p->escape);
+  free(p->escape_err);
+  free(p->emom);
+  free(p->emom_err);
+  free(p->mom);
+  free(p->torque);
+  free(p);
+  *pp = NULL;
+}
+
+static rc_status check_match(const rc_trace_result *r, const rc_mesh *m, rc_error *err) {
+  if (m->nfacet != r->nfacet) {
+    return rc_error_set(err, RC_ERR_INPUT, NULL, 0,
+                        "the mesh has %zu facets but the exchange factors were computed for %zu",
+                        m->nfacet, r->nfacet);
+  }
+  return RC_OK;
+}
+
+rc_status rc_trace__aggregate(rc_trace_parts **out, const rc_trace_result *r, const rc_mesh *m,
+                              int which, int raw, rc_error *err) {
+  rc_status status = RC_OK;
+  rc_trace_parts *p = NULL;
+  *out = NULL;
+  RC_TRY(check_match(r, m, err));
+  const rc_trace_channel *ch = rc_trace_channel_get(r, which);
+  size_t np = r->npart;
+  double n = (double)r->rays, inv = raw ? 1.0 / n : 1.0;
+  p = calloc(1, sizeof *p);
+  RC_CHECK_ALLOC(p, sizeof *p);
+  p->npart = np;
+  size_t n1 = np ? np : 1, n2 = n1 * n1;
+  p->area = calloc(n1, sizeof *p->area);
+  p->F = calloc(n2, sizeof *p->F);
+  p->F_err = calloc(n2, sizeof *p->F_err);
+  p->escape = calloc(n1, sizeof *p->escape);
+  p->escape_err = calloc(n1, sizeof *p->escape_err);
+  p->emom = calloc(3 * n1, sizeof *p->emom);
+  p->emom_err = calloc(3 * n1, sizeof *p->emom_err);
+  p->mom = calloc(3 * n2, sizeof *p->mom);
+  p->torque = calloc(3 * n2, sizeof *p->torque);
+  if (!p->area || !p->F || !p->F_err || !p->escape || !p->escape_err || !p->emom || !p->emom_err ||
+      !p->mom || !p->torque) {
+    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory aggregating %zu parts", np);
+  }
+  for (size_t i = 0; i < r->nface; i++) {
+    if (r->active[i]) {
+      p->area[m->part[i >> 1]] += m->area[i >> 1];
+    }
+  }
+  /* sums of A_i x_i and of A_i^2 var_i; divided by A_p (A_p^2) at the end */
+  for (size_t i = 0; i < r->nface; i++) {
+    if (!r->active[i]) {
+      continue;
+    }
+    size_t a = m->part[i >> 1];
+    double A = m->area[i >> 1];
+    for (size_t e = ch->prow[i]; e < ch->prow[i + 1]; e++) {
+      size_t q = ch->pcol[e];
+      double v = ch->pval[e] * inv;
+      double var = raw ? raw_var(ch->pval[e], ch->pvar[e], n, r->batches) : ch->pvar[e];
+      p->F[a * np + q] += A * v;
+      p->F_err[a * np + q] += A * A * var;
+      for (int d = 0; d < 3; d++) {
+        p->mom[3 * (a * np + q) + (size_t)d] += A * ch->pmom[3 * e + (size_t)d] * inv;
+        p->torque[3 * (a * np + q) + (size_t)d] += A * ch->ptorque[3 * e + (size_t)d] * inv;
+      }
+    }
+    double var = raw ? raw_var(ch->escape[i], ch->escape_var[i], n, r->batches) : ch->escape_var[i];
+    p->escape_err[a] += A * A * var;
+    for (int d = 0; d < 3; d++) {
+      size_t k = 3 * i + (size_t)d;
+      double vv = raw ? raw_var(ch->emom[k], ch->emom_var[k], n, r->batches) : ch->emom_var[k];
+      p->emom[3 * a + (size_t)d] += A * ch->emom[k] * inv;
+      p->emom_err[3 * a + (size_t)d] += A * A * vv;
+    }
+  }
+  for (size_t a = 0; a < np; a++) {
+    double A = p->area[a];
+    if (A <= 0.0) {
+      continue;
+    }
+    double s = 0.0;
+    for (size_t q = 0; q < np; q++) {
+      p->F[a * np + q] /= A;
+      p->F_err[a * np + q] = sqrt(p->F_err[a * np + q]) / A;
+      s += p->F[a * np + q];
+      for (int d = 0; d < 3; d++) {
+        p->mom[3 * (a * np + q) + (size_t)d] /= A;
+        p->torque[3 * (a * np + q) + (size_t)d] /= A;
+      }
+    }
+    p->escape[a] = 1.0 - s;
+    p->escape_err[a] = sqrt(p->escape_err[a]) / A;
+    for (int d = 0; d < 3; d++) {
+      p->emom[3 * a + (size_t)d] /= A;
+      p->emom_err[3 * a + (size_t)d] = sqrt(p->emom_err[3 * a + (size_t)d]) / A;
+    }
+  }
+  *out = p;
+  p = NULL;
+cleanup:
+  rc_trace_parts_destroy(&p);
+  return status;
+}
+
+rc_status rc_trace_aggregate(rc_trace_parts **out, const rc_trace_result *r, const rc_mesh *m,
+                             int which, rc_error *err) {
+  return rc_trace__aggregate(out, r, m, which, 0, err);
+}
+
+/* ------------------------------------------------------------------------ */
+/* Reciprocity and closure                                                   */
+
+/* Weight w_j of face j for channel `which` (see rc_trace_symmetrize). */
+static double face_weight(const rc_mesh *m, const double *specular, int spec, size_t j) {
+  if (!spec || specular == NULL) {
+    return 1.0;
+  }
+  size_t f = j >> 1;
+  uint32_t mat = (j & 1) ? m->mat_back[f] : m->mat_front[f];
+  return 1.0 - specular[mat];
+}
+
+/* Index of entry (i, j) in CSR rows, or (size_t)-1. */
+static size_t find_entry(const size_t *row, const uint32_t *col, size_t i, size_t j) {
+  size_t lo = row[i], hi = row[i + 1];
+  while (lo < hi) {
+    size_t mid = lo + (hi - lo) / 2;
+    if (col[mid] < j) {
+      lo = mid + 1;
+    } else {
+      hi = mid;
+    }
+  }
+  return lo < row[i + 1] && col[lo] == j ? lo : (size_t)-1;
+}
+
+/* Largest reciprocity and closure defects of a channel. */
+static void defects(const rc_trace_result *r, const rc_trace_channel *ch, const rc_mesh *m,
+                    const double *w, double *recip, double *closure) {
+  *recip = 0.0;
+  *closure = 0.0;
+  for (size_t i = 0; i < r->nface; i++) {
+    if (!r->active[i]) {
+      continue;
+    }
+    double s = 0.0;
+    double Ai = m->area[i >> 1];
+    for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
+      size_t j = ch->col[e];
+      s += ch->val[e];
+      if (!r->active[j] || w[i] <= 0.0 || w[j] <= 0.0) {
+        continue;
+      }
+      double Aj = m->area[j >> 1];
+      size_t t = find_entry(ch->row, ch->col, j, i);
+      double gij = Ai * ch->val[e] / w[j];
+      double gji = t == (size_t)-1 ? 0.0 : Aj * ch->val[t] / w[i];
+      double d = fabs(gij - gji) / (Ai > Aj ? Ai : Aj);
+      *recip = d > *recip ? d : *recip;
+    }
+    double c = fabs(s + ch->escape[i] - 1.0);
+    *closure = c > *closure ? c : *closure;
+  }
+}
+
+rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double *specular,
+                              size_t nmat, int which, rc_trace_sym_report *rep, rc_error *err) {
+  rc_status status = RC_OK;
+  uint8_t *symflag = NULL;
+  double *w = NULL, *rowsum = NULL, *pacc = NULL, *scale = NULL, *target = NULL;
+  size_t *trow = NULL, *nrow = NULL, *nprow = NULL, *fill = NULL;
+  uint32_t *tcol = NULL, *ncol = NULL, *npcol = NULL, *touched = NULL;
+  double *nval = NULL, *npval = NULL, *npvar = NULL, *npmom = NULL, *nptor = NULL;
+  uint8_t *hit = NULL;
+  RC_TRY(check_match(r, m, err));
+  int spec = which == RC_TRACE_SPECULAR && r->nchannel > 1;
+  rc_trace_channel *ch = &r->chan[spec ? 1 : 0];
+  size_t nface = r->nface, np = r->npart;
+  if (spec && specular) {
+    for (size_t f = 0; f < m->nfacet; f++) {
+      if (m->mat_front[f] >= nmat || m->mat_back[f] >= nmat) {
+        RC_FAIL(RC_ERR_INPUT, NULL, 0, "facet %zu names materials %u/%u beyond the %zu given", f,
+                m->mat_front[f], m->mat_back[f], nmat);
+      }
+    }
+  }
+  w = calloc(nface ? nface : 1, sizeof *w);
+  RC_CHECK_ALLOC(w, nface * sizeof *w);
+  for (size_t j = 0; j < nface; j++) {
+    w[j] = face_weight(m, specular, spec, j);
+  }
+  rc_trace_sym_report rp;
+  memset(&rp, 0, sizeof rp);
+  defects(r, ch, m, w, &rp.reciprocity_before, &rp.closure_before);
+  /* Which entries take part: both faces active with positive weights. */
+#define QUAL(i, j) (r->active[i] && r->active[j] && w[i] > 0.0 && w[j] > 0.0)
+  /* pattern of the transpose of the qualifying part: T(j, i) exists when
+   * F_ij does (its value is looked up in row i when needed: this keeps the
+   * peak memory near 12 bytes per entry of the result, above its own size) */
+  trow = calloc(nface + 1, sizeof *trow);
+  RC_CHECK_ALLOC(trow, (nface + 1) * sizeof *trow);
+  for (size_t i = 0; i < nface; i++) {
+    for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
+      size_t j = ch->col[e];
+      if (QUAL(i, j)) {
+        trow[j + 1]++;
+      }
+    }
+  }
+  for (size_t j = 0; j < nface; j++) {
+    trow[j + 1] += trow[j];
+  }
+  size_t tn = trow[nface];
+  tcol = malloc((tn ? tn : 1) * sizeof *tcol);
+  fill = malloc((nface ? nface : 1) * sizeof *fill);
+  RC_CHECK_ALLOC(tcol, (tn ? tn : 1) * sizeof *tcol);
+  RC_CHECK_ALLOC(fill, nface * sizeof *fill);
+  memcpy(fill, trow, nface * sizeof *fill);
+  for (size_t i = 0; i < nface; i++) { /* rows in order: columns of T ascend */
+    for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
+      size_t j = ch->col[e];
+      if (QUAL(i, j)) {
+        tcol[fill[j]++] = (uint32_t)i;
+      }
+    }
+  }
+  /* new rows: union of row i of F and row i of T */
+  size_t cap = ch->nnz + tn;
+  nrow = calloc(nface + 1, sizeof *nrow);
+  ncol = malloc((cap ? cap : 1) * sizeof *ncol);
+  nval = malloc((cap ? cap : 1) * sizeof *nval);
+  RC_CHECK_ALLOC(nrow, (nface + 1) * sizeof *nrow);
+  RC_CHECK_ALLOC(ncol, (cap ? cap : 1) * sizeof *ncol);
+  RC_CHECK_ALLOC(nval, (cap ? cap : 1) * sizeof *nval);
+  size_t nn = 0;
+  for (size_t i = 0; i < nface; i++) {
+    double Ai = m->area[i >> 1];
+    size_t p = ch->row[i], pe = ch->row[i + 1], q = trow[i], qe = trow[i + 1];
+    while (p < pe || q < qe) {
+      size_t jp = p < pe ? ch->col[p] : SIZE_MAX, jq = q < qe ? tcol[q] : SIZE_MAX;
+      size_t j = jp < jq ? jp : jq;
+      double v;
+      if (jp == j && !QUAL(i, j)) {
+        v = ch->val[p]; /* not part of the symmetric block: unchanged */
+      } else {
+        double Aj = m->area[j >> 1];
+        double fij = jp == j ? ch->val[p] : 0.0, fji = 0.0;
+        if (jq == j) {
+          size_t t = find_entry(ch->row, ch->col, j, i);
+          fji = ch->val[t]; /* T(i, j) exists: so does F_ji */
+        }
+        double gij = Ai * fij / w[j], gji = Aj * fji / w[i];
+        /* Inverse-variance weighted mean of the two estimates of G_ij = G_ji:
+         * a face's estimate is binomial, var(G_ij) = A_i G_ij (1 - F_ij) / N,
+         * so weights a_i = 1 / (A_i (1 - F_ij)): the small face, which sends
+         * many more rays per unit area towards the pair, dominates (a tiny
+         * element seeing a large disk would otherwise inherit the disk's few
+         * hits), and an exact estimate (F = 1) wins outright. The expression
+         * is evaluated in the same order for (i, j) and (j, i). */
+        double ai = 1.0 / (Ai * fmax(1.0 - fij, RC_TRACE_SYM_MIN_MISS));
+        double aj = 1.0 / (Aj * fmax(1.0 - fji, RC_TRACE_SYM_MIN_MISS));
+        double g = i < j ? (ai * gij + aj * gji) / (ai + aj) : (aj * gji + ai * gij) / (aj + ai);
+        v = w[j] * g / Ai;
+      }
+      p += jp == j;
+      q += jq == j;
+      ncol[nn] = (uint32_t)j;
+      nval[nn++] = v;
+    }
+    nrow[i + 1] = nn;
+  }
+  free(tcol);
+  tcol = NULL;
+  /* which stored entries are symmetric, once (the sweeps below read it) */
+  symflag = malloc(nn ? nn : 1);
+  RC_CHECK_ALLOC(symflag, nn ? nn : 1);
+  for (size_t i = 0; i < nface; i++) {
+    for (size_t e = nrow[i]; e < nrow[i + 1]; e++) {
+      symflag[e] = (uint8_t)QUAL(i, ncol[e]);
+    }
+  }
+  /* closure, step 1: symmetric iterative proportional fitting of the
+   * symmetric block towards the traced row sums, F'_ij = s_i F_ij s_j for
+   * qualifying (i, j), so that G stays symmetric */
+  rowsum = malloc((nface ? nface : 1) * sizeof *rowsum);
+  scale = malloc((nface ? nface : 1) * sizeof *scale);
+  target = malloc((nface ? nface : 1) * sizeof *target);
+  RC_CHECK_ALLOC(rowsum, nface * sizeof *rowsum);
+  RC_CHECK_ALLOC(scale, nface * sizeof *scale);
+  RC_CHECK_ALLOC(target, nface * sizeof *target);
+  for (size_t i = 0; i < nface; i++) {
+    double fixed = 0.0, sym = 0.0;
+    for (size_t e = nrow[i]; e < nrow[i + 1]; e++) {
+      if (symflag[e]) {
+        sym += nval[e];
+      } else {
+        fixed += nval[e];
+      }
+    }
+    scale[i] = 1.0;
+    /* target of the symmetric block: traced row sum 1 - E_i minus the
+     * entries that are not part of it; rows without a (positive) target
+     * keep s_i = 1 */
+    /* Only rows whose rays all hit (E_i = 0 as traced: faces inside an
+     * enclosure) are fitted back to their total: there the mean must not
+     * open a leak. Elsewhere the traced total is itself noisy (a face with a
+     * single hit on a small neighbour), and fitting to it would push that
+     * noise back into the neighbour's accurate row; those rows take
+     * E_i = 1 - sum_j F_ij below. */
+    target[i] =
+        r->active[i] && sym > 0.0 && ch->escape[i] == 0.0 ? (1.0 - ch->escape[i]) - fixed : 0.0;
+  }
+  double defect = 0.0, past = HUGE_VAL; /* past: the defect RC_TRACE_SYM_STALL sweeps ago */
+  int it = 0;
+  for (;; it++) {
+    defect = 0.0;
+    for (size_t i = 0; i < nface; i++) {
+      if (target[i] <= 0.0) {
+        continue;
+      }
+      double s = 0.0;
+      for (size_t e = nrow[i]; e < nrow[i + 1]; e++) {
+        if (symflag[e]) {
+          s += nval[e] * scale[ncol[e]];
+        }
+      }
+      rowsum[i] = s * scale[i];
+      defect = fmax(defect, fabs(rowsum[i] / target[i] - 1.0));
+    }
+    if (defect <= RC_TRACE_SYM_TOL || it >= RC_TRACE_SYM_MAX_ITER) {
+      break;
+    }
+    if (it % RC_TRACE_SYM_STALL == 0) {
+      if (defect > 0.5 * past) {
+        break; /* stalled: the targets are not all reachable */
+      }
+      past = defect;
+    }
+    for (size_t i = 0; i < nface; i++) {
+      if (target[i] > 0.0 && rowsum[i] > 0.0) {
+        scale[i] *= sqrt(target[i] / rowsum[i]);
+      }
+    }
+  }
+  rp.iterations = it;
+  rp.target_defect = defect;
+  for (size_t i = 0; i < nface; i++) {
+    for (size_t e = nrow[i]; e < nrow[i + 1]; e++) {
+      if (symflag[e]) {
+        nval[e] *= scale[i] * scale[ncol[e]]; /* s_i s_j == s_j s_i exactly */
+      }
+    }
+  }
+  /* step 2: where a target could not be met and the row is over-full,
+   * scale row and column i down by 1 / (row sum), in index order (this only
+   * lowers other rows, so one pass leaves every row sum <= 1) */
+  for (size_t i = 0; i < nface; i++) {
+    double s = 0.0;
+    for (size_t e = nrow[i]; e < nrow[i + 1]; e++) {
+      s += nval[e];
+    }
+    rowsum[i] = s;
+  }
+  for (size_t i = 0; i < nface; i++) {
+    if (!r->active[i] || rowsum[i] <= 1.0 + RC_TRACE_SYM_TOL) {
+      continue; /* an excess at the fitting tolerance is left to the clamp below */
+    }
+    double s = 1.0 / rowsum[i];
+    rp.scaled_rows++;
+    for (size_t e = nrow[i]; e < nrow[i + 1]; e++) {
+      size_t j = ncol[e];
+      nval[e] *= s;
+      if (j != i && symflag[e]) {
+        size_t t = find_entry(nrow, ncol, j, i);
+        if (t != (size_t)-1) {
+          double old = nval[t];
+          nval[t] = old * s;
+          rowsum[j] -= old - nval[t];
+        }
+      }
+    }
+    rowsum[i] = 1.0;
+  }
+#undef QUAL
+  for (size_t i = 0; i < nface; i++) {
+    if (!r->active[i]) {
+      continue;
+    }
+    double s = 0.0;
+    for (size_t e = nrow[i]; e < nrow[i + 1]; e++) {
+      s += nval[e];
+    }
+    double e_ = 1.0 - s;
+    ch->escape[i] = e_ > 0.0 ? e_ : 0.0;
+  }
+  /* face-to-part rows from the new face rows (momenta/variances kept for
+   * the parts already present, zero for new ones) */
+  pacc = calloc(np ? np : 1, sizeof *pacc);
+  hit = calloc(np ? np : 1, 1);
+  touched = malloc((np ? np : 1) * sizeof *touched);
+  nprow = calloc(nface + 1, sizeof *nprow);
+  RC_CHECK_ALLOC(pacc, np * sizeof *pacc);
+  RC_CHECK_ALLOC(hit, np);
+  RC_CHECK_ALLOC(touched, np * sizeof *touched);
+  RC_CHECK_ALLOC(nprow, (nface + 1) * sizeof *nprow);
+  size_t pcap = ch->pnnz + nn;
+  pcap = pcap ? pcap : 1;
+  npcol = malloc(pcap * sizeof *npcol);
+  npval = malloc(pcap * sizeof *npval);
+  npvar = malloc(pcap * sizeof *npvar);
+  npmom = malloc(3 * pcap * sizeof *npmom);
+  nptor = malloc(3 * pcap * sizeof *nptor);
+  RC_CHECK_ALLOC(npcol, pcap * sizeof *npcol);
+  RC_CHECK_ALLOC(npval, pcap * sizeof *npval);
+  RC_CHECK_ALLOC(npvar, pcap * sizeof *npvar);
+  RC_CHECK_ALLOC(npmom, 3 * pcap * sizeof *npmom);
+  RC_CHECK_ALLOC(nptor, 3 * pcap * sizeof *nptor);
+  size_t pn = 0;
+  for (size_t i = 0; i < nface; i++) {
+    size_t nt = 0;
+    for (size_t e = nrow[i]; e < nrow[i + 1]; e++) {
+      uint32_t q = m->part[ncol[e] >> 1];
+      if (!hit[q]) {
+        hit[q] = 1;
+        touched[nt++] = q;
+      }
+      pacc[q] += nval[e];
+    }
+    for (size_t e = ch->prow[i]; e < ch->prow[i + 1]; e++) {
+      uint32_t q = ch->pcol[e];
+      if (!hit[q]) {
+        hit[q] = 1;
+        touched[nt++] = q;
+      }
+    }
+    /* parts in ascending order (insertion sort: rows touch few parts) */
+    for (size_t a = 1; a < nt; a++) {
+      uint32_t k = touched[a];
+      size_t b = a;
+      while (b > 0 && touched[b - 1] > k) {
+        touched[b] = touched[b - 1];
+        b--;
+      }
+      touched[b] = k;
+    }
+    size_t old = ch->prow[i];
+    for (size_t a = 0; a < nt; a++) {
+      uint32_t q = touched[a];
+      while (old < ch->prow[i + 1] && ch->pcol[old] < q) {
+        old++;
+      }
+      int have = old < ch->prow[i + 1] && ch->pcol[old] == q;
+      npcol[pn] = q;
+      npval[pn] = pacc[q];
+      npvar[pn] = have ? ch->pvar[old] : 0.0;
+      for (int d = 0; d < 3; d++) {
+        npmom[3 * pn + (size_t)d] = have ? ch->pmom[3 * old + (size_t)d] : 0.0;
+        nptor[3 * pn + (size_t)d] = have ? ch->ptorque[3 * old + (size_t)d] : 0.0;
+      }
+      pn++;
+      pacc[q] = 0.0;
+      hit[q] = 0;
+    }
+    nprow[i + 1] = pn;
+  }
+  /* install */
+  free(ch->row);
+  free(ch->col);
+  free(ch->val);
+  ch->row = nrow;
+  ch->col = ncol;
+  ch->val = nval;
+  ch->nnz = nn;
+  nrow = NULL;
+  ncol = NULL;
+  nval = NULL;
+  free(ch->prow);
+  free(ch->pcol);
+  free(ch->pval);
+  free(ch->pvar);
+  free(ch->pmom);
+  free(ch->ptorque);
+  ch->prow = nprow;
+  ch->pcol = npcol;
+  ch->pval = npval;
+  ch->pvar = npvar;
+  ch->pmom = npmom;
+  ch->ptorque = nptor;
+  ch->pnnz = pn;
+  nprow = NULL;
+  npcol = NULL;
+  npval = NULL;
+  npvar = NULL;
+  npmom = NULL;
+  nptor = NULL;
+  defects(r, ch, m, w, &rp.reciprocity_after, &rp.closure_after);
+  if (rep) {
+    *rep = rp;
+  }
+cleanup:
+  free(symflag);
+  free(w);
+  free(rowsum);
+  free(scale);
+  free(target);
+  free(pacc);
+  free(hit);
+  free(touched);
+  free(trow);
+  free(tcol);
+  free(fill);
+  free(nrow);
+  free(ncol);
+  free(nval);
+  free(nprow);
+  free(npcol);
+  free(npval);
+  free(npvar);
+  free(npmom);
+  free(nptor);
+  return status;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Reweighting recorded paths                                                */
+
+typedef struct kv {
+  uint32_t key;
+  uint32_t order; /* insertion order: ties keep it (deterministic sums) */
+  double val;
+} kv;
+
+static int kv_cmp(const void *a, const void *b) {
+  const kv *x = a, *y = b;
+  if (x->key != y->key) {
+    return x->key < y->key ? -1 : 1;
+  }
+  return x->order < y->order ? -1 : (x->order > y->order);
+}
+
+rc_status rc_trace_reweight(rc_trace_channel *out, const rc_trace_result *r, const rc_mesh *m,
+                            const double *specular, size_t nmat, rc_error *err) {
+  rc_status status = RC_OK;
+  kv *list = NULL;
+  rc_gbuf col = {0}, val = {0};
+  memset(out, 0, sizeof *out);
+  RC_TRY(check_match(r, m, err));
+  const rc_trace_paths *P = &r->paths;
+  if (P->face_first == NULL) {
+    RC_FAIL(RC_ERR_INPUT, NULL, 0,
+            "no specular paths were recorded (trace with record_paths = 1 and specular "
+            "surfaces)");
+  }
+  if (specular == NULL) {
+    RC_FAIL(RC_ERR_INPUT, NULL, 0, "reweighting needs the new specular reflectances");
+  }
+  for (size_t k = 0; k < nmat; k++) {
+    if (!(specular[k] >= 0.0 && specular[k] <= 1.0)) {
+      RC_FAIL(RC_ERR_INPUT, NULL, 0, "material %zu: specular reflectance %g is not in [0, 1]", k,
+              specular[k]);
+    }
+  }
+  for (size_t f = 0; f < m->nfacet; f++) {
+    if (m->mat_front[f] >= nmat || m->mat_back[f] >= nmat) {
+      RC_FAIL(RC_ERR_INPUT, NULL, 0, "facet %zu names materials %u/%u beyond the %zu given", f,
+              m->mat_front[f], m->mat_back[f], nmat);
+    }
+  }
+  const rc_trace_channel *d = &r->chan[0];
+  size_t nface = r->nface;
+  double N = (double)r->rays, inv = 1.0 / N;
+  if (!rc_trace__channel_alloc(out, nface)) {
+    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for a reweighted channel of %zu faces", nface);
+  }
+  free(out->prow);
+  out->prow = NULL;
+  size_t lcap = 0;
+  for (size_t i = 0; i < nface; i++) {
+    size_t need = (d->row[i + 1] - d->row[i]) +
+                  (P->event_first[P->face_first[i + 1]] - P->event_first[P->face_first[i]]) +
+                  (P->face_first[i + 1] - P->face_first[i]);
+    lcap = need > lcap ? need : lcap;
+  }
+  list = malloc((lcap ? lcap : 1) * sizeof *list);
+  RC_CHECK_ALLOC(list, (lcap ? lcap : 1) * sizeof *list);
+  for (size_t i = 0; i < nface; i++) {
+    size_t n = 0;
+    /* direct row in ray counts (exact integers: weights were 1) */
+    for (size_t e = d->row[i]; e < d->row[i + 1]; e++) {
+      list[n].key = d->col[e];
+      list[n].order = (uint32_t)n;
+      list[n].val = rint(d->val[e] * N);
+      n++;
+    }
+    double esc = rint(d->escape[i] * N);
+    double ev[3] = {d->emom[3 * i], d->emom[3 * i + 1], d->emom[3 * i + 2]};
+    for (size_t k = P->face_first[i]; k < P->face_first[i + 1]; k++) {
+      size_t e0 = P->event_first[k], e1 = P->event_first[k + 1];
+      double wt = 1.0;
+      list[n].key = P->events[e0];
+      list[n].order = (uint32_t)n;
+      list[n].val = -1.0; /* this ray's first hit, counted in the direct row */
+      n++;
+      for (size_t e = e0; e < e1; e++) {
+        uint32_t j = P->events[e];
+        size_t f = j >> 1;
+        double rho = specular[(j & 1) ? m->mat_back[f] : m->mat_front[f]];
+        double dep;
+        if (e + 1 == e1 && P->end[k] == RC_TRACE_PATH_STOP) {
+          dep = wt;
+          wt = 0.0;
+        } else {
+          dep = wt - wt * rho;
+          wt = wt * rho;
+        }
+        list[n].key = j;
+        list[n].order = (uint32_t)n;
+        list[n].val = dep;
+        n++;
+      }
+      if (P->end[k] == RC_TRACE_PATH_ESCAPE) {
+        esc += wt;
+        for (int c = 0; c < 3; c++) {
+          ev[c] += wt * (double)P->dir[3 * k + (size_t)c] * inv;
+        }
+      }
+    }
+    qsort(list, n, sizeof *list, kv_cmp);
+    size_t len = 0;
+    for (size_t a = 0; a < n;) {
+      size_t b = a;
+      double s = 0.0;
+      while (b < n && list[b].key == list[a].key) {
+        s += list[b].val;
+        b++;
+      }
+      if (s != 0.0) {
+        double v = s * inv;
+        if (!rc_trace__push(&col, &list[a].key, sizeof list[a].key) ||
+            !rc_trace__push(&val, &v, sizeof v)) {
+          RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory reweighting paths");
+        }
+        len++;
+      }
+      a = b;
+    }
+    out->row[i + 1] = out->row[i] + len;
+    out->escape[i] = esc * inv;
+    memcpy(out->rmom + 3 * i, d->rmom + 3 * i, 3 * sizeof(double));
+    memcpy(out->rtorque + 3 * i, d->rtorque + 3 * i, 3 * sizeof(double));
+    for (int c = 0; c < 3; c++) {
+      out->emom[3 * i + (size_t)c] = ev[c];
+    }
+  }
+  out->nnz = out->row[nface];
+  out->col = rc_trace__take(&col);
+  out->val = rc_trace__take(&val);
+cleanup:
+  free(list);
+  rc_trace__gfree(&col);
+  rc_trace__gfree(&val);
+  if (status != RC_OK) {
+    rc_trace__channel_free(out);
+  }
+  return status;
+}

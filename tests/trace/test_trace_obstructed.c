@@ -1,0 +1,200 @@
+/*
+ * test_trace_obstructed.c -- view factors with blockers:
+ *   1. a differential element on the axis of a disk behind a smaller,
+ *      coaxial blocking disk: F = R2^2/(R2^2 + h2^2) - R1^2/(R1^2 + h1^2)
+ *      exactly when the blocker's cone (R1/h1) is inside the target's (R2/h2);
+ *   2. two directly opposed unit squares with a parallel blocking strip
+ *      half-way, against a quadrature written here: for each emitter point p
+ *      the visible part of the receiver is the receiver minus the blocker's
+ *      shadow (a rectangle, since the blocker is parallel: q is hidden iff
+ *      (p + q)/2 lies in the blocker), and the point-to-parallel-rectangle
+ *      factor is exact (corner formula, Howell B-3, by superposition);
+ *      the outer integral over p is composite Gauss-Legendre, split at the
+ *      kinks of the integrand.
+ */
+#include <math.h>
+#include <stdio.h>
+
+#include "rc_test.h"
+#include "trace_geom.h"
+
+/* Howell B-3: differential area to a parallel rectangle a x b at distance c
+ * with one corner above the element. */
+static double f_corner(double a, double b, double c) {
+  double A = a / c, B = b / c;
+  return (A / sqrt(1 + A * A) * atan(B / sqrt(1 + A * A)) +
+          B / sqrt(1 + B * B) * atan(A / sqrt(1 + B * B))) /
+         (2 * RC_PI);
+}
+
+/* The corner formula extended oddly in both coordinates. */
+static double g_corner(double x, double y, double c) {
+  double sx = x < 0 ? -1.0 : 1.0, sy = y < 0 ? -1.0 : 1.0;
+  return sx * sy * f_corner(fabs(x), fabs(y), c);
+}
+
+/* Point at the origin to the parallel rectangle [x0,x1] x [y0,y1] at c. */
+static double f_point_rect(double x0, double x1, double y0, double y1, double c) {
+  if (x1 <= x0 || y1 <= y0) {
+    return 0.0;
+  }
+  return g_corner(x1, y1, c) - g_corner(x0, y1, c) - g_corner(x1, y0, c) + g_corner(x0, y0, c);
+}
+
+/* 20-point Gauss-Legendre nodes and weights on [-1, 1], computed by Newton
+ * iteration on P_20. */
+enum { NGL = 20 };
+static double gl_x[NGL], gl_w[NGL];
+static void gauss_legendre(void) {
+  for (int i = 0; i < NGL; i++) {
+    double x = cos(RC_PI * (i + 0.75) / (NGL + 0.5)), dp = 0;
+    for (int it = 0; it < 100; it++) {
+      double p0 = 1, p1 = x;
+      for (int k = 2; k <= NGL; k++) {
+        double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = NGL * (x * p1 - p0) / (x * x - 1);
+      double dx = p1 / dp;
+      x -= dx;
+      if (fabs(dx) < 1e-16) {
+        break;
+      }
+    }
+    gl_x[i] = x;
+    gl_w[i] = 2 / ((1 - x * x) * dp * dp);
+  }
+}
+
+/* Blocked squares: emitter [0,1]^2 at z = 0, receiver [0,1]^2 at z = 1,
+ * blocker [bx0,bx1] x [by0,by1] at z = 1/2. */
+static const double bx0 = 0.25, bx1 = 0.75, by0 = -0.5, by1 = 0.5;
+
+static double visible_factor(double px, double py) {
+  double full = f_point_rect(-px, 1 - px, -py, 1 - py, 1.0);
+  /* shadow: q with (p + q)/2 in the blocker, i.e. q in 2B - p */
+  double sx0 = fmax(0.0, 2 * bx0 - px), sx1 = fmin(1.0, 2 * bx1 - px);
+  double sy0 = fmax(0.0, 2 * by0 - py), sy1 = fmin(1.0, 2 * by1 - py);
+  return full - f_point_rect(sx0 - px, sx1 - px, sy0 - py, sy1 - py, 1.0);
+}
+
+/* Composite Gauss-Legendre over [a, b] in px with `panels` panels, and
+ * over [0,1] in py (kinks of the integrand: px = 2 bx0, 2 bx1 - 1, and
+ * py = 2 by1 - 1, 2 by0 + 1 clipped to [0,1]). */
+static double quad_blocked(void) {
+  double xs[8] = {0, 2 * bx0, 2 * bx1 - 1, 1}, ys[8] = {0, 2 * by1 - 1, 2 * by0 + 1, 1};
+  int nx = 4, ny = 4;
+  /* sort and clip breakpoints */
+  for (int pass = 0; pass < 2; pass++) {
+    double *v = pass ? ys : xs;
+    int n = pass ? ny : nx;
+    for (int i = 0; i < n; i++) {
+      v[i] = fmin(1.0, fmax(0.0, v[i]));
+    }
+    for (int i = 1; i < n; i++) {
+      for (int j = i; j > 0 && v[j - 1] > v[j]; j--) {
+        double t = v[j];
+        v[j] = v[j - 1];
+        v[j - 1] = t;
+      }
+    }
+  }
+  double total = 0;
+  for (int a = 0; a + 1 < nx; a++) {
+    for (int b = 0; b + 1 < ny; b++) {
+      double x0 = xs[a], x1 = xs[a + 1], y0 = ys[b], y1 = ys[b + 1];
+      if (x1 <= x0 || y1 <= y0) {
+        continue;
+      }
+      /* each interval in 4 sub-panels of 20 points */
+      for (int sa = 0; sa < 4; sa++) {
+        for (int sb = 0; sb < 4; sb++) {
+          double u0 = x0 + (x1 - x0) * sa / 4, u1 = x0 + (x1 - x0) * (sa + 1) / 4;
+          double v0 = y0 + (y1 - y0) * sb / 4, v1 = y0 + (y1 - y0) * (sb + 1) / 4;
+          for (int i = 0; i < NGL; i++) {
+            double px = 0.5 * (u0 + u1) + 0.5 * (u1 - u0) * gl_x[i];
+            for (int j = 0; j < NGL; j++) {
+              double py = 0.5 * (v0 + v1) + 0.5 * (v1 - v0) * gl_x[j];
+              total += 0.25 * (u1 - u0) * (v1 - v0) * gl_w[i] * gl_w[j] * visible_factor(px, py);
+            }
+          }
+        }
+      }
+    }
+  }
+  return total; /* emitter area 1 */
+}
+
+int main(void) {
+  gauss_legendre();
+  {
+    double s = 0;
+    for (int i = 0; i < NGL; i++) {
+      s += gl_w[i] * gl_x[i] * gl_x[i];
+    }
+    RC_CHECK_CLOSE(s, 2.0 / 3.0, 1e-14, 0.0, "Gauss-Legendre integrates x^2");
+    /* unobstructed squares: the quadrature of the point factor reproduces
+     * the C-11 closed form 0.199825 */
+    double t = 0;
+    for (int i = 0; i < NGL; i++) {
+      for (int j = 0; j < NGL; j++) {
+        double px = 0.5 + 0.5 * gl_x[i], py = 0.5 + 0.5 * gl_x[j];
+        t += 0.25 * gl_w[i] * gl_w[j] * f_point_rect(-px, 1 - px, -py, 1 - py, 1.0);
+      }
+    }
+    RC_CHECK_CLOSE(t, 0.1998248957, 1e-8, 0.0, "quadrature reproduces C-11");
+  }
+  rc_trace_options o;
+  rc_trace_options_default(&o);
+  o.threads = 2;
+  printf("obstructed view factors:\n");
+  {
+    /* 1. element on the axis, blocker R1 = 0.3 at h1 = 0.5, target R2 = 1
+     * at h2 = 1.2 (0.6 < 0.833: the blocker's cone is inside) */
+    double R1 = 0.3, h1 = 0.5, R2 = 1.0, h2 = 1.2, s = 1e-3;
+    rc_trace_options o16 = o;
+    o16.rays = 16000;
+    rc_mesh *m = tg_mesh();
+    tg_part(m, 0, 0, RC_SIDE_FRONT);
+    uint32_t v0 = tg_vert(m, rc_v3(-s, -s, 0)), v1 = tg_vert(m, rc_v3(s, -s, 0)),
+             v2 = tg_vert(m, rc_v3(0, 2 * s, 0));
+    tg_tri(m, v0, v1, v2);
+    tg_part(m, 0, 0, 0); /* blocker: opaque, not radiating */
+    tg_disk(m, rc_v3(0, 0, h1), rc_v3(1, 0, 0), rc_v3(0, 1, 0), R1, 256, 1);
+    tg_part(m, 0, 0, 0); /* target */
+    tg_disk(m, rc_v3(0, 0, h2), rc_v3(0, 1, 0), rc_v3(1, 0, 0), R2, 512, 1);
+    tg_end(m);
+    rc_trace_result *r = tg_trace(m, NULL, NULL, 0, &o16);
+    rc_trace_parts *p = tg_parts(r, m, RC_TRACE_DIRECT);
+    double want = R2 * R2 / (R2 * R2 + h2 * h2) - R1 * R1 / (R1 * R1 + h1 * h1);
+    tg_report("element behind a coaxial blocker (16000 rays)", p->F[2], want, p->F_err[2]);
+    RC_CHECK_CLOSE(p->F[2], want, 5e-3, 0.0, "element to disk behind a blocker");
+    tg_report("  ... to the blocker", p->F[1], R1 * R1 / (R1 * R1 + h1 * h1), p->F_err[1]);
+    RC_CHECK_CLOSE(p->F[1], R1 * R1 / (R1 * R1 + h1 * h1), 5e-3, 0.0, "element to the blocker");
+    rc_trace_parts_destroy(&p);
+    rc_trace_destroy(&r);
+    rc_mesh_destroy(&m);
+  }
+  {
+    /* 2. blocked squares against the quadrature */
+    double want = quad_blocked();
+    rc_mesh *m = tg_mesh();
+    tg_part(m, 0, 0, RC_SIDE_FRONT);
+    tg_quad(m, rc_v3(0, 0, 0), rc_v3(1, 0, 0), rc_v3(0, 1, 0), 16, 16);
+    tg_part(m, 0, 0, 0);
+    tg_quad(m, rc_v3(bx0, by0, 0.5), rc_v3(bx1 - bx0, 0, 0), rc_v3(0, by1 - by0, 0), 2, 2);
+    tg_part(m, 0, 0, 0);
+    tg_quad(m, rc_v3(0, 0, 1), rc_v3(0, 1, 0), rc_v3(1, 0, 0), 16, 16);
+    tg_end(m);
+    rc_trace_result *r = tg_trace(m, NULL, NULL, 0, &o);
+    rc_trace_parts *p = tg_parts(r, m, RC_TRACE_DIRECT);
+    tg_report("squares with a blocking strip (quadrature)", p->F[2], want, p->F_err[2]);
+    RC_CHECK_CLOSE(p->F[2], want, 5e-3, 0.0, "blocked squares");
+    RC_CHECK(want < 0.19982 && want > 0.05, "blocked factor %g below the unblocked 0.19982", want);
+    rc_trace_parts_destroy(&p);
+    rc_trace_destroy(&r);
+    rc_mesh_destroy(&m);
+  }
+  return rc_test_summary("trace_obstructed");
+}
