@@ -87,3 +87,7 @@ test('mesh-json', python, args : [files('mesh_json.py'), recoil_exe,
   files('../scenes/analytic-areas.xml')], suite : ['cli', 'sanitize'], timeout : 120)
 test('mesh-vtu-vtk', vtk_python, args : [files('mesh_vtu.py'), recoil_exe,
   files('../../geometry/example-spacecraft.xml')], suite : ['cli'], timeout : 300)
+
+test('viewfactors-load-save', python, args : [files('load_save.py'), recoil_exe,
+  files('../../validation/viewfactors/c11-parallel.xml'),
+  files('../../validation/viewfactors/c14-perpendicular.xml')], suite : ['cli'], timeout : 300)
