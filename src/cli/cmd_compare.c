@@ -220,15 +220,10 @@ int rc_cmd_compare(int argc, char **argv) {
       RC_CLI_MODEL_OPTIONS(mo),
   };
   const size_t nopts = sizeof opts / sizeof opts[0];
-  char *pos[1];
-  size_t npos = 0;
-  RC_TRY(rc_cli_parse(argc, argv, opts, nopts, pos, 1, &npos, &help, err));
+  const char *scene_path = NULL;
+  RC_TRY(rc_cli_parse_scene(argc, argv, opts, nopts, &scene_path, &help, err));
   if (help) {
-    rc_cli_print_help(rc_cli_find("compare"), opts, nopts);
     return 0;
-  }
-  if (npos != 1) {
-    RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: expected one SCENE file (see --help)");
   }
   if (po.reflections < 0) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: --reflections must be >= 0, got %d", po.reflections);
@@ -251,7 +246,7 @@ int rc_cmd_compare(int argc, char **argv) {
   }
   po.quad.threads = mo.trace.threads;
   po.tess = mo.tess;
-  RC_TRY(rc_scene_read(&scene, pos[0], err));
+  RC_TRY(rc_scene_read(&scene, scene_path, err));
   for (size_t k = 0; k < scene->npl_sources; k++) {
     if (scene->pl_sources[k].part == (size_t)-1) {
       RC_FAIL(RC_ERR_INPUT, scene->file, scene->pl_sources[k].line,

@@ -45,20 +45,15 @@ int rc_cmd_mesh(int argc, char **argv) {
        "report facets with quality 4*sqrt(3)*A/sum(l^2) below Q as slivers (default 0.01)"},
   };
   const size_t nopts = sizeof opts / sizeof opts[0];
-  char *pos[1];
-  size_t npos = 0;
-  RC_TRY(rc_cli_parse(argc, argv, opts, nopts, pos, 1, &npos, &help, err));
+  const char *scene_path = NULL;
+  RC_TRY(rc_cli_parse_scene(argc, argv, opts, nopts, &scene_path, &help, err));
   if (help) {
-    rc_cli_print_help(rc_cli_find("mesh"), opts, nopts);
     return 0;
-  }
-  if (npos != 1) {
-    RC_FAIL(RC_ERR_USAGE, NULL, 0, "mesh: expected one SCENE file (see recoil mesh --help)");
   }
   if (topt.max_facets == 0) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "mesh: --max-facets must be at least 1");
   }
-  RC_TRY(rc_scene_read(&scene, pos[0], err));
+  RC_TRY(rc_scene_read(&scene, scene_path, err));
   RC_TRY(rc_tess_scene(&mesh, scene, &topt, err));
   rep = calloc(scene->nparts, sizeof *rep);
   RC_CHECK_ALLOC(rep, scene->nparts * sizeof *rep);

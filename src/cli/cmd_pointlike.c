@@ -152,15 +152,10 @@ int rc_cmd_pointlike(int argc, char **argv) {
        "refuse scenes with more than N facets (default 10000000)"},
   };
   const size_t nopts = sizeof opts / sizeof opts[0];
-  char *pos[1];
-  size_t npos = 0;
-  RC_TRY(rc_cli_parse(argc, argv, opts, nopts, pos, 1, &npos, &help, err));
+  const char *scene_path = NULL;
+  RC_TRY(rc_cli_parse_scene(argc, argv, opts, nopts, &scene_path, &help, err));
   if (help) {
-    rc_cli_print_help(rc_cli_find("pointlike"), opts, nopts);
     return 0;
-  }
-  if (npos != 1) {
-    RC_FAIL(RC_ERR_USAGE, NULL, 0, "pointlike: expected one SCENE file (see --help)");
   }
   if (po.reflections < 0) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "pointlike: --reflections must be >= 0, got %d", po.reflections);
@@ -177,7 +172,7 @@ int rc_cmd_pointlike(int argc, char **argv) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "pointlike: --threads must be >= 0, got %d", po.quad.threads);
   }
   RC_TRY(parse_norm(norm, &po.phong_norm, err));
-  RC_TRY(rc_scene_read(&scene, pos[0], err));
+  RC_TRY(rc_scene_read(&scene, scene_path, err));
   RC_TRY(rc_pointlike_compute(&res, scene, &po, err));
   if (vtu) {
     size_t nf = res->mesh->nfacet;

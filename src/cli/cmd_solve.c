@@ -112,15 +112,10 @@ int rc_cmd_solve_emission(int argc, char **argv) {
       RC_CLI_MODEL_OPTIONS(mo),
   };
   const size_t nopts = sizeof opts / sizeof opts[0];
-  char *pos[1];
-  size_t npos = 0;
-  RC_TRY(rc_cli_parse(argc, argv, opts, nopts, pos, 1, &npos, &help, err));
+  const char *scene_path = NULL;
+  RC_TRY(rc_cli_parse_scene(argc, argv, opts, nopts, &scene_path, &help, err));
   if (help) {
-    rc_cli_print_help(rc_cli_find("solve"), opts, nopts);
     return 0;
-  }
-  if (npos != 1) {
-    RC_FAIL(RC_ERR_USAGE, NULL, 0, "solve: expected one SCENE file (see --help)");
   }
   if (strcmp(mode, "emission") != 0) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "solve: unknown --mode '%s' (available: thermal, emission)",
@@ -133,7 +128,7 @@ int rc_cmd_solve_emission(int argc, char **argv) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "solve: --coefficient-step must be in (0, 0.5), got %g",
             coeff_step);
   }
-  RC_TRY(rc_scene_read(&scene, pos[0], err));
+  RC_TRY(rc_scene_read(&scene, scene_path, err));
   size_t np = scene->nparts;
   size_t cmat = (size_t)-1;
   if (coeff) {

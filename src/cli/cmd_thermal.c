@@ -390,22 +390,17 @@ int rc_cmd_solve_thermal(int argc, char **argv) {
       THERMAL_CLI_OPTIONS(c),
   };
   const size_t nopts = sizeof opts / sizeof opts[0];
-  char *pos[1];
-  size_t npos = 0;
-  RC_TRY(rc_cli_parse(argc, argv, opts, nopts, pos, 1, &npos, &help, err));
+  const char *scene_path = NULL;
+  RC_TRY(rc_cli_parse_scene(argc, argv, opts, nopts, &scene_path, &help, err));
   if (help) {
-    rc_cli_print_help(rc_cli_find("solve"), opts, nopts);
     return 0;
-  }
-  if (npos != 1) {
-    RC_FAIL(RC_ERR_USAGE, NULL, 0, "solve: expected one SCENE file (see --help)");
   }
   if (strcmp(mode, "thermal") != 0) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "solve: unknown --mode '%s' (available: thermal, emission)",
             mode);
   }
   RC_TRY(thermal_cli_apply(&c, "solve", err));
-  RC_TRY(rc_scene_read(&scene, pos[0], err));
+  RC_TRY(rc_scene_read(&scene, scene_path, err));
   RC_TRY(check_mass(scene, c.force_only, err));
   RC_TRY(rc_model_create(&model, scene, &c.mo, err));
   RC_TRY(rc_thermal_create(&th, model, &c.to, err));
@@ -765,15 +760,10 @@ int rc_cmd_transient(int argc, char **argv) {
       THERMAL_CLI_OPTIONS(c),
   };
   const size_t nopts = sizeof opts / sizeof opts[0];
-  char *pos[1];
-  size_t npos = 0;
-  RC_TRY(rc_cli_parse(argc, argv, opts, nopts, pos, 1, &npos, &help, err));
+  const char *scene_path = NULL;
+  RC_TRY(rc_cli_parse_scene(argc, argv, opts, nopts, &scene_path, &help, err));
   if (help) {
-    rc_cli_print_help(rc_cli_find("transient"), opts, nopts);
     return 0;
-  }
-  if (npos != 1) {
-    RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: expected one SCENE file (see --help)");
   }
   if (!(duration > 0.0)) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: --duration S (> 0) is required");
@@ -824,7 +814,7 @@ int rc_cmd_transient(int argc, char **argv) {
   }
   RC_TRY(thermal_cli_apply(&c, "transient", err));
   RC_TRY(output_times(t0, duration, interval, &times, &ntimes, err));
-  RC_TRY(rc_scene_read(&scene, pos[0], err));
+  RC_TRY(rc_scene_read(&scene, scene_path, err));
   RC_TRY(check_mass(scene, c.force_only, err));
   RC_TRY(check_capacity(scene, err));
   RC_TRY(rc_model_create(&model, scene, &c.mo, err));

@@ -29,21 +29,16 @@ int rc_cmd_viewfactors(int argc, char **argv) {
       RC_CLI_MODEL_OPTIONS(mo),
   };
   const size_t nopts = sizeof opts / sizeof opts[0];
-  char *pos[1];
-  size_t npos = 0;
-  RC_TRY(rc_cli_parse(argc, argv, opts, nopts, pos, 1, &npos, &help, err));
+  const char *scene_path = NULL;
+  RC_TRY(rc_cli_parse_scene(argc, argv, opts, nopts, &scene_path, &help, err));
   if (help) {
-    rc_cli_print_help(rc_cli_find("viewfactors"), opts, nopts);
     return 0;
-  }
-  if (npos != 1) {
-    RC_FAIL(RC_ERR_USAGE, NULL, 0, "viewfactors: expected one SCENE file (see --help)");
   }
   if (mo.trace.rays == 0) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "viewfactors: --rays must be at least 1");
   }
   mo.symmetrize = !raw;
-  RC_TRY(rc_scene_read(&scene, pos[0], err));
+  RC_TRY(rc_scene_read(&scene, scene_path, err));
   RC_TRY(rc_model_create(&model, scene, &mo, err));
   int which = specular ? RC_TRACE_SPECULAR : RC_TRACE_DIRECT;
   RC_TRY(rc_trace_aggregate(&agg, model->trace, model->mesh, which, err));

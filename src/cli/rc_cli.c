@@ -127,6 +127,30 @@ rc_status rc_cli_parse(int argc, char **argv, const rc_cli_option *opts, size_t 
   return RC_OK;
 }
 
+rc_status rc_cli_parse_scene(int argc, char **argv, const rc_cli_option *opts, size_t nopts,
+                             const char **scene, int *help, rc_error *err) {
+  char *pos[1];
+  size_t npos = 0;
+  *scene = NULL;
+  rc_status st = rc_cli_parse(argc, argv, opts, nopts, pos, 1, &npos, help, err);
+  if (st != RC_OK) {
+    return st;
+  }
+  if (*help) {
+    const rc_cli_command *cmd = rc_cli_find(argv[0]);
+    if (cmd) {
+      rc_cli_print_help(cmd, opts, nopts);
+    }
+    return RC_OK;
+  }
+  if (npos != 1) {
+    return rc_error_set(err, RC_ERR_USAGE, NULL, 0,
+                        "%s: expected one SCENE file (see recoil %s --help)", argv[0], argv[0]);
+  }
+  *scene = pos[0];
+  return RC_OK;
+}
+
 void rc_cli_print_help(const rc_cli_command *cmd, const rc_cli_option *opts, size_t nopts) {
   printf("usage: recoil %s %s\n\n%s\n\n%s\n\noptions:\n", cmd->name, cmd->usage, cmd->summary,
          cmd->description);

@@ -47,6 +47,13 @@ typedef struct rc_cli_command {
 rc_status rc_cli_parse(int argc, char **argv, const rc_cli_option *opts, size_t nopts, char **pos,
                        size_t maxpos, size_t *npos, int *help, rc_error *err);
 
+/* A command of the form `recoil CMD SCENE [options]` (argv[0] = CMD): parse
+ * with rc_cli_parse, print CMD's help on --help (then *help = 1), and
+ * require exactly one positional argument, returned in *scene.
+ * Failure: RC_ERR_USAGE. */
+rc_status rc_cli_parse_scene(int argc, char **argv, const rc_cli_option *opts, size_t nopts,
+                             const char **scene, int *help, rc_error *err);
+
 /* Print the help text of a command and its options to stdout. */
 void rc_cli_print_help(const rc_cli_command *cmd, const rc_cli_option *opts, size_t nopts);
 
