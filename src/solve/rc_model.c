@@ -223,9 +223,10 @@ rc_status rc_model_coefficients(rc_model *md, size_t mat, double h, const double
     RC_TRY(net_force_ks(Fa, md, mat, slo, E, nrhs, 0, err));
     RC_TRY(net_force_ks(Fb, md, mat, shi, E, nrhs, 0, err));
   } else {
-    /* retrace both ends with the same seed, so that the difference sees the same rays */
+    /* forward difference: the model's own solve at k_s, and a retrace at
+     * k_s + h with the same seed (the same primary rays) */
     slo = ks;
-    RC_TRY(net_force_ks(Fa, md, mat, slo, E, nrhs, 1, err));
+    memcpy(Fa, value, 3 * nrhs * sizeof *Fa);
     RC_TRY(net_force_ks(Fb, md, mat, shi, E, nrhs, 1, err));
   }
   for (size_t k = 0; k < 3 * nrhs; k++) {
