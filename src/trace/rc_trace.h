@@ -303,8 +303,11 @@ typedef struct rc_trace_sym_report {
  *      small one override the small face's accurate estimate.
  *   2. Closure by symmetric proportional fitting: find s_i > 0 with
  *      F_ij <- s_i F_ij s_j on the symmetric entries (G stays symmetric)
- *      such that every row sum equals the traced one, sum_j F_ij = 1 - E_i
- *      (the ray-by-ray closure of the trace), by the sweeps
+ *      such that the row sum of every face whose rays all hit (E_i = 0 as
+ *      traced) equals the traced one, sum_j F_ij = 1 (other rows keep
+ *      s_i = 1: their traced totals are noisy where they hit small faces
+ *      rarely, and fitting to them would push that noise into the small
+ *      faces' accurate rows), by the sweeps
  *        s_i <- s_i sqrt(T_i / R_i(s)),  T_i = target, R_i = fitted row sum,
  *      until max_i |R_i / T_i - 1| <= RC_TRACE_SYM_TOL, or it stalls, or
  *      RC_TRACE_SYM_MAX_ITER sweeps (see the stopping rule above: the
