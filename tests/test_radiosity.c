@@ -42,6 +42,7 @@ int main(void) {
   rc_model_options mo;
   rc_model_options_default(&mo);
   mo.trace.rays = 200;
+  mo.trace.face_momentum = 1;
   if (st == RC_OK) {
     st = rc_model_create(&model, scene, &mo, &err);
     RC_CHECK(st == RC_OK, "model: %s", err.message);
@@ -81,6 +82,27 @@ int main(void) {
     RC_CHECK(nact > 0, "active faces");
     RC_CHECK(worst < 1e-9, "isothermal enclosure: max |J - sigma T^4| / sigma T^4 = %g", worst);
     RC_CHECK(worst_res < 1e-12, "Eq. 11 residual %g", worst_res);
+    /* the force on every face (Eq. 17 face by face) sums to each part's force */
+    rc_force_result fr;
+    double com[3] = {0, 0, 0};
+    st = rc_force_compute(&fr, model->mesh, model->trace, RC_TRACE_SPECULAR, &model->optics, E, J,
+                          com, 1, &err);
+    RC_CHECK(st == RC_OK && fr.face_force != NULL, "face forces: %s", err.message);
+    if (st == RC_OK && fr.face_force) {
+      double sum[2][3] = {{0}};
+      for (size_t i = 0; i < nface; i++) {
+        for (int d = 0; d < 3; d++) {
+          sum[model->mesh->part[i / 2]][d] += fr.face_force[3 * i + (size_t)d];
+        }
+      }
+      double scale = fr.emitted / 299792458.0;
+      for (size_t q = 0; q < 2; q++) {
+        for (int d = 0; d < 3; d++) {
+          RC_CHECK_CLOSE(sum[q][d], fr.parts[q].force[d], 0, 1e-12 * scale, "sum of face forces");
+        }
+      }
+    }
+    rc_force_result_free(&fr);
     free(H);
     free(E);
     free(J);

@@ -101,7 +101,7 @@ int rc_cmd_solve_emission(int argc, char **argv) {
        "emitted as given"},
       {"json", RC_CLI_FLAG, &json, NULL, "print the result as JSON"},
       {"vtu", RC_CLI_STRING, &vtu, "FILE",
-       "write the mesh with per-face radiosity, irradiation and absorbed flux"},
+       "write the mesh with per-face radiosity, irradiation, absorbed flux and force density"},
       {"force-only", RC_CLI_FLAG, &force_only, NULL,
        "do not compute accelerations (the scene then needs no mass)"},
       {"coefficients", RC_CLI_STRING, &coeff, "MATERIAL",
@@ -156,6 +156,7 @@ int rc_cmd_solve_emission(int argc, char **argv) {
             "the acceleration needs the spacecraft's mass: add <spacecraft mass=\"...\"/> "
             "(or use --force-only)");
   }
+  mo.trace.face_momentum = vtu != NULL; /* the force density needs per-entry momenta */
   RC_TRY(rc_model_create(&model, scene, &mo, err));
   RC_TRY(rc_model_radiosity(model, RC_TRACE_SPECULAR, err));
   int which = model->trace->nchannel > 1 ? RC_TRACE_SPECULAR : RC_TRACE_DIRECT;
@@ -206,24 +207,31 @@ int rc_cmd_solve_emission(int argc, char **argv) {
   }
   if (vtu) {
     size_t nf = model->mesh->nfacet;
-    vtu_data = calloc(6 * nf, sizeof *vtu_data);
-    RC_CHECK_ALLOC(vtu_data, 48 * nf);
+    vtu_data = calloc(9 * nf, sizeof *vtu_data);
+    RC_CHECK_ALLOC(vtu_data, 72 * nf);
     for (size_t f = 0; f < nf; f++) {
       for (int s = 0; s < 2; s++) {
         vtu_data[(size_t)s * nf + f] = J[2 * f + (size_t)s];
         vtu_data[(2 + (size_t)s) * nf + f] = res.irradiation[2 * f + (size_t)s];
         vtu_data[(4 + (size_t)s) * nf + f] = res.absorbed_flux[2 * f + (size_t)s];
       }
+      /* force per unit area on the facet (both faces), N/m^2 */
+      for (int d = 0; d < 3 && res.face_force; d++) {
+        vtu_data[6 * nf + 3 * f + (size_t)d] = (res.face_force[3 * (2 * f) + (size_t)d] +
+                                                res.face_force[3 * (2 * f + 1) + (size_t)d]) /
+                                               model->mesh->area[f];
+      }
     }
-    rc_vtu_field fields[6] = {
+    rc_vtu_field fields[7] = {
         {"radiosity_front_W_m2", 1, vtu_data},
         {"radiosity_back_W_m2", 1, vtu_data + nf},
         {"irradiation_front_W_m2", 1, vtu_data + 2 * nf},
         {"irradiation_back_W_m2", 1, vtu_data + 3 * nf},
         {"absorbed_front_W_m2", 1, vtu_data + 4 * nf},
         {"absorbed_back_W_m2", 1, vtu_data + 5 * nf},
+        {"force_density_N_m2", 3, vtu_data + 6 * nf},
     };
-    RC_TRY(rc_vtu_write(model->mesh, vtu, fields, 6, err));
+    RC_TRY(rc_vtu_write(model->mesh, vtu, fields, res.face_force ? 7 : 6, err));
   }
   double mass = scene->mass, acc[3];
   for (int d = 0; d < 3; d++) {

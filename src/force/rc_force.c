@@ -38,6 +38,7 @@ void rc_force_result_free(rc_force_result *res) {
   free(res->parts);
   free(res->irradiation);
   free(res->absorbed_flux);
+  free(res->face_force);
   memset(res, 0, sizeof *res);
 }
 
@@ -101,6 +102,27 @@ rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trac
       for (int d = 0; d < 3; d++) {
         kadd(&pf[8 * p + (size_t)d], P * ch->pmom[3 * k + (size_t)d] / c);
         kadd(&pf[8 * p + 3 + (size_t)d], P * ch->ptorque[3 * k + (size_t)d] / c);
+      }
+    }
+  }
+  /* Eq. 17 face by face: the recoil of the face's own emission plus the
+   * momentum delivered to it (summed over faces of a part it gives F_q) */
+  if (per_face && ch->fmom) {
+    out->face_force = calloc(3 * (nface ? nface : 1), sizeof(double));
+    RC_CHECK_ALLOC(out->face_force, 24 * nface);
+    for (size_t i = 0; i < nface; i++) {
+      if (!r->active[i] || J[i] == 0.0) {
+        continue;
+      }
+      double P = m->area[i / 2] * J[i] / c;
+      for (int d = 0; d < 3; d++) {
+        out->face_force[3 * i + (size_t)d] -= P * ch->rmom[3 * i + (size_t)d];
+      }
+      for (size_t k = ch->row[i]; k < ch->row[i + 1]; k++) {
+        size_t j = ch->col[k];
+        for (int d = 0; d < 3; d++) {
+          out->face_force[3 * j + (size_t)d] += P * ch->fmom[3 * k + (size_t)d];
+        }
       }
     }
   }

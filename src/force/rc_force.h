@@ -54,6 +54,9 @@ typedef struct rc_force_result {
   /* per face (2 nfacet), owned; NULL unless asked for */
   double *irradiation;   /* incident (arriving) flux W/m^2: D_k / (w_k A_k) */
   double *absorbed_flux; /* Q_k / A_k, W/m^2 */
+  double *face_force;    /* 3 per face, N: (1/c)[-P_k r_k + sum_i P_i p_ik] (Eq. 17 face by
+                            face, p_ik the channel's fmom); NULL when the channel has no
+                            per-entry momenta (loaded or reweighted) */
 } rc_force_result;
 
 /*
@@ -61,7 +64,7 @@ typedef struct rc_force_result {
  *   E, J        : per-face emission and radiosity (nface = 2 nfacet), W/m^2.
  *   which       : the trace channel J was solved with.
  *   com         : centre of mass, m (torques are about it).
- *   per_face    : 1 to fill irradiation and absorbed_flux.
+ *   per_face    : 1 to fill irradiation, absorbed_flux and face_force.
  * out->parts etc. are owned by *out (rc_force_result_free).
  */
 rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trace_result *r,

@@ -118,6 +118,7 @@ void rc_trace__channel_free(rc_trace_channel *c) {
   free(c->row);
   free(c->col);
   free(c->val);
+  free(c->fmom);
   free(c->escape);
   free(c->escape_var);
   free(c->emom);
@@ -202,6 +203,7 @@ void rc_trace_options_default(rc_trace_options *opt) {
   opt->batches = 4;
   opt->offset_epsilon = 1e-5;
   opt->record_paths = 0;
+  opt->face_momentum = 0;
   opt->intersect = RC_EMBREE_STREAM;
 }
 
@@ -319,6 +321,7 @@ typedef struct acc {
   size_t n, ncap; /* entries */
   uint32_t *key;
   double *val;
+  double *mom;   /* 3 per entry: momentum delivered to the face (w_in omega_in - w_out omega_out) */
   uint32_t *pos; /* slot of each entry */
 } acc;
 
@@ -326,6 +329,7 @@ static void acc_free(acc *a) {
   free(a->slot);
   free(a->key);
   free(a->val);
+  free(a->mom);
   free(a->pos);
   memset(a, 0, sizeof *a);
 }
@@ -344,8 +348,9 @@ static int acc_init(acc *a, size_t expect) {
   a->slot = malloc(cap * sizeof *a->slot);
   a->key = malloc(a->ncap * sizeof *a->key);
   a->val = malloc(a->ncap * sizeof *a->val);
+  a->mom = malloc(3 * a->ncap * sizeof *a->mom);
   a->pos = malloc(a->ncap * sizeof *a->pos);
-  if (!a->slot || !a->key || !a->val || !a->pos) {
+  if (!a->slot || !a->key || !a->val || !a->mom || !a->pos) {
     acc_free(a);
     return 0;
   }
@@ -369,11 +374,15 @@ static int acc_grow(acc *a) {
   if (val) {
     a->val = val;
   }
+  double *mom = realloc(a->mom, 3 * (cap / 2) * sizeof *mom);
+  if (mom) {
+    a->mom = mom;
+  }
   uint32_t *pos = realloc(a->pos, cap / 2 * sizeof *pos);
   if (pos) {
     a->pos = pos;
   }
-  if (!slot || !key || !val || !pos) {
+  if (!slot || !key || !val || !mom || !pos) {
     free(slot);
     return 0;
   }
@@ -394,8 +403,8 @@ static int acc_grow(acc *a) {
   return 1;
 }
 
-/* a[key] += w. 0 on allocation failure. */
-static inline int acc_add(acc *a, uint32_t key, double w) {
+/* a[key] += w, and its momentum += dp. 0 on allocation failure. */
+static inline int acc_add(acc *a, uint32_t key, double w, rc_vec3 dp) {
   uint32_t h = acc_hash(a, key);
   for (;;) {
     uint32_t e = a->slot[h];
@@ -404,6 +413,9 @@ static inline int acc_add(acc *a, uint32_t key, double w) {
     }
     if (a->key[e] == key) {
       a->val[e] += w;
+      a->mom[3 * e] += dp.x;
+      a->mom[3 * e + 1] += dp.y;
+      a->mom[3 * e + 2] += dp.z;
       return 1;
     }
     h = (h + 1) & (uint32_t)(a->cap - 1);
@@ -412,11 +424,12 @@ static inline int acc_add(acc *a, uint32_t key, double w) {
     if (!acc_grow(a)) {
       return 0;
     }
-    return acc_add(a, key, w);
+    return acc_add(a, key, w, dp);
   }
   a->slot[h] = (uint32_t)a->n;
   a->key[a->n] = key;
   a->val[a->n] = w;
+  rc_v3_store(a->mom + 3 * a->n, dp);
   a->pos[a->n] = h;
   a->n++;
   return 1;
@@ -540,7 +553,7 @@ static int passes_for(size_t maxkey) {
 
 /* Output of one block, in face order; freed once appended. */
 typedef struct block_out {
-  rc_gbuf len[2], col[2], val[2]; /* per face: u32 row lengths */
+  rc_gbuf len[2], col[2], val[2], fmom[2]; /* per face: u32 row lengths */
   rc_gbuf plen[2], pcol[2], pval[2], pm2[2], pmom[2], ptor[2];
   rc_gbuf npath, plen_ev, events, end, dir; /* paths */
 } block_out;
@@ -553,6 +566,7 @@ static void block_out_free(block_out *b) {
     rc_trace__gfree(&b->len[c]);
     rc_trace__gfree(&b->col[c]);
     rc_trace__gfree(&b->val[c]);
+    rc_trace__gfree(&b->fmom[c]);
     rc_trace__gfree(&b->plen[c]);
     rc_trace__gfree(&b->pcol[c]);
     rc_trace__gfree(&b->pval[c]);
@@ -571,7 +585,7 @@ static void block_out_free(block_out *b) {
 /* Empty every buffer of a block output, keeping its storage. */
 static void block_out_reset(block_out *b) {
   for (int c = 0; c < 2; c++) {
-    b->len[c].n = b->col[c].n = b->val[c].n = 0;
+    b->len[c].n = b->col[c].n = b->val[c].n = b->fmom[c].n = 0;
     b->plen[c].n = b->pcol[c].n = b->pval[c].n = b->pm2[c].n = b->pmom[c].n = b->ptor[c].n = 0;
   }
   b->npath.n = b->plen_ev.n = b->events.n = b->end.n = b->dir.n = 0;
@@ -606,7 +620,7 @@ typedef struct round_ctx {
   rc_status status;
   /* the round's result (raw) */
   rc_trace_result *res;
-  rc_gbuf col[2], val[2], pcol[2], pval[2], pm2[2], pmom[2], ptor[2];
+  rc_gbuf col[2], val[2], fmom[2], pcol[2], pval[2], pm2[2], pmom[2], ptor[2];
   rc_gbuf events, end, dir, plen_ev;
 } round_ctx;
 
@@ -636,6 +650,7 @@ static int append_block(round_ctx *x, size_t b) {
     }
     if (!rc_trace__push(&x->col[c], o->col[c].p, o->col[c].n) ||
         !rc_trace__push(&x->val[c], o->val[c].p, o->val[c].n) ||
+        !rc_trace__push(&x->fmom[c], o->fmom[c].p, o->fmom[c].n) ||
         !rc_trace__push(&x->pcol[c], o->pcol[c].p, o->pcol[c].n) ||
         !rc_trace__push(&x->pval[c], o->pval[c].p, o->pval[c].n) ||
         !rc_trace__push(&x->pm2[c], o->pm2[c].p, o->pm2[c].n) ||
@@ -816,7 +831,7 @@ static int specular_hit(worker *w, size_t face, wstate *s, rc_embree_ray *r, uin
     ev[(*ne)++] = j;
   }
   if (!reflect) {
-    if (!acc_add(&w->tab[1], j, s->w)) {
+    if (!acc_add(&w->tab[1], j, s->w, rc_v3_scale(s->dir, s->w))) {
       return 0;
     }
     pacc_add(&w->part[1], r->part, s->b, s->w, rc_v3_scale(s->dir, s->w), rc_v3_scale(s->lm, s->w));
@@ -830,7 +845,10 @@ static int specular_hit(worker *w, size_t face, wstate *s, rc_embree_ray *r, uin
   }
   double wr = s->w * rho;
   double dep = s->w - wr;
-  if (dep > 0.0 && !acc_add(&w->tab[1], j, dep)) {
+  /* the entry exists even when nothing is deposited (a perfect mirror):
+   * it carries the momentum the reflection delivers (computed below) */
+  rc_vec3 dpm = rc_v3_sub(rc_v3_scale(s->dir, s->w), rc_v3_scale(wo, wr));
+  if (!acc_add(&w->tab[1], j, dep, dpm)) {
     return 0;
   }
   /* The hit point from the double origin and direction (t is in units of
@@ -973,7 +991,7 @@ static int trace_face(worker *w, size_t face) {
                        : 1;
         uint32_t j = 2 * f + (uint32_t)side;
         if (s->bounce == 0) {
-          if (!acc_add(&w->tab[0], j, 1.0)) {
+          if (!acc_add(&w->tab[0], j, 1.0, s->dir)) {
             return 0;
           }
           pacc_add(&w->part[0], r->part, s->b, 1.0, s->dir, s->lm);
@@ -1024,6 +1042,15 @@ static int emit_face(worker *w, block_out *o, size_t face) {
     double *dst = (double *)(void *)(o->val[c].p + o->val[c].n) - a->n;
     for (size_t e = 0; e < a->n; e++) {
       dst[e] = a->val[w->si[e]];
+    }
+    if (x->opt->face_momentum && a->n > 0) {
+      if (!rc_trace__push(&o->fmom[c], NULL, 3 * a->n * sizeof(double))) {
+        return 0;
+      }
+      double *dm = (double *)(void *)(o->fmom[c].p + o->fmom[c].n) - 3 * a->n;
+      for (size_t e = 0; e < a->n; e++) {
+        memcpy(dm + 3 * e, a->mom + 3 * (size_t)w->si[e], 3 * sizeof(double));
+      }
     }
     acc_clear(a);
     /* part row */
@@ -1287,6 +1314,7 @@ static rc_status run_round(rc_trace_result **out, const rc_mesh *m, const rc_emb
     ch->pnnz = x.pcol[c].n / sizeof(uint32_t);
     ch->col = rc_trace__take(&x.col[c]);
     ch->val = rc_trace__take(&x.val[c]);
+    ch->fmom = rc_trace__take(&x.fmom[c]);
     ch->pcol = rc_trace__take(&x.pcol[c]);
     ch->pval = rc_trace__take(&x.pval[c]);
     ch->pvar = rc_trace__take(&x.pm2[c]);
@@ -1325,6 +1353,7 @@ cleanup:
   for (int c = 0; c < 2; c++) {
     rc_trace__gfree(&x.col[c]);
     rc_trace__gfree(&x.val[c]);
+    rc_trace__gfree(&x.fmom[c]);
     rc_trace__gfree(&x.pcol[c]);
     rc_trace__gfree(&x.pval[c]);
     rc_trace__gfree(&x.pm2[c]);
@@ -1359,12 +1388,15 @@ static int merge_channel(rc_trace_channel *c, const rc_trace_channel *a, const r
   size_t nnz = a->nnz + b->nnz, pnnz = a->pnnz + b->pnnz;
   c->col = malloc((nnz ? nnz : 1) * sizeof *c->col);
   c->val = malloc((nnz ? nnz : 1) * sizeof *c->val);
+  int fm = a->fmom != NULL && b->fmom != NULL;
+  c->fmom = fm ? malloc(3 * (nnz ? nnz : 1) * sizeof *c->fmom) : NULL;
   c->pcol = malloc((pnnz ? pnnz : 1) * sizeof *c->pcol);
   c->pval = malloc((pnnz ? pnnz : 1) * sizeof *c->pval);
   c->pvar = malloc((pnnz ? pnnz : 1) * sizeof *c->pvar);
   c->pmom = malloc(3 * (pnnz ? pnnz : 1) * sizeof *c->pmom);
   c->ptorque = malloc(3 * (pnnz ? pnnz : 1) * sizeof *c->ptorque);
-  if (!c->col || !c->val || !c->pcol || !c->pval || !c->pvar || !c->pmom || !c->ptorque) {
+  if (!c->col || !c->val || (fm && !c->fmom) || !c->pcol || !c->pval || !c->pvar || !c->pmom ||
+      !c->ptorque) {
     rc_trace__channel_free(c);
     return 0;
   }
@@ -1374,12 +1406,21 @@ static int merge_channel(rc_trace_channel *c, const rc_trace_channel *a, const r
     while (p < pe || q < qe) {
       if (q >= qe || (p < pe && a->col[p] < b->col[q])) {
         c->col[n] = a->col[p];
+        if (fm) {
+          memcpy(c->fmom + 3 * n, a->fmom + 3 * p, 3 * sizeof(double));
+        }
         c->val[n++] = a->val[p++];
       } else if (p >= pe || b->col[q] < a->col[p]) {
         c->col[n] = b->col[q];
+        if (fm) {
+          memcpy(c->fmom + 3 * n, b->fmom + 3 * q, 3 * sizeof(double));
+        }
         c->val[n++] = b->val[q++];
       } else {
         c->col[n] = a->col[p];
+        for (int d = 0; d < 3 && fm; d++) {
+          c->fmom[3 * n + (size_t)d] = a->fmom[3 * p + (size_t)d] + b->fmom[3 * q + (size_t)d];
+        }
         c->val[n++] = a->val[p++] + b->val[q++];
       }
     }

@@ -116,6 +116,8 @@ typedef struct rc_trace_options {
   double offset_epsilon;  /* ray-origin offset along the normal, relative to the scene size L
                            * (see above); default 1e-5 */
   int record_paths;       /* 1: record specular paths for rc_trace_reweight; default 0 */
+  int face_momentum;      /* 1: keep the momentum of every face-to-face entry (fmom, 24 bytes
+                           * per entry: per-face force densities); default 0 */
   int intersect;          /* rc_embree_mode: 1 (default) rtcIntersect1M streams of 64 rays
                            * (measured 3-5 % more rays per CPU second than rtcIntersect1 in
                            * the whole computation on 2e4- and 1e5-facet scenes), 0
@@ -132,6 +134,9 @@ typedef struct rc_trace_channel {
   size_t *row;        /* nface + 1 offsets into col/val */
   uint32_t *col;      /* nnz face indices j, ascending within a row */
   double *val;        /* nnz factors F_ij */
+  double *fmom;       /* 3 nnz: momentum delivered to face j per unit energy emitted by i,
+                       * (1/N) sum over hits on j of (w_in omega_in - w_out omega_out);
+                       * NULL when not available (loaded or reweighted channels) */
   double *escape;     /* nface: E_i */
   double *escape_var; /* nface: variance estimate of E_i (= of sum_j F_ij) */
   double *emom;       /* 3 nface: e_i */

@@ -30,6 +30,9 @@ void rc_trace__finalize(rc_trace_result *r) {
     for (size_t e = 0; e < ch->nnz; e++) {
       ch->val[e] *= inv;
     }
+    for (size_t e = 0; ch->fmom && e < 3 * ch->nnz; e++) {
+      ch->fmom[e] *= inv;
+    }
     for (size_t i = 0; i < r->nface; i++) {
       ch->escape_var[i] = raw_var(ch->escape[i], ch->escape_var[i], n, nb);
       ch->escape[i] *= inv;
@@ -235,7 +238,7 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
   double *w = NULL, *rowsum = NULL, *pacc = NULL, *scale = NULL, *target = NULL;
   size_t *trow = NULL, *nrow = NULL, *nprow = NULL, *fill = NULL;
   uint32_t *tcol = NULL, *ncol = NULL, *npcol = NULL, *touched = NULL;
-  double *nval = NULL, *npval = NULL, *npvar = NULL, *npmom = NULL, *nptor = NULL;
+  double *nval = NULL, *nfm = NULL, *npval = NULL, *npvar = NULL, *npmom = NULL, *nptor = NULL;
   uint8_t *hit = NULL;
   RC_TRY(check_match(r, m, err));
   int spec = which == RC_TRACE_SPECULAR && r->nchannel > 1;
@@ -297,6 +300,11 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
   RC_CHECK_ALLOC(nrow, (nface + 1) * sizeof *nrow);
   RC_CHECK_ALLOC(ncol, (cap ? cap : 1) * sizeof *ncol);
   RC_CHECK_ALLOC(nval, (cap ? cap : 1) * sizeof *nval);
+  if (ch->fmom) {
+    /* momenta stay as traced: an entry created by the transpose gets 0 */
+    nfm = calloc(3 * (cap ? cap : 1), sizeof *nfm);
+    RC_CHECK_ALLOC(nfm, 3 * (cap ? cap : 1) * sizeof *nfm);
+  }
   size_t nn = 0;
   for (size_t i = 0; i < nface; i++) {
     double Ai = m->area[i >> 1];
@@ -326,6 +334,9 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
         double aj = 1.0 / (Aj * fmax(1.0 - fji, RC_TRACE_SYM_MIN_MISS));
         double g = i < j ? (ai * gij + aj * gji) / (ai + aj) : (aj * gji + ai * gij) / (aj + ai);
         v = w[j] * g / Ai;
+      }
+      if (nfm && jp == j) {
+        memcpy(nfm + 3 * nn, ch->fmom + 3 * p, 3 * sizeof(double));
       }
       p += jp == j;
       q += jq == j;
@@ -532,13 +543,16 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
   free(ch->row);
   free(ch->col);
   free(ch->val);
+  free(ch->fmom);
   ch->row = nrow;
   ch->col = ncol;
   ch->val = nval;
+  ch->fmom = nfm;
   ch->nnz = nn;
   nrow = NULL;
   ncol = NULL;
   nval = NULL;
+  nfm = NULL;
   free(ch->prow);
   free(ch->pcol);
   free(ch->pval);
@@ -577,6 +591,7 @@ cleanup:
   free(nrow);
   free(ncol);
   free(nval);
+  free(nfm);
   free(nprow);
   free(npcol);
   free(npval);

@@ -91,3 +91,5 @@ test('mesh-vtu-vtk', vtk_python, args : [files('mesh_vtu.py'), recoil_exe,
 test('viewfactors-load-save', python, args : [files('load_save.py'), recoil_exe,
   files('../../validation/viewfactors/c11-parallel.xml'),
   files('../../validation/viewfactors/c14-perpendicular.xml')], suite : ['cli'], timeout : 300)
+test('solve-vtu-force-density', vtk_python, args : [files('solve_vtu.py'), recoil_exe,
+  files('../../validation/force/parallel-specular.xml')], suite : ['cli'], timeout : 300)
