@@ -304,6 +304,12 @@ int rc_cmd_solve_emission(int argc, char **argv) {
       rc_json_object_end(&j);
     }
     rc_json_array_end(&j);
+    rc_spd_info jinfo;
+    rc_radiosity_get_info(rad, &jinfo);
+    rc_json_key(&j, "radiosity_solver");
+    rc_json_string(&j, jinfo.method);
+    rc_json_key(&j, "radiosity_note");
+    rc_json_string(&j, jinfo.message);
     rc_json_key(&j, "rays_per_face");
     rc_json_integer(&j, (long long)model->trace->rays);
     rc_json_key(&j, "facets");
@@ -313,9 +319,13 @@ int rc_cmd_solve_emission(int argc, char **argv) {
   } else {
     rc_spd_info info;
     rc_radiosity_get_info(rad, &info);
-    printf("scene %s: emission mode, %zu facets, %zu radiosity unknowns (%s), %zu rays/face\n\n",
+    printf("scene %s: emission mode, %zu facets, %zu radiosity unknowns (%s), %zu rays/face\n",
            scene->file, model->mesh->nfacet, rc_radiosity_unknowns(rad), info.method,
            model->trace->rays);
+    if (info.message[0]) {
+      printf("note: %s\n", info.message); /* e.g. why conjugate gradients replaced CHOLMOD */
+    }
+    printf("\n");
     printf("%-16s %10s %10s %10s %10s  %-40s %s\n", "part", "area_m2", "power_W", "emitted_W",
            "absorbed_W", "force_N", "force_per_W (N/W)");
     for (size_t p = 0; p < np; p++) {

@@ -94,6 +94,9 @@ int rc_cmd_compare(int argc, char **argv);   /* cmd_compare.c */
       {"save", RC_CLI_STRING, &(mo).save, "FILE", "save the facet-level exchange factors"},        \
       {"load", RC_CLI_STRING, &(mo).load, "FILE",                                                  \
        "load exchange factors saved with --save (refused if the scene or options differ)"},        \
+      {"radiosity-memory", RC_CLI_DOUBLE, &(mo).spd.memory_limit, "BYTES",                         \
+       "largest Cholesky factor before the radiosity falls back to conjugate gradients "           \
+       "(default: half the physical memory)"},                                                     \
   {                                                                                                \
     "max-facets", RC_CLI_SIZE, &(mo).tess.max_facets, "N",                                         \
         "refuse scenes with more than N facets (default 10000000)"                                 \

@@ -205,6 +205,15 @@ def main():
         rep.check("coefficients", "F/W_%s at (0.6, 0.2)" % axis, far["force_N"][d] / 100.0, pred,
                   5e-3 * fmag, "predicted from (0.4, 0.1); tol 0.5 % of |F/W|")
 
+    # 8. The PCG fallback (a factor memory limit of 1 byte) gives the CHOLMOD answer.
+    a = recoil(exe, "solve", os.path.join(HERE, "parallel-diffuse.xml"), "--mode", "emission")
+    b = recoil(exe, "solve", os.path.join(HERE, "parallel-diffuse.xml"), "--mode", "emission",
+               "--radiosity-memory", 1)
+    rep.check("PCG fallback", "solver is pcg", 1.0, float(b["radiosity_solver"] == "pcg"), 0.0,
+              b["radiosity_note"][:40])
+    rep.check("PCG fallback", "F_z PCG vs CHOLMOD (N)", a["force_N"][2], b["force_N"][2],
+              1e-9 * abs(a["force_N"][2]))
+
     # Convergence: the black parallel case against rays per face.
     rows = []
     ref = refs["black"] * Wc
