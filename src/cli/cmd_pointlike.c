@@ -55,24 +55,18 @@ static void print_coefficients(const rc_scene *s, const rc_pointlike_result *r,
 static void json_entry(rc_json *j, const rc_scene *s, const rc_pointlike_result *r,
                        const rc_pointlike_entry *en) {
   rc_json_object_begin(j);
-  rc_json_key(j, "name");
-  rc_json_string(j, en->name);
-  rc_json_key(j, "type");
-  rc_json_string(j, type_name(en->type));
-  rc_json_key(j, "generated");
-  rc_json_bool(j, en->generated);
-  rc_json_key(j, "line");
-  rc_json_integer(j, en->line);
+  rc_json_kv_string(j, "name", en->name);
+  rc_json_kv_string(j, "type", type_name(en->type));
+  rc_json_kv_bool(j, "generated", en->generated);
+  rc_json_kv_integer(j, "line", en->line);
   rc_json_key(j, "part");
   if (en->part == (size_t)-1) {
     rc_json_number(j, NAN);
   } else {
     rc_json_string(j, s->parts[en->part].name);
   }
-  rc_json_key(j, "emitters");
-  rc_json_integer(j, (long long)en->count);
-  rc_json_key(j, "power_W");
-  rc_json_number(j, en->power);
+  rc_json_kv_integer(j, "emitters", (long long)en->count);
+  rc_json_kv_number(j, "power_W", en->power);
   rc_json_key(j, "illuminated");
   rc_json_object_begin(j);
   for (size_t p = 0; p < r->npart; p++) {
@@ -84,25 +78,18 @@ static void json_entry(rc_json *j, const rc_scene *s, const rc_pointlike_result 
   for (int d = 0; d < 3; d++) {
     fpw[d] = en->force[d] / en->power;
   }
-  rc_json_key(j, "force_per_W");
-  rc_json_vec3(j, fpw);
-  rc_json_key(j, "force_N");
-  rc_json_vec3(j, en->force);
-  rc_json_key(j, "force_direct_N");
-  rc_json_vec3(j, en->force_direct);
-  rc_json_key(j, "recoil_N");
-  rc_json_vec3(j, en->recoil);
-  rc_json_key(j, "absorbed_W");
-  rc_json_number(j, en->absorbed);
-  rc_json_key(j, "escaped_W");
-  rc_json_number(j, en->escaped);
+  rc_json_kv_vec3(j, "force_per_W", fpw);
+  rc_json_kv_vec3(j, "force_N", en->force);
+  rc_json_kv_vec3(j, "force_direct_N", en->force_direct);
+  rc_json_kv_vec3(j, "recoil_N", en->recoil);
+  rc_json_kv_number(j, "absorbed_W", en->absorbed);
+  rc_json_kv_number(j, "escaped_W", en->escaped);
   rc_json_key(j, "coefficients");
   if (!r->has_coefficients) {
     rc_json_number(j, NAN);
   } else {
     rc_json_object_begin(j);
-    rc_json_key(j, "a");
-    rc_json_vec3(j, en->coef_a);
+    rc_json_kv_vec3(j, "a", en->coef_a);
     rc_json_key(j, "materials");
     rc_json_object_begin(j);
     for (size_t m = 0; m < r->nmat; m++) {
@@ -111,10 +98,8 @@ static void json_entry(rc_json *j, const rc_scene *s, const rc_pointlike_result 
       }
       rc_json_key(j, s->materials[m].name);
       rc_json_object_begin(j);
-      rc_json_key(j, "diffuse");
-      rc_json_vec3(j, en->coef_d + 3 * m);
-      rc_json_key(j, "specular");
-      rc_json_vec3(j, en->coef_s + 3 * m);
+      rc_json_kv_vec3(j, "diffuse", en->coef_d + 3 * m);
+      rc_json_kv_vec3(j, "specular", en->coef_s + 3 * m);
       rc_json_object_end(j);
     }
     rc_json_object_end(j);
@@ -206,57 +191,36 @@ int rc_cmd_pointlike(int argc, char **argv) {
     rc_json_array_begin(&j);
     for (size_t p = 0; p < res->npart; p++) {
       rc_json_object_begin(&j);
-      rc_json_key(&j, "name");
-      rc_json_string(&j, scene->parts[p].name);
-      rc_json_key(&j, "incident_W");
-      rc_json_number(&j, res->part_incident[p]);
-      rc_json_key(&j, "absorbed_W");
-      rc_json_number(&j, res->part_absorbed[p]);
-      rc_json_key(&j, "force_N");
-      rc_json_vec3(&j, res->part_force + 3 * p);
+      rc_json_kv_string(&j, "name", scene->parts[p].name);
+      rc_json_kv_number(&j, "incident_W", res->part_incident[p]);
+      rc_json_kv_number(&j, "absorbed_W", res->part_absorbed[p]);
+      rc_json_kv_vec3(&j, "force_N", res->part_force + 3 * p);
       rc_json_object_end(&j);
     }
     rc_json_array_end(&j);
-    rc_json_key(&j, "force_N");
-    rc_json_vec3(&j, res->force);
-    rc_json_key(&j, "acceleration_m_s2");
-    rc_json_vec3(&j, res->acceleration);
+    rc_json_kv_vec3(&j, "force_N", res->force);
+    rc_json_kv_vec3(&j, "acceleration_m_s2", res->acceleration);
     rc_json_key(&j, "energy");
     rc_json_object_begin(&j);
-    rc_json_key(&j, "emitted_W");
-    rc_json_number(&j, res->emitted);
-    rc_json_key(&j, "absorbed_W");
-    rc_json_number(&j, res->absorbed);
-    rc_json_key(&j, "escaped_W");
-    rc_json_number(&j, res->escaped);
+    rc_json_kv_number(&j, "emitted_W", res->emitted);
+    rc_json_kv_number(&j, "absorbed_W", res->absorbed);
+    rc_json_kv_number(&j, "escaped_W", res->escaped);
     rc_json_object_end(&j);
-    rc_json_key(&j, "reflections");
-    rc_json_integer(&j, res->reflections);
-    rc_json_key(&j, "phong_normalisation");
-    rc_json_string(&j, norm);
-    rc_json_key(&j, "tolerance");
-    rc_json_number(&j, po.quad.tolerance);
+    rc_json_kv_integer(&j, "reflections", res->reflections);
+    rc_json_kv_string(&j, "phong_normalisation", norm);
+    rc_json_kv_number(&j, "tolerance", po.quad.tolerance);
     rc_json_key(&j, "quadrature");
     rc_json_object_begin(&j);
-    rc_json_key(&j, "pairs");
-    rc_json_integer(&j, (long long)res->stats.pairs);
-    rc_json_key(&j, "rule_evaluations");
-    rc_json_integer(&j, (long long)res->stats.cells);
-    rc_json_key(&j, "shadow_rays");
-    rc_json_integer(&j, (long long)res->stats.rays);
-    rc_json_key(&j, "capped");
-    rc_json_integer(&j, (long long)res->stats.capped);
-    rc_json_key(&j, "max_rel_err");
-    rc_json_number(&j, res->stats.max_rel_err);
-    rc_json_key(&j, "max_emitter_err");
-    rc_json_number(&j, res->stats.max_emitter_err);
+    rc_json_kv_integer(&j, "pairs", (long long)res->stats.pairs);
+    rc_json_kv_integer(&j, "rule_evaluations", (long long)res->stats.cells);
+    rc_json_kv_integer(&j, "shadow_rays", (long long)res->stats.rays);
+    rc_json_kv_integer(&j, "capped", (long long)res->stats.capped);
+    rc_json_kv_number(&j, "max_rel_err", res->stats.max_rel_err);
+    rc_json_kv_number(&j, "max_emitter_err", res->stats.max_emitter_err);
     rc_json_object_end(&j);
-    rc_json_key(&j, "reflectors");
-    rc_json_integer(&j, (long long)res->reflectors);
-    rc_json_key(&j, "emitters");
-    rc_json_integer(&j, (long long)res->nemitter);
-    rc_json_key(&j, "facets");
-    rc_json_integer(&j, (long long)res->mesh->nfacet);
+    rc_json_kv_integer(&j, "reflectors", (long long)res->reflectors);
+    rc_json_kv_integer(&j, "emitters", (long long)res->nemitter);
+    rc_json_kv_integer(&j, "facets", (long long)res->mesh->nfacet);
     rc_json_object_end(&j);
     rc_json_end(&j);
   } else {

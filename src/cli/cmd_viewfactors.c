@@ -49,8 +49,7 @@ int rc_cmd_viewfactors(int argc, char **argv) {
     rc_json j;
     rc_json_init(&j, stdout);
     rc_json_object_begin(&j);
-    rc_json_key(&j, "channel");
-    rc_json_string(&j, specular ? "specular" : "direct");
+    rc_json_kv_string(&j, "channel", specular ? "specular" : "direct");
     rc_json_key(&j, "parts");
     rc_json_array_begin(&j);
     for (size_t p = 0; p < np; p++) {
@@ -101,32 +100,22 @@ int rc_cmd_viewfactors(int argc, char **argv) {
       rc_json_number(&j, agg->area[p]);
     }
     rc_json_array_end(&j);
-    rc_json_key(&j, "rays");
-    rc_json_integer(&j, (long long)tr->rays_traced);
-    rc_json_key(&j, "rays_per_face");
-    rc_json_integer(&j, (long long)tr->rays);
-    rc_json_key(&j, "facets");
-    rc_json_integer(&j, (long long)model->mesh->nfacet);
+    rc_json_kv_integer(&j, "rays", (long long)tr->rays_traced);
+    rc_json_kv_integer(&j, "rays_per_face", (long long)tr->rays);
+    rc_json_kv_integer(&j, "facets", (long long)model->mesh->nfacet);
     rc_json_key(&j, "reciprocity");
     rc_json_object_begin(&j);
-    rc_json_key(&j, "before");
-    rc_json_number(&j, sym->reciprocity_before);
-    rc_json_key(&j, "after");
-    rc_json_number(&j, sym->reciprocity_after);
+    rc_json_kv_number(&j, "before", sym->reciprocity_before);
+    rc_json_kv_number(&j, "after", sym->reciprocity_after);
     rc_json_object_end(&j);
     rc_json_key(&j, "closure");
     rc_json_object_begin(&j);
-    rc_json_key(&j, "before");
-    rc_json_number(&j, sym->closure_before);
-    rc_json_key(&j, "after");
-    rc_json_number(&j, sym->closure_after);
+    rc_json_kv_number(&j, "before", sym->closure_before);
+    rc_json_kv_number(&j, "after", sym->closure_after);
     rc_json_object_end(&j);
-    rc_json_key(&j, "tolerance_met");
-    rc_json_bool(&j, tr->tolerance_met);
-    rc_json_key(&j, "max_relative_error");
-    rc_json_number(&j, tr->max_rel_error);
-    rc_json_key(&j, "trace_s");
-    rc_json_number(&j, tr->trace_seconds);
+    rc_json_kv_bool(&j, "tolerance_met", tr->tolerance_met);
+    rc_json_kv_number(&j, "max_relative_error", tr->max_rel_error);
+    rc_json_kv_number(&j, "trace_s", tr->trace_seconds);
     rc_json_object_end(&j);
     rc_json_end(&j);
   } else {

@@ -121,6 +121,31 @@ void rc_json_vec3(rc_json *j, const double *v) {
   rc_json_array_end(j);
 }
 
+void rc_json_kv_number(rc_json *j, const char *key, double v) {
+  rc_json_key(j, key);
+  rc_json_number(j, v);
+}
+
+void rc_json_kv_integer(rc_json *j, const char *key, long long v) {
+  rc_json_key(j, key);
+  rc_json_integer(j, v);
+}
+
+void rc_json_kv_string(rc_json *j, const char *key, const char *v) {
+  rc_json_key(j, key);
+  rc_json_string(j, v);
+}
+
+void rc_json_kv_bool(rc_json *j, const char *key, int v) {
+  rc_json_key(j, key);
+  rc_json_bool(j, v);
+}
+
+void rc_json_kv_vec3(rc_json *j, const char *key, const double *v) {
+  rc_json_key(j, key);
+  rc_json_vec3(j, v);
+}
+
 void rc_json_end(rc_json *j) {
   fputc('\n', j->fp);
   fflush(j->fp);

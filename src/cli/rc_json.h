@@ -32,6 +32,12 @@ void rc_json_string(rc_json *j, const char *s);
 void rc_json_bool(rc_json *j, int v);
 /* [x, y, z] */
 void rc_json_vec3(rc_json *j, const double *v);
+/* "key": value in one call (rc_json_key followed by the value writer). */
+void rc_json_kv_number(rc_json *j, const char *key, double v);
+void rc_json_kv_integer(rc_json *j, const char *key, long long v);
+void rc_json_kv_string(rc_json *j, const char *key, const char *v);
+void rc_json_kv_bool(rc_json *j, const char *key, int v);
+void rc_json_kv_vec3(rc_json *j, const char *key, const double *v);
 /* Finish: a newline after the top-level value. */
 void rc_json_end(rc_json *j);
 
