@@ -57,29 +57,6 @@ static double sum_part(const rc_mesh *m, const double *E, uint32_t part, int sid
   return s;
 }
 
-/* Gauss-Legendre nodes/weights on [-1, 1] by Newton on P_n (n <= 64). */
-static void gauss_legendre(int n, double *x, double *w) {
-  for (int i = 0; i < n; i++) {
-    double z = cos(RC_PI * (i + 0.75) / (n + 0.5)), dp = 1.0;
-    for (int it = 0; it < 100; it++) {
-      double p0 = 1.0, p1 = z;
-      for (int k = 2; k <= n; k++) {
-        double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (z * p1 - p0) / (z * z - 1.0);
-      double dz = p1 / dp;
-      z -= dz;
-      if (fabs(dz) < 1e-16) {
-        break;
-      }
-    }
-    x[i] = z;
-    w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
-  }
-}
-
 static void test_isotropic_square(void) {
   rc_error err;
   rc_mesh *m = NULL;
@@ -111,7 +88,7 @@ static void test_isotropic_square(void) {
   RC_CHECK_CLOSE(E[1] + E[3], 0.0, 0.0, 1e-15, "isotropic: nothing on the back");
   /* z-momentum: -(W/4pi) int h^2/d^4 dA by a 48 x 48 Gauss-Legendre rule */
   double x[48], w[48], pz = 0.0;
-  gauss_legendre(48, x, w);
+  rc_test_gauss_legendre(48, x, w);
   for (int i = 0; i < 48; i++) {
     for (int j = 0; j < 48; j++) {
       double u = a * x[i], v = a * x[j], d2 = u * u + v * v + h * h;

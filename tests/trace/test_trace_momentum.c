@@ -23,25 +23,7 @@
 enum { NGL = 16 };
 static double gl_x[NGL], gl_w[NGL];
 static void gauss_legendre(void) {
-  for (int i = 0; i < NGL; i++) {
-    double x = cos(RC_PI * (i + 0.75) / (NGL + 0.5)), dp = 0;
-    for (int it = 0; it < 100; it++) {
-      double p0 = 1, p1 = x;
-      for (int k = 2; k <= NGL; k++) {
-        double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = NGL * (x * p1 - p0) / (x * x - 1);
-      double dx = p1 / dp;
-      x -= dx;
-      if (fabs(dx) < 1e-16) {
-        break;
-      }
-    }
-    gl_x[i] = x;
-    gl_w[i] = 2 / ((1 - x * x) * dp * dp);
-  }
+  rc_test_gauss_legendre(NGL, gl_x, gl_w);
 }
 
 /* Largest |r_i - sum_q p_iq - e_i| and the moment analogue over active
