@@ -60,6 +60,14 @@ rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trac
   dep = calloc(nface ? nface : 1, sizeof *dep);
   pf = calloc((npart ? npart : 1) * 8, sizeof *pf);
   RC_CHECK_ALLOC(out->parts && dep && pf ? dep : NULL, nface * 8 + npart * 200);
+  /* Eq. 17 face by face (when the channel keeps per-entry momenta): the
+   * recoil of the face's own emission plus the momentum delivered to it;
+   * summed over the faces of a part it gives F_q */
+  double *ff = NULL;
+  if (per_face && ch->fmom) {
+    ff = out->face_force = calloc(3 * (nface ? nface : 1), sizeof(double));
+    RC_CHECK_ALLOC(ff, 24 * nface);
+  }
   ksum em = {0, 0}, esc = {0, 0}, gross = {0, 0}, gross_m = {0, 0};
   ksum fnet[3] = {{0, 0}}, mnet[3] = {{0, 0}};
   double var[3] = {0, 0, 0};
@@ -81,6 +89,11 @@ rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trac
     for (size_t k = ch->row[i]; k < ch->row[i + 1]; k++) {
       dep[ch->col[k]] += P * ch->val[k];
     }
+    for (size_t k = ch->row[i]; ff && k < ch->row[i + 1]; k++) {
+      for (int d = 0; d < 3; d++) {
+        ff[3 * ch->col[k] + (size_t)d] += P * ch->fmom[3 * k + (size_t)d] / c;
+      }
+    }
     /* Eq. 15-16: escape */
     kadd(&esc, P * ch->escape[i]);
     for (int d = 0; d < 3; d++) {
@@ -95,6 +108,9 @@ rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trac
     for (int d = 0; d < 3; d++) {
       kadd(&pf[8 * q + (size_t)d], -P * ri[d] / c);
       kadd(&pf[8 * q + 3 + (size_t)d], -P * ti[d] / c);
+      if (ff) {
+        ff[3 * i + (size_t)d] -= P * ri[d] / c;
+      }
     }
     /* ... and the momentum its photons deliver to every part */
     for (size_t k = ch->prow[i]; k < ch->prow[i + 1]; k++) {
@@ -102,27 +118,6 @@ rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trac
       for (int d = 0; d < 3; d++) {
         kadd(&pf[8 * p + (size_t)d], P * ch->pmom[3 * k + (size_t)d] / c);
         kadd(&pf[8 * p + 3 + (size_t)d], P * ch->ptorque[3 * k + (size_t)d] / c);
-      }
-    }
-  }
-  /* Eq. 17 face by face: the recoil of the face's own emission plus the
-   * momentum delivered to it (summed over faces of a part it gives F_q) */
-  if (per_face && ch->fmom) {
-    out->face_force = calloc(3 * (nface ? nface : 1), sizeof(double));
-    RC_CHECK_ALLOC(out->face_force, 24 * nface);
-    for (size_t i = 0; i < nface; i++) {
-      if (!r->active[i] || J[i] == 0.0) {
-        continue;
-      }
-      double P = m->area[i / 2] * J[i] / c;
-      for (int d = 0; d < 3; d++) {
-        out->face_force[3 * i + (size_t)d] -= P * ch->rmom[3 * i + (size_t)d];
-      }
-      for (size_t k = ch->row[i]; k < ch->row[i + 1]; k++) {
-        size_t j = ch->col[k];
-        for (int d = 0; d < 3; d++) {
-          out->face_force[3 * j + (size_t)d] += P * ch->fmom[3 * k + (size_t)d];
-        }
       }
     }
   }
