@@ -114,6 +114,14 @@ int rc_trace__channel_alloc(rc_trace_channel *c, size_t nface) {
   return 1;
 }
 
+int rc_trace__channel_alloc_groups(rc_trace_channel *c, size_t nface, int groups) {
+  size_t g = (size_t)groups, n = nface ? nface : 1;
+  c->besc = calloc(g * n, sizeof *c->besc);
+  c->bemom = calloc(3 * g * n, sizeof *c->bemom);
+  c->betor = calloc(3 * g * n, sizeof *c->betor);
+  return c->besc && c->bemom && c->betor;
+}
+
 void rc_trace__channel_free(rc_trace_channel *c) {
   free(c->row);
   free(c->col);
@@ -132,6 +140,12 @@ void rc_trace__channel_free(rc_trace_channel *c) {
   free(c->pvar);
   free(c->pmom);
   free(c->ptorque);
+  free(c->bval);
+  free(c->besc);
+  free(c->bemom);
+  free(c->betor);
+  free(c->sym_scale);
+  free(c->sym_fit);
   memset(c, 0, sizeof *c);
 }
 
@@ -254,6 +268,17 @@ cleanup:
 }
 
 /* Rays per batch: ceil(rays / batches). */
+/* Batch groups G of the per-group estimates: the largest divisor of
+ * options.batches that is at most RC_TRACE_MAX_GROUPS, so that every group
+ * holds the same number of batches in every round. */
+static int group_count(const rc_trace_options *o) {
+  int g = o->batches < RC_TRACE_MAX_GROUPS ? o->batches : RC_TRACE_MAX_GROUPS;
+  while (g > 1 && o->batches % g != 0) {
+    g--;
+  }
+  return g;
+}
+
 static size_t rays_per_batch(const rc_trace_options *o) {
   return (o->rays + (size_t)o->batches - 1) / (size_t)o->batches;
 }
@@ -323,6 +348,8 @@ typedef struct acc {
   uint32_t *key;
   double *val;
   double *mom;   /* 3 per entry: momentum delivered to the face (w_in omega_in - w_out omega_out) */
+  double *bv;    /* ng per entry: the weight sums of each batch group */
+  int ng;        /* batch groups */
   uint32_t *pos; /* slot of each entry */
 } acc;
 
@@ -331,12 +358,14 @@ static void acc_free(acc *a) {
   free(a->key);
   free(a->val);
   free(a->mom);
+  free(a->bv);
   free(a->pos);
   memset(a, 0, sizeof *a);
 }
 
-static int acc_init(acc *a, size_t expect) {
+static int acc_init(acc *a, size_t expect, int ng) {
   memset(a, 0, sizeof *a);
+  a->ng = ng;
   size_t cap = 64;
   int lg = 6;
   while (cap < 2 * expect) {
@@ -350,8 +379,9 @@ static int acc_init(acc *a, size_t expect) {
   a->key = malloc(a->ncap * sizeof *a->key);
   a->val = malloc(a->ncap * sizeof *a->val);
   a->mom = malloc(3 * a->ncap * sizeof *a->mom);
+  a->bv = malloc((size_t)ng * a->ncap * sizeof *a->bv);
   a->pos = malloc(a->ncap * sizeof *a->pos);
-  if (!a->slot || !a->key || !a->val || !a->mom || !a->pos) {
+  if (!a->slot || !a->key || !a->val || !a->mom || !a->bv || !a->pos) {
     acc_free(a);
     return 0;
   }
@@ -379,11 +409,15 @@ static int acc_grow(acc *a) {
   if (mom) {
     a->mom = mom;
   }
+  double *bv = realloc(a->bv, (size_t)a->ng * (cap / 2) * sizeof *bv);
+  if (bv) {
+    a->bv = bv;
+  }
   uint32_t *pos = realloc(a->pos, cap / 2 * sizeof *pos);
   if (pos) {
     a->pos = pos;
   }
-  if (!slot || !key || !val || !mom || !pos) {
+  if (!slot || !key || !val || !mom || !bv || !pos) {
     free(slot);
     return 0;
   }
@@ -404,8 +438,9 @@ static int acc_grow(acc *a) {
   return 1;
 }
 
-/* a[key] += w, and its momentum += dp. 0 on allocation failure. */
-static inline int acc_add(acc *a, uint32_t key, double w, rc_vec3 dp) {
+/* a[key] += w (and in batch group g), and its momentum += dp. 0 on
+ * allocation failure. */
+static inline int acc_add(acc *a, uint32_t key, double w, rc_vec3 dp, int g) {
   uint32_t h = acc_hash(a, key);
   for (;;) {
     uint32_t e = a->slot[h];
@@ -417,6 +452,7 @@ static inline int acc_add(acc *a, uint32_t key, double w, rc_vec3 dp) {
       a->mom[3 * e] += dp.x;
       a->mom[3 * e + 1] += dp.y;
       a->mom[3 * e + 2] += dp.z;
+      a->bv[(size_t)a->ng * e + (size_t)g] += w;
       return 1;
     }
     h = (h + 1) & (uint32_t)(a->cap - 1);
@@ -425,12 +461,17 @@ static inline int acc_add(acc *a, uint32_t key, double w, rc_vec3 dp) {
     if (!acc_grow(a)) {
       return 0;
     }
-    return acc_add(a, key, w, dp);
+    return acc_add(a, key, w, dp, g);
   }
   a->slot[h] = (uint32_t)a->n;
   a->key[a->n] = key;
   a->val[a->n] = w;
   rc_v3_store(a->mom + 3 * a->n, dp);
+  double *bv = a->bv + (size_t)a->ng * a->n;
+  for (int k = 0; k < a->ng; k++) {
+    bv[k] = 0.0;
+  }
+  bv[g] = w;
   a->pos[a->n] = h;
   a->n++;
   return 1;
@@ -554,7 +595,7 @@ static int passes_for(size_t maxkey) {
 
 /* Output of one block, in face order; freed once appended. */
 typedef struct block_out {
-  rc_gbuf len[2], col[2], val[2], fmom[2]; /* per face: u32 row lengths */
+  rc_gbuf len[2], col[2], val[2], fmom[2], bval[2]; /* per face: u32 row lengths */
   rc_gbuf plen[2], pcol[2], pval[2], pm2[2], pmom[2], ptor[2];
   rc_gbuf npath, plen_ev, events, end, dir, moment; /* paths */
 } block_out;
@@ -568,6 +609,7 @@ static void block_out_free(block_out *b) {
     rc_trace__gfree(&b->col[c]);
     rc_trace__gfree(&b->val[c]);
     rc_trace__gfree(&b->fmom[c]);
+    rc_trace__gfree(&b->bval[c]);
     rc_trace__gfree(&b->plen[c]);
     rc_trace__gfree(&b->pcol[c]);
     rc_trace__gfree(&b->pval[c]);
@@ -587,7 +629,7 @@ static void block_out_free(block_out *b) {
 /* Empty every buffer of a block output, keeping its storage. */
 static void block_out_reset(block_out *b) {
   for (int c = 0; c < 2; c++) {
-    b->len[c].n = b->col[c].n = b->val[c].n = b->fmom[c].n = 0;
+    b->len[c].n = b->col[c].n = b->val[c].n = b->fmom[c].n = b->bval[c].n = 0;
     b->plen[c].n = b->pcol[c].n = b->pval[c].n = b->pm2[c].n = b->pmom[c].n = b->ptor[c].n = 0;
   }
   b->npath.n = b->plen_ev.n = b->events.n = b->end.n = b->dir.n = b->moment.n = 0;
@@ -622,8 +664,9 @@ typedef struct round_ctx {
   rc_status status;
   /* the round's result (raw) */
   rc_trace_result *res;
-  rc_gbuf col[2], val[2], fmom[2], pcol[2], pval[2], pm2[2], pmom[2], ptor[2];
+  rc_gbuf col[2], val[2], fmom[2], bval[2], pcol[2], pval[2], pm2[2], pmom[2], ptor[2];
   rc_gbuf events, end, dir, moment, plen_ev;
+  int ng; /* batch groups: global batch b0 + b falls in group (b0 + b) mod ng */
 } round_ctx;
 
 /* Record the first failure of a round (any thread). */
@@ -653,6 +696,7 @@ static int append_block(round_ctx *x, size_t b) {
     if (!rc_trace__push(&x->col[c], o->col[c].p, o->col[c].n) ||
         !rc_trace__push(&x->val[c], o->val[c].p, o->val[c].n) ||
         !rc_trace__push(&x->fmom[c], o->fmom[c].p, o->fmom[c].n) ||
+        !rc_trace__push(&x->bval[c], o->bval[c].p, o->bval[c].n) ||
         !rc_trace__push(&x->pcol[c], o->pcol[c].p, o->pcol[c].n) ||
         !rc_trace__push(&x->pval[c], o->pval[c].p, o->pval[c].n) ||
         !rc_trace__push(&x->pm2[c], o->pm2[c].p, o->pm2[c].n) ||
@@ -703,7 +747,7 @@ typedef struct worker {
   pacc part[2];
   double *esc;                 /* 2 * nb: escape weight sums per channel and batch */
   double *emom;                /* 2 * 3 nb */
-  double etor[2][3];           /* escaping moment sums per channel */
+  double *etor;                /* 2 * 3 nb: escaping moment sums per channel and batch */
   double rmom[3], rtor[3];     /* emission recoil and its moment */
   uint32_t *sk, *si, *tk, *ti; /* sort scratch */
   size_t scap;
@@ -724,6 +768,7 @@ static void worker_free(worker *w) {
   }
   free(w->esc);
   free(w->emom);
+  free(w->etor);
   free(w->sk);
   free(w->si);
   free(w->tk);
@@ -736,15 +781,16 @@ static int worker_init(worker *w, round_ctx *x) {
   w->x = x;
   size_t rays = (size_t)x->nb * x->n;
   for (int c = 0; c < x->nchan; c++) {
-    if (!acc_init(&w->tab[c], c == 0 ? rays : 2 * rays) ||
+    if (!acc_init(&w->tab[c], c == 0 ? rays : 2 * rays, x->ng) ||
         !pacc_init(&w->part[c], x->npart, (size_t)x->nb)) {
       return 0;
     }
   }
   w->esc = calloc(2 * (size_t)x->nb, sizeof *w->esc);
   w->emom = calloc(6 * (size_t)x->nb, sizeof *w->emom);
+  w->etor = calloc(6 * (size_t)x->nb, sizeof *w->etor);
   w->ev = malloc(RC_TRACE_WAVE * ((size_t)x->opt->max_bounces + 1) * sizeof *w->ev);
-  return w->esc && w->emom && w->ev;
+  return w->esc && w->emom && w->etor && w->ev;
 }
 
 /* Make sure the sort scratch holds n entries. */
@@ -834,7 +880,8 @@ static int specular_hit(worker *w, size_t face, wstate *s, rc_embree_ray *r, uin
     ev[(*ne)++] = j;
   }
   if (!reflect) {
-    if (!acc_add(&w->tab[1], j, s->w, rc_v3_scale(s->dir, s->w))) {
+    if (!acc_add(&w->tab[1], j, s->w, rc_v3_scale(s->dir, s->w),
+                 (int)((x->b0 + (int)s->b) % x->ng))) {
       return 0;
     }
     pacc_add(&w->part[1], r->part, s->b, s->w, rc_v3_scale(s->dir, s->w), rc_v3_scale(s->lm, s->w));
@@ -851,7 +898,7 @@ static int specular_hit(worker *w, size_t face, wstate *s, rc_embree_ray *r, uin
   /* the entry exists even when nothing is deposited (a perfect mirror):
    * it carries the momentum the reflection delivers (computed below) */
   rc_vec3 dpm = rc_v3_sub(rc_v3_scale(s->dir, s->w), rc_v3_scale(wo, wr));
-  if (!acc_add(&w->tab[1], j, dep, dpm)) {
+  if (!acc_add(&w->tab[1], j, dep, dpm, (int)((x->b0 + (int)s->b) % x->ng))) {
     return 0;
   }
   /* The hit point from the double origin and direction (t is in units of
@@ -965,9 +1012,10 @@ static int trace_face(worker *w, size_t face) {
           e[0] += s->dir.x;
           e[1] += s->dir.y;
           e[2] += s->dir.z;
-          w->etor[0][0] += s->lm.x;
-          w->etor[0][1] += s->lm.y;
-          w->etor[0][2] += s->lm.z;
+          double *t = w->etor + 3 * (size_t)s->b;
+          t[0] += s->lm.x;
+          t[1] += s->lm.y;
+          t[2] += s->lm.z;
         }
         if (spec) {
           w->esc[nb + s->b] += s->w;
@@ -975,9 +1023,10 @@ static int trace_face(worker *w, size_t face) {
           e[0] += s->w * s->dir.x;
           e[1] += s->w * s->dir.y;
           e[2] += s->w * s->dir.z;
-          w->etor[1][0] += s->w * s->lm.x;
-          w->etor[1][1] += s->w * s->lm.y;
-          w->etor[1][2] += s->w * s->lm.z;
+          double *t = w->etor + 3 * ((size_t)nb + s->b);
+          t[0] += s->w * s->lm.x;
+          t[1] += s->w * s->lm.y;
+          t[2] += s->w * s->lm.z;
           if (x->record && s->bounce > 0) {
             w->nev[i] = ne;
             if (!record_path(w, i, RC_TRACE_PATH_ESCAPE, s->dir, s->lm)) {
@@ -994,7 +1043,7 @@ static int trace_face(worker *w, size_t face) {
                        : 1;
         uint32_t j = 2 * f + (uint32_t)side;
         if (s->bounce == 0) {
-          if (!acc_add(&w->tab[0], j, 1.0, s->dir)) {
+          if (!acc_add(&w->tab[0], j, 1.0, s->dir, (int)((x->b0 + (int)s->b) % x->ng))) {
             return 0;
           }
           pacc_add(&w->part[0], r->part, s->b, 1.0, s->dir, s->lm);
@@ -1046,6 +1095,17 @@ static int emit_face(worker *w, block_out *o, size_t face) {
     for (size_t e = 0; e < a->n; e++) {
       dst[e] = a->val[w->si[e]];
     }
+    size_t ng = (size_t)x->ng;
+    if (!rc_trace__push(&o->bval[c], NULL, ng * a->n * sizeof(float))) {
+      return 0;
+    }
+    float *bd = (float *)(void *)(o->bval[c].p + o->bval[c].n) - ng * a->n;
+    for (size_t e = 0; e < a->n; e++) {
+      const double *bs = a->bv + ng * (size_t)w->si[e];
+      for (size_t g = 0; g < ng; g++) {
+        bd[ng * e + g] = (float)bs[g];
+      }
+    }
     if (x->opt->face_momentum && a->n > 0) {
       if (!rc_trace__push(&o->fmom[c], NULL, 3 * a->n * sizeof(double))) {
         return 0;
@@ -1090,17 +1150,26 @@ static int emit_face(worker *w, block_out *o, size_t face) {
     p->nt = 0;
     /* escape scalars */
     rc_trace_channel *ch = &res->chan[c];
-    double s = 0.0, m2 = 0.0, ev[3] = {0, 0, 0}, evm2[3] = {0, 0, 0};
+    double s = 0.0, m2 = 0.0, ev[3] = {0, 0, 0}, evm2[3] = {0, 0, 0}, et[3] = {0, 0, 0};
+    double *gesc = ch->besc + ng * face, *gmom = ch->bemom + 3 * ng * face,
+           *gtor = ch->betor + 3 * ng * face;
     for (size_t b = 0; b < nb; b++) {
+      size_t g = ((size_t)x->b0 + b) % ng;
       double v = w->esc[c * nb + b];
       s += v;
       m2 += (v * inv_n) * (v * inv_n);
+      gesc[g] += v;
       w->esc[c * nb + b] = 0.0;
       for (int d = 0; d < 3; d++) {
-        double u = w->emom[3 * (c * nb + b) + (size_t)d];
+        size_t k = 3 * (c * nb + b) + (size_t)d;
+        double u = w->emom[k];
         ev[d] += u;
         evm2[d] += (u * inv_n) * (u * inv_n);
-        w->emom[3 * (c * nb + b) + (size_t)d] = 0.0;
+        gmom[3 * g + (size_t)d] += u;
+        w->emom[k] = 0.0;
+        et[d] += w->etor[k];
+        gtor[3 * g + (size_t)d] += w->etor[k];
+        w->etor[k] = 0.0;
       }
     }
     ch->escape[face] = s;
@@ -1108,12 +1177,11 @@ static int emit_face(worker *w, block_out *o, size_t face) {
     for (int d = 0; d < 3; d++) {
       ch->emom[3 * face + (size_t)d] = ev[d];
       ch->emom_var[3 * face + (size_t)d] = evm2[d];
-      ch->etorque[3 * face + (size_t)d] = w->etor[c][d];
+      ch->etorque[3 * face + (size_t)d] = et[d];
       ch->rmom[3 * face + (size_t)d] = w->rmom[d];
       ch->rtorque[3 * face + (size_t)d] = w->rtor[d];
     }
   }
-  memset(w->etor, 0, sizeof w->etor);
   memset(w->rmom, 0, sizeof w->rmom);
   memset(w->rtor, 0, sizeof w->rtor);
   if (x->record) {
@@ -1235,12 +1303,14 @@ static rc_status run_round(rc_trace_result **out, const rc_mesh *m, const rc_emb
   r->nactive = nactive;
   r->nchannel = (size_t)nchan;
   r->batches = nb;
+  r->groups = group_count(o);
   r->rays = (size_t)nb * rays_per_batch(o);
   r->active = malloc(r->nface);
   RC_CHECK_ALLOC(r->active, r->nface);
   memcpy(r->active, active, r->nface);
   for (int c = 0; c < nchan; c++) {
-    if (!rc_trace__channel_alloc(&r->chan[c], r->nface)) {
+    if (!rc_trace__channel_alloc(&r->chan[c], r->nface) ||
+        !rc_trace__channel_alloc_groups(&r->chan[c], r->nface, r->groups)) {
       RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for the results of %zu faces", r->nface);
     }
   }
@@ -1261,6 +1331,7 @@ static rc_status run_round(rc_trace_result **out, const rc_mesh *m, const rc_emb
   x.offset = o->offset_epsilon * scene_size(m);
   x.b0 = b0;
   x.nb = nb;
+  x.ng = r->groups;
   x.n = rays_per_batch(o);
   x.res = r;
   pthread_mutex_init(&x.lock, NULL);
@@ -1319,6 +1390,7 @@ static rc_status run_round(rc_trace_result **out, const rc_mesh *m, const rc_emb
     ch->col = rc_trace__take(&x.col[c]);
     ch->val = rc_trace__take(&x.val[c]);
     ch->fmom = rc_trace__take(&x.fmom[c]);
+    ch->bval = rc_trace__take(&x.bval[c]);
     ch->pcol = rc_trace__take(&x.pcol[c]);
     ch->pval = rc_trace__take(&x.pval[c]);
     ch->pvar = rc_trace__take(&x.pm2[c]);
@@ -1359,6 +1431,7 @@ cleanup:
     rc_trace__gfree(&x.col[c]);
     rc_trace__gfree(&x.val[c]);
     rc_trace__gfree(&x.fmom[c]);
+    rc_trace__gfree(&x.bval[c]);
     rc_trace__gfree(&x.pcol[c]);
     rc_trace__gfree(&x.pval[c]);
     rc_trace__gfree(&x.pm2[c]);
@@ -1387,8 +1460,10 @@ cleanup:
 
 /* c = a + b, face by face (raw channels over the same faces). */
 static int merge_channel(rc_trace_channel *c, const rc_trace_channel *a, const rc_trace_channel *b,
-                         size_t nface) {
-  if (!rc_trace__channel_alloc(c, nface)) {
+                         size_t nface, int groups) {
+  size_t ng = (size_t)groups;
+  if (!rc_trace__channel_alloc(c, nface) || !rc_trace__channel_alloc_groups(c, nface, groups)) {
+    rc_trace__channel_free(c);
     return 0;
   }
   size_t nnz = a->nnz + b->nnz, pnnz = a->pnnz + b->pnnz;
@@ -1396,13 +1471,14 @@ static int merge_channel(rc_trace_channel *c, const rc_trace_channel *a, const r
   c->val = malloc((nnz ? nnz : 1) * sizeof *c->val);
   int fm = a->fmom != NULL && b->fmom != NULL;
   c->fmom = fm ? malloc(3 * (nnz ? nnz : 1) * sizeof *c->fmom) : NULL;
+  c->bval = malloc(ng * (nnz ? nnz : 1) * sizeof *c->bval);
   c->pcol = malloc((pnnz ? pnnz : 1) * sizeof *c->pcol);
   c->pval = malloc((pnnz ? pnnz : 1) * sizeof *c->pval);
   c->pvar = malloc((pnnz ? pnnz : 1) * sizeof *c->pvar);
   c->pmom = malloc(3 * (pnnz ? pnnz : 1) * sizeof *c->pmom);
   c->ptorque = malloc(3 * (pnnz ? pnnz : 1) * sizeof *c->ptorque);
-  if (!c->col || !c->val || (fm && !c->fmom) || !c->pcol || !c->pval || !c->pvar || !c->pmom ||
-      !c->ptorque) {
+  if (!c->col || !c->val || (fm && !c->fmom) || !c->bval || !c->pcol || !c->pval || !c->pvar ||
+      !c->pmom || !c->ptorque) {
     rc_trace__channel_free(c);
     return 0;
   }
@@ -1415,17 +1491,22 @@ static int merge_channel(rc_trace_channel *c, const rc_trace_channel *a, const r
         if (fm) {
           memcpy(c->fmom + 3 * n, a->fmom + 3 * p, 3 * sizeof(double));
         }
+        memcpy(c->bval + ng * n, a->bval + ng * p, ng * sizeof(float));
         c->val[n++] = a->val[p++];
       } else if (p >= pe || b->col[q] < a->col[p]) {
         c->col[n] = b->col[q];
         if (fm) {
           memcpy(c->fmom + 3 * n, b->fmom + 3 * q, 3 * sizeof(double));
         }
+        memcpy(c->bval + ng * n, b->bval + ng * q, ng * sizeof(float));
         c->val[n++] = b->val[q++];
       } else {
         c->col[n] = a->col[p];
         for (int d = 0; d < 3 && fm; d++) {
           c->fmom[3 * n + (size_t)d] = a->fmom[3 * p + (size_t)d] + b->fmom[3 * q + (size_t)d];
+        }
+        for (size_t g = 0; g < ng; g++) {
+          c->bval[ng * n + g] = a->bval[ng * p + g] + b->bval[ng * q + g];
         }
         c->val[n++] = a->val[p++] + b->val[q++];
       }
@@ -1450,6 +1531,13 @@ static int merge_channel(rc_trace_channel *c, const rc_trace_channel *a, const r
     }
     c->prow[i + 1] = pn;
     c->escape[i] = a->escape[i] + b->escape[i];
+    for (size_t g = 0; g < ng; g++) {
+      c->besc[ng * i + g] = a->besc[ng * i + g] + b->besc[ng * i + g];
+    }
+    for (size_t g = 0; g < 3 * ng; g++) {
+      c->bemom[3 * ng * i + g] = a->bemom[3 * ng * i + g] + b->bemom[3 * ng * i + g];
+      c->betor[3 * ng * i + g] = a->betor[3 * ng * i + g] + b->betor[3 * ng * i + g];
+    }
     c->escape_var[i] = a->escape_var[i] + b->escape_var[i];
     for (int d = 0; d < 3; d++) {
       c->emom[3 * i + (size_t)d] = a->emom[3 * i + (size_t)d] + b->emom[3 * i + (size_t)d];
@@ -1511,7 +1599,7 @@ static rc_status merge_results(rc_trace_result *a, rc_trace_result *b, rc_error 
   memset(c, 0, sizeof c);
   memset(&p, 0, sizeof p);
   for (size_t k = 0; k < a->nchannel; k++) {
-    if (!merge_channel(&c[k], &a->chan[k], &b->chan[k], a->nface)) {
+    if (!merge_channel(&c[k], &a->chan[k], &b->chan[k], a->nface, a->groups)) {
       for (size_t j = 0; j < k; j++) {
         rc_trace__channel_free(&c[j]);
       }

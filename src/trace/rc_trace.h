@@ -152,6 +152,21 @@ typedef struct rc_trace_channel {
   double *pvar;       /* pnnz: variance estimate of F_iq */
   double *pmom;       /* 3 pnnz: p_iq, momentum delivered to part q per unit energy of i */
   double *ptorque;    /* 3 pnnz: m_iq, its moment about the origin, m */
+  /* Batch groups (docs/theory.md, Eq. 10k): the rays of face i fall into G =
+   * rc_trace_result.groups groups of independent scrambles (batch b in group
+   * b mod G), each of N / G rays; these hold each group's own estimate, so
+   * that the standard error of any linear functional of face i's traced
+   * values can be estimated afterwards (rc_trace_linear_var). NULL when not
+   * available (loaded files of older versions, reweighted channels). */
+  float *bval;    /* G nnz: [G e + g], group g's estimate of F_ij as traced (entries
+                   * created by rc_trace_symmetrize hold 0) */
+  double *besc;   /* G nface: group estimates of E_i as traced */
+  double *bemom;  /* 3 G nface: [3 (G i + g) + d], of e_i */
+  double *betor;  /* 3 G nface: of the escaping moment etorque_i */
+  /* Set by rc_trace_symmetrize (NULL before): what the pull-back of
+   * sensitivities through it needs (rc_trace_linear_var). */
+  double *sym_scale; /* nface: the fitting scales s_i (1 for rows not fitted) */
+  uint8_t *sym_fit;  /* nface: 1 for the rows fitted to their traced total */
 } rc_trace_channel;
 
 /* Recorded specular paths (options.record_paths): every ray of face i whose
@@ -187,6 +202,7 @@ typedef struct rc_trace_result {
   uint8_t *active; /* nface flags */
   size_t rays;     /* rays traced per active face (all rounds) */
   int batches;     /* batches per face (all rounds) */
+  int groups;      /* batch groups G of the bval/besc/... arrays (options.batches) */
   size_t nchannel; /* 1 or 2 (see above) */
   rc_trace_channel chan[2];
   rc_trace_paths paths; /* all zero/NULL unless record_paths */
@@ -217,6 +233,9 @@ typedef struct rc_trace_result {
 rc_status rc_trace_compute(rc_trace_result **out, const rc_mesh *m, const double *specular,
                            const double *phong, size_t nmat, const rc_trace_options *opt,
                            rc_error *err);
+
+/* Most batch groups kept per face (rc_trace_channel.bval; 4 bytes an entry each). */
+#define RC_TRACE_MAX_GROUPS 16
 
 /* Free a result and set *r to NULL (NULL-safe). */
 void rc_trace_destroy(rc_trace_result **r);
@@ -278,8 +297,6 @@ void rc_trace_parts_destroy(rc_trace_parts **p);
  * surfaces that see only each other, whose traced totals A_i (1 - E_i)
  * differ by sampling noise), or after RC_TRACE_SYM_MAX_ITER sweeps. */
 #define RC_TRACE_SYM_TOL 1e-13
-/* Floor of 1 - F_ij in the weights of the reciprocity mean (step 1 below). */
-#define RC_TRACE_SYM_MIN_MISS 1e-12
 #define RC_TRACE_SYM_STALL 50
 #define RC_TRACE_SYM_MAX_ITER 1000
 
@@ -304,13 +321,16 @@ typedef struct rc_trace_sym_report {
  * docs/theory.md Eq. 10g). An entry (i, j) is *symmetric* when both faces
  * are active and w_i, w_j > 0; other entries are left as traced.
  *   1. Mean: G_ij = A_i F_ij / w_j; both G_ij and G_ji are replaced by
- *      their inverse-variance weighted mean (a_i G_ij + a_j G_ji)/(a_i + a_j),
- *      a_i = 1 / (A_i max(1 - F_ij, RC_TRACE_SYM_MIN_MISS)) (binomial
- *      variance A_i G (1 - F_ij)/N of each estimate, N rays per face), i.e.
- *        F_ij <- w_j (a_i G_ij + a_j G_ji) / ((a_i + a_j) A_i),
- *      creating the transposed entry where only one side was hit. The
- *      plain mean (G_ij + G_ji)/2 would let a large face's few hits on a
- *      small one override the small face's accurate estimate.
+ *      their weighted mean (a_i G_ij + a_j G_ji)/(a_i + a_j) with the fixed
+ *      weights a_i = N / A_i (docs/theory.md, Eq. 10h: the inverse of the
+ *      variance A_i G / N of each estimate, N rays per face, without the
+ *      binomial factor (1 - F_ij / w_j), which would have to be estimated:
+ *      weights from the estimates bias the mean by ~ +1/(2N), Eq. 10i), i.e.
+ *        F_ij <- (A_j F_ij + A_j (w_j / w_i) F_ji) / (A_i + A_j),
+ *      creating the transposed entry where only one side was hit.  The mean
+ *      is linear in the traced values, so it is unbiased; the plain mean
+ *      (G_ij + G_ji)/2 would let a large face's few hits on a small one
+ *      override the small face's accurate estimate.
  *   2. Closure by symmetric proportional fitting: find s_i > 0 with
  *      F_ij <- s_i F_ij s_j on the symmetric entries (G stays symmetric)
  *      such that the row sum of every face whose rays all hit (E_i = 0 as
@@ -329,7 +349,10 @@ typedef struct rc_trace_sym_report {
  *   4. E_i <- 1 - sum_j F_ij (clamped at 0 against rounding), so that
  *      closure holds to rounding.
  * Face-to-part factors F_iq are recomputed from the new rows; escape
- * vectors, momenta and variances are left as traced.  specular (nmat
+ * vectors, momenta and variances are left as traced; the batch-group
+ * values (bval) are carried into the new pattern as traced (0 for created
+ * entries) and the fitting's scales and rows are kept in sym_scale /
+ * sym_fit, for rc_trace_linear_var.  specular (nmat
  * entries) gives rho_s for the specular channel (ignored for the direct one;
  * NULL: w = 1).  rep (may be NULL) receives the defects before and after.
  * Cost: O(nnz log(row length)) plus O(nnz) per fitting sweep; memory: the
@@ -340,6 +363,33 @@ typedef struct rc_trace_sym_report {
  */
 rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double *specular,
                               size_t nmat, int which, rc_trace_sym_report *rep, rc_error *err);
+
+/*
+ * Variances of nout linear functionals of channel `which` (docs/theory.md,
+ * Eqs. 10k-10n):
+ *   Y_k = sum_e sF[k nnz + e] F_e + sum_i sE[k nface + i] E_i
+ *       + sum_i,d (se[3 (k nface + i) + d] e_i,d + st[3 (k nface + i) + d] etorque_i,d),
+ * F_e the channel's entries (after rc_trace_symmetrize if it was applied:
+ * then E_i = 1 - sum_j F_ij), E_i the escape fractions, e_i the escape
+ * momenta and etorque_i their moments; any of sF, sE, se, st may be NULL
+ * (zero).  For a symmetrised channel the sensitivities are pulled back to
+ * the traced values through the fitting (its linearisation: one conjugate-
+ * gradient solve on the fitted rows, Eq. 10m) and the reciprocity mean
+ * (Eq. 10h); then, faces being independent,
+ *   var(Y) = sum_i sum_g (L_ig - mean_g L_ig)^2 / (G (G - 1)),
+ * L_ig = face i's part of Y evaluated on its batch group g (Eq. 10k).  The
+ * delta method: exact for what is linear in the traced values (the mean,
+ * every part factor without fitting), first order for the fitting and for
+ * the callers' nonlinear maps (radiosity). var[k] is NaN when the channel
+ * keeps no batch groups (reweighted channels). specular as for
+ * rc_trace_symmetrize. Cost O(nout (nnz G + CG sweeps over the fitted
+ * rows)).  Failure: RC_ERR_INPUT (mesh mismatch, material out of range),
+ * RC_ERR_NOMEM.
+ */
+rc_status rc_trace_linear_var(double *var, const rc_trace_result *r, const rc_mesh *m,
+                              const double *specular, size_t nmat, int which, size_t nout,
+                              const double *sF, const double *sE, const double *se,
+                              const double *st, rc_error *err);
 
 /*
  * Recompute the specular channel for new reflectances from the recorded
@@ -376,10 +426,13 @@ void rc_trace_channel_free(rc_trace_channel *c);
  * Save the full facet-level result (both channels, face-to-part rows,
  * variances, paths) to `path` (binary, little-endian as written by this
  * machine; written atomically through rc_outfile).  Layout: header
- * {magic "RCTRACE1", u32 version 2, u32 byte-order mark 0x01020304, u64
+ * {magic "RCTRACE1", u32 version 3, u32 byte-order mark 0x01020304, u64
  * nfacet, u64 npart, u64 hash, u64 rays, u32 batches, u32 nchannel, u64
- * nnz/pnnz per channel, u64 npath, u64 nevent}, the arrays in declaration
- * order, and a trailing u64 hash of all preceding bytes.
+ * nnz/pnnz per channel, u64 npath, u64 nevent, ..., u32 groups G (0: none
+ * kept)}, the arrays in declaration order (per channel, after ptorque, the
+ * batch-group arrays bval, besc, bemom, betor when G > 0; the
+ * symmetrisation's sym_* arrays are not saved: a file holds traced
+ * values), and a trailing u64 hash of all preceding bytes.
  * Failure: RC_ERR_IO.
  */
 rc_status rc_trace_save(const rc_trace_result *r, const char *path, rc_error *err);

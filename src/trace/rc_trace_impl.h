@@ -36,6 +36,9 @@ void rc_trace__gfree(rc_gbuf *b);
  * escape, escape_var: nface; emom, emom_var: 3 nface, all zero). 0 on
  * failure (nothing left allocated). */
 int rc_trace__channel_alloc(rc_trace_channel *c, size_t nface);
+/* Allocate the batch-group arrays besc, bemom, betor (zeros) for G groups. 0 on failure (the
+ * caller frees the channel). */
+int rc_trace__channel_alloc_groups(rc_trace_channel *c, size_t nface, int groups);
 void rc_trace__channel_free(rc_trace_channel *c);
 
 /* Raw -> normalised (see above); N rays per active face in B batches. */

@@ -28,7 +28,7 @@
 #include "rc_trace_impl.h"
 
 #define RC_TRACE_MAGIC "RCTRACE1"
-#define RC_TRACE_VERSION 2u /* 2: path directions in double, path escape moments */
+#define RC_TRACE_VERSION 3u /* 2: path directions in double, path escape moments; 3: batch groups */
 #define RC_TRACE_BOM 0x01020304u
 
 typedef struct hasher {
@@ -213,7 +213,8 @@ rc_status rc_trace_save(const rc_trace_result *r, const char *path, rc_error *er
   put_u64(&w, has_paths ? r->paths.nevent : 0);
   put_u64(&w, r->rays_traced);
   put_u32(&w, (uint32_t)r->tolerance_met);
-  put_u32(&w, 0);
+  int groups = r->chan[0].besc ? r->groups : 0;
+  put_u32(&w, (uint32_t)groups);
   put(&w, &r->max_rel_error, sizeof(double));
   put(&w, &r->build_seconds, sizeof(double));
   put(&w, &r->trace_seconds, sizeof(double));
@@ -237,6 +238,13 @@ rc_status rc_trace_save(const rc_trace_result *r, const char *path, rc_error *er
     put(&w, ch->pvar, ch->pnnz * sizeof(double));
     put(&w, ch->pmom, 3 * ch->pnnz * sizeof(double));
     put(&w, ch->ptorque, 3 * ch->pnnz * sizeof(double));
+    size_t g = (size_t)groups;
+    if (g > 0) {
+      put(&w, ch->bval, g * ch->nnz * sizeof(float));
+      put(&w, ch->besc, g * nface * sizeof(double));
+      put(&w, ch->bemom, 3 * g * nface * sizeof(double));
+      put(&w, ch->betor, 3 * g * nface * sizeof(double));
+    }
   }
   if (has_paths) {
     const rc_trace_paths *p = &r->paths;
@@ -381,14 +389,15 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
   uint32_t has_paths = get_u32(&rd), rounds = get_u32(&rd);
   uint64_t npath = get_u64(&rd), nevent = get_u64(&rd), rays_traced = get_u64(&rd);
   uint32_t tol_met = get_u32(&rd);
-  (void)get_u32(&rd);
+  uint32_t groups = get_u32(&rd);
   double stats[3];
   get(&rd, stats, sizeof stats);
   if (rd.short_read) {
     RC_FAIL(RC_ERR_INPUT, path, 0, "truncated saved factors (header)");
   }
   if (nfacet == 0 || nfacet > (uint64_t)UINT32_MAX / 2 || npart > nfacet || nchannel < 1 ||
-      nchannel > 2 || batches < 2 || rays == 0 || has_paths > 1 || tol_met > 1) {
+      nchannel > 2 || batches < 2 || rays == 0 || has_paths > 1 || tol_met > 1 ||
+      groups == 1 || groups > RC_TRACE_MAX_GROUPS || (groups > 0 && batches % groups != 0)) {
     RC_FAIL(RC_ERR_INPUT, path, 0, "corrupt saved factors (header values out of range)");
   }
   /* the size the header implies, computed in long double to avoid overflow */
@@ -397,6 +406,7 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
   expect += (long double)nface;
   for (uint32_t c = 0; c < nchannel; c++) {
     expect += 8.0L * (nface + 1) * 2 + 12.0L * nnz[c] + 136.0L * nface + 68.0L * pnnz[c];
+    expect += (long double)groups * (4.0L * nnz[c] + 56.0L * nface);
   }
   if (has_paths) {
     expect += 8.0L * (nface + 1) + 8.0L * (npath + 1) + 4.0L * nevent + 49.0L * npath;
@@ -415,6 +425,7 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
   r->hash = hash;
   r->rays = (size_t)rays;
   r->batches = (int)batches;
+  r->groups = (int)groups;
   r->nchannel = nchannel;
   r->rounds = (int)rounds;
   r->rays_traced = rays_traced;
@@ -465,6 +476,17 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
     get(&rd, ch->pvar, ch->pnnz * sizeof(double));
     get(&rd, ch->pmom, 3 * ch->pnnz * sizeof(double));
     get(&rd, ch->ptorque, 3 * ch->pnnz * sizeof(double));
+    if (groups > 0) {
+      size_t g = groups;
+      ch->bval = malloc(g * a * sizeof *ch->bval);
+      if (!ch->bval || !rc_trace__channel_alloc_groups(ch, r->nface, (int)g)) {
+        RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu batch-group factors", ch->nnz);
+      }
+      get(&rd, ch->bval, g * ch->nnz * sizeof(float));
+      get(&rd, ch->besc, g * r->nface * sizeof(double));
+      get(&rd, ch->bemom, 3 * g * r->nface * sizeof(double));
+      get(&rd, ch->betor, 3 * g * r->nface * sizeof(double));
+    }
   }
   if (has_paths) {
     rc_trace_paths *p = &r->paths;

@@ -33,6 +33,19 @@ void rc_trace__finalize(rc_trace_result *r) {
     for (size_t e = 0; ch->fmom && e < 3 * ch->nnz; e++) {
       ch->fmom[e] *= inv;
     }
+    /* group sums -> group means: each group holds N / G rays */
+    size_t ng = (size_t)r->groups;
+    double ginv = (double)ng * inv;
+    for (size_t e = 0; ch->bval && e < ng * ch->nnz; e++) {
+      ch->bval[e] = (float)((double)ch->bval[e] * ginv);
+    }
+    for (size_t e = 0; ch->besc && e < ng * r->nface; e++) {
+      ch->besc[e] *= ginv;
+    }
+    for (size_t e = 0; ch->bemom && e < 3 * ng * r->nface; e++) {
+      ch->bemom[e] *= ginv;
+      ch->betor[e] *= ginv;
+    }
     for (size_t i = 0; i < r->nface; i++) {
       ch->escape_var[i] = raw_var(ch->escape[i], ch->escape_var[i], n, nb);
       ch->escape[i] *= inv;
@@ -216,7 +229,8 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
   size_t *trow = NULL, *nrow = NULL, *nprow = NULL, *fill = NULL;
   uint32_t *tcol = NULL, *ncol = NULL, *npcol = NULL, *touched = NULL;
   double *nval = NULL, *nfm = NULL, *npval = NULL, *npvar = NULL, *npmom = NULL, *nptor = NULL;
-  uint8_t *hit = NULL;
+  uint8_t *hit = NULL, *sfit = NULL;
+  float *nbv = NULL;
   size_t *tsrc = NULL, *partner = NULL;
   RC_TRY(check_match(r, m, err));
   int spec = which == RC_TRACE_SPECULAR && r->nchannel > 1;
@@ -288,6 +302,13 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
     nfm = calloc(3 * (cap ? cap : 1), sizeof *nfm);
     RC_CHECK_ALLOC(nfm, 3 * (cap ? cap : 1) * sizeof *nfm);
   }
+  size_t ng = (size_t)r->groups;
+  if (ch->bval) {
+    /* so do the batch-group estimates (the traced values, for the error
+     * propagation of rc_trace_linear_var) */
+    nbv = calloc(ng * (cap ? cap : 1), sizeof *nbv);
+    RC_CHECK_ALLOC(nbv, ng * (cap ? cap : 1) * sizeof *nbv);
+  }
   size_t nn = 0;
   for (size_t i = 0; i < nface; i++) {
     double Ai = m->area[i >> 1];
@@ -311,20 +332,22 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
           double d = fabs(gij - gji) / (Ai > Aj ? Ai : Aj);
           rp.reciprocity_before = d > rp.reciprocity_before ? d : rp.reciprocity_before;
         }
-        /* Inverse-variance weighted mean of the two estimates of G_ij = G_ji:
-         * a face's estimate is binomial, var(G_ij) = A_i G_ij (1 - F_ij) / N,
-         * so weights a_i = 1 / (A_i (1 - F_ij)): the small face, which sends
-         * many more rays per unit area towards the pair, dominates (a tiny
-         * element seeing a large disk would otherwise inherit the disk's few
-         * hits), and an exact estimate (F = 1) wins outright. The expression
-         * is evaluated in the same order for (i, j) and (j, i). */
-        double ai = 1.0 / (Ai * fmax(1.0 - fij, RC_TRACE_SYM_MIN_MISS));
-        double aj = 1.0 / (Aj * fmax(1.0 - fji, RC_TRACE_SYM_MIN_MISS));
-        double g = i < j ? (ai * gij + aj * gji) / (ai + aj) : (aj * gji + ai * gij) / (aj + ai);
+        /* Eq. 10h: the weighted mean of the two estimates of G_ij = G_ji with
+         * weights that do not depend on them, a_i = N / A_i (the inverse of
+         * var(G_ij) = A_i G (1 - F_ij / w_j) / N without the factor that
+         * would have to be estimated; Eq. 10i: weights taken from the
+         * estimates bias the mean upward by ~1/(2N)).  The small face, which
+         * sends many more rays per unit area towards the pair, dominates.
+         * Evaluated in the same order for (i, j) and (j, i), so that the two
+         * results are the same bits. */
+        double g = i < j ? (Aj * gij + Ai * gji) / (Ai + Aj) : (Ai * gji + Aj * gij) / (Aj + Ai);
         v = w[j] * g / Ai;
       }
       if (nfm && jp == j) {
         memcpy(nfm + 3 * nn, ch->fmom + 3 * p, 3 * sizeof(double));
+      }
+      if (nbv && jp == j) {
+        memcpy(nbv + ng * nn, ch->bval + ng * p, ng * sizeof(float));
       }
       if (jp == j) {
         rsum += ch->val[p];
@@ -442,6 +465,11 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
   }
   rp.iterations = it;
   rp.target_defect = defect;
+  sfit = malloc(nface ? nface : 1);
+  RC_CHECK_ALLOC(sfit, nface ? nface : 1);
+  for (size_t i = 0; i < nface; i++) {
+    sfit[i] = target[i] > 0.0;
+  }
   for (size_t i = 0; i < nface; i++) {
     for (size_t e = nrow[i]; e < nrow[i + 1]; e++) {
       if (symflag[e]) {
@@ -591,15 +619,24 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
   free(ch->col);
   free(ch->val);
   free(ch->fmom);
+  free(ch->bval);
+  free(ch->sym_scale);
+  free(ch->sym_fit);
   ch->row = nrow;
   ch->col = ncol;
   ch->val = nval;
   ch->fmom = nfm;
+  ch->bval = nbv;
+  ch->sym_scale = scale;
+  ch->sym_fit = sfit;
   ch->nnz = nn;
   nrow = NULL;
   ncol = NULL;
   nval = NULL;
   nfm = NULL;
+  nbv = NULL;
+  scale = NULL;
+  sfit = NULL;
   free(ch->prow);
   free(ch->pcol);
   free(ch->pval);
@@ -624,6 +661,8 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
   }
 cleanup:
   free(symflag);
+  free(sfit);
+  free(nbv);
   free(w);
   free(rowsum);
   free(scale);
