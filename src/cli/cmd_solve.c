@@ -178,6 +178,7 @@ int rc_cmd_solve_emission(int argc, char **argv) {
   const double *com = &scene->center_of_mass.x;
   RC_TRY(rc_force_compute(&res, model->mesh, model->trace, which, &model->optics, E, J, com,
                           vtu != NULL, err));
+  RC_TRY(rc_force_errors(&res, model->mesh, model->trace, which, &model->optics, rad, J, com, err));
   fpw = calloc(3 * np, sizeof *fpw);
   tpw = calloc(3 * np, sizeof *tpw);
   RC_CHECK_ALLOC(fpw && tpw ? fpw : NULL, 48 * np);
@@ -228,9 +229,10 @@ int rc_cmd_solve_emission(int argc, char **argv) {
     };
     RC_TRY(rc_vtu_write(model->mesh, vtu, fields, res.face_force ? 7 : 6, err));
   }
-  double mass = scene->mass, acc[3];
+  double mass = scene->mass, acc[3], acc_err[3];
   for (int d = 0; d < 3; d++) {
     acc[d] = force_only ? (double)NAN : res.force[d] / mass;
+    acc_err[d] = force_only ? (double)NAN : res.force_err[d] / mass;
   }
   if (json) {
     rc_json j;
@@ -240,7 +242,9 @@ int rc_cmd_solve_emission(int argc, char **argv) {
     rc_json_kv_vec3(&j, "force_N", res.force);
     rc_json_kv_vec3(&j, "force_err_N", res.force_err);
     rc_json_kv_vec3(&j, "torque_Nm", res.torque);
+    rc_json_kv_vec3(&j, "torque_err_Nm", res.torque_err);
     rc_json_kv_vec3(&j, "acceleration_m_s2", acc);
+    rc_json_kv_vec3(&j, "acceleration_err_m_s2", acc_err);
     rc_json_key(&j, "energy");
     rc_json_object_begin(&j);
     rc_json_kv_number(&j, "emitted_W", res.emitted);
@@ -311,11 +315,13 @@ int rc_cmd_solve_emission(int argc, char **argv) {
     }
     printf("\n");
     print_vec("net force (escaping photons)", res.force, "N");
-    print_vec("  standard error", res.force_err, "N");
+    print_vec("  ray standard error", res.force_err, "N");
     print_vec("sum of part forces", res.force_parts, "N");
     print_vec("torque about the CoM", res.torque, "N m");
+    print_vec("  ray standard error", res.torque_err, "N m");
     if (!force_only) {
       print_vec("acceleration", acc, "m/s^2");
+      print_vec("  ray standard error", acc_err, "m/s^2");
     }
     printf("energy: emitted %.9g W = absorbed %.9g W + escaped %.9g W\n", res.emitted, res.absorbed,
            res.escaped);

@@ -158,7 +158,13 @@ static void print_steady_json(const rc_scene *scene, const rc_thermal *th,
   rc_json_kv_vec3(&j, "force_N", r->force);
   rc_json_kv_vec3(&j, "force_err_N", r->force_err);
   rc_json_kv_vec3(&j, "torque_Nm", r->torque);
+  rc_json_kv_vec3(&j, "torque_err_Nm", r->torque_err);
   rc_json_kv_vec3(&j, "acceleration_m_s2", acc);
+  double aerr[3];
+  for (int d = 0; d < 3; d++) {
+    aerr[d] = isnan(acc[d]) ? (double)NAN : r->force_err[d] / scene->mass;
+  }
+  rc_json_kv_vec3(&j, "acceleration_err_m_s2", aerr);
   rc_json_kv_vec3(&j, "solar_pressure_N", so->force);
   rc_json_kv_vec3(&j, "solar_torque_Nm", so->torque);
   rc_json_kv_vec3(&j, "solar_acceleration_m_s2", sacc);
@@ -246,11 +252,17 @@ static void print_steady_table(const rc_scene *scene, const rc_thermal *th,
   }
   printf("\n");
   print_vec("thermal recoil force", r->force, "N");
-  print_vec("  standard error", r->force_err, "N");
+  print_vec("  ray standard error", r->force_err, "N");
   print_vec("sum of part forces", r->force_parts, "N");
   print_vec("torque about the CoM", r->torque, "N m");
+  print_vec("  ray standard error", r->torque_err, "N m");
   if (!force_only) {
+    double aerr[3];
+    for (int d = 0; d < 3; d++) {
+      aerr[d] = r->force_err[d] / scene->mass;
+    }
     print_vec("acceleration", acc, "m/s^2");
+    print_vec("  ray standard error", aerr, "m/s^2");
   }
   print_vec("solar pressure", so->force, "N");
   print_vec("solar torque", so->torque, "N m");

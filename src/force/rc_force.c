@@ -181,3 +181,84 @@ cleanup:
   }
   return status;
 }
+
+/* The ray-noise errors of the net force and torque (docs/theory.md,
+ * Eqs. 18a-18c): six functionals Y_k = u_k . F or u_k . tau, their
+ * sensitivities to the channel's values, and rc_trace_linear_var. */
+rc_status rc_force_errors(rc_force_result *res, const rc_mesh *m, const rc_trace_result *r,
+                          int which, const rc_face_optics *optics, rc_radiosity *rad,
+                          const double *J, const double *com, rc_error *err) {
+  rc_status status = RC_OK;
+  const rc_trace_channel *ch = rc_trace_channel_get(r, which);
+  size_t n = r->nface, nnz = ch->nnz;
+  const double c = RC_SPEED_OF_LIGHT;
+  double *g = NULL, *psi = NULL, *sF = NULL, *se = NULL, *st = NULL;
+  g = calloc(6 * (n ? n : 1), sizeof *g);
+  psi = calloc(6 * (n ? n : 1), sizeof *psi);
+  sF = calloc(6 * (nnz ? nnz : 1), sizeof *sF);
+  se = calloc(18 * (n ? n : 1), sizeof *se);
+  st = calloc(18 * (n ? n : 1), sizeof *st);
+  RC_CHECK_ALLOC(g && psi && sF && se && st ? g : NULL, (48 * n + 48 * nnz) * sizeof(double));
+  for (int k = 0; k < 6; k++) {
+    double u[3] = {0, 0, 0}, uxc[3];
+    u[k % 3] = 1.0;
+    uxc[0] = u[1] * com[2] - u[2] * com[1];
+    uxc[1] = u[2] * com[0] - u[0] * com[2];
+    uxc[2] = u[0] * com[1] - u[1] * com[0];
+    double *gk = g + (size_t)k * n, *sek = se + 3 * (size_t)k * n, *stk = st + 3 * (size_t)k * n;
+    for (size_t i = 0; i < n; i++) {
+      if (!r->active[i]) {
+        continue;
+      }
+      double P = m->area[i >> 1] * J[i];
+      const double *ei = ch->emom + 3 * i, *ti = ch->etorque + 3 * i;
+      double ue = u[0] * ei[0] + u[1] * ei[1] + u[2] * ei[2];
+      if (k < 3) { /* Y = u . F = -(1/c) sum P_i u . e_i */
+        gk[i] = -ue / c;
+        for (int d = 0; d < 3; d++) {
+          sek[3 * i + (size_t)d] = -P * u[d] / c;
+        }
+      } else { /* Y = u . (M - x_c x F) = u . M - (u x x_c) . F */
+        double ut = u[0] * ti[0] + u[1] * ti[1] + u[2] * ti[2];
+        double xe = uxc[0] * ei[0] + uxc[1] * ei[1] + uxc[2] * ei[2];
+        gk[i] = -(ut - xe) / c;
+        for (int d = 0; d < 3; d++) {
+          sek[3 * i + (size_t)d] = P * uxc[d] / c;
+          stk[3 * i + (size_t)d] = -P * u[d] / c;
+        }
+      }
+      /* the adjoint's source, Eq. 18b: rho_d g on the unknowns */
+      gk[i] = optics->diffuse[i] > 0.0 ? optics->diffuse[i] * gk[i] : 0.0;
+    }
+  }
+  RC_TRY(rc_radiosity_solve(rad, psi, g, 6, err));
+  /* Eq. 18c: dY/dF_il = P_i psi_l / w_l on the unknowns l */
+  for (int k = 0; k < 6; k++) {
+    const double *pk = psi + (size_t)k * n;
+    double *sk = sF + (size_t)k * nnz;
+    for (size_t i = 0; i < n; i++) {
+      double P = r->active[i] ? m->area[i >> 1] * J[i] : 0.0;
+      for (size_t e = ch->row[i]; P != 0.0 && e < ch->row[i + 1]; e++) {
+        size_t l = ch->col[e];
+        double w = 1.0 - optics->specular[l];
+        sk[e] = optics->diffuse[l] > 0.0 && w > 0.0 && r->active[l] ? P * pk[l] / w : 0.0;
+      }
+    }
+  }
+  double var[6];
+  RC_TRY(rc_trace_linear_var(var, r, m, which, 6, sF, NULL, se, st, err));
+  if (!isnan(var[0])) {
+    for (int d = 0; d < 3; d++) {
+      res->force_err[d] = sqrt(var[d]);
+      res->torque_err[d] = sqrt(var[3 + d]);
+    }
+    res->err_propagated = 1;
+  }
+cleanup:
+  free(g);
+  free(psi);
+  free(sF);
+  free(se);
+  free(st);
+  return status;
+}

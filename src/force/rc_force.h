@@ -44,8 +44,14 @@ typedef struct rc_force_result {
   rc_force_part *parts;              /* npart, owned */
   double emitted, absorbed, escaped; /* W */
   double force[3];                   /* net force from the escaping photons, N */
-  double force_err[3];               /* its statistical standard error, N */
+  double force_err[3];               /* its standard error from the ray noise, N: of the escape
+                                      * momenta only (rc_force_compute), or propagated through
+                                      * the exchange factors and the radiosity
+                                      * (rc_force_errors, err_propagated = 1) */
   double torque[3];                  /* net torque from the angular momentum carried away, N m */
+  double torque_err[3];              /* its standard error from the ray noise (rc_force_errors;
+                                      * 0 until then), N m */
+  int err_propagated;                /* 1 once rc_force_errors has set the errors */
   double force_parts[3];             /* sum over parts, N */
   double torque_parts[3];
   double closure_energy;
@@ -72,5 +78,23 @@ rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trac
                            const double *J, const double *com, int per_face, rc_error *err);
 
 void rc_force_result_free(rc_force_result *res);
+
+/*
+ * Standard errors from the ray noise of the net force and torque of a
+ * solution (docs/theory.md, Eqs. 18a-18c), replacing force_err: each
+ * component Y = u . F (or u . tau) is linearised in the traced values
+ * (exchange factors through the radiosity, escape momenta and moments); the
+ * radiosity's part by the adjoint, one solve of the factorised system rad
+ * for the six components at once, A psi = rho_d g with g_i = dY/dP_i; then
+ * rc_trace_linear_var (through the symmetrisation, over the batch groups).
+ * The emission E is held fixed: in thermal mode the temperatures' response
+ * to the noise is not included (a second-order effect where the parts'
+ * powers fix their emission).  J: the solution (nface), com: the centre of
+ * mass the torques are about.  Leaves the errors unchanged when the
+ * channel keeps no batch groups.  Failure: RC_ERR_NOMEM, solver errors.
+ */
+rc_status rc_force_errors(rc_force_result *res, const rc_mesh *m, const rc_trace_result *r,
+                          int which, const rc_face_optics *optics, rc_radiosity *rad,
+                          const double *J, const double *com, rc_error *err);
 
 #endif /* RC_FORCE_H */

@@ -1185,6 +1185,8 @@ rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const 
   const double *com = &th->scene->center_of_mass.x;
   RC_TRY(rc_force_compute(&out->ir, m, th->model->trace, th->which, &th->model->optics, th->E,
                           th->J, com, per_face, err));
+  RC_TRY(rc_force_errors(&out->ir, m, th->model->trace, th->which, &th->model->optics, th->rad,
+                         th->J, com, err));
   deposits(th, th->J, th->dep);
   rc_conduct_flow(th->G, th->T, th->q);
   rc_ksum in = {0, 0}, sol = {0, 0}, ir = {0, 0}, snk = {0, 0}, cond = {0, 0}, em = {0, 0};

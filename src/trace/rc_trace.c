@@ -146,6 +146,7 @@ void rc_trace__channel_free(rc_trace_channel *c) {
   free(c->betor);
   free(c->sym_scale);
   free(c->sym_fit);
+  free(c->sym_w);
   memset(c, 0, sizeof *c);
 }
 

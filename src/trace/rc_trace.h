@@ -167,6 +167,7 @@ typedef struct rc_trace_channel {
    * sensitivities through it needs (rc_trace_linear_var). */
   double *sym_scale; /* nface: the fitting scales s_i (1 for rows not fitted) */
   uint8_t *sym_fit;  /* nface: 1 for the rows fitted to their traced total */
+  double *sym_w;     /* nface: the weights w_j of the symmetrisation */
 } rc_trace_channel;
 
 /* Recorded specular paths (options.record_paths): every ray of face i whose
@@ -290,6 +291,18 @@ rc_status rc_trace_aggregate(rc_trace_parts **out, const rc_trace_result *r, con
 
 void rc_trace_parts_destroy(rc_trace_parts **p);
 
+/*
+ * Replace the standard errors of p (made by rc_trace_aggregate from the same
+ * result and channel) by those of rc_trace_linear_var: propagated through
+ * the symmetrisation when the channel was symmetrised, from the batch
+ * groups otherwise (the same numbers as the aggregation's then, up to the
+ * grouping of batches).  Left unchanged when the channel keeps no groups.
+ * Cost: O(npart^2 nnz G), plus a conjugate-gradient solve per value when
+ * rows were fitted.  Failure: RC_ERR_INPUT, RC_ERR_NOMEM.
+ */
+rc_status rc_trace_parts_errors(rc_trace_parts *p, const rc_trace_result *r, const rc_mesh *m,
+                                int which, rc_error *err);
+
 /* Stopping rule of the proportional fitting in rc_trace_symmetrize: stop
  * when every fitted row sum is within RC_TRACE_SYM_TOL (relative) of its
  * target, when the largest deviation has not halved over the last
@@ -381,14 +394,11 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
  * delta method: exact for what is linear in the traced values (the mean,
  * every part factor without fitting), first order for the fitting and for
  * the callers' nonlinear maps (radiosity). var[k] is NaN when the channel
- * keeps no batch groups (reweighted channels). specular as for
- * rc_trace_symmetrize. Cost O(nout (nnz G + CG sweeps over the fitted
- * rows)).  Failure: RC_ERR_INPUT (mesh mismatch, material out of range),
- * RC_ERR_NOMEM.
+ * keeps no batch groups (reweighted channels). Cost O(nout (nnz G + CG sweeps over the fitted
+ * rows)).  Failure: RC_ERR_INPUT (mesh mismatch), RC_ERR_NOMEM.
  */
-rc_status rc_trace_linear_var(double *var, const rc_trace_result *r, const rc_mesh *m,
-                              const double *specular, size_t nmat, int which, size_t nout,
-                              const double *sF, const double *sE, const double *se,
+rc_status rc_trace_linear_var(double *var, const rc_trace_result *r, const rc_mesh *m, int which,
+                              size_t nout, const double *sF, const double *sE, const double *se,
                               const double *st, rc_error *err);
 
 /*

@@ -185,7 +185,14 @@ cleanup:
 
 rc_status rc_trace_aggregate(rc_trace_parts **out, const rc_trace_result *r, const rc_mesh *m,
                              int which, rc_error *err) {
-  return rc_trace__aggregate(out, r, m, which, 0, err);
+  rc_status status = RC_OK;
+  RC_TRY(rc_trace__aggregate(out, r, m, which, 0, err));
+  status = rc_trace_parts_errors(*out, r, m, which, err);
+  if (status != RC_OK) {
+    rc_trace_parts_destroy(out);
+  }
+cleanup:
+  return status;
 }
 
 /* ------------------------------------------------------------------------ */
@@ -622,6 +629,9 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
   free(ch->bval);
   free(ch->sym_scale);
   free(ch->sym_fit);
+  free(ch->sym_w);
+  ch->sym_w = w;
+  w = NULL;
   ch->row = nrow;
   ch->col = ncol;
   ch->val = nval;

@@ -20,16 +20,6 @@
 #include "rc_trace.h"
 #include "rc_trace_impl.h"
 
-/* Weight w_j (1 - rho_s in the specular channel, else 1). */
-static double wface(const rc_mesh *m, const double *specular, int spec, size_t j) {
-  if (!spec || specular == NULL) {
-    return 1.0;
-  }
-  size_t f = j >> 1;
-  uint32_t mat = (j & 1) ? m->mat_back[f] : m->mat_front[f];
-  return 1.0 - specular[mat];
-}
-
 /* Index of entry (i, j), or (size_t)-1. */
 static size_t entry_of(const rc_trace_channel *ch, size_t i, size_t j) {
   size_t lo = ch->row[i], hi = ch->row[i + 1];
@@ -49,7 +39,9 @@ typedef struct vws {
   const rc_trace_result *r;
   const rc_mesh *m;
   const rc_trace_channel *ch;
-  double *w;        /* nface weights */
+  size_t ng;        /* batch groups */
+  int symd;         /* the channel was symmetrised */
+  const double *w;  /* nface weights (the symmetrisation's) */
   uint8_t *sym;     /* nnz: entry in the symmetric block */
   size_t *partner;  /* nnz: index of (j, i) for symmetric entries */
   double *rsum;     /* nface: R_i, fitted row sums of the symmetric block */
@@ -58,7 +50,6 @@ typedef struct vws {
 } vws;
 
 static void vws_free(vws *v) {
-  free(v->w);
   free(v->sym);
   free(v->partner);
   free(v->rsum);
@@ -207,145 +198,190 @@ static void pull_back(vws *v) {
   }
 }
 
-rc_status rc_trace_linear_var(double *var, const rc_trace_result *r, const rc_mesh *m,
-                              const double *specular, size_t nmat, int which, size_t nout,
-                              const double *sF, const double *sE, const double *se,
-                              const double *st, rc_error *err) {
+/* Set up the workspace for channel `which`; *ok = 0 when it keeps no batch
+ * groups (the errors are then unknown). */
+static rc_status vws_init(vws *v, int *ok, const rc_trace_result *r, const rc_mesh *m, int which,
+                          rc_error *err) {
   rc_status status = RC_OK;
-  vws v;
-  memset(&v, 0, sizeof v);
+  memset(v, 0, sizeof *v);
   const rc_trace_channel *ch = rc_trace_channel_get(r, which);
-  size_t n = r->nface, nnz = ch->nnz, ng = (size_t)r->groups;
-  int spec = which == RC_TRACE_SPECULAR && r->nchannel > 1;
-  for (size_t k = 0; k < nout; k++) {
-    var[k] = NAN;
-  }
+  size_t n = r->nface, nnz = ch->nnz;
+  *ok = 0;
   if (m->nfacet != r->nfacet) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "the mesh has %zu facets but the exchange factors %zu",
             m->nfacet, r->nfacet);
   }
-  if (ch->besc == NULL || (nnz > 0 && ch->bval == NULL) || ng < 2) {
-    goto cleanup; /* no batch groups: the errors are unknown (NaN) */
+  v->r = r;
+  v->m = m;
+  v->ch = ch;
+  v->ng = (size_t)r->groups;
+  if (ch->besc == NULL || (nnz > 0 && ch->bval == NULL) || v->ng < 2) {
+    goto cleanup;
   }
-  if (spec && specular) {
-    for (size_t f = 0; f < m->nfacet; f++) {
-      if (m->mat_front[f] >= nmat || m->mat_back[f] >= nmat) {
-        RC_FAIL(RC_ERR_INPUT, NULL, 0, "facet %zu names materials %u/%u beyond the %zu given", f,
-                m->mat_front[f], m->mat_back[f], nmat);
-      }
-    }
-  }
-  int symd = ch->sym_scale != NULL;
-  v.r = r;
-  v.m = m;
-  v.ch = ch;
-  v.w = malloc((n ? n : 1) * sizeof *v.w);
-  v.sig = malloc((nnz ? nnz : 1) * sizeof *v.sig);
-  RC_CHECK_ALLOC(v.w, n * sizeof *v.w);
-  RC_CHECK_ALLOC(v.sig, nnz * sizeof *v.sig);
-  for (size_t i = 0; i < n; i++) {
-    v.w[i] = wface(m, specular, spec, i);
-  }
-  if (symd) {
-    v.sym = malloc(nnz ? nnz : 1);
-    v.partner = malloc((nnz ? nnz : 1) * sizeof *v.partner);
-    v.rsum = calloc(n ? n : 1, sizeof *v.rsum);
-    RC_CHECK_ALLOC(v.sym, nnz);
-    RC_CHECK_ALLOC(v.partner, nnz * sizeof *v.partner);
-    RC_CHECK_ALLOC(v.rsum, n * sizeof *v.rsum);
+  v->symd = ch->sym_scale != NULL;
+  v->w = ch->sym_w;
+  v->sig = malloc((nnz ? nnz : 1) * sizeof *v->sig);
+  RC_CHECK_ALLOC(v->sig, nnz * sizeof *v->sig);
+  if (v->symd) {
+    v->sym = malloc(nnz ? nnz : 1);
+    v->partner = malloc((nnz ? nnz : 1) * sizeof *v->partner);
+    v->rsum = calloc(n ? n : 1, sizeof *v->rsum);
+    RC_CHECK_ALLOC(v->sym, nnz);
+    RC_CHECK_ALLOC(v->partner, nnz * sizeof *v->partner);
+    RC_CHECK_ALLOC(v->rsum, n * sizeof *v->rsum);
     for (size_t i = 0; i < n; i++) {
       for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
         size_t j = ch->col[e];
-        int q = r->active[i] && r->active[j] && v.w[i] > 0.0 && v.w[j] > 0.0;
-        v.partner[e] = q ? entry_of(ch, j, i) : (size_t)-1;
-        v.sym[e] = (uint8_t)(q && v.partner[e] != (size_t)-1);
-        if (v.sym[e]) {
-          v.rsum[i] += ch->val[e];
+        int q = r->active[i] && r->active[j] && v->w[i] > 0.0 && v->w[j] > 0.0;
+        v->partner[e] = q ? entry_of(ch, j, i) : (size_t)-1;
+        v->sym[e] = (uint8_t)(q && v->partner[e] != (size_t)-1);
+        if (v->sym[e]) {
+          v->rsum[i] += ch->val[e];
         }
       }
     }
-    double *cg[5];
-    for (int k = 0; k < 5; k++) {
-      cg[k] = calloc(n ? n : 1, sizeof(double));
-      if (cg[k] == NULL) {
-        for (int l = 0; l < k; l++) {
-          free(cg[l]);
-        }
-        RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory: %zu bytes of error-propagation vectors",
-                5 * n * sizeof(double));
-      }
+    double **vec[6] = {&v->c, &v->y, &v->res, &v->p, &v->q, &v->dinv};
+    for (int k = 0; k < 6; k++) {
+      *vec[k] = calloc(n ? n : 1, sizeof(double));
+      RC_CHECK_ALLOC(*vec[k], n * sizeof(double));
     }
-    v.c = cg[0];
-    v.y = cg[1];
-    v.res = cg[2];
-    v.p = cg[3];
-    v.q = cg[4];
-    v.dinv = malloc((n ? n : 1) * sizeof *v.dinv);
-    RC_CHECK_ALLOC(v.dinv, n * sizeof *v.dinv);
     for (size_t i = 0; i < n; i++) {
       double d = 0.0;
       if (ch->sym_fit[i]) {
-        double Ai = m->area[i >> 1];
-        d = Ai * v.rsum[i] / v.w[i];
-        size_t e = entry_of(ch, i, i);
-        if (e != (size_t)-1 && v.sym[e]) {
-          d += Ai * ch->val[e] / v.w[i];
-        }
+        d = m->area[i >> 1] * v->rsum[i] / v->w[i];
       }
-      v.dinv[i] = d > 0.0 ? 1.0 / d : 0.0;
+      v->dinv[i] = d > 0.0 ? 1.0 / d : 0.0;
     }
   }
-  for (size_t k = 0; k < nout; k++) {
-    const double *sFk = sF ? sF + k * nnz : NULL, *sEk = sE ? sE + k * n : NULL;
-    const double *sek = se ? se + 3 * k * n : NULL, *stk = st ? st + 3 * k * n : NULL;
-    /* sensitivities to the final F'_e; after the symmetrisation E_i = 1 -
-     * sum_j F'_ij on active faces, so dY/dE_i folds into row i */
-    for (size_t i = 0; i < n; i++) {
-      double fold = symd && sEk && r->active[i] ? sEk[i] : 0.0;
+  *ok = 1;
+cleanup:
+  return status;
+}
+
+/* var(Y) of one functional (see rc_trace_linear_var); sF indexed by entry,
+ * sE by face, se / st by 3 face + d (each may be NULL). */
+static double vws_var(vws *v, const double *sF, const double *sE, const double *se,
+                      const double *st) {
+  const rc_trace_result *r = v->r;
+  const rc_trace_channel *ch = v->ch;
+  size_t n = r->nface, ng = v->ng;
+  /* sensitivities to the final F'_e; after the symmetrisation E_i = 1 -
+   * sum_j F'_ij on active faces, so dY/dE_i folds into row i */
+  for (size_t i = 0; i < n; i++) {
+    double fold = v->symd && sE && r->active[i] ? sE[i] : 0.0;
+    for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
+      v->sig[e] = (sF ? sF[e] : 0.0) - fold;
+    }
+  }
+  if (v->symd) {
+    pull_back(v);
+  }
+  double total = 0.0;
+  for (size_t i = 0; i < n; i++) {
+    if (!r->active[i]) {
+      continue;
+    }
+    double L[RC_TRACE_MAX_GROUPS], mean = 0.0;
+    for (size_t g = 0; g < ng; g++) {
+      double s = 0.0;
       for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
-        v.sig[e] = (sFk ? sFk[e] : 0.0) - fold;
+        s += v->sig[e] * (double)ch->bval[ng * e + g];
       }
+      if (sE && !v->symd) {
+        s += sE[i] * ch->besc[ng * i + g];
+      }
+      for (int d = 0; d < 3; d++) {
+        size_t kk = 3 * (ng * i + g) + (size_t)d;
+        s += (se ? se[3 * i + (size_t)d] * ch->bemom[kk] : 0.0) +
+             (st ? st[3 * i + (size_t)d] * ch->betor[kk] : 0.0);
+      }
+      L[g] = s;
+      mean += s;
     }
-    if (symd) {
-      pull_back(&v);
+    mean /= (double)ng;
+    double ss = 0.0;
+    for (size_t g = 0; g < ng; g++) {
+      ss += (L[g] - mean) * (L[g] - mean);
     }
-    double total = 0.0;
-    for (size_t i = 0; i < n; i++) {
-      if (!r->active[i]) {
-        continue;
-      }
-      double L[64], mean = 0.0;
-      size_t G = ng < 64 ? ng : 64;
-      for (size_t g = 0; g < G; g++) {
-        double s = 0.0;
-        for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
-          s += v.sig[e] * (double)ch->bval[ng * e + g];
-        }
-        if (sEk && !symd) {
-          s += sEk[i] * ch->besc[ng * i + g];
-        }
-        for (int d = 0; d < 3; d++) {
-          size_t kk = 3 * (ng * i + g) + (size_t)d;
-          if (sek) {
-            s += sek[3 * i + (size_t)d] * ch->bemom[kk];
-          }
-          if (stk) {
-            s += stk[3 * i + (size_t)d] * ch->betor[kk];
-          }
-        }
-        L[g] = s;
-        mean += s;
-      }
-      mean /= (double)G;
-      double ss = 0.0;
-      for (size_t g = 0; g < G; g++) {
-        ss += (L[g] - mean) * (L[g] - mean);
-      }
-      total += ss / ((double)G * (double)(G - 1));
-    }
-    var[k] = total;
+    total += ss / ((double)ng * (double)(ng - 1));
+  }
+  return total;
+}
+
+rc_status rc_trace_linear_var(double *var, const rc_trace_result *r, const rc_mesh *m, int which,
+                              size_t nout, const double *sF, const double *sE, const double *se,
+                              const double *st, rc_error *err) {
+  rc_status status = RC_OK;
+  vws v;
+  int ok = 0;
+  for (size_t k = 0; k < nout; k++) {
+    var[k] = NAN;
+  }
+  RC_TRY(vws_init(&v, &ok, r, m, which, err));
+  size_t n = r->nface, nnz = v.ch->nnz;
+  for (size_t k = 0; ok && k < nout; k++) {
+    var[k] = vws_var(&v, sF ? sF + k * nnz : NULL, sE ? sE + k * n : NULL,
+                     se ? se + 3 * k * n : NULL, st ? st + 3 * k * n : NULL);
   }
 cleanup:
+  vws_free(&v);
+  return status;
+}
+
+rc_status rc_trace_parts_errors(rc_trace_parts *p, const rc_trace_result *r, const rc_mesh *m,
+                                int which, rc_error *err) {
+  rc_status status = RC_OK;
+  vws v;
+  int ok = 0;
+  double *sF = NULL, *sE = NULL, *se = NULL;
+  RC_TRY(vws_init(&v, &ok, r, m, which, err));
+  if (!ok) {
+    goto cleanup;
+  }
+  const rc_trace_channel *ch = v.ch;
+  size_t n = r->nface, np = p->npart;
+  sF = calloc(ch->nnz ? ch->nnz : 1, sizeof *sF);
+  sE = calloc(n ? n : 1, sizeof *sE);
+  se = calloc(3 * (n ? n : 1), sizeof *se);
+  RC_CHECK_ALLOC(sF, ch->nnz * sizeof *sF);
+  RC_CHECK_ALLOC(sE, n * sizeof *sE);
+  RC_CHECK_ALLOC(se, 3 * n * sizeof *se);
+  for (size_t a = 0; a < np; a++) {
+    double Ap = p->area[a];
+    if (Ap <= 0.0) {
+      continue;
+    }
+    /* F[a][b] = sum_{i in a, j in b} A_i F_ij / A_a */
+    for (size_t b = 0; b < np; b++) {
+      int any = 0;
+      for (size_t i = 0; i < n; i++) {
+        int mine = r->active[i] && m->part[i >> 1] == a;
+        for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
+          sF[e] = mine && m->part[ch->col[e] >> 1] == b ? m->area[i >> 1] / Ap : 0.0;
+          any |= sF[e] != 0.0;
+        }
+      }
+      p->F_err[a * np + b] = any ? sqrt(vws_var(&v, sF, NULL, NULL, NULL)) : 0.0;
+    }
+    /* escape[a] and emom[a]: A_i / A_a weights on the faces of a */
+    for (size_t i = 0; i < n; i++) {
+      sE[i] = r->active[i] && m->part[i >> 1] == a ? m->area[i >> 1] / Ap : 0.0;
+    }
+    p->escape_err[a] = sqrt(vws_var(&v, NULL, sE, NULL, NULL));
+    for (int d = 0; d < 3; d++) {
+      for (size_t i = 0; i < n; i++) {
+        se[3 * i + (size_t)d] = sE[i];
+      }
+      p->emom_err[3 * a + (size_t)d] = sqrt(vws_var(&v, NULL, NULL, se, NULL));
+      for (size_t i = 0; i < n; i++) {
+        se[3 * i + (size_t)d] = 0.0;
+      }
+    }
+  }
+cleanup:
+  free(sF);
+  free(sE);
+  free(se);
   vws_free(&v);
   return status;
 }
