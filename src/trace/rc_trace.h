@@ -158,11 +158,11 @@ typedef struct rc_trace_channel {
    * that the standard error of any linear functional of face i's traced
    * values can be estimated afterwards (rc_trace_linear_var). NULL when not
    * available (loaded files of older versions, reweighted channels). */
-  float *bval;    /* G nnz: [G e + g], group g's estimate of F_ij as traced (entries
-                   * created by rc_trace_symmetrize hold 0) */
-  double *besc;   /* G nface: group estimates of E_i as traced */
-  double *bemom;  /* 3 G nface: [3 (G i + g) + d], of e_i */
-  double *betor;  /* 3 G nface: of the escaping moment etorque_i */
+  float *bval;   /* G nnz: [G e + g], group g's estimate of F_ij as traced (entries
+                  * created by rc_trace_symmetrize hold 0) */
+  double *besc;  /* G nface: group estimates of E_i as traced */
+  double *bemom; /* 3 G nface: [3 (G i + g) + d], of e_i */
+  double *betor; /* 3 G nface: of the escaping moment etorque_i */
   /* Set by rc_trace_symmetrize (NULL before): what the pull-back of
    * sensitivities through it needs (rc_trace_linear_var). */
   double *sym_scale; /* nface: the fitting scales s_i (1 for rows not fitted) */
@@ -294,9 +294,9 @@ void rc_trace_parts_destroy(rc_trace_parts **p);
 /*
  * Replace the standard errors of p (made by rc_trace_aggregate from the same
  * result and channel) by those of rc_trace_linear_var: propagated through
- * the symmetrisation when the channel was symmetrised, from the batch
- * groups otherwise (the same numbers as the aggregation's then, up to the
- * grouping of batches).  Left unchanged when the channel keeps no groups.
+ * the symmetrisation when the channel was symmetrised.  Left unchanged for
+ * a channel as traced (the aggregation's per-batch errors are then those of
+ * Eq. 10k, with every batch its own group) or one without groups.
  * Cost: O(npart^2 nnz G), plus a conjugate-gradient solve per value when
  * rows were fitted.  Failure: RC_ERR_INPUT, RC_ERR_NOMEM.
  */

@@ -28,7 +28,9 @@
 #include "rc_trace_impl.h"
 
 #define RC_TRACE_MAGIC "RCTRACE1"
-#define RC_TRACE_VERSION 3u /* 2: path directions in double, path escape moments; 3: batch groups */
+#define RC_TRACE_VERSION                                                                           \
+  3u /* 2: path directions in double, path escape moments; 3: batch groups                         \
+      */
 #define RC_TRACE_BOM 0x01020304u
 
 typedef struct hasher {
@@ -396,8 +398,8 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
     RC_FAIL(RC_ERR_INPUT, path, 0, "truncated saved factors (header)");
   }
   if (nfacet == 0 || nfacet > (uint64_t)UINT32_MAX / 2 || npart > nfacet || nchannel < 1 ||
-      nchannel > 2 || batches < 2 || rays == 0 || has_paths > 1 || tol_met > 1 ||
-      groups == 1 || groups > RC_TRACE_MAX_GROUPS || (groups > 0 && batches % groups != 0)) {
+      nchannel > 2 || batches < 2 || rays == 0 || has_paths > 1 || tol_met > 1 || groups == 1 ||
+      groups > RC_TRACE_MAX_GROUPS || (groups > 0 && batches % groups != 0)) {
     RC_FAIL(RC_ERR_INPUT, path, 0, "corrupt saved factors (header values out of range)");
   }
   /* the size the header implies, computed in long double to avoid overflow */

@@ -39,13 +39,13 @@ typedef struct vws {
   const rc_trace_result *r;
   const rc_mesh *m;
   const rc_trace_channel *ch;
-  size_t ng;        /* batch groups */
-  int symd;         /* the channel was symmetrised */
-  const double *w;  /* nface weights (the symmetrisation's) */
-  uint8_t *sym;     /* nnz: entry in the symmetric block */
-  size_t *partner;  /* nnz: index of (j, i) for symmetric entries */
-  double *rsum;     /* nface: R_i, fitted row sums of the symmetric block */
-  double *sig;      /* nnz: sensitivity being pulled back */
+  size_t ng;                          /* batch groups */
+  int symd;                           /* the channel was symmetrised */
+  const double *w;                    /* nface weights (the symmetrisation's) */
+  uint8_t *sym;                       /* nnz: entry in the symmetric block */
+  size_t *partner;                    /* nnz: index of (j, i) for symmetric entries */
+  double *rsum;                       /* nface: R_i, fitted row sums of the symmetric block */
+  double *sig;                        /* nnz: sensitivity being pulled back */
   double *c, *y, *res, *p, *q, *dinv; /* nface CG vectors */
 } vws;
 
@@ -179,7 +179,7 @@ static void pull_back(vws *v) {
       }
     }
   }
-  /* transpose of the mean (Eq. 10h): dF~_ij/dF^_ij = A_j / (A_i + A_j),
+  /* transpose of the mean (Eq. 10l): dF~_ij/dF^_ij = A_j / (A_i + A_j),
    * dF~_ji/dF^_ij = A_i w_i / (w_j (A_i + A_j)); both partners are read
    * before either is written (the pair is handled at i < j) */
   for (size_t i = 0; i < n; i++) {
@@ -335,8 +335,8 @@ rc_status rc_trace_parts_errors(rc_trace_parts *p, const rc_trace_result *r, con
   int ok = 0;
   double *sF = NULL, *sE = NULL, *se = NULL;
   RC_TRY(vws_init(&v, &ok, r, m, which, err));
-  if (!ok) {
-    goto cleanup;
+  if (!ok || !v.symd) {
+    goto cleanup; /* as traced, the aggregation's per-batch errors are those of Eq. 10k */
   }
   const rc_trace_channel *ch = v.ch;
   size_t n = r->nface, np = p->npart;
