@@ -86,7 +86,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
 # areas in the report's order; any other validation/*/validate.py follows alphabetically
-AREA_ORDER = ["viewfactors", "force", "pointlike", "thermal", "cassini", "pioneer10"]
+AREA_ORDER = ["viewfactors", "coverage", "force", "pointlike", "thermal", "cassini", "pioneer10"]
 # scripts that are not a validate.py: (name in the report, path under validation/, title)
 EXTRA_SCRIPTS = [("cassini-paper-mode", "cassini/paper_mode.py",
                   "Cassini paper mode (the paper's coefficient formulas)", []),
