@@ -194,17 +194,23 @@ def main():
 
     # convergence: C-11 against rays per face, error and estimated standard error
     ref = c11(1.0, 0.6, 0.5)
-    rows, errs = [], []
+    rows, errs, sigs = [], [], []
     for rays in (100, 400, 1600, 6400):
         res = run("c11-parallel.xml", "--rays", rays)
         f, fe = F(res, "a", "b")
         errs.append(abs(f - ref))
+        sigs.append(fe)
         rows.append((rays, "%.6f" % f, "%.2e" % (abs(f - ref) / ref), "%.2e" % (fe / ref)))
     rep.table("Convergence, C-11 (reference %.6f)" % ref,
               ["rays per face", "F_ab", "relative error", "relative standard error"], rows,
               key="viewfactors-convergence")
-    rep.check("convergence", "error(6400)/error(100)", 0.0, errs[-1] / max(errs[0], 1e-300), 0.25,
-              "falls like N^-1/2 or faster")
+    # one run's error is a single draw (it may be lucky at 100 rays): judge the
+    # standard error's fall and each error against its own sigma instead
+    rep.check("convergence", "sigma(6400)/sigma(100)", 0.0, sigs[-1] / max(sigs[0], 1e-300), 0.15,
+              "falls like N^-1/2 or faster (1/8)")
+    for rays, e, sg in zip((100, 400, 1600, 6400), errs, sigs):
+        rep.check("convergence", "|error| / sigma at %d rays" % rays, 0.0, e / sg, 3.0,
+                  "within 3 sigma")
     return rep.write("Ray-traced exchange factors against catalogue formulas and quadratures "
                      "(default 1000 rays per face unless stated).")
 
