@@ -328,6 +328,99 @@ cleanup:
   return status;
 }
 
+/* Group variance of one face's values L[0..G-1] (Eq. 10k), added to *acc. */
+static void add_var(double *acc, const double *L, size_t ng, double scale) {
+  double mean = 0.0, ss = 0.0;
+  for (size_t g = 0; g < ng; g++) {
+    mean += L[g];
+  }
+  mean /= (double)ng;
+  for (size_t g = 0; g < ng; g++) {
+    ss += (L[g] - mean) * (L[g] - mean);
+  }
+  *acc += scale * scale * ss / ((double)ng * (double)(ng - 1));
+}
+
+/* The part errors when no row was fitted, in O(nnz G) for all of them: by
+ * Eq. 10l face k's part of F[a][b] = sum_{i in a, j in b} A_i F'_ij / A_a is
+ * ([k in a] X_k[b] + [k in b] Y_k[a]) / A_a with, over the symmetric
+ * entries (as traced, the others count in X with weight A_k),
+ *   X_k[q] = sum_{j in q} A_k A_j / (A_k + A_j) F^_kj,
+ *   Y_k[q] = sum_{i in q} A_i A_k w_k / (w_i (A_i + A_k)) F^_ki,
+ * on each batch group; escape[a] = 1 - sum_b F[a][b]; the escape momenta are
+ * used as traced.  var accumulates the variances (np^2 + np + 3 np). */
+static rc_status parts_var_fast(vws *v, const rc_trace_parts *p, double *var, rc_error *err) {
+  rc_status status = RC_OK;
+  const rc_trace_result *r = v->r;
+  const rc_trace_channel *ch = v->ch;
+  const rc_mesh *m = v->m;
+  size_t np = p->npart, ng = v->ng;
+  double *X = calloc(2 * np * ng, sizeof *X), *Y = X ? X + np * ng : NULL;
+  uint32_t *touched = malloc((np ? np : 1) * sizeof *touched);
+  uint8_t *hit = calloc(np ? np : 1, 1);
+  RC_CHECK_ALLOC(X && touched && hit ? X : NULL, 2 * np * ng * sizeof *X + np * 5);
+  double *Fv = var, *Ev = var + np * np, *ev = Ev + np;
+  for (size_t k = 0; k < r->nface; k++) {
+    if (!r->active[k]) {
+      continue;
+    }
+    size_t pk = m->part[k >> 1], nt = 0;
+    double Ak = m->area[k >> 1];
+    for (size_t e = ch->row[k]; e < ch->row[k + 1]; e++) {
+      size_t j = ch->col[e], q = m->part[j >> 1];
+      double Aj = m->area[j >> 1], cx = Ak, cy = 0.0;
+      if (v->sym[e]) {
+        cx = Ak * Aj / (Ak + Aj);
+        cy = Aj * Ak * v->w[k] / (v->w[j] * (Aj + Ak));
+      }
+      if (!hit[q]) {
+        hit[q] = 1;
+        touched[nt++] = (uint32_t)q;
+      }
+      for (size_t g = 0; g < ng; g++) {
+        double f = (double)ch->bval[ng * e + g];
+        X[q * ng + g] += cx * f;
+        Y[q * ng + g] += cy * f;
+      }
+    }
+    double L[RC_TRACE_MAX_GROUPS], T[RC_TRACE_MAX_GROUPS];
+    for (size_t g = 0; g < ng; g++) {
+      T[g] = 0.0;
+    }
+    for (size_t t = 0; t < nt; t++) {
+      size_t q = touched[t];
+      double *xq = X + q * ng, *yq = Y + q * ng;
+      if (q == pk) {
+        for (size_t g = 0; g < ng; g++) {
+          L[g] = xq[g] + yq[g];
+        }
+        add_var(&Fv[pk * np + pk], L, ng, 1.0 / p->area[pk]);
+      } else {
+        add_var(&Fv[pk * np + q], xq, ng, 1.0 / p->area[pk]);
+        add_var(&Fv[q * np + pk], yq, ng, 1.0 / p->area[q]);
+        add_var(&Ev[q], yq, ng, 1.0 / p->area[q]);
+      }
+      for (size_t g = 0; g < ng; g++) {
+        T[g] += xq[g] + (q == pk ? yq[g] : 0.0);
+        xq[g] = yq[g] = 0.0;
+      }
+      hit[q] = 0;
+    }
+    add_var(&Ev[pk], T, ng, 1.0 / p->area[pk]);
+    for (int d = 0; d < 3; d++) {
+      for (size_t g = 0; g < ng; g++) {
+        L[g] = ch->bemom[3 * (ng * k + g) + (size_t)d];
+      }
+      add_var(&ev[3 * pk + (size_t)d], L, ng, Ak / p->area[pk]);
+    }
+  }
+cleanup:
+  free(X);
+  free(touched);
+  free(hit);
+  return status;
+}
+
 rc_status rc_trace_parts_errors(rc_trace_parts *p, const rc_trace_result *r, const rc_mesh *m,
                                 int which, rc_error *err) {
   rc_status status = RC_OK;
@@ -340,6 +433,29 @@ rc_status rc_trace_parts_errors(rc_trace_parts *p, const rc_trace_result *r, con
   }
   const rc_trace_channel *ch = v.ch;
   size_t n = r->nface, np = p->npart;
+  int fitted = 0;
+  for (size_t i = 0; i < n; i++) {
+    fitted |= ch->sym_fit[i];
+  }
+  if (!fitted) {
+    double *var = calloc(np * np + 4 * np + 1, sizeof *var);
+    RC_CHECK_ALLOC(var, (np * np + 4 * np) * sizeof *var);
+    status = parts_var_fast(&v, p, var, err);
+    for (size_t a = 0; status == RC_OK && a < np; a++) {
+      if (p->area[a] <= 0.0) {
+        continue;
+      }
+      for (size_t b = 0; b < np; b++) {
+        p->F_err[a * np + b] = sqrt(var[a * np + b]);
+      }
+      p->escape_err[a] = sqrt(var[np * np + a]);
+      for (int d = 0; d < 3; d++) {
+        p->emom_err[3 * a + (size_t)d] = sqrt(var[np * np + np + 3 * a + (size_t)d]);
+      }
+    }
+    free(var);
+    goto cleanup;
+  }
   sF = calloc(ch->nnz ? ch->nnz : 1, sizeof *sF);
   sE = calloc(n ? n : 1, sizeof *sE);
   se = calloc(3 * (n ? n : 1), sizeof *se);
