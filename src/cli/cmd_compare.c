@@ -313,6 +313,8 @@ int rc_cmd_compare(int argc, char **argv) {
   const double *com = &scene->center_of_mass.x;
   RC_TRY(
       rc_force_compute(&res, model->mesh, model->trace, which, &model->optics, E, J, com, 0, err));
+  RC_TRY(rc_force_errors(&res, model->mesh, model->trace, which, &model->optics, model->rad[which],
+                         J, com, err));
   for (size_t p = 0, k = 1; p < np; p++) {
     if (power[p] > 0) {
       rc_force_result r1;
