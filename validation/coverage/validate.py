@@ -17,16 +17,24 @@ seeds at 256 rays per face and 100 seeds at 1024, and checks for each value:
   - honesty of sigma: the mean printed sigma over the scatter of the values
     between 0.8 and 1.25 (the scatter's own uncertainty is ~5 %).
 
-usage: validate.py RECOIL [--write]  (the test program is found in the
-build tree of RECOIL: BUILD/tests/trace/test_trace_coverage)
+On the built-in Cassini model (recoil solve, both modes, 12 seeds; run
+with --write or --full, or by validation/report.py, not in the test suite:
+about 24 solves) there is no exact value, so only the printed sigma of the
+acceleration is compared with the scatter of the values over the seeds
+(between 0.5 and 1.6: with 12 seeds the scatter itself is uncertain by
+about 21 %).
+
+usage: validate.py RECOIL [--write] [--full]  (the test program is found in
+the build tree of RECOIL: BUILD/tests/trace/test_trace_coverage)
 """
 import os
 import re
+import statistics
 import subprocess
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from vlib import Report  # noqa: E402
+from vlib import Report, recoil  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 LINE = re.compile(r"^\s+(?P<case>\S.*?)\s+exact (?P<exact>\S+)\s+coverage\(2 sigma\)\s+"
@@ -63,6 +71,22 @@ def main():
             rep.check(tag, "mean sigma / scatter", 1.0, r["ratio"], 0.25)
             table.append([r["case"], seeds, rays, "%.6e" % r["exact"], "%.1f" % r["cov"],
                           "%+.2e" % r["mean"], "%+.2f" % r["se"], "%.3f" % r["ratio"]])
+    full = "--write" in sys.argv or "--full" in sys.argv or os.environ.get("RECOIL_VALIDATION_JSON")
+    if full:
+        ctab = []
+        for mode in ("emission", "thermal"):
+            runs = [recoil(sys.argv[1], "solve", "--mode", mode, "--seed", s) for s in range(1, 13)]
+            for d, axis in enumerate("xyz"):
+                vals = [r["acceleration_m_s2"][d] for r in runs]
+                sig = statistics.mean(r["acceleration_err_m_s2"][d] for r in runs)
+                sc = statistics.stdev(vals)
+                rep.check("Cassini %s (12 seeds)" % mode, "a_%s: mean sigma / scatter" % axis, 1.0,
+                          sig / sc, 0.6 if sig / sc > 1 else 0.5)
+                ctab.append([mode, axis, "%.5e" % statistics.mean(vals), "%.3e" % sc,
+                             "%.3e" % sig, "%.2f" % (sig / sc)])
+        rep.table("Cassini (built-in model, 0.2 m mesh, 1000 rays): acceleration over 12 seeds",
+                  ["mode", "axis", "mean a, m/s^2", "scatter", "mean printed sigma",
+                   "sigma / scatter"], ctab, key="coverage-cassini")
     rep.table("Coverage over seeds (printed sigma: ray noise propagated through the "
               "symmetrisation, the closure fitting and the radiosity, docs/theory.md Eqs. "
               "10k-10m, 18a-18c)",
