@@ -18,6 +18,7 @@ static const char *const status_text[RC_STATUS_COUNT] = {
     [RC_ERR_NUMERIC] = "numerical failure",
     [RC_ERR_LIBRARY] = "library error",
     [RC_ERR_INTERNAL] = "internal error",
+    [RC_ERR_INTERRUPTED] = "interrupted",
 };
 
 const char *rc_status_message(rc_status status) {

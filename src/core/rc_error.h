@@ -10,7 +10,8 @@
  *
  * The CLI prints an error as `FILE:LINE: message` (or `recoil: message` when
  * no file is involved) and exits with rc_status_exit_code(status): 2 for bad
- * input or usage, 1 for everything else.
+ * input or usage, 1 for everything else (a command stopped by a signal
+ * exits with 128 + the signal's number instead, as a shell reports it).
  */
 #ifndef RC_ERROR_H
 #define RC_ERROR_H
@@ -19,15 +20,16 @@
 
 /* One table of status codes; rc_status_message() gives each its text. */
 typedef enum rc_status {
-  RC_OK = 0,       /* success */
-  RC_ERR_INPUT,    /* the input (scene, mesh, study, option value) is invalid */
-  RC_ERR_USAGE,    /* the command line is invalid */
-  RC_ERR_IO,       /* reading or writing a file failed */
-  RC_ERR_NOMEM,    /* an allocation failed */
-  RC_ERR_LIMIT,    /* a size limit (e.g. facet count) would be exceeded */
-  RC_ERR_NUMERIC,  /* a numerical method failed (no convergence, not SPD) */
-  RC_ERR_LIBRARY,  /* a third-party library reported an error */
-  RC_ERR_INTERNAL, /* a broken invariant: a bug in recoil */
+  RC_OK = 0,          /* success */
+  RC_ERR_INPUT,       /* the input (scene, mesh, study, option value) is invalid */
+  RC_ERR_USAGE,       /* the command line is invalid */
+  RC_ERR_IO,          /* reading or writing a file failed */
+  RC_ERR_NOMEM,       /* an allocation failed */
+  RC_ERR_LIMIT,       /* a size limit (e.g. facet count) would be exceeded */
+  RC_ERR_NUMERIC,     /* a numerical method failed (no convergence, not SPD) */
+  RC_ERR_LIBRARY,     /* a third-party library reported an error */
+  RC_ERR_INTERNAL,    /* a broken invariant: a bug in recoil */
+  RC_ERR_INTERRUPTED, /* stopped on request (SIGINT/SIGTERM, rc_signal.h) */
   RC_STATUS_COUNT
 } rc_status;
 

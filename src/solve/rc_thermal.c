@@ -19,8 +19,9 @@
 #include <string.h>
 
 #include "../core/rc_io.h"
-#include "../trace/rc_embree.h"
 #include "../core/rc_ksum.h"
+#include "../core/rc_signal.h"
+#include "../trace/rc_embree.h"
 
 #define SIGMA RC_STEFAN_BOLTZMANN
 
@@ -1022,8 +1023,22 @@ cleanup:
 
 /* ----------------------------------------------------------- transient */
 
+/* A SIGINT/SIGTERM recorded by rc_signal: stop the run here. */
+static rc_status check_interrupt(double t, rc_error *err) {
+  int sig = rc_interrupt_signal();
+  if (sig == 0) {
+    return RC_OK;
+  }
+  return rc_error_set(err, RC_ERR_INTERRUPTED, NULL, 0, "transient interrupted by %s at t = %.9g s",
+                      rc_interrupt_name(sig), t);
+}
+
 static rc_status cb_rhs(void *ctx, double t, const double *x, double *xdot, rc_error *err) {
   rc_thermal *th = ctx;
+  rc_status st0 = check_interrupt(t, err);
+  if (st0 != RC_OK) {
+    return st0;
+  }
   rc_thermal_set_time(th, t);
   rc_status st = rc_thermal_residual(th, x, xdot, err);
   for (size_t i = 0; i < th->nu; i++) {
@@ -1066,6 +1081,10 @@ typedef struct out_ctx {
 static rc_status cb_output(void *ctx, double t, const double *x, rc_error *err) {
   out_ctx *o = ctx;
   rc_thermal *th = o->th;
+  rc_status st0 = check_interrupt(t, err);
+  if (st0 != RC_OK) {
+    return st0;
+  }
   scatter(th, x);
   memcpy(o->T, th->T, th->nfacet * sizeof *o->T);
   fill_degenerate(th, o->T);
@@ -1077,7 +1096,8 @@ rc_status rc_thermal_transient(rc_thermal *th, double *T, double t0, const doubl
                                size_t ntimes, rc_thermal_output_fn output, void *ctx,
                                rc_sundials_transient_report *rep, rc_error *err) {
   rc_status status = RC_OK;
-  double *x = NULL;
+  double *x = NULL, *breaks = NULL;
+  size_t nbreak = 0;
   {
     rc_error e;
     rc_error_clear(&e);
@@ -1133,12 +1153,15 @@ rc_status rc_thermal_transient(rc_thermal *th, double *T, double t0, const doubl
     prob.pattern.col = th->col;
     RC_TRY(rc_sundials_transient_create(&th->transient, &prob, &th->opt.transient, err));
   }
+  if (ntimes > 0) {
+    RC_TRY(rc_thermal_breakpoints(th, t0, times[ntimes - 1], &breaks, &nbreak, err));
+  }
   rc_thermal_set_time(th, t0);
   {
     rc_error e;
     rc_error_clear(&e);
-    status =
-        rc_sundials_transient_run(th->transient, t0, x, times, ntimes, cb_output, &oc, rep, &e);
+    status = rc_sundials_transient_run(th->transient, t0, x, times, ntimes, breaks, nbreak,
+                                       cb_output, &oc, rep, &e);
     if (status == RC_ERR_NUMERIC) {
       /* the integrator gave up: bad input by the same contract as the steady state */
       RC_FAIL(RC_ERR_INPUT, th->scene->file, 0,
@@ -1155,6 +1178,7 @@ rc_status rc_thermal_transient(rc_thermal *th, double *T, double t0, const doubl
   fill_degenerate(th, T);
 cleanup:
   free(x);
+  free(breaks);
   return status;
 }
 

@@ -302,12 +302,30 @@ rc_status rc_thermal_steady(rc_thermal *th, double *T, int use_T, rc_thermal_ste
 typedef rc_status (*rc_thermal_output_fn)(void *ctx, double t, const double *T, rc_error *err);
 
 /*
+ * The breakpoints of the transient over (t0, t1]: the sorted, distinct
+ * times at which (H8) is not smooth in t -- every point of every <power>
+ * schedule (Eq. 19) of a part whose power enters (H8) (free, with facets
+ * of positive area); later events that switch the balance (heaters,
+ * louvers) add theirs here.  rc_thermal_transient stops and restarts
+ * CVODE at each (T8b).  *out (NULL when *n = 0) owned by the caller.
+ * Failure: RC_ERR_NOMEM.
+ */
+rc_status rc_thermal_breakpoints(const rc_thermal *th, double t0, double t1, double **out,
+                                 size_t *n, rc_error *err);
+
+/*
  * Transient C_f dT_f/dt = R_f(t, T) (H8) by CVODE (opt.transient) from
  * (t0, T) (nfacet values; fixed facets are held) through the ntimes output
- * times (increasing, times[0] >= t0), calling output at each.  On return T
- * holds the state at the last time reached.  Heat capacities are checked
- * first (rc_conduct_check_transient): a free facet with rho c t = 0 is
- * RC_ERR_INPUT with FILE:LINE of its part.  Failure: RC_ERR_INPUT (the
+ * times (increasing, times[0] >= t0), calling output at each, and stopping
+ * and restarting CVODE at every breakpoint in (t0, t_last)
+ * (rc_thermal_breakpoints, T8b), so that no step steps over a change of a
+ * power schedule.  On return T holds the state at the last time reached.
+ * Heat capacities are checked first (rc_conduct_check_transient): a free
+ * facet with rho c t = 0 is RC_ERR_INPUT with FILE:LINE of its part.
+ * Interruption: when rc_interrupt_signal() (rc_signal.h) is nonzero at a
+ * right-hand side or an output, the run stops there with
+ * RC_ERR_INTERRUPTED (no output is made after the signal; rep->outputs
+ * counts those made).  Failure: RC_ERR_INPUT (the
  * scene file, line 0) when CVODE gives up (RC_ERR_NUMERIC of
  * rc_sundials_transient_run: too many steps, error-test or Newton
  * failures), with its message; otherwise as rc_sundials_transient_run (a

@@ -22,6 +22,7 @@
  */
 #include "rc_sundials.h"
 
+#include <float.h>
 #include <limits.h>
 #include <math.h>
 #include <stdint.h>
@@ -860,43 +861,44 @@ static rc_status cv_flag_status(int flag) {
   }
 }
 
-static void transient_stats(rc_sundials_transient *tr, rc_sundials_transient_report *rep) {
+/* Add the counters of CVODE since its last (re)initialisation to rep (CVodeReInit zeroes
+ * them: a run over several segments sums them here). */
+static void transient_stats_add(rc_sundials_transient *tr, rc_sundials_transient_report *rep) {
   long v = 0;
   double h = 0.0;
   CVodeGetNumSteps(tr->cv, &v);
-  rep->steps = (size_t)v;
+  rep->steps += (size_t)v;
   v = 0;
   CVodeGetNumNonlinSolvIters(tr->cv, &v);
-  rep->nonlinear_iterations = (size_t)v;
+  rep->nonlinear_iterations += (size_t)v;
   v = 0;
   CVodeGetNumNonlinSolvConvFails(tr->cv, &v);
-  rep->nonlinear_failures = (size_t)v;
+  rep->nonlinear_failures += (size_t)v;
   v = 0;
   CVodeGetNumErrTestFails(tr->cv, &v);
-  rep->error_test_failures = (size_t)v;
+  rep->error_test_failures += (size_t)v;
   v = 0;
   if (tr->opt.method == RC_SUNDIALS_BDF_KRYLOV) {
     CVodeGetNumLinIters(tr->cv, &v);
   }
-  rep->linear_iterations = (size_t)v;
-  CVodeGetLastStep(tr->cv, &h);
-  rep->last_step = h;
+  rep->linear_iterations += (size_t)v;
+  if (CVodeGetLastStep(tr->cv, &h) == CV_SUCCESS && h != 0.0) {
+    rep->last_step = h;
+  }
   rep->rhs_evaluations = tr->nrhs;
   rep->matrix_evaluations = tr->nmat;
   rep->jvp_evaluations = tr->njvp;
 }
 
-rc_status rc_sundials_transient_run(rc_sundials_transient *tr, double t0, double *x,
-                                    const double *times, size_t ntimes,
-                                    rc_sundials_output_fn output, void *out_ctx,
-                                    rc_sundials_transient_report *report, rc_error *err) {
+/* Two times closer than this are the same instant for the integrator (CVODE refuses an
+ * interval below 2 unit roundoffs of the times). */
+static double same_instant(double a, double b) {
+  return 1e3 * DBL_EPSILON * fmax(fabs(a), fabs(b));
+}
+
+static rc_status check_run_times(double t0, const double *times, size_t ntimes,
+                                 const double *breaks, size_t nbreak, rc_error *err) {
   rc_status status = RC_OK;
-  rc_sundials_transient_report rep;
-  memset(&rep, 0, sizeof rep);
-  rep.t_reached = t0;
-  snprintf(rep.flag, sizeof rep.flag, "%s", "NOT_RUN");
-  size_t n = tr->prob.n;
-  int started = 0;
   if (ntimes == 0 || !isfinite(t0)) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "transient: %zu output times from t0 = %g s (need >= 1, finite)",
             ntimes, t0);
@@ -908,67 +910,146 @@ rc_status rc_sundials_transient_run(rc_sundials_transient *tr, double t0, double
               i, times[i], i == 0 ? ">= t0 =" : "> the previous,", prev);
     }
   }
-  cb_reset(&tr->cb);
-  tr->nrhs = tr->nmat = tr->njvp = 0;
-  tr->have_saved = 0;
-  memcpy(N_VGetArrayPointer(tr->y), x, n * sizeof *x);
-  SUN_CALL(CVodeReInit(tr->cv, t0, tr->y), "CVodeReInit", CVodeGetReturnFlagName, &tr->cb);
-  started = 1;
+  if (nbreak > 0 && breaks == NULL) {
+    RC_FAIL(RC_ERR_INPUT, NULL, 0, "transient: %zu breakpoints but no array", nbreak);
+  }
+  for (size_t k = 0; k < nbreak; k++) {
+    if (!isfinite(breaks[k]) || (k > 0 && breaks[k] < breaks[k - 1])) {
+      RC_FAIL(RC_ERR_INPUT, NULL, 0,
+              "transient: breakpoint %zu = %g s must be finite and >= the previous", k, breaks[k]);
+    }
+  }
+cleanup:
+  return status;
+}
+
+/* The end of the segment that starts at tseg: the first breakpoint from *k on that lies
+ * after tseg and before t_end (the same instant counts as neither), else t_end.  *is_break
+ * says which. */
+static double segment_end(const double *breaks, size_t nbreak, size_t *k, double tseg, double t_end,
+                          int *is_break) {
+  while (*k < nbreak && breaks[*k] <= tseg + same_instant(tseg, breaks[*k])) {
+    (*k)++;
+  }
+  *is_break = *k < nbreak && breaks[*k] < t_end - same_instant(breaks[*k], t_end);
+  return *is_break ? breaks[*k] : t_end;
+}
+
+/* One CVode call to tout (<= the stop time) in normal mode; a failure as an rc_status. */
+static rc_status cv_advance(rc_sundials_transient *tr, double tout, size_t iout, double tgoal,
+                            rc_sundials_transient_report *rep, rc_error *err) {
+  rc_status status = RC_OK;
+  double tret = rep->t_reached;
+  int flag = CVode(tr->cv, tout, tr->y, &tret, CV_NORMAL);
+  flag_name(rep->flag, sizeof rep->flag, CVodeGetReturnFlagName(flag));
+  rep->t_reached = tret;
+  if (tr->cb.status != RC_OK) {
+    if (err != NULL && err->status == RC_OK) {
+      *err = tr->cb.err;
+    }
+    status = tr->cb.status;
+    goto cleanup;
+  }
+  if (flag == CV_LSETUP_FAIL && tr->opt.method == RC_SUNDIALS_BDF_DIRECT && !tr->cb.note[0]) {
+    klu_note(&tr->cb, tr->ls, "Newton matrix I - gamma J");
+  }
+  if (flag < 0) {
+    char det[2 * MSG_MAX + 8];
+    double h = 0.0;
+    long nst = 0;
+    details(det, sizeof det, &tr->cb);
+    CVodeGetCurrentStep(tr->cv, &h);
+    CVodeGetNumSteps(tr->cv, &nst);
+    RC_FAIL(cv_flag_status(flag), NULL, 0,
+            "CVODE failed with %s at t = %.9g s on the way to output time %zu = %.9g s "
+            "(step %g s, %ld steps since t = %.9g s, max_steps %zu per output)%s",
+            rep->flag, tret, iout, tgoal, h, nst, rep->segment_start, tr->opt.max_steps, det);
+  }
+  rep->t_reached = tout;
+cleanup:
+  return status;
+}
+
+/* Restart CVODE at t from the state in tr->y (BDF order 1, a fresh step estimate) with the
+ * stop time `stop`. */
+static rc_status cv_restart(rc_sundials_transient *tr, double t, double stop,
+                            rc_sundials_transient_report *rep, rc_error *err) {
+  rc_status status = RC_OK;
+  SUN_CALL(CVodeReInit(tr->cv, t, tr->y), "CVodeReInit", CVodeGetReturnFlagName, &tr->cb);
   if (tr->opt.initial_step > 0.0) {
     SUN_CALL(CVodeSetInitStep(tr->cv, tr->opt.initial_step), "CVodeSetInitStep",
              CVodeGetReturnFlagName, &tr->cb);
   }
-  SUN_CALL(CVodeSetStopTime(tr->cv, times[ntimes - 1]), "CVodeSetStopTime", CVodeGetReturnFlagName,
-           &tr->cb);
+  SUN_CALL(CVodeSetStopTime(tr->cv, stop), "CVodeSetStopTime", CVodeGetReturnFlagName, &tr->cb);
+  tr->have_saved = 0;
+  rep->segment_start = t;
+cleanup:
+  return status;
+}
+
+static rc_status transient_output(rc_sundials_transient *tr, double t, rc_sundials_output_fn output,
+                                  void *out_ctx, rc_sundials_transient_report *rep, rc_error *err) {
+  if (output == NULL) {
+    return RC_OK;
+  }
+  rc_error e;
+  rc_error_clear(&e);
+  rc_status st = output(out_ctx, t, N_VGetArrayPointer(tr->y), &e);
+  rep->outputs++;
+  if (st != RC_OK) {
+    cb_fail(&tr->cb, st, &e, "output");
+    if (err != NULL && err->status == RC_OK) {
+      *err = tr->cb.err;
+    }
+  }
+  return st;
+}
+
+rc_status rc_sundials_transient_run(rc_sundials_transient *tr, double t0, double *x,
+                                    const double *times, size_t ntimes, const double *breaks,
+                                    size_t nbreak, rc_sundials_output_fn output, void *out_ctx,
+                                    rc_sundials_transient_report *report, rc_error *err) {
+  rc_status status = RC_OK;
+  rc_sundials_transient_report rep;
+  memset(&rep, 0, sizeof rep);
+  rep.t_reached = t0;
+  rep.segment_start = t0;
+  snprintf(rep.flag, sizeof rep.flag, "%s", "NOT_RUN");
+  size_t n = tr->prob.n;
+  int started = 0;
+  RC_TRY(check_run_times(t0, times, ntimes, breaks, nbreak, err));
+  cb_reset(&tr->cb);
+  tr->nrhs = tr->nmat = tr->njvp = 0;
+  memcpy(N_VGetArrayPointer(tr->y), x, n * sizeof *x);
+  double t_end = times[ntimes - 1], tseg = t0;
+  size_t k = 0;
+  int is_break = 0;
+  double stop = segment_end(breaks, nbreak, &k, tseg, t_end, &is_break);
+  RC_TRY(cv_restart(tr, t0, stop, &rep, err));
+  started = 1;
   for (size_t i = 0; i < ntimes; i++) {
-    if (times[i] > t0) {
-      double tret = rep.t_reached;
-      int flag = CVode(tr->cv, times[i], tr->y, &tret, CV_NORMAL);
-      flag_name(rep.flag, sizeof rep.flag, CVodeGetReturnFlagName(flag));
-      rep.t_reached = tret;
-      if (tr->cb.status != RC_OK) {
-        if (err != NULL && err->status == RC_OK) {
-          *err = tr->cb.err;
-        }
-        status = tr->cb.status;
-        goto cleanup;
+    /* times[i] within the same instant as the segment's start: the state there */
+    while (times[i] > tseg + same_instant(tseg, times[i])) {
+      double tout = times[i] < stop ? times[i] : stop;
+      RC_TRY(cv_advance(tr, tout, i, times[i], &rep, err));
+      if (tout < stop || !is_break) {
+        break;
       }
-      if (flag == CV_LSETUP_FAIL && tr->opt.method == RC_SUNDIALS_BDF_DIRECT && !tr->cb.note[0]) {
-        klu_note(&tr->cb, tr->ls, "Newton matrix I - gamma J");
-      }
-      if (flag < 0) {
-        char det[2 * MSG_MAX + 8];
-        double h = 0.0;
-        long nst = 0;
-        details(det, sizeof det, &tr->cb);
-        CVodeGetCurrentStep(tr->cv, &h);
-        CVodeGetNumSteps(tr->cv, &nst);
-        RC_FAIL(cv_flag_status(flag), NULL, 0,
-                "CVODE failed with %s at t = %.9g s on the way to output time %zu = %.9g s "
-                "(step %g s, %ld steps, max_steps %zu per output)%s",
-                rep.flag, tret, i, times[i], h, nst, tr->opt.max_steps, det);
-      }
+      /* a breakpoint: restart there, so that no step spans it (T8b) */
+      transient_stats_add(tr, &rep);
+      tseg = stop;
+      k++;
+      stop = segment_end(breaks, nbreak, &k, tseg, t_end, &is_break);
+      RC_TRY(cv_restart(tr, tseg, stop, &rep, err));
+      rep.breakpoints++;
     }
     rep.t_reached = times[i];
-    if (output != NULL) {
-      rc_error e;
-      rc_error_clear(&e);
-      rc_status st = output(out_ctx, times[i], N_VGetArrayPointer(tr->y), &e);
-      rep.outputs++;
-      if (st != RC_OK) {
-        cb_fail(&tr->cb, st, &e, "output");
-        if (err != NULL && err->status == RC_OK) {
-          *err = tr->cb.err;
-        }
-        status = st;
-        goto cleanup;
-      }
-    }
+    RC_TRY(transient_output(tr, times[i], output, out_ctx, &rep, err));
   }
 cleanup:
   if (started) {
     memcpy(x, N_VGetArrayPointer(tr->y), n * sizeof *x);
-    transient_stats(tr, &rep);
+    transient_stats_add(tr, &rep);
   }
   if (report != NULL) {
     *report = rep;

@@ -29,7 +29,13 @@
  *   local error control  ||e||_WRMS <= 1, w_i = 1 / (rtol |x_i| + atol)
  *                                                                  (T8)
  *   and a Newton iteration on  (I - gamma J) dx = -G(x)  per step
- *   (gamma = h beta_0), J ~ df/dx from the callback.  An approximate J
+ *   (gamma = h beta_0), J ~ df/dx from the callback.  Where f(t, .) is
+ *   not smooth in t (the breakpoints b_j of a power schedule) the
+ *   integration stops exactly at each b_j and restarts there from x(b_j):
+ *     [t0, b_1], [b_1, b_2], ..., [b_m, t_end], no step across a b_j  (T8b)
+ *   (the error estimate of a step assumes a smooth f: one that spans a
+ *   kink is accepted with an error the test does not see, and one that
+ *   steps over a pulse never sees it).  An approximate J
  *   makes the Newton iteration converge linearly instead of
  *   quadratically: more iterations and smaller steps, the same accuracy.
  *
@@ -216,6 +222,8 @@ typedef struct rc_sundials_transient_report {
   size_t error_test_failures;  /* steps rejected by (T8) */
   size_t linear_iterations;    /* GMRES iterations (Krylov) */
   size_t outputs;              /* output callbacks made */
+  size_t breakpoints;          /* restarts of CVODE at breakpoints (T8b) */
+  double segment_start;        /* time of the last (re)start of CVODE, s */
   double t_reached;            /* time of the state in x on return, s */
   double last_step;            /* last step size used, s */
   char flag[32];               /* CVODE's last return flag name */
@@ -232,19 +240,26 @@ rc_status rc_sundials_transient_create(rc_sundials_transient **out,
 /*
  * Integrate from (t0, x) through the ntimes >= 1 output times (strictly
  * increasing, times[0] >= t0; times[0] == t0 outputs the initial state),
- * calling output(out_ctx, t_i, x(t_i)) at each (output may be NULL).  The
- * last output time is CVODE's stop time: f is never evaluated beyond it.
- * On return x holds the state at report->t_reached (the last output time
- * on success).  The object may run again (CVODE is re-initialised).
- * Failure: RC_ERR_INPUT for bad times; RC_ERR_NUMERIC when CVODE fails
- * (max_steps exceeded, error test or Newton failures, singular KLU matrix,
- * repeated non-finite f): the message gives the flag, t and the step; a
- * callback's own status; RC_ERR_LIBRARY, RC_ERR_NOMEM.  *report (may be
- * NULL) is filled in every case.
+ * calling output(out_ctx, t_i, x(t_i)) at each (output may be NULL).
+ * breaks[0..nbreak) (sorted, repeats allowed; NULL when nbreak = 0) are
+ * the times where f is not smooth in t (a kink or jump of a power
+ * schedule): each one in (t0, t_last) is a stop time of CVODE, which
+ * integrates exactly to it and is re-initialised there (order 1, a new
+ * step estimate), so no step spans it (T8b); those outside are ignored.
+ * The last output time is the final stop time: f is never evaluated
+ * beyond it.  Times closer than 1e3 unit roundoffs are one instant.  On
+ * return x holds the state at report->t_reached (the last output time on
+ * success).  The object may run again (CVODE is re-initialised).
+ * Failure: RC_ERR_INPUT for bad times or breakpoints; RC_ERR_NUMERIC when
+ * CVODE fails (max_steps exceeded, error test or Newton failures, singular
+ * KLU matrix, repeated non-finite f): the message gives the flag, t and
+ * the step; a callback's own status (e.g. RC_ERR_INTERRUPTED); RC_ERR_LIBRARY,
+ * RC_ERR_NOMEM.  *report (may be NULL) is filled in every case, its
+ * counters summed over the segments between breakpoints.
  */
 rc_status rc_sundials_transient_run(rc_sundials_transient *tr, double t0, double *x,
-                                    const double *times, size_t ntimes,
-                                    rc_sundials_output_fn output, void *out_ctx,
+                                    const double *times, size_t ntimes, const double *breaks,
+                                    size_t nbreak, rc_sundials_output_fn output, void *out_ctx,
                                     rc_sundials_transient_report *report, rc_error *err);
 
 /* Free everything (the SUNContext last) and set *tr to NULL (NULL-safe). */

@@ -4,6 +4,7 @@ thermal_tests = {
   'thermal_steady' : files('test_steady.c'),
   'thermal_transient' : files('test_transient.c'),
   'thermal_model' : files('test_thermal_model.c'),
+  'thermal_breakpoints' : files('test_breakpoints.c'),
 }
 foreach name, src : thermal_tests
   exe = executable('test_' + name, src, dependencies : recoil_dep,

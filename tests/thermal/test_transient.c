@@ -124,7 +124,7 @@ static rc_status box_run(model *md, rc_sundials_transient_method method, int app
   rec->nu = md->nu;
   rc_status st = rc_sundials_transient_create(&tr, &prob, &opt, err);
   if (st == RC_OK) {
-    st = rc_sundials_transient_run(tr, 0.0, x, times, 5, record, rec, rep, err);
+    st = rc_sundials_transient_run(tr, 0.0, x, times, 5, NULL, 0, record, rec, rep, err);
   }
   rc_sundials_transient_destroy(&tr);
   free(x);
@@ -234,18 +234,18 @@ static void test_box(void) {
     x[i] = B_T0;
   }
   if (st == RC_OK) {
-    st = rc_sundials_transient_run(tr, 0.0, x, times, 2, NULL, NULL, &rep, &err);
+    st = rc_sundials_transient_run(tr, 0.0, x, times, 2, NULL, 0, NULL, NULL, &rep, &err);
   }
   RC_CHECK(st == RC_ERR_LIBRARY && strstr(err.message, "radiosity failed at t ="),
            "callback error passes through: %d %s", (int)st, err.message);
   /* bad output times */
   double bad[3] = {10.0, 5.0, 20.0};
   rc_error_clear(&err);
-  st = rc_sundials_transient_run(tr, 0.0, x, bad, 3, NULL, NULL, &rep, &err);
+  st = rc_sundials_transient_run(tr, 0.0, x, bad, 3, NULL, 0, NULL, NULL, &rep, &err);
   RC_CHECK(st == RC_ERR_INPUT && strstr(err.message, "output time 1 = 5"), "bad times: %s",
            err.message);
   rc_error_clear(&err);
-  st = rc_sundials_transient_run(tr, 50.0, x, bad, 1, NULL, NULL, &rep, &err);
+  st = rc_sundials_transient_run(tr, 50.0, x, bad, 1, NULL, 0, NULL, NULL, &rep, &err);
   RC_CHECK(st == RC_ERR_INPUT && strstr(err.message, "output time 0 = 10"), "time before t0: %s",
            err.message);
   rc_sundials_transient_destroy(&tr);
@@ -298,7 +298,7 @@ static void test_to_steady(void) {
     rc_error_clear(&err);
     st = rc_sundials_transient_create(&tr, &prob, &opt, &err);
     if (st == RC_OK) {
-      st = rc_sundials_transient_run(tr, 0.0, xt, times, 4, NULL, NULL, &rep, &err);
+      st = rc_sundials_transient_run(tr, 0.0, xt, times, 4, NULL, 0, NULL, NULL, &rep, &err);
     }
     RC_CHECK(st == RC_OK, "strip transient: %s", err.message);
     double worst = 0.0;
