@@ -18,10 +18,12 @@
 #include <unistd.h>
 
 #include "../core/rc_io.h"
+#include "../core/rc_signal.h"
 #include "../mesh/rc_vtu.h"
 #include "../solve/rc_thermal.h"
 #include "rc_cli.h"
 #include "rc_json.h"
+#include "rc_series.h"
 
 /* Most output times of one transient (bad input beyond). */
 #define RC_TRANSIENT_MAX_OUTPUTS ((size_t)10000000)
@@ -416,132 +418,6 @@ static rc_status check_capacity(const rc_scene *scene, rc_error *err) {
   return RC_OK;
 }
 
-typedef struct series {
-  rc_thermal *th;
-  const rc_scene *scene;
-  int force_only;
-  size_t ncol, nrow, cap;
-  double *rows; /* nrow x ncol */
-  const char *vtu_prefix;
-  size_t nvtu; /* VTU files written */
-  double *vtu_times;
-  double *vtu_buf; /* nfacet */
-  rc_thermal_books last;
-} series;
-
-static void vtu_name(char *buf, size_t n, const char *prefix, size_t i) {
-  snprintf(buf, n, "%s_%06zu.vtu", prefix, i);
-}
-
-static rc_status series_output(void *ctx, double t, const double *T, rc_error *err) {
-  rc_status status = RC_OK;
-  series *s = ctx;
-  rc_thermal_books_free(&s->last);
-  RC_TRY(rc_thermal_books_compute(&s->last, s->th, T, 0, 0, err));
-  if (s->nrow == s->cap) {
-    RC_FAIL(RC_ERR_INTERNAL, NULL, 0, "transient: more outputs (%zu) than output times",
-            s->nrow + 1);
-  }
-  double *r = s->rows + s->nrow * s->ncol;
-  size_t c = 0;
-  r[c++] = t;
-  for (int d = 0; d < 3; d++) {
-    r[c++] = s->last.ir.force[d];
-  }
-  for (int d = 0; d < 3; d++) {
-    r[c++] = s->last.ir.torque[d];
-  }
-  if (!s->force_only) {
-    for (int d = 0; d < 3; d++) {
-      r[c++] = s->last.ir.force[d] / s->scene->mass;
-    }
-  }
-  r[c++] = s->last.internal;
-  r[c++] = s->last.ir.emitted;
-  for (size_t p = 0; p < s->scene->nparts; p++) {
-    r[c++] = s->last.parts[p].T_mean;
-  }
-  s->nrow++;
-  if (s->vtu_prefix) {
-    char name[4096];
-    vtu_name(name, sizeof name, s->vtu_prefix, s->nvtu);
-    memcpy(s->vtu_buf, T, s->th->nfacet * sizeof *T);
-    rc_vtu_field f = {"temperature_K", 1, s->vtu_buf};
-    RC_TRY(rc_vtu_write(s->th->mesh, name, &f, 1, err));
-    s->vtu_times[s->nvtu++] = t;
-  }
-cleanup:
-  return status;
-}
-
-/* Name of column c of the series (the CSV header). */
-static void column_name(const series *s, size_t c, char *buf, size_t n) {
-  static const char *const head[] = {"time_s",      "force_x_N",   "force_y_N",  "force_z_N",
-                                     "torque_x_Nm", "torque_y_Nm", "torque_z_Nm"};
-  static const char *const acc[] = {"acceleration_x_m_s2", "acceleration_y_m_s2",
-                                    "acceleration_z_m_s2"};
-  static const char *const tail[] = {"internal_W", "emitted_W"};
-  if (c < 7) {
-    snprintf(buf, n, "%s", head[c]);
-    return;
-  }
-  c -= 7;
-  if (!s->force_only) {
-    if (c < 3) {
-      snprintf(buf, n, "%s", acc[c]);
-      return;
-    }
-    c -= 3;
-  }
-  if (c < 2) {
-    snprintf(buf, n, "%s", tail[c]);
-    return;
-  }
-  c -= 2;
-  snprintf(buf, n, "temperature_K:%s", s->scene->parts[c].name);
-}
-
-static void csv_header(FILE *fp, const series *s) {
-  for (size_t c = 0; c < s->ncol; c++) {
-    char name[1200];
-    column_name(s, c, name, sizeof name);
-    fprintf(fp, c ? ",%s" : "%s", name);
-  }
-  fprintf(fp, "\n");
-}
-
-static void csv_rows(FILE *fp, const series *s) {
-  for (size_t i = 0; i < s->nrow; i++) {
-    for (size_t c = 0; c < s->ncol; c++) {
-      fprintf(fp, c ? ",%.17g" : "%.17g", s->rows[i * s->ncol + c]);
-    }
-    fprintf(fp, "\n");
-  }
-}
-
-/* The ParaView collection of the series: PREFIX.pvd. */
-static rc_status write_pvd(const series *s, char *pvd, size_t n, rc_error *err) {
-  rc_status status = RC_OK;
-  rc_outfile of;
-  memset(&of, 0, sizeof of);
-  snprintf(pvd, n, "%s.pvd", s->vtu_prefix);
-  RC_TRY(rc_outfile_open(&of, pvd, err));
-  fprintf(of.fp, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
-                 "byte_order=\"LittleEndian\">\n  <Collection>\n");
-  for (size_t i = 0; i < s->nvtu; i++) {
-    char name[4096];
-    vtu_name(name, sizeof name, s->vtu_prefix, i);
-    const char *base = strrchr(name, '/');
-    fprintf(of.fp, "    <DataSet timestep=\"%.17g\" group=\"\" part=\"0\" file=\"%s\"/>\n",
-            s->vtu_times[i], base ? base + 1 : name);
-  }
-  fprintf(of.fp, "  </Collection>\n</VTKFile>\n");
-  RC_TRY(rc_outfile_commit(&of, err));
-cleanup:
-  rc_outfile_abort(&of);
-  return status;
-}
-
 /* Output times t0, t0 + dt, ..., t0 + duration (the last one added if the
  * interval does not divide the duration). */
 static rc_status output_times(double t0, double duration, double dt, double **times, size_t *n,
@@ -573,17 +449,24 @@ cleanup:
   return status;
 }
 
-static void print_transient_json(const series *s, const rc_thermal *th,
+static void print_transient_json(const rc_series *s, const rc_thermal *th,
                                  const rc_sundials_transient_report *tr, const char *initial,
-                                 double t0, double t1, const char *csv, const double *acc) {
+                                 double t0, const char *csv, const double *acc, int sig) {
   rc_json j;
   rc_json_init(&j, stdout);
   rc_json_object_begin(&j);
   rc_json_kv_string(&j, "mode", "transient");
   rc_json_kv_string(&j, "initial", initial);
   rc_json_kv_number(&j, "start_s", t0);
-  rc_json_kv_number(&j, "end_s", t1);
+  rc_json_kv_number(&j, "end_s", s->rows[(s->nrow - 1) * s->ncol]);
+  rc_json_key(&j, "interrupted");
+  if (sig) {
+    rc_json_string(&j, rc_interrupt_name(sig));
+  } else {
+    rc_json_number(&j, (double)NAN);
+  }
   rc_json_kv_integer(&j, "outputs", (long long)s->nrow);
+  rc_json_kv_integer(&j, "breakpoints", (long long)tr->breakpoints);
   rc_json_kv_integer(&j, "steps", (long long)tr->steps);
   rc_json_kv_integer(&j, "rhs_evaluations", (long long)tr->rhs_evaluations);
   rc_json_kv_integer(&j, "jvp_evaluations", (long long)tr->jvp_evaluations);
@@ -620,7 +503,7 @@ static void print_transient_json(const series *s, const rc_thermal *th,
   rc_json_array_begin(&j);
   for (size_t c = 0; c < s->ncol; c++) {
     char name[1200];
-    column_name(s, c, name, sizeof name);
+    rc_series_column_name(s, c, name, sizeof name);
     rc_json_string(&j, name);
   }
   rc_json_array_end(&j);
@@ -638,6 +521,82 @@ static void print_transient_json(const series *s, const rc_thermal *th,
   rc_json_end(&j);
 }
 
+/* The transient into the series with SIGINT/SIGTERM recorded (rc_signal.h) from its start
+ * until the files are written: a signal stops the integration at its next right-hand side
+ * (*sig set, the reason in *stop) and the files then hold the output times done.  Before
+ * and after, the default actions apply (nothing is written yet, or everything is). */
+static rc_status run_series(rc_series *s, double *T, double t0, const double *times, size_t ntimes,
+                            const char *csv, const char *save_state,
+                            rc_sundials_transient_report *tr, int *sig, rc_error *stop,
+                            rc_error *err) {
+  rc_status status = RC_OK;
+  rc_interrupt intr;
+  memset(&intr, 0, sizeof intr);
+  memset(tr, 0, sizeof *tr);
+  RC_TRY(rc_interrupt_install(&intr, err));
+  rc_error e;
+  rc_error_clear(&e);
+  status = rc_thermal_transient(s->th, T, t0, times, ntimes, rc_series_output, s, tr, &e);
+  if (status == RC_ERR_INTERRUPTED) {
+    *sig = rc_interrupt_signal();
+    *stop = e;
+    status = RC_OK;
+  } else if (status != RC_OK) {
+    *err = e;
+    goto cleanup;
+  }
+  RC_TRY(rc_series_write(s, csv, save_state, err));
+cleanup:
+  rc_interrupt_restore(&intr);
+  return status;
+}
+
+/* Standard output of a transient: the JSON, the CSV (without --output) or a summary. */
+static void print_transient(const rc_series *s, const thermal_cli *c,
+                            const rc_sundials_transient_report *tr, const char *initial, double t0,
+                            const char *csv, int sig) {
+  const rc_scene *scene = s->scene;
+  double acc[3];
+  for (int d = 0; d < 3; d++) {
+    acc[d] = c->force_only ? (double)NAN : s->last.ir.force[d] / scene->mass;
+  }
+  double t1 = s->rows[(s->nrow - 1) * s->ncol];
+  if (c->json) {
+    print_transient_json(s, s->th, tr, initial, t0, csv, acc, sig);
+  } else if (!csv) {
+    rc_series_csv(stdout, s);
+  } else {
+    printf("scene %s: transient %g s .. %g s%s, %zu outputs, %zu steps (%zu rhs, %zu Newton, %zu "
+           "GMRES, %zu error-test failures, %zu restarts at schedule breakpoints); CSV in %s\n",
+           scene->file, t0, t1, sig ? " (interrupted)" : "", s->nrow, tr->steps,
+           tr->rhs_evaluations, tr->nonlinear_iterations, tr->linear_iterations,
+           tr->error_test_failures, tr->breakpoints, csv);
+    printf("%-16s %10s %10s %10s\n", "part", "T_K", "T_min_K", "T_max_K");
+    for (size_t p = 0; p < scene->nparts; p++) {
+      printf("%-16.16s %10.4f %10.4f %10.4f\n", scene->parts[p].name, s->last.parts[p].T_mean,
+             s->last.parts[p].T_min, s->last.parts[p].T_max);
+    }
+    print_vec("final thermal recoil force", s->last.ir.force, "N");
+    print_vec("solar pressure", s->th->solar.force, "N");
+  }
+}
+
+/* A run stopped by signal sig: the message (what was done) on stderr; the exit status
+ * 128 + sig, as a shell reports a process ended by that signal. */
+static int report_interrupt(rc_error *stop, const rc_series *s, double t0, int sig) {
+  size_t l = strlen(stop->message);
+  if (s->nrow > 0) {
+    snprintf(stop->message + l, sizeof stop->message - l,
+             "; the outputs are complete for the %zu output times done (%g s .. %g s)", s->nrow, t0,
+             s->rows[(s->nrow - 1) * s->ncol]);
+  } else {
+    snprintf(stop->message + l, sizeof stop->message - l,
+             "; no output time was done: nothing written");
+  }
+  rc_cli_report(stop);
+  return 128 + sig;
+}
+
 int rc_cmd_transient(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
@@ -647,10 +606,11 @@ int rc_cmd_transient(int argc, char **argv) {
   rc_thermal *th = NULL;
   double *T = NULL, *times = NULL;
   size_t ntimes = 0;
-  series s;
+  rc_series s;
   memset(&s, 0, sizeof s);
-  int help = 0, csv_written = 0, state_written = 0, pvd_written = 0;
-  char pvd[4096] = "";
+  rc_error stop; /* the interruption, when a signal stopped the run */
+  rc_error_clear(&stop);
+  int help = 0, exit_code = 0;
   double duration = (double)NAN, interval = (double)NAN, t0 = (double)NAN, rtol = (double)NAN,
          atol = (double)NAN, max_step = 0.0;
   size_t max_steps = 0;
@@ -761,92 +721,26 @@ int rc_cmd_transient(int argc, char **argv) {
   } else {
     RC_TRY(rc_thermal_load_state(th, T, initial, err));
   }
-  /* the series */
-  s.th = th;
-  s.scene = scene;
-  s.force_only = c.force_only;
-  s.ncol = 1 + 6 + (c.force_only ? 0 : 3) + 2 + scene->nparts;
-  s.cap = ntimes;
-  s.rows = malloc(ntimes * s.ncol * sizeof *s.rows);
-  RC_CHECK_ALLOC(s.rows, ntimes * s.ncol * sizeof *s.rows);
-  if (vtu_prefix) {
-    s.vtu_prefix = vtu_prefix;
-    s.vtu_times = malloc(ntimes * sizeof *s.vtu_times);
-    s.vtu_buf = malloc((nf ? nf : 1) * sizeof *s.vtu_buf);
-    RC_CHECK_ALLOC(s.vtu_times && s.vtu_buf ? s.vtu_buf : NULL, (ntimes + nf) * 8);
-  }
+  /* the series: frames as the run goes, the other files once it has ended */
+  RC_TRY(rc_series_init(&s, th, scene, c.force_only, ntimes, vtu_prefix, err));
   rc_sundials_transient_report tr;
-  memset(&tr, 0, sizeof tr);
-  RC_TRY(rc_thermal_transient(th, T, t0, times, ntimes, series_output, &s, &tr, err));
-  /* everything computed: write the files, then stdout */
-  if (vtu_prefix) {
-    RC_TRY(write_pvd(&s, pvd, sizeof pvd, err));
-    pvd_written = 1;
+  int sig = 0;
+  RC_TRY(run_series(&s, T, t0, times, ntimes, output, c.save_state, &tr, &sig, &stop, err));
+  if (s.nrow > 0) {
+    print_transient(&s, &c, &tr, initial, t0, output, sig);
   }
-  if (output) {
-    rc_outfile of;
-    memset(&of, 0, sizeof of);
-    status = rc_outfile_open(&of, output, err);
-    if (status == RC_OK) {
-      csv_header(of.fp, &s);
-      csv_rows(of.fp, &s);
-      status = rc_outfile_commit(&of, err);
-    }
-    rc_outfile_abort(&of);
-    RC_TRY(status);
-    csv_written = 1;
-  }
-  if (c.save_state) {
-    RC_TRY(rc_thermal_save_state(th, T, c.save_state, err));
-    state_written = 1;
-  }
-  double acc[3];
-  for (int d = 0; d < 3; d++) {
-    acc[d] = c.force_only ? (double)NAN : s.last.ir.force[d] / scene->mass;
-  }
-  if (c.json) {
-    print_transient_json(&s, th, &tr, initial, t0, times[ntimes - 1], output, acc);
-  } else if (!output) {
-    csv_header(stdout, &s);
-    csv_rows(stdout, &s);
-  } else {
-    printf("scene %s: transient %g s .. %g s, %zu outputs, %zu steps (%zu rhs, %zu Newton, %zu "
-           "GMRES, %zu error-test failures); CSV in %s\n",
-           scene->file, t0, times[ntimes - 1], s.nrow, tr.steps, tr.rhs_evaluations,
-           tr.nonlinear_iterations, tr.linear_iterations, tr.error_test_failures, output);
-    printf("%-16s %10s %10s %10s\n", "part", "T_K", "T_min_K", "T_max_K");
-    for (size_t p = 0; p < scene->nparts; p++) {
-      printf("%-16.16s %10.4f %10.4f %10.4f\n", scene->parts[p].name, s.last.parts[p].T_mean,
-             s.last.parts[p].T_min, s.last.parts[p].T_max);
-    }
-    print_vec("final thermal recoil force", s.last.ir.force, "N");
-    print_vec("solar pressure", th->solar.force, "N");
+  if (sig) {
+    exit_code = report_interrupt(&stop, &s, t0, sig);
   }
 cleanup:
   if (status != RC_OK) {
-    for (size_t i = 0; i < s.nvtu; i++) {
-      char name[4096];
-      vtu_name(name, sizeof name, vtu_prefix, i);
-      remove_file(name);
-    }
-    if (pvd_written) {
-      remove_file(pvd);
-    }
-    if (csv_written) {
-      remove_file(output);
-    }
-    if (state_written) {
-      remove_file(c.save_state);
-    }
+    rc_series_remove(&s);
   }
-  rc_thermal_books_free(&s.last);
-  free(s.rows);
-  free(s.vtu_times);
-  free(s.vtu_buf);
+  rc_series_free(&s);
   free(T);
   free(times);
   rc_thermal_destroy(&th);
   rc_model_destroy(&model);
   rc_scene_destroy(&scene);
-  return status == RC_OK ? 0 : rc_cli_report(err);
+  return status == RC_OK ? exit_code : rc_cli_report(err);
 }

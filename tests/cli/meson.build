@@ -68,6 +68,7 @@ bad_cases_cmd = [
   ['thermal-no-heat-path.xml', 'solve-thermal'],
   ['thermal-nothing-heats.xml', 'solve-thermal'],
   ['transient-no-capacity.xml', 'transient'],
+  ['schedule-decreasing.xml', 'transient'],
   ['solve-no-mass.xml', 'transient'],
   ['pointlike-no-sources.xml', 'pointlike'],
   ['pointlike-rings-box.xml', 'pointlike'],
@@ -97,4 +98,6 @@ test('solve-vtu-force-density', vtk_python, args : [files('solve_vtu.py'), recoi
   files('../../validation/force/parallel-specular.xml')], suite : ['cli'], timeout : 300)
 test('scene-options', python, args : [files('scene_options.py'), recoil_exe,
   files('../../validation/force/plate.xml'), files('../scenes/disk-plain.xml')],
+  suite : ['cli', 'sanitize'], timeout : 300)
+test('transient-cli', python, args : [files('transient.py'), recoil_exe],
   suite : ['cli', 'sanitize'], timeout : 300)

@@ -1,0 +1,198 @@
+/*
+ * rc_series.c -- the output series of `recoil transient` (see rc_series.h).
+ */
+#include "rc_series.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "../core/rc_io.h"
+#include "../mesh/rc_vtu.h"
+
+rc_status rc_series_init(rc_series *s, rc_thermal *th, const rc_scene *scene, int force_only,
+                         size_t cap, const char *vtu_prefix, rc_error *err) {
+  rc_status status = RC_OK;
+  memset(s, 0, sizeof *s);
+  s->th = th;
+  s->scene = scene;
+  s->force_only = force_only;
+  s->ncol = 1 + 6 + (force_only ? 0 : 3) + 2 + scene->nparts;
+  s->cap = cap;
+  size_t nf = th->nfacet ? th->nfacet : 1;
+  s->rows = malloc((cap ? cap : 1) * s->ncol * sizeof *s->rows);
+  s->state = malloc(nf * sizeof *s->state);
+  RC_CHECK_ALLOC(s->rows && s->state ? s->rows : NULL, (cap * s->ncol + nf) * sizeof(double));
+  if (vtu_prefix) {
+    s->vtu_prefix = vtu_prefix;
+    s->vtu_times = malloc((cap ? cap : 1) * sizeof *s->vtu_times);
+    RC_CHECK_ALLOC(s->vtu_times, cap * sizeof *s->vtu_times);
+  }
+cleanup:
+  return status;
+}
+
+static void vtu_name(char *buf, size_t n, const char *prefix, size_t i) {
+  snprintf(buf, n, "%s_%06zu.vtu", prefix, i);
+}
+
+rc_status rc_series_output(void *ctx, double t, const double *T, rc_error *err) {
+  rc_status status = RC_OK;
+  rc_series *s = ctx;
+  if (s->nrow == s->cap) {
+    RC_FAIL(RC_ERR_INTERNAL, NULL, 0, "transient: more outputs (%zu) than output times",
+            s->nrow + 1);
+  }
+  rc_thermal_books_free(&s->last);
+  RC_TRY(rc_thermal_books_compute(&s->last, s->th, T, 0, 0, err));
+  memcpy(s->state, T, s->th->nfacet * sizeof *T);
+  double *r = s->rows + s->nrow * s->ncol;
+  size_t c = 0;
+  r[c++] = t;
+  for (int d = 0; d < 3; d++) {
+    r[c++] = s->last.ir.force[d];
+  }
+  for (int d = 0; d < 3; d++) {
+    r[c++] = s->last.ir.torque[d];
+  }
+  if (!s->force_only) {
+    for (int d = 0; d < 3; d++) {
+      r[c++] = s->last.ir.force[d] / s->scene->mass;
+    }
+  }
+  r[c++] = s->last.internal;
+  r[c++] = s->last.ir.emitted;
+  for (size_t p = 0; p < s->scene->nparts; p++) {
+    r[c++] = s->last.parts[p].T_mean;
+  }
+  if (s->vtu_prefix) {
+    char name[4096];
+    vtu_name(name, sizeof name, s->vtu_prefix, s->nvtu);
+    rc_vtu_field f = {"temperature_K", 1, s->state};
+    RC_TRY(rc_vtu_write(s->th->mesh, name, &f, 1, err));
+    s->vtu_times[s->nvtu++] = t;
+  }
+  /* the row counts once its frame is out: rows and frames stay in step */
+  s->nrow++;
+cleanup:
+  return status;
+}
+
+void rc_series_column_name(const rc_series *s, size_t c, char *buf, size_t n) {
+  static const char *const head[] = {"time_s",      "force_x_N",   "force_y_N",  "force_z_N",
+                                     "torque_x_Nm", "torque_y_Nm", "torque_z_Nm"};
+  static const char *const acc[] = {"acceleration_x_m_s2", "acceleration_y_m_s2",
+                                    "acceleration_z_m_s2"};
+  static const char *const tail[] = {"internal_W", "emitted_W"};
+  if (c < 7) {
+    snprintf(buf, n, "%s", head[c]);
+    return;
+  }
+  c -= 7;
+  if (!s->force_only) {
+    if (c < 3) {
+      snprintf(buf, n, "%s", acc[c]);
+      return;
+    }
+    c -= 3;
+  }
+  if (c < 2) {
+    snprintf(buf, n, "%s", tail[c]);
+    return;
+  }
+  c -= 2;
+  snprintf(buf, n, "temperature_K:%s", s->scene->parts[c].name);
+}
+
+void rc_series_csv(FILE *fp, const rc_series *s) {
+  for (size_t c = 0; c < s->ncol; c++) {
+    char name[1200];
+    rc_series_column_name(s, c, name, sizeof name);
+    fprintf(fp, c ? ",%s" : "%s", name);
+  }
+  fprintf(fp, "\n");
+  for (size_t i = 0; i < s->nrow; i++) {
+    for (size_t c = 0; c < s->ncol; c++) {
+      fprintf(fp, c ? ",%.17g" : "%.17g", s->rows[i * s->ncol + c]);
+    }
+    fprintf(fp, "\n");
+  }
+}
+
+/* The ParaView collection of the frames written: PREFIX.pvd. */
+static rc_status write_pvd(rc_series *s, rc_error *err) {
+  rc_status status = RC_OK;
+  rc_outfile of;
+  memset(&of, 0, sizeof of);
+  snprintf(s->pvd, sizeof s->pvd, "%s.pvd", s->vtu_prefix);
+  RC_TRY(rc_outfile_open(&of, s->pvd, err));
+  fprintf(of.fp, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
+                 "byte_order=\"LittleEndian\">\n  <Collection>\n");
+  for (size_t i = 0; i < s->nvtu; i++) {
+    char name[4096];
+    vtu_name(name, sizeof name, s->vtu_prefix, i);
+    const char *base = strrchr(name, '/');
+    fprintf(of.fp, "    <DataSet timestep=\"%.17g\" group=\"\" part=\"0\" file=\"%s\"/>\n",
+            s->vtu_times[i], base ? base + 1 : name);
+  }
+  fprintf(of.fp, "  </Collection>\n</VTKFile>\n");
+  RC_TRY(rc_outfile_commit(&of, err));
+  s->pvd_written = 1;
+cleanup:
+  rc_outfile_abort(&of);
+  return status;
+}
+
+rc_status rc_series_write(rc_series *s, const char *csv, const char *save_state, rc_error *err) {
+  rc_status status = RC_OK;
+  rc_outfile of;
+  memset(&of, 0, sizeof of);
+  if (s->nrow == 0) {
+    goto cleanup;
+  }
+  if (s->vtu_prefix) {
+    RC_TRY(write_pvd(s, err));
+  }
+  if (csv) {
+    s->csv = csv;
+    RC_TRY(rc_outfile_open(&of, csv, err));
+    rc_series_csv(of.fp, s);
+    RC_TRY(rc_outfile_commit(&of, err));
+    s->csv_written = 1;
+  }
+  if (save_state) {
+    s->save_state = save_state;
+    RC_TRY(rc_thermal_save_state(s->th, s->state, save_state, err));
+    s->state_written = 1;
+  }
+cleanup:
+  rc_outfile_abort(&of);
+  return status;
+}
+
+void rc_series_remove(rc_series *s) {
+  for (size_t i = 0; i < s->nvtu; i++) {
+    char name[4096];
+    vtu_name(name, sizeof name, s->vtu_prefix, i);
+    unlink(name);
+  }
+  if (s->pvd_written) {
+    unlink(s->pvd);
+  }
+  if (s->csv_written) {
+    unlink(s->csv);
+  }
+  if (s->state_written) {
+    unlink(s->save_state);
+  }
+  s->nvtu = 0;
+  s->pvd_written = s->csv_written = s->state_written = 0;
+}
+
+void rc_series_free(rc_series *s) {
+  rc_thermal_books_free(&s->last);
+  free(s->rows);
+  free(s->state);
+  free(s->vtu_times);
+  memset(s, 0, sizeof *s);
+}

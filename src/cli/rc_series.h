@@ -1,0 +1,67 @@
+/*
+ * rc_series.h -- the outputs of `recoil transient`: one row of books per
+ * output time (time, thermal recoil force and torque, acceleration,
+ * internal and emitted power, part temperatures), a VTU frame of the facet
+ * temperatures per output time (--vtu-prefix), the ParaView collection
+ * PREFIX.pvd, the CSV (--output) and the state file (--save-state).
+ *
+ * Outputs are complete or absent.  Each frame PREFIX_NNNNNN.vtu is written
+ * atomically (rc_vtu_write through rc_outfile) at its output time; the
+ * rows stay in memory, and rc_series_write writes the collection (listing
+ * exactly the frames written), the CSV and the state at the last output
+ * time, each atomically, once the run has ended -- complete, or stopped
+ * by a signal with the times done.  rc_series_remove deletes all of it
+ * after a failure.
+ *
+ * Ownership: the series borrows the thermal model, the scene and the
+ * prefix and owns its arrays (rc_series_free).
+ */
+#ifndef RC_SERIES_H
+#define RC_SERIES_H
+
+#include <stdio.h>
+
+#include "../solve/rc_thermal.h"
+
+typedef struct rc_series {
+  rc_thermal *th;
+  const rc_scene *scene;
+  int force_only;         /* 1: no acceleration columns */
+  size_t ncol, nrow, cap; /* columns, rows done, rows allowed (the output times) */
+  double *rows;           /* cap x ncol */
+  double *state;          /* nfacet: the temperatures at the last output time, K */
+  rc_thermal_books last;  /* the books at the last output time */
+  const char *vtu_prefix; /* NULL: no frames */
+  size_t nvtu;            /* frames written */
+  double *vtu_times;      /* cap: their times, s */
+  /* the files of rc_series_write, for rc_series_remove */
+  char pvd[4096];
+  const char *csv, *save_state;
+  int pvd_written, csv_written, state_written;
+} rc_series;
+
+/* An empty series of at most cap rows.  Failure: RC_ERR_NOMEM. */
+rc_status rc_series_init(rc_series *s, rc_thermal *th, const rc_scene *scene, int force_only,
+                         size_t cap, const char *vtu_prefix, rc_error *err);
+
+/* rc_thermal_output_fn (ctx: the series): the books, the row and the frame of time t.
+ * Failure: RC_ERR_IO (frame), the books' status, RC_ERR_INTERNAL beyond cap rows. */
+rc_status rc_series_output(void *ctx, double t, const double *T, rc_error *err);
+
+/* Name of column c (the CSV header and the JSON "columns"), e.g. "temperature_K:box". */
+void rc_series_column_name(const rc_series *s, size_t c, char *buf, size_t n);
+
+/* The header and the rows as CSV (17 significant digits). */
+void rc_series_csv(FILE *fp, const rc_series *s);
+
+/* PREFIX.pvd (with --vtu-prefix), the CSV at csv and the state at save_state (each NULL:
+ * none) for the rows done; nothing when no row is done.  Failure: RC_ERR_IO (what was
+ * written before stays; rc_series_remove deletes it). */
+rc_status rc_series_write(rc_series *s, const char *csv, const char *save_state, rc_error *err);
+
+/* Delete every frame and file this series wrote (best effort). */
+void rc_series_remove(rc_series *s);
+
+void rc_series_free(rc_series *s);
+
+#endif /* RC_SERIES_H */
