@@ -1,0 +1,387 @@
+/*
+ * rc_trace_var.c -- standard errors of linear functionals of a channel's
+ * exchange factors, escape fractions and escape moments, propagated through
+ * the reciprocity mean and the closure fitting of rc_trace_symmetrize
+ * (docs/theory.md, Eqs. 10k-10n; contract in rc_trace.h).
+ *
+ * Data.  Every face's rays fall into G independent batch groups; the channel
+ * keeps each group's estimate of the traced values (bval, besc, bemom,
+ * betor).  A functional Y of the final values is linearised, its
+ * sensitivities are pulled back to the traced values of each face (the
+ * fitting's adjoint, one conjugate-gradient solve on the fitted rows, then
+ * the transpose of the mean), and face i's part of Y is evaluated on each
+ * of its groups.  Faces are independent, so the variance is the sum over
+ * faces of the group variances.  Scratch: O(nnz) per functional.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rc_trace.h"
+#include "rc_trace_impl.h"
+
+/* Index of entry (i, j), or (size_t)-1. */
+static size_t entry_of(const rc_trace_channel *ch, size_t i, size_t j) {
+  size_t lo = ch->row[i], hi = ch->row[i + 1];
+  while (lo < hi) {
+    size_t mid = lo + (hi - lo) / 2;
+    if (ch->col[mid] < j) {
+      lo = mid + 1;
+    } else {
+      hi = mid;
+    }
+  }
+  return lo < ch->row[i + 1] && ch->col[lo] == j ? lo : (size_t)-1;
+}
+
+/* Workspace of one call. */
+typedef struct vws {
+  const rc_trace_result *r;
+  const rc_mesh *m;
+  const rc_trace_channel *ch;
+  size_t ng;                          /* batch groups */
+  int symd;                           /* the channel was symmetrised */
+  const double *w;                    /* nface weights (the symmetrisation's) */
+  uint8_t *sym;                       /* nnz: entry in the symmetric block */
+  size_t *partner;                    /* nnz: index of (j, i) for symmetric entries */
+  double *rsum;                       /* nface: R_i, fitted row sums of the symmetric block */
+  double *sig;                        /* nnz: sensitivity being pulled back */
+  double *c, *y, *res, *p, *q, *dinv; /* nface CG vectors */
+} vws;
+
+static void vws_free(vws *v) {
+  free(v->sym);
+  free(v->partner);
+  free(v->rsum);
+  free(v->sig);
+  free(v->c);
+  free(v->y);
+  free(v->res);
+  free(v->p);
+  free(v->q);
+  free(v->dinv);
+}
+
+/* (S y)_i on the fitted rows, Eq. 10m: S = diag(A_i R_i / w_i) + A_i F'_ij / w_j. */
+static void s_apply(const vws *v, const double *y, double *out) {
+  const rc_trace_channel *ch = v->ch;
+  for (size_t i = 0; i < v->r->nface; i++) {
+    if (!ch->sym_fit[i]) {
+      out[i] = 0.0;
+      continue;
+    }
+    double Ai = v->m->area[i >> 1], s = Ai * v->rsum[i] / v->w[i] * y[i];
+    for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
+      size_t j = ch->col[e];
+      if (v->sym[e] && ch->sym_fit[j]) {
+        s += Ai * ch->val[e] / v->w[j] * y[j];
+      }
+    }
+    out[i] = s;
+  }
+}
+
+/* Solve S y = b on the fitted rows by Jacobi-preconditioned conjugate
+ * gradients (S is symmetric by reciprocity and, for the direct channel, a
+ * diagonally dominant signless Laplacian: positive semi-definite). Stops at
+ * a relative residual of 1e-12, after 4 nfit iterations, or on breakdown. */
+static void s_solve(vws *v, const double *b) {
+  size_t n = v->r->nface, nfit = 0;
+  double bb = 0.0;
+  for (size_t i = 0; i < n; i++) {
+    v->y[i] = 0.0;
+    v->res[i] = v->ch->sym_fit[i] ? b[i] : 0.0;
+    v->p[i] = v->res[i] * v->dinv[i];
+    bb += v->res[i] * v->res[i];
+    nfit += v->ch->sym_fit[i];
+  }
+  double rz = 0.0;
+  for (size_t i = 0; i < n; i++) {
+    rz += v->res[i] * v->res[i] * v->dinv[i];
+  }
+  for (size_t it = 0; bb > 0.0 && it < 4 * nfit + 10; it++) {
+    s_apply(v, v->p, v->q);
+    double pq = 0.0;
+    for (size_t i = 0; i < n; i++) {
+      pq += v->p[i] * v->q[i];
+    }
+    if (!(pq > 0.0)) {
+      break;
+    }
+    double a = rz / pq, rr = 0.0, rz1 = 0.0;
+    for (size_t i = 0; i < n; i++) {
+      v->y[i] += a * v->p[i];
+      v->res[i] -= a * v->q[i];
+      rr += v->res[i] * v->res[i];
+      rz1 += v->res[i] * v->res[i] * v->dinv[i];
+    }
+    if (rr <= 1e-24 * bb) {
+      break;
+    }
+    double beta = rz1 / rz;
+    rz = rz1;
+    for (size_t i = 0; i < n; i++) {
+      v->p[i] = v->res[i] * v->dinv[i] + beta * v->p[i];
+    }
+  }
+}
+
+/* Pull v->sig (sensitivities to the final F'_e, with the escape fractions
+ * folded in) back to the traced values, in place (Eqs. 10l-10m). */
+static void pull_back(vws *v) {
+  const rc_trace_channel *ch = v->ch;
+  const rc_mesh *m = v->m;
+  size_t n = v->r->nface;
+  int fitted = 0;
+  for (size_t i = 0; i < n; i++) {
+    fitted |= ch->sym_fit[i];
+  }
+  if (fitted) {
+    /* c_k = sum_j sig_kj F'_kj + sum_i sig_ik F'_ik over symmetric entries */
+    memset(v->c, 0, n * sizeof *v->c);
+    for (size_t i = 0; i < n; i++) {
+      for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
+        if (!v->sym[e]) {
+          continue;
+        }
+        size_t j = ch->col[e];
+        double t = v->sig[e] * ch->val[e];
+        if (ch->sym_fit[i]) {
+          v->c[i] += t;
+        }
+        if (ch->sym_fit[j]) {
+          v->c[j] += t;
+        }
+      }
+    }
+    /* M^T nu = c with M = A^-1 S W: S y = c / w, nu = A y */
+    for (size_t i = 0; i < n; i++) {
+      v->c[i] = ch->sym_fit[i] ? v->c[i] / v->w[i] : 0.0;
+    }
+    s_solve(v, v->c);
+    for (size_t i = 0; i < n; i++) {
+      if (!ch->sym_fit[i]) {
+        continue;
+      }
+      double nu = m->area[i >> 1] * v->y[i];
+      for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
+        if (v->sym[e]) {
+          v->sig[e] -= nu;
+        }
+      }
+    }
+  }
+  /* through the scaling F' = s_i s_j F~ */
+  for (size_t i = 0; i < n; i++) {
+    for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
+      if (v->sym[e]) {
+        v->sig[e] *= ch->sym_scale[i] * ch->sym_scale[ch->col[e]];
+      }
+    }
+  }
+  /* transpose of the mean (Eq. 10l): dF~_ij/dF^_ij = A_j / (A_i + A_j),
+   * dF~_ji/dF^_ij = A_i w_i / (w_j (A_i + A_j)); both partners are read
+   * before either is written (the pair is handled at i < j) */
+  for (size_t i = 0; i < n; i++) {
+    double Ai = m->area[i >> 1];
+    for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
+      size_t j = ch->col[e];
+      if (!v->sym[e] || j <= i) {
+        continue; /* each pair once; a flat face never sees itself */
+      }
+      size_t t = v->partner[e];
+      double Aj = m->area[j >> 1], sij = v->sig[e], sji = v->sig[t];
+      double d = Ai + Aj;
+      v->sig[e] = Aj / d * sij + Ai * v->w[i] / (v->w[j] * d) * sji;
+      v->sig[t] = Ai / d * sji + Aj * v->w[j] / (v->w[i] * d) * sij;
+    }
+  }
+}
+
+/* Set up the workspace for channel `which`; *ok = 0 when it keeps no batch
+ * groups (the errors are then unknown). */
+static rc_status vws_init(vws *v, int *ok, const rc_trace_result *r, const rc_mesh *m, int which,
+                          rc_error *err) {
+  rc_status status = RC_OK;
+  memset(v, 0, sizeof *v);
+  const rc_trace_channel *ch = rc_trace_channel_get(r, which);
+  size_t n = r->nface, nnz = ch->nnz;
+  *ok = 0;
+  if (m->nfacet != r->nfacet) {
+    RC_FAIL(RC_ERR_INPUT, NULL, 0, "the mesh has %zu facets but the exchange factors %zu",
+            m->nfacet, r->nfacet);
+  }
+  v->r = r;
+  v->m = m;
+  v->ch = ch;
+  v->ng = (size_t)r->groups;
+  if (ch->besc == NULL || (nnz > 0 && ch->bval == NULL) || v->ng < 2) {
+    goto cleanup;
+  }
+  v->symd = ch->sym_scale != NULL;
+  v->w = ch->sym_w;
+  v->sig = malloc((nnz ? nnz : 1) * sizeof *v->sig);
+  RC_CHECK_ALLOC(v->sig, nnz * sizeof *v->sig);
+  if (v->symd) {
+    v->sym = malloc(nnz ? nnz : 1);
+    v->partner = malloc((nnz ? nnz : 1) * sizeof *v->partner);
+    v->rsum = calloc(n ? n : 1, sizeof *v->rsum);
+    RC_CHECK_ALLOC(v->sym, nnz);
+    RC_CHECK_ALLOC(v->partner, nnz * sizeof *v->partner);
+    RC_CHECK_ALLOC(v->rsum, n * sizeof *v->rsum);
+    for (size_t i = 0; i < n; i++) {
+      for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
+        size_t j = ch->col[e];
+        int q = r->active[i] && r->active[j] && v->w[i] > 0.0 && v->w[j] > 0.0;
+        v->partner[e] = q ? entry_of(ch, j, i) : (size_t)-1;
+        v->sym[e] = (uint8_t)(q && v->partner[e] != (size_t)-1);
+        if (v->sym[e]) {
+          v->rsum[i] += ch->val[e];
+        }
+      }
+    }
+    double **vec[6] = {&v->c, &v->y, &v->res, &v->p, &v->q, &v->dinv};
+    for (int k = 0; k < 6; k++) {
+      *vec[k] = calloc(n ? n : 1, sizeof(double));
+      RC_CHECK_ALLOC(*vec[k], n * sizeof(double));
+    }
+    for (size_t i = 0; i < n; i++) {
+      double d = 0.0;
+      if (ch->sym_fit[i]) {
+        d = m->area[i >> 1] * v->rsum[i] / v->w[i];
+      }
+      v->dinv[i] = d > 0.0 ? 1.0 / d : 0.0;
+    }
+  }
+  *ok = 1;
+cleanup:
+  return status;
+}
+
+/* var(Y) of one functional (see rc_trace_linear_var); sF indexed by entry,
+ * sE by face, se / st by 3 face + d (each may be NULL). */
+static double vws_var(vws *v, const double *sF, const double *sE, const double *se,
+                      const double *st) {
+  const rc_trace_result *r = v->r;
+  const rc_trace_channel *ch = v->ch;
+  size_t n = r->nface, ng = v->ng;
+  /* sensitivities to the final F'_e; after the symmetrisation E_i = 1 -
+   * sum_j F'_ij on active faces, so dY/dE_i folds into row i */
+  for (size_t i = 0; i < n; i++) {
+    double fold = v->symd && sE && r->active[i] ? sE[i] : 0.0;
+    for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
+      v->sig[e] = (sF ? sF[e] : 0.0) - fold;
+    }
+  }
+  if (v->symd) {
+    pull_back(v);
+  }
+  double total = 0.0;
+  for (size_t i = 0; i < n; i++) {
+    if (!r->active[i]) {
+      continue;
+    }
+    double L[RC_TRACE_MAX_GROUPS], mean = 0.0;
+    for (size_t g = 0; g < ng; g++) {
+      double s = 0.0;
+      for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
+        s += v->sig[e] * (double)ch->bval[ng * e + g];
+      }
+      if (sE && !v->symd) {
+        s += sE[i] * ch->besc[ng * i + g];
+      }
+      for (int d = 0; d < 3; d++) {
+        size_t kk = 3 * (ng * i + g) + (size_t)d;
+        s += (se ? se[3 * i + (size_t)d] * ch->bemom[kk] : 0.0) +
+             (st ? st[3 * i + (size_t)d] * ch->betor[kk] : 0.0);
+      }
+      L[g] = s;
+      mean += s;
+    }
+    mean /= (double)ng;
+    double ss = 0.0;
+    for (size_t g = 0; g < ng; g++) {
+      ss += (L[g] - mean) * (L[g] - mean);
+    }
+    total += ss / ((double)ng * (double)(ng - 1));
+  }
+  return total;
+}
+
+rc_status rc_trace_linear_var(double *var, const rc_trace_result *r, const rc_mesh *m, int which,
+                              size_t nout, const double *sF, const double *sE, const double *se,
+                              const double *st, rc_error *err) {
+  rc_status status = RC_OK;
+  vws v;
+  int ok = 0;
+  for (size_t k = 0; k < nout; k++) {
+    var[k] = NAN;
+  }
+  RC_TRY(vws_init(&v, &ok, r, m, which, err));
+  size_t n = r->nface, nnz = v.ch->nnz;
+  for (size_t k = 0; ok && k < nout; k++) {
+    var[k] = vws_var(&v, sF ? sF + k * nnz : NULL, sE ? sE + k * n : NULL,
+                     se ? se + 3 * k * n : NULL, st ? st + 3 * k * n : NULL);
+  }
+cleanup:
+  vws_free(&v);
+  return status;
+}
+
+rc_status rc_trace_parts_errors(rc_trace_parts *p, const rc_trace_result *r, const rc_mesh *m,
+                                int which, rc_error *err) {
+  rc_status status = RC_OK;
+  vws v;
+  int ok = 0;
+  double *sF = NULL, *sE = NULL, *se = NULL;
+  RC_TRY(vws_init(&v, &ok, r, m, which, err));
+  if (!ok || !v.symd) {
+    goto cleanup; /* as traced, the aggregation's per-batch errors are those of Eq. 10k */
+  }
+  const rc_trace_channel *ch = v.ch;
+  size_t n = r->nface, np = p->npart;
+  sF = calloc(ch->nnz ? ch->nnz : 1, sizeof *sF);
+  sE = calloc(n ? n : 1, sizeof *sE);
+  se = calloc(3 * (n ? n : 1), sizeof *se);
+  RC_CHECK_ALLOC(sF, ch->nnz * sizeof *sF);
+  RC_CHECK_ALLOC(sE, n * sizeof *sE);
+  RC_CHECK_ALLOC(se, 3 * n * sizeof *se);
+  for (size_t a = 0; a < np; a++) {
+    double Ap = p->area[a];
+    if (Ap <= 0.0) {
+      continue;
+    }
+    /* F[a][b] = sum_{i in a, j in b} A_i F_ij / A_a */
+    for (size_t b = 0; b < np; b++) {
+      int any = 0;
+      for (size_t i = 0; i < n; i++) {
+        int mine = r->active[i] && m->part[i >> 1] == a;
+        for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
+          sF[e] = mine && m->part[ch->col[e] >> 1] == b ? m->area[i >> 1] / Ap : 0.0;
+          any |= sF[e] != 0.0;
+        }
+      }
+      p->F_err[a * np + b] = any ? sqrt(vws_var(&v, sF, NULL, NULL, NULL)) : 0.0;
+    }
+    /* escape[a] and emom[a]: A_i / A_a weights on the faces of a */
+    for (size_t i = 0; i < n; i++) {
+      sE[i] = r->active[i] && m->part[i >> 1] == a ? m->area[i >> 1] / Ap : 0.0;
+    }
+    p->escape_err[a] = sqrt(vws_var(&v, NULL, sE, NULL, NULL));
+    for (int d = 0; d < 3; d++) {
+      for (size_t i = 0; i < n; i++) {
+        se[3 * i + (size_t)d] = sE[i];
+      }
+      p->emom_err[3 * a + (size_t)d] = sqrt(vws_var(&v, NULL, NULL, se, NULL));
+      for (size_t i = 0; i < n; i++) {
+        se[3 * i + (size_t)d] = 0.0;
+      }
+    }
+  }
+cleanup:
+  free(sF);
+  free(sE);
+  free(se);
+  vws_free(&v);
+  return status;
+}
