@@ -34,7 +34,7 @@ static void print_vec(const char *label, const double *v, const char *unit) {
 typedef struct thermal_cli {
   rc_model_options mo;
   rc_thermal_options to;
-  int json, force_only, no_sun_specular;
+  int json, force_only, no_sun_specular, no_continuation;
   size_t max_newton;
   double heat_tol, guess;
   int sun_points;
@@ -62,7 +62,11 @@ static void thermal_cli_default(thermal_cli *c) {
        "steady state: largest facet heat residual, and their sum, relative to the total power "    \
        "(default 1e-9)"},                                                                          \
       {"guess", RC_CLI_DOUBLE, &(c).guess, "K",                                                    \
-       "initial Newton temperature of every free facet (default 0: automatic)"},                   \
+       "initial Newton temperature of every free facet (default 0: automatic, the per-part "       \
+       "radiative balance)"},                                                                      \
+      {"no-continuation", RC_CLI_FLAG, &(c).no_continuation, NULL,                                 \
+       "fail when Newton from the first guess does not converge (default: pseudo-transient "       \
+       "continuation, then Newton again)"},                                                        \
       {"sun-points", RC_CLI_INT, &(c).sun_points, "M",                                             \
        "M x M shadow rays per facet for the sunlight (default 4)"},                                \
       {"no-sun-specular", RC_CLI_FLAG, &(c).no_sun_specular, NULL,                                 \
@@ -94,6 +98,7 @@ static rc_status thermal_cli_apply(thermal_cli *c, const char *cmd, rc_error *er
   c->to.steady.max_iterations = c->max_newton;
   c->to.steady.ftol = c->heat_tol;
   c->to.guess = c->guess;
+  c->to.continuation = !c->no_continuation;
   c->to.solar_subdivision = c->sun_points;
   c->to.specular_sun = !c->no_sun_specular;
 cleanup:
@@ -144,6 +149,34 @@ static void json_part(rc_json *j, const rc_scene *scene, const rc_thermal *th,
   rc_json_kv_vec3(j, "solar_torque_Nm", th->solar.part_torque + 3 * p);
   rc_json_kv_number(j, "solar_incident_W", th->solar.part_incident[p]);
   rc_json_object_end(j);
+}
+
+/* "steady": how the steady state was reached (rc_thermal_steady_report). */
+static void json_steady(rc_json *j, const rc_thermal_steady_report *rep) {
+  rc_json_key(j, "steady");
+  rc_json_object_begin(j);
+  rc_json_kv_string(j, "start",
+                    rep->start == RC_THERMAL_START_CONTINUATION ? "continuation" : "guess");
+  rc_json_kv_string(j, "guess", rep->guess ? rep->guess : "");
+  rc_json_kv_string(j, "guess_flag", rep->guess_flag);
+  rc_json_kv_integer(j, "continuation_steps", (long long)rep->continuation_steps);
+  rc_json_kv_integer(j, "continuation_rejected", (long long)rep->continuation_rejected);
+  rc_json_kv_integer(j, "continuation_iterations", (long long)rep->continuation_iterations);
+  rc_json_kv_integer(j, "continuation_rounds", (long long)rep->continuation_rounds);
+  rc_json_object_end(j);
+}
+
+/* One line: the path to the steady state. */
+static void print_steady_start(const rc_thermal_steady_report *rep) {
+  if (rep->start == RC_THERMAL_START_CONTINUATION) {
+    printf("steady state: Newton from the first guess (%s) stopped (KINSOL %s); pseudo-transient "
+           "continuation, %zu steps (%zu rejected, %zu Newton iterations), %zu handover(s) to "
+           "Newton\n",
+           rep->guess, rep->guess_flag, rep->continuation_steps, rep->continuation_rejected,
+           rep->continuation_iterations, rep->continuation_rounds);
+  } else {
+    printf("steady state: Newton from the first guess (%s)\n", rep->guess);
+  }
 }
 
 static void print_steady_json(const rc_scene *scene, const rc_thermal *th,
@@ -205,6 +238,7 @@ static void print_steady_json(const rc_scene *scene, const rc_thermal *th,
   rc_json_kv_number(&j, "max_residual_W", b->max_residual);
   rc_json_kv_number(&j, "tolerance_W", th->opt.steady.ftol * b->total_power);
   rc_json_object_end(&j);
+  json_steady(&j, rep);
   rc_json_kv_vec3(&j, "force_parts_N", r->force_parts);
   rc_json_key(&j, "parts");
   rc_json_array_begin(&j);
@@ -230,6 +264,7 @@ static void print_steady_table(const rc_scene *scene, const rc_thermal *th,
          "rays/face\n",
          scene->file, th->nfacet, th->nu, rc_radiosity_unknowns(th->rad), info.method,
          th->model->trace->rays);
+  print_steady_start(rep);
   printf("steady state: %zu Newton iterations (%zu linear), max heat residual %.3e W "
          "(tolerance %.3e W)\n\n",
          rep->newton.iterations, rep->newton.linear_iterations, b->max_residual,

@@ -10,7 +10,7 @@
  * Sums that are compared against each other (books, closures) use Neumaier
  * compensation, so that closures measure the model, not the summation.
  */
-#include "rc_thermal.h"
+#include "rc_thermal_impl.h"
 
 #include <errno.h>
 #include <math.h>
@@ -22,12 +22,6 @@
 #include "../trace/rc_embree.h"
 #include "../core/rc_ksum.h"
 
-#define SIGMA RC_STEFAN_BOLTZMANN
-
-static double pow4(double T) {
-  double t2 = T * T;
-  return t2 * t2;
-}
 
 void rc_thermal_options_default(rc_thermal_options *opt) {
   memset(opt, 0, sizeof *opt);
@@ -43,6 +37,7 @@ void rc_thermal_options_default(rc_thermal_options *opt) {
   opt->specular_sun = 1;
   opt->guess = 0.0;
   opt->exact_jvp = 1;
+  opt->continuation = 1;
 }
 
 void rc_thermal_books_free(rc_thermal_books *b) {
@@ -53,20 +48,20 @@ void rc_thermal_books_free(rc_thermal_books *b) {
 }
 
 /* "facet j of part 'P' (mesh facet f)". */
-static void facet_label(char *buf, size_t n, const rc_thermal *th, size_t f) {
+void rc_thermal_facet_label(char *buf, size_t n, const rc_thermal *th, size_t f) {
   size_t p = th->mesh->part[f];
   snprintf(buf, n, "facet %zu of part '%s' (mesh facet %zu)", f - th->mesh->part_first[p],
            th->scene->parts[p].name, f);
 }
 
-static long part_line(const rc_thermal *th, size_t f) {
+long rc_thermal_part_line(const rc_thermal *th, size_t f) {
   return th->scene->parts[th->mesh->part[f]].line;
 }
 
 /* ------------------------------------------------------------ radiation */
 
 /* D_k = sum_i A_i J_i F_ik over the active rows (Eq. 13) into dep (nface). */
-static void deposits(const rc_thermal *th, const double *J, double *dep) {
+void rc_thermal_deposits(const rc_thermal *th, const double *J, double *dep) {
   const rc_trace_channel *ch = th->ch;
   const uint8_t *active = th->model->trace->active;
   memset(dep, 0, th->nface * sizeof *dep);
@@ -82,12 +77,12 @@ static void deposits(const rc_thermal *th, const double *J, double *dep) {
 }
 
 /* Absorbed infrared of facet f from the deposits (H2). */
-static double absorbed_ir(const rc_thermal *th, const double *dep, size_t f) {
+double rc_thermal_absorbed_ir(const rc_thermal *th, const double *dep, size_t f) {
   return th->beta[2 * f] * dep[2 * f] + th->beta[2 * f + 1] * dep[2 * f + 1];
 }
 
 /* E (nface) of (H1) for temperatures T (nfacet). */
-static void emission(const rc_thermal *th, const double *T, double *E) {
+void rc_thermal_emission(const rc_thermal *th, const double *T, double *E) {
   for (size_t k = 0; k < th->nface; k++) {
     E[k] = th->emis[k] > 0.0 ? th->emis[k] * SIGMA * pow4(T[k / 2]) : 0.0;
   }
@@ -151,8 +146,8 @@ static rc_status check_heat_paths(const rc_thermal *th, rc_error *err) {
   for (size_t f = 0; f < n; f++) {
     if (th->unknown[f] >= 0 && !anchored[uf_find(parent, f)]) {
       char fl[400];
-      facet_label(fl, sizeof fl, th, f);
-      RC_FAIL(RC_ERR_INPUT, th->scene->file, part_line(th, f),
+      rc_thermal_facet_label(fl, sizeof fl, th, f);
+      RC_FAIL(RC_ERR_INPUT, th->scene->file, rc_thermal_part_line(th, f),
               "%s can lose no heat: neither it nor any facet it conducts to radiates (sides, "
               "emissivity) or has a fixed temperature; give the part radiating sides, a "
               "temperature, a conductivity and thickness, or a <conductor>",
@@ -466,7 +461,7 @@ static rc_status constant_loads(rc_thermal *th, rc_error *err) {
   for (size_t k = 0; k < nface; k++) {
     th->sol_abs[k] += fr.absorbed_flux[k] * m->area[k / 2];
   }
-  deposits(th, J2 + nface, th->dep);
+  rc_thermal_deposits(th, J2 + nface, th->dep);
   for (size_t k = 0; k < nface; k++) {
     th->sink_abs[k] += th->beta[k] * th->dep[k];
   }
@@ -675,6 +670,9 @@ void rc_thermal_destroy(rc_thermal **thp) {
   }
   rc_thermal *th = *thp;
   rc_sundials_steady_destroy(&th->steady);
+  rc_sundials_steady_destroy(&th->ptc);
+  free(th->ptc_cap);
+  free(th->ptc_prev);
   rc_sundials_transient_destroy(&th->transient);
   rc_conduct_destroy(&th->G);
   free(th->rowptr);
@@ -726,7 +724,7 @@ void rc_thermal_set_time(rc_thermal *th, double t) {
 
 /* ------------------------------------------------------------ residual */
 
-static void scatter(rc_thermal *th, const double *x) {
+void rc_thermal_scatter(rc_thermal *th, const double *x) {
   for (size_t i = 0; i < th->nu; i++) {
     th->T[th->facet_of[i]] = x[i];
   }
@@ -734,16 +732,16 @@ static void scatter(rc_thermal *th, const double *x) {
 
 rc_status rc_thermal_residual(rc_thermal *th, const double *x, double *r, rc_error *err) {
   rc_status status = RC_OK;
-  scatter(th, x);
-  emission(th, th->T, th->E);
+  rc_thermal_scatter(th, x);
+  rc_thermal_emission(th, th->T, th->E);
   RC_TRY(rc_radiosity_solve(th->rad, th->J, th->E, 1, err));
-  deposits(th, th->J, th->dep);
+  rc_thermal_deposits(th, th->J, th->dep);
   rc_conduct_flow(th->G, th->T, th->q);
   for (size_t i = 0; i < th->nu; i++) {
     size_t f = th->facet_of[i];
     double T = x[i];
     r[i] =
-        th->P[f] + th->Qc[f] + absorbed_ir(th, th->dep, f) - SIGMA * th->a[f] * pow4(T) + th->q[f];
+        th->P[f] + th->Qc[f] + rc_thermal_absorbed_ir(th, th->dep, f) - SIGMA * th->a[f] * pow4(T) + th->q[f];
   }
 cleanup:
   return status;
@@ -765,12 +763,12 @@ rc_status rc_thermal_jvp(rc_thermal *th, const double *x, const double *v, doubl
     th->E[2 * f + 1] = th->emis[2 * f + 1] * d;
   }
   RC_TRY(rc_radiosity_solve(th->rad, th->J, th->E, 1, err));
-  deposits(th, th->J, th->dep);
+  rc_thermal_deposits(th, th->J, th->dep);
   rc_conduct_flow(th->G, th->vs, th->q);
   for (size_t i = 0; i < th->nu; i++) {
     size_t f = th->facet_of[i];
     jv[i] =
-        absorbed_ir(th, th->dep, f) - 4.0 * SIGMA * th->a[f] * x[i] * x[i] * x[i] * v[i] + th->q[f];
+        rc_thermal_absorbed_ir(th, th->dep, f) - 4.0 * SIGMA * th->a[f] * x[i] * x[i] * x[i] * v[i] + th->q[f];
   }
 cleanup:
   return status;
@@ -790,7 +788,7 @@ rc_status rc_thermal_matrix(rc_thermal *th, const double *x, double *val, rc_err
 }
 
 double rc_thermal_total_power(rc_thermal *th, const double *x) {
-  scatter(th, x);
+  rc_thermal_scatter(th, x);
   rc_ksum s = {0, 0};
   for (size_t f = 0; f < th->nfacet; f++) {
     if (!(th->mesh->area[f] > 0.0)) {
@@ -809,215 +807,6 @@ double rc_thermal_total_power(rc_thermal *th, const double *x) {
     }
   }
   return rc_ksum_value(&s);
-}
-
-void rc_thermal_guess(rc_thermal *th, double *x) {
-  if (th->opt.guess > 0.0) {
-    for (size_t i = 0; i < th->nu; i++) {
-      x[i] = th->opt.guess;
-    }
-    return;
-  }
-  rc_ksum heat = {0, 0}, asum = {0, 0}, fixA = {0, 0}, fixAT = {0, 0};
-  for (size_t f = 0; f < th->nfacet; f++) {
-    if (!(th->mesh->area[f] > 0.0)) {
-      continue;
-    }
-    rc_ksum_add(&asum, th->a[f]);
-    if (th->unknown[f] >= 0) {
-      rc_ksum_add(&heat, th->P[f] + th->Qc[f]);
-    } else {
-      rc_ksum_add(&heat, SIGMA * th->a[f] * pow4(th->T[f]));
-      rc_ksum_add(&fixA, th->mesh->area[f]);
-      rc_ksum_add(&fixAT, th->mesh->area[f] * th->T[f]);
-    }
-  }
-  double Tg = rc_ksum_value(&asum) > 0.0
-                  ? pow(rc_ksum_value(&heat) / (SIGMA * rc_ksum_value(&asum)), 0.25)
-                  : 0.0;
-  if (rc_ksum_value(&fixA) > 0.0) {
-    Tg = fmax(Tg, rc_ksum_value(&fixAT) / rc_ksum_value(&fixA));
-  }
-  Tg = fmax(Tg, th->scene->sink_temperature);
-  if (!(Tg > 0.0) || !isfinite(Tg)) {
-    Tg = 300.0;
-  }
-  for (size_t i = 0; i < th->nu; i++) {
-    size_t f = th->facet_of[i];
-    double loc = th->a[f] > 0.0 ? pow((th->P[f] + th->Qc[f]) / (SIGMA * th->a[f]), 0.25) : 0.0;
-    x[i] = fmax(Tg, isfinite(loc) ? loc : 0.0);
-  }
-}
-
-/* Degenerate facets shown at their part's area-weighted mean. */
-static void fill_degenerate(const rc_thermal *th, double *T) {
-  const rc_mesh *m = th->mesh;
-  for (size_t p = 0; p < th->npart; p++) {
-    double sa = 0.0, st = 0.0;
-    int any = 0;
-    for (size_t f = m->part_first[p]; f < m->part_first[p + 1]; f++) {
-      if (m->area[f] > 0.0) {
-        sa += m->area[f];
-        st += m->area[f] * T[f];
-      } else {
-        any = 1;
-      }
-    }
-    if (!any) {
-      continue;
-    }
-    double mean = sa > 0.0 ? st / sa : th->scene->sink_temperature;
-    for (size_t f = m->part_first[p]; f < m->part_first[p + 1]; f++) {
-      if (!(m->area[f] > 0.0)) {
-        T[f] = mean;
-      }
-    }
-  }
-}
-
-/* -------------------------------------------------------------- steady */
-
-static rc_status cb_residual(void *ctx, const double *x, double *r, rc_error *err) {
-  return rc_thermal_residual(ctx, x, r, err);
-}
-
-static rc_status cb_jvp(void *ctx, const double *x, const double *v, double *jv, rc_error *err) {
-  return rc_thermal_jvp(ctx, x, v, jv, err);
-}
-
-static rc_status cb_matrix(void *ctx, const double *x, double *val, rc_error *err) {
-  return rc_thermal_matrix(ctx, x, val, err);
-}
-
-rc_status rc_thermal_steady(rc_thermal *th, double *T, int use_T, rc_thermal_steady_report *rep,
-                            rc_error *err) {
-  rc_status status = RC_OK;
-  double *x = NULL, *r = NULL;
-  rc_thermal_steady_report rp;
-  memset(&rp, 0, sizeof rp);
-  rp.newton.worst_index = SIZE_MAX;
-  size_t nu = th->nu;
-  /* fixed facets at their temperatures */
-  for (size_t f = 0; f < th->nfacet; f++) {
-    if (th->unknown[f] < 0 && th->mesh->area[f] > 0.0) {
-      T[f] = th->T[f];
-    }
-  }
-  x = malloc((nu ? nu : 1) * sizeof *x);
-  r = malloc((nu ? nu : 1) * sizeof *r);
-  RC_CHECK_ALLOC(x && r ? x : NULL, 2 * nu * sizeof *x);
-  if (use_T) {
-    for (size_t i = 0; i < nu; i++) {
-      x[i] = T[th->facet_of[i]];
-    }
-  } else {
-    rc_thermal_guess(th, x);
-  }
-  if (nu == 0) {
-    rp.total_power = rc_thermal_total_power(th, x);
-    goto done;
-  }
-  double scale = rc_thermal_total_power(th, x);
-  if (!(scale > 0.0) || !isfinite(scale)) {
-    RC_FAIL(RC_ERR_INPUT, th->scene->file, th->scene->parts[0].line,
-            "nothing supplies heat: no part has power or a fixed temperature, there is no "
-            "<sun> and the sink is at %g K (total power %g W)",
-            th->scene->sink_temperature, scale);
-  }
-  if (th->steady == NULL) {
-    rc_sundials_steady_problem prob;
-    memset(&prob, 0, sizeof prob);
-    prob.n = nu;
-    prob.ctx = th;
-    prob.residual = cb_residual;
-    prob.jvp = th->opt.exact_jvp ? cb_jvp : NULL;
-    prob.matrix = cb_matrix;
-    prob.pattern.rowptr = th->rowptr;
-    prob.pattern.col = th->col;
-    RC_TRY(rc_sundials_steady_create(&th->steady, &prob, &th->opt.steady, err));
-  }
-  /* The scale at the guess can be far from the solution's (heat that fixed
-   * parts conduct appears only as the temperatures separate): after each
-   * KINSOL run the total power is re-taken at the returned x and the run is
-   * repeated from there with that scale while it grew.  Converged means
-   * max_f |R_f| <= ftol P_tot and |sum_f R_f| <= ftol P_tot (the global heat
-   * balance (H13)); when only the sum misses, KINSOL's tolerance is
-   * tightened for another run (usually one more Newton step). */
-  size_t it = 0, lin = 0, nres = 0, njvp = 0, nmat = 0;
-  for (int run = 0;; run++) {
-    rc_error e;
-    rc_error_clear(&e);
-    status = rc_sundials_steady_solve(th->steady, x, scale, &rp.newton, &e);
-    rp.solves++;
-    it += rp.newton.iterations;
-    lin += rp.newton.linear_iterations;
-    nres += rp.newton.residual_evaluations;
-    njvp += rp.newton.jvp_evaluations;
-    nmat += rp.newton.matrix_evaluations;
-    rp.newton.iterations = it;
-    rp.newton.linear_iterations = lin;
-    rp.newton.residual_evaluations = nres;
-    rp.newton.jvp_evaluations = njvp;
-    rp.newton.matrix_evaluations = nmat;
-    if (status != RC_OK && status != RC_ERR_NUMERIC) {
-      if (err != NULL && err->status == RC_OK) {
-        *err = e;
-      }
-      goto cleanup;
-    }
-    double s1 = rc_thermal_total_power(th, x);
-    rp.total_power = s1;
-    RC_TRY(rc_thermal_residual(th, x, r, err));
-    rc_ksum rs = {0, 0};
-    double rmax = -1.0;
-    size_t wi = 0;
-    for (size_t i = 0; i < nu; i++) {
-      rc_ksum_add(&rs, r[i]);
-      if (!(fabs(r[i]) <= rmax)) {
-        rmax = fabs(r[i]);
-        wi = i;
-      }
-    }
-    double rsum = fabs(rc_ksum_value(&rs)), tol = th->opt.steady.ftol * s1;
-    rp.newton.max_residual = rmax;
-    rp.newton.worst_index = wi;
-    rp.sum_residual = rsum;
-    if (rmax <= tol && rsum <= tol) {
-      status = RC_OK;
-      break;
-    }
-    if (run < 6 && rmax > tol && s1 > scale * (1.0 + 1e-6)) {
-      scale = s1;
-      continue;
-    }
-    if (run < 6 && rmax <= tol) {
-      scale = fmin(scale, s1) * fmax(1e-3, 0.5 * tol / rsum);
-      continue;
-    }
-    /* non-convergence: bad input by contract (exit status 2), at the worst facet's part */
-    size_t wf = th->facet_of[wi];
-    char fl[400];
-    facet_label(fl, sizeof fl, th, wf);
-    RC_FAIL(RC_ERR_INPUT, th->scene->file, part_line(th, wf),
-            "the thermal steady state did not converge (KINSOL %s) after %zu Newton iterations "
-            "(%zu linear): the largest heat residual, %g W at %s (T = %g K), or the sum of all, "
-            "%g W, exceeds the tolerance %g W (%g of the total power %g W); try --max-newton, "
-            "--guess or check that every part can lose its heat",
-            rp.newton.flag, it, lin, rmax, fl, x[wi], rsum, tol, th->opt.steady.ftol, s1);
-  }
-done:
-  scatter(th, x);
-  for (size_t f = 0; f < th->nfacet; f++) {
-    T[f] = th->T[f];
-  }
-  fill_degenerate(th, T);
-cleanup:
-  if (rep) {
-    *rep = rp;
-  }
-  free(x);
-  free(r);
-  return status;
 }
 
 /* ----------------------------------------------------------- transient */
@@ -1066,9 +855,9 @@ typedef struct out_ctx {
 static rc_status cb_output(void *ctx, double t, const double *x, rc_error *err) {
   out_ctx *o = ctx;
   rc_thermal *th = o->th;
-  scatter(th, x);
+  rc_thermal_scatter(th, x);
   memcpy(o->T, th->T, th->nfacet * sizeof *o->T);
-  fill_degenerate(th, o->T);
+  rc_thermal_fill_degenerate(th, o->T);
   rc_thermal_set_time(th, t);
   return o->fn ? o->fn(o->ctx, t, o->T, err) : RC_OK;
 }
@@ -1150,9 +939,9 @@ rc_status rc_thermal_transient(rc_thermal *th, double *T, double t0, const doubl
       *err = e;
     }
   }
-  scatter(th, x);
+  rc_thermal_scatter(th, x);
   memcpy(T, th->T, th->nfacet * sizeof *T);
-  fill_degenerate(th, T);
+  rc_thermal_fill_degenerate(th, T);
 cleanup:
   free(x);
   return status;
@@ -1180,12 +969,12 @@ rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const 
   for (size_t i = 0; i < th->nu; i++) {
     th->T[th->facet_of[i]] = T[th->facet_of[i]];
   }
-  emission(th, th->T, th->E);
+  rc_thermal_emission(th, th->T, th->E);
   RC_TRY(rc_radiosity_solve(th->rad, th->J, th->E, 1, err));
   const double *com = &th->scene->center_of_mass.x;
   RC_TRY(rc_force_compute(&out->ir, m, th->model->trace, th->which, &th->model->optics, th->E,
                           th->J, com, per_face, err));
-  deposits(th, th->J, th->dep);
+  rc_thermal_deposits(th, th->J, th->dep);
   rc_conduct_flow(th->G, th->T, th->q);
   rc_ksum in = {0, 0}, sol = {0, 0}, ir = {0, 0}, snk = {0, 0}, cond = {0, 0}, em = {0, 0};
   for (size_t p = 0; p < npart; p++) {
@@ -1205,7 +994,7 @@ rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const 
     size_t p = m->part[f];
     rc_thermal_part *pp = &out->parts[p];
     double Tf = th->T[f];
-    double e = SIGMA * th->a[f] * pow4(Tf), qi = absorbed_ir(th, th->dep, f);
+    double e = SIGMA * th->a[f] * pow4(Tf), qi = rc_thermal_absorbed_ir(th, th->dep, f);
     double qs = th->sol_abs[2 * f] + th->sol_abs[2 * f + 1];
     double qk = th->sink_abs[2 * f] + th->sink_abs[2 * f + 1];
     double P = th->P[f], qc = th->q[f];

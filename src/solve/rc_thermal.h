@@ -103,6 +103,26 @@
  *   (H13) heat closure: |sum_free (P_f + Q^c_f + Q^IR_f + q_f) -
  *          sum_free sigma a_f T_f^4| / P_tot, q_f the conduction into f
  *          (over all free nodes only the exchange with fixed nodes remains).
+ *   (H15) first guess (docs/theory.md 9.6): one temperature T_p per part,
+ *          the per-part radiative balance
+ *            sigma (a_q - X_qq) T_q^4 + sum_{p!=q} G_qp (T_q - T_p)
+ *              = S_q + sum_{p!=q} X_qp sigma T_p^4
+ *          over the free parts q (fixed parts at their temperature),
+ *          a_q = sum_{f in q} a_f (m^2), S_q = sum_{f in q} (P_f + Q^c_f) (W),
+ *          X_qp = sum_{f in q} sum_k beta_k D_k[J(E^p)] (m^2) the infrared
+ *          that q absorbs from p's emission E^p_k = eps_k (sigma T_p^4 = 1)
+ *          (one radiosity solve per emitting part), G_qp the conduction
+ *          between the parts (W/K); solved by Gauss-Seidel sweeps from 0 K
+ *          (monotone: every coupling >= 0), each part's quartic by Newton.
+ *   (H16) pseudo-transient continuation when Newton from the guess fails:
+ *          implicit Euler steps of C_f dT_f/dt = R_f,
+ *            R(T_{k+1}) - (C / dt_k)(T_{k+1} - T_k) = 0
+ *          (KINSOL, the Jacobian (H9) less diag(C / dt_k)), with the
+ *          fictitious capacity C_f = c_A A_f (c_A = 1000 J/(m^2 K)),
+ *          dt_0 = tau / 2, tau = sum C_f / (4 sigma sum a_f T_f^3) at the
+ *          guess, and the SER rule dt_{k+1} = dt_k ||R_{k-1}||_2 / ||R_k||_2
+ *          (growth within [0.1, 10]); Newton again once max_f |R_f| <=
+ *          1e-3 P_tot (then 1e-6, then (H10) itself).
  *   (H14) per part: T_mean = sum A_f T_f / sum A_f, T_min, T_max over its
  *          facets of positive area; a part's supply = emitted - internal
  *          - absorbed (IR, solar, sink) - conducted in, W: the heat that
@@ -135,6 +155,10 @@ typedef struct rc_thermal_options {
                                               0 = automatic (rc_thermal_guess); default 0 */
   int exact_jvp;                           /* 1: (H9) by one radiosity solve (default);
                                               0: KINSOL/CVODE difference quotients */
+  int continuation;                        /* 1: when Newton from the first guess does not
+                                              converge, pseudo-transient continuation (H16)
+                                              and Newton again (default); 0: fail at once
+                                              (--no-continuation) */
 } rc_thermal_options;
 
 void rc_thermal_options_default(rc_thermal_options *opt);
@@ -224,6 +248,11 @@ typedef struct rc_thermal {
   const char **part_names;
   rc_sundials_steady *steady;
   rc_sundials_transient *transient;
+  /* pseudo-transient continuation (H16), created at its first use */
+  rc_sundials_steady *ptc;
+  double *ptc_cap;  /* nu: the fictitious capacities C_f, J/K */
+  double *ptc_prev; /* nu: T at the start of the pseudo-time step, K */
+  double ptc_dt;    /* the pseudo-time step, s */
 } rc_thermal;
 
 /*
@@ -265,13 +294,21 @@ rc_status rc_thermal_matrix(rc_thermal *th, const double *x, double *val, rc_err
 double rc_thermal_total_power(rc_thermal *th, const double *x);
 
 /*
- * Initial guess (K) for every unknown i: with T_g = ((sum_free (P_f + Q^c_f)
- * + sum_fixed sigma a_f T_f^4) / (sigma sum_all a_f))^(1/4), raised to the
- * area-weighted mean fixed temperature when there are fixed parts, and
- * T_sink at least, x_i = max(T_g, ((P_f + Q^c_f) / (sigma a_f))^(1/4)); or
- * opt.guess when it is > 0.  Without any heat (T_g = 0) 300 K.
+ * Initial guess (K) for every unknown i: opt.guess when it is > 0, else the
+ * temperature of its part from the per-part radiative balance (H15) (one
+ * radiosity solve with a right-hand side per emitting part).  A part that
+ * (H15) leaves at 0 K (no heat reaches it) gets the global mean
+ * T_g = ((sum_free (P_f + Q^c_f) + sum_fixed sigma a_f T_f^4) /
+ * (sigma sum_all a_f))^(1/4), at least the mean fixed temperature and
+ * T_sink (300 K without any heat).  Failure: radiosity, RC_ERR_NOMEM.
  */
-void rc_thermal_guess(rc_thermal *th, double *x);
+rc_status rc_thermal_guess(rc_thermal *th, double *x, rc_error *err);
+
+/* How the steady state was reached. */
+typedef enum rc_thermal_start {
+  RC_THERMAL_START_GUESS = 0,   /* Newton from the first guess converged */
+  RC_THERMAL_START_CONTINUATION /* it did not: pseudo-transient continuation (H16), then Newton */
+} rc_thermal_start;
 
 typedef struct rc_thermal_steady_report {
   rc_sundials_steady_report newton; /* the last KINSOL run, with the iteration and evaluation
@@ -280,12 +317,22 @@ typedef struct rc_thermal_steady_report {
   size_t solves;                    /* KINSOL runs (more than 1 when the scale was refined) */
   double total_power;               /* P_tot at the solution, W */
   double sum_residual;              /* |sum_f R_f| at the solution, W */
+  rc_thermal_start start;           /* which path converged */
+  const char *guess;                /* the first guess: "part-balance" (H15), "uniform"
+                                       (opt.guess) or "given" (use_T); static */
+  char guess_flag[32];              /* KINSOL's flag of the Newton runs from the guess */
+  size_t continuation_steps;        /* accepted pseudo-time steps (H16), 0 without */
+  size_t continuation_rejected;     /* steps retried with dt / 4 */
+  size_t continuation_iterations;   /* Newton iterations inside the steps */
+  size_t continuation_rounds;       /* handovers to Newton */
 } rc_thermal_steady_report;
 
 /*
  * Steady state (H8) = 0 at the current time by KINSOL (opt.steady, (H9)),
  * converged when max_f |R_f| <= ftol P_tot and |sum_f R_f| <= ftol P_tot
- * (H10), (H13).
+ * (H10), (H13); when Newton from the start does not converge and
+ * opt.continuation is set, by pseudo-transient continuation (H16) and
+ * Newton from its result (rep->start says which).
  * T (nfacet): in, the start on the unknowns when use_T != 0 (else
  * rc_thermal_guess); out, the solution (fixed facets at their temperature,
  * degenerate ones at their part's mean).  rep may be NULL.

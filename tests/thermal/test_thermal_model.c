@@ -16,6 +16,12 @@
  *  - a plate in sunlight: T = (alpha S cos th / ((eps1 + eps2) sigma))^(1/4);
  *  - a transient: an isolated cube cooling as
  *    t = (rho c t_h / (3 eps sigma)) (T^-3 - T0^-3);
+ *  - the start: the per-part radiative balance (H15) of two plates facing
+ *    each other, against the balance of the two solved here from the view
+ *    factor of parallel squares (Hottel's formula); a sphere from 10^4 K
+ *    with 8 Newton iterations, where Newton alone fails (it converges
+ *    linearly, by 3/4 per step, from far above the root) and the
+ *    pseudo-transient continuation (H16) reaches T = (P / (eps sigma A))^(1/4);
  *  - failures: non-convergence (bad input, FILE:LINE of the part), a part
  *    that can lose no heat, zero heat capacity; a state file round trip.
  */
@@ -255,7 +261,8 @@ static void test_steady_concave(void) {
             tp->conducted_in;
       out += tp->emitted;
     }
-    RC_CHECK_CLOSE(in, out, 1e-9, 0.0, "free parts: heat in = emitted");
+    /* the solver's claim (H10): |sum_f R_f| <= 1e-9 P_tot */
+    RC_CHECK_CLOSE(in, out, 0.0, 1e-9 * b.total_power, "free parts: heat in = emitted");
     /* the radiosity is linear in E: the parts' forces per watt times their
      * emitted powers add up to the net recoil */
     double fsum[3] = {0, 0, 0};
@@ -411,6 +418,103 @@ static void test_plate_sun(void) {
   fixture_close(&fx);
 }
 
+/* View factor between parallel, directly opposed a x b rectangles at
+ * distance c (Hottel; Howell's catalogue C-11). */
+static double f_parallel(double a, double b, double c) {
+  double X = a / c, Y = b / c, x2 = X * X, y2 = Y * Y;
+  return 2.0 / (3.14159265358979323846 * X * Y) *
+         (0.5 * log((1.0 + x2) * (1.0 + y2) / (1.0 + x2 + y2)) +
+          X * sqrt(1.0 + y2) * atan(X / sqrt(1.0 + y2)) +
+          Y * sqrt(1.0 + x2) * atan(Y / sqrt(1.0 + x2)) - X * atan(X) - Y * atan(Y));
+}
+
+/* (H15) on two black 1 m x 1 m plates 1 m apart, the lower one with power P:
+ * 2 sigma A T1^4 = P + sigma A F T2^4 and 2 sigma A T2^4 = sigma A F T1^4,
+ * so T1^4 = P / (sigma A (2 - F^2 / 2)), T2^4 = (F / 2) T1^4. */
+static void test_guess_plates(void) {
+  rc_error err;
+  rc_error_clear(&err);
+  const char *xml = "<scene><material name='b' emissivity='1'/>\n"
+                    " <environment sink-temperature='0'/>\n"
+                    " <part name='low' material='b' power='100'><rectangle size='1 1' "
+                    "divisions='4 4'/></part>\n"
+                    " <part name='high' material='b' rotate='1 0 0 180' translate='0 0 1'>"
+                    "<rectangle size='1 1' divisions='4 4'/></part></scene>\n";
+  size_t rays = 4000;
+  fixture fx;
+  rc_status st = fixture_open(&fx, "plates.xml", xml, rays, NULL, &err);
+  RC_CHECK(st == RC_OK, "plates: %s", err.message);
+  if (st == RC_OK) {
+    double *x = calloc(fx.th->nu, sizeof *x);
+    st = rc_thermal_guess(fx.th, x, &err);
+    RC_CHECK(st == RC_OK, "plates guess: %s", err.message);
+    double F = f_parallel(1.0, 1.0, 1.0);
+    double T1 = pow(100.0 / (SIG * (2.0 - 0.5 * F * F)), 0.25), T2 = pow(0.5 * F, 0.25) * T1;
+    /* the traced F of the 32 facets of a plate: standard error sqrt(F (1 - F) / (32 rays));
+     * T2 ~ F^(1/4): 4 standard errors of F / 4, relative */
+    double tol2 = sqrt((1.0 - F) / (F * 32.0 * (double)rays));
+    size_t n1 = fx.th->nu / 2;
+    printf("plates guess: %.6f K, %.6f K; analytic (F = %.6f) %.6f K, %.6f K\n", x[0], x[n1], F,
+           T1, T2);
+    for (size_t i = 0; i < fx.th->nu; i++) {
+      double want = i < n1 ? T1 : T2;
+      RC_CHECK_CLOSE(x[i], want, i < n1 ? 1e-3 : tol2, 0.0, "plates: part temperature (H15)");
+    }
+    free(x);
+  }
+  fixture_close(&fx);
+}
+
+/* Newton from a start far above the root, limited to 8 iterations, fails;
+ * with the continuation the sphere reaches its analytic temperature. */
+static void test_continuation(void) {
+  rc_error err;
+  rc_error_clear(&err);
+  const char *xml = "<scene><material name='m' emissivity='0.7' specular='0.1'/>\n"
+                    " <environment sink-temperature='0'/>\n"
+                    " <part name='ball' material='m' power='150'><sphere radius='0.4' "
+                    "segments='12' divisions='6'/></part></scene>\n";
+  for (int cont = 0; cont <= 1; cont++) {
+    rc_thermal_options to;
+    rc_thermal_options_default(&to);
+    to.guess = 1e4;
+    to.steady.max_iterations = 8;
+    to.continuation = cont;
+    fixture fx;
+    rc_status st = fixture_open(&fx, "ball.xml", xml, 64, &to, &err);
+    RC_CHECK(st == RC_OK, "ball: %s", err.message);
+    if (st != RC_OK) {
+      fixture_close(&fx);
+      continue;
+    }
+    double *T = calloc(fx.th->nfacet, sizeof *T);
+    rc_thermal_steady_report rep;
+    rc_error_clear(&err);
+    st = rc_thermal_steady(fx.th, T, 0, &rep, &err);
+    if (!cont) {
+      RC_CHECK(st == RC_ERR_INPUT && strstr(err.message, "did not converge") &&
+                   strstr(err.message, "KIN_MAXITER_REACHED"),
+               "Newton alone from 1e4 K: %d %s", st, err.message);
+    } else {
+      RC_CHECK(st == RC_OK, "continuation: %s", err.message);
+      RC_CHECK(rep.start == RC_THERMAL_START_CONTINUATION && rep.continuation_steps > 0 &&
+                   strcmp(rep.guess_flag, "KIN_MAXITER_REACHED") == 0,
+               "continuation report: start %d, %zu steps, flag %s", (int)rep.start,
+               rep.continuation_steps, rep.guess_flag);
+      printf("continuation from 1e4 K: %zu steps (%zu rejected), then %zu Newton iterations\n",
+             rep.continuation_steps, rep.continuation_rejected, rep.newton.iterations);
+      double want = pow(150.0 / (0.7 * SIG * facet_area_sum(fx.th->mesh)), 0.25);
+      double worst = 0.0;
+      for (size_t f = 0; f < fx.th->nfacet; f++) {
+        worst = fmax(worst, fabs(T[f] - want) / want);
+      }
+      RC_CHECK(worst <= 1e-10, "continuation: T off the analytic %.9g K by %.3e", want, worst);
+    }
+    free(T);
+    fixture_close(&fx);
+  }
+}
+
 typedef struct cooling {
   size_t n;
   double worst;
@@ -466,6 +570,7 @@ static void test_failures(void) {
   rc_thermal_options_default(&to);
   to.steady.max_iterations = 1;
   to.guess = 40.0;
+  to.continuation = 0;
   rc_status st = fixture_open(&fx, "concave.xml", CONCAVE, 64, &to, &err);
   RC_CHECK(st == RC_OK, "concave: %s", err.message);
   if (st == RC_OK) {
@@ -522,9 +627,11 @@ int main(int argc, char **argv) {
   test_sphere();
   test_plate_sun();
   test_cooling();
+  test_guess_plates();
+  test_continuation();
   test_failures();
   const char *names[] = {"concave.xml", "flat.xml", "kirchhoff.xml", "sphere.xml", "plate.xml",
-                         "cube.xml",    "lost.xml", "nocap.xml",     "state.csv"};
+                         "cube.xml",    "lost.xml", "nocap.xml",     "state.csv", "ball.xml", "plates.xml"};
   for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
     char p[600];
     snprintf(p, sizeof p, "%s/%s", tmpdir, names[i]);

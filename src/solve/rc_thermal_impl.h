@@ -1,0 +1,40 @@
+/*
+ * rc_thermal_impl.h -- internals shared by the two files of the thermal
+ * mode: rc_thermal.c (model, residual, transient, books) and
+ * rc_thermal_steady.c (first guess, Newton, continuation).  Not part of the
+ * API; the equations are those of rc_thermal.h.
+ */
+#ifndef RC_THERMAL_IMPL_H
+#define RC_THERMAL_IMPL_H
+
+#include "rc_thermal.h"
+
+#define SIGMA RC_STEFAN_BOLTZMANN
+
+static inline double pow4(double T) {
+  double t2 = T * T;
+  return t2 * t2;
+}
+
+/* "facet j of part 'P' (mesh facet f)" into buf. */
+void rc_thermal_facet_label(char *buf, size_t n, const rc_thermal *th, size_t f);
+
+/* The scene line of facet f's part. */
+long rc_thermal_part_line(const rc_thermal *th, size_t f);
+
+/* D_k = sum_i A_i J_i F_ik over the active rows (Eq. 13) into dep (nface). */
+void rc_thermal_deposits(const rc_thermal *th, const double *J, double *dep);
+
+/* Absorbed infrared of facet f from the deposits (H2), W. */
+double rc_thermal_absorbed_ir(const rc_thermal *th, const double *dep, size_t f);
+
+/* E (nface) of (H1) for temperatures T (nfacet). */
+void rc_thermal_emission(const rc_thermal *th, const double *T, double *E);
+
+/* th->T[facet_of[i]] = x[i] for the unknowns. */
+void rc_thermal_scatter(rc_thermal *th, const double *x);
+
+/* Degenerate facets of T (nfacet) at their part's area-weighted mean. */
+void rc_thermal_fill_degenerate(const rc_thermal *th, double *T);
+
+#endif /* RC_THERMAL_IMPL_H */
