@@ -98,3 +98,5 @@ test('solve-vtu-force-density', vtk_python, args : [files('solve_vtu.py'), recoi
 test('scene-options', python, args : [files('scene_options.py'), recoil_exe,
   files('../../validation/force/plate.xml'), files('../scenes/disk-plain.xml')],
   suite : ['cli', 'sanitize'], timeout : 300)
+test('thermal-start', python, args : [files('steady_start.py'), recoil_exe,
+  meson.project_source_root() / 'geometry'], suite : ['cli', 'thermal'], timeout : 600)

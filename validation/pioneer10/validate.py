@@ -131,11 +131,25 @@ def main():
     for b in BODY:
         if b != "louvers":
             louv += ["--set", "part:%s/power=0" % b]
-    # --guess: the automatic initial temperature leaves KINSOL's line search stalled at the
-    # unpowered, nearly adiabatic walls (~60 K); from 150 K it converges (reported upstream)
-    r = run("electrical heat through the louvers", exe, "solve", SCENE, *louv, "--guess", 150)
-    books("all W_elec via louvers", r)
+    # The former automatic guess left KINSOL's line search stalled at the unpowered, nearly
+    # adiabatic walls (~64 K; issue 12): the per-part radiative balance (theory (H15)) starts
+    # Newton close enough, and --no-continuation holds it to that.  The same steady state from
+    # a uniform 150 K: the part emissions and the force agree to the solver's tolerance.
+    case = "all W_elec via louvers"
+    r = run("electrical heat through the louvers", exe, "solve", SCENE, *louv, "--no-continuation")
+    books(case, r)
     add("all electrical heat through the louvers", r)
+    rep.check(case, "Newton from the part balance", 1.0,
+              1.0 if (r["steady"]["start"], r["steady"]["guess"]) == ("guess", "part-balance")
+              else 0.0, 0.0, "%d Newton iterations" % r["newton"]["iterations"])
+    r150 = run("louvers, from 150 K", exe, "solve", SCENE, *louv, "--guess", 150)
+    tol = r["newton"]["tolerance_W"] + r150["newton"]["tolerance_W"]
+    for p, q in zip(r["parts"], r150["parts"]):
+        rep.check(case, "%s emitted (W) vs from 150 K" % p["name"], q["emitted_W"], p["emitted_W"],
+                  tol, "sum of the two heat tolerances")
+    for d in range(3):
+        rep.check(case, "force_%s (N) vs from 150 K" % "xyz"[d], r150["force_N"][d],
+                  r["force_N"][d], tol / C_LIGHT, "heat tolerances / c")
     for lab, kd, ks in (("antenna back black", 0.0, 0.0), ("antenna back white (k_d 0.8)", 0.8, 0.0),
                         ("antenna back mirror (k_s 0.9)", 0.0, 0.9)):
         r = run(lab, exe, "solve", SCENE, "--set", "material:antenna-back/specular=0",
