@@ -22,6 +22,8 @@
 #include "../trace/rc_embree.h"
 #include "../core/rc_ksum.h"
 
+/* Least emissivity-weighted mean escape fraction of a scene without fixed parts. */
+#define RC_THERMAL_MIN_ESCAPE 1e-9
 
 void rc_thermal_options_default(rc_thermal_options *opt) {
   memset(opt, 0, sizeof *opt);
@@ -154,19 +156,25 @@ static rc_status check_heat_paths(const rc_thermal *th, rc_error *err) {
               fl);
     }
   }
-  /* somewhere for the heat to go */
+  /* somewhere for the heat to go: the emissivity-weighted mean escape fraction of the
+   * radiating faces above RC_THERMAL_MIN_ESCAPE (a closed enclosure leaks only rounding
+   * and seams; with escape e the temperatures scale as e^(-1/4), and no steady state
+   * exists at e = 0) */
   int fixed = 0;
-  double esc = 0.0;
+  double esc = 0.0, emis = 0.0;
   for (size_t f = 0; f < n; f++) {
     fixed |= th->unknown[f] < 0 && th->mesh->area[f] > 0.0;
   }
   for (size_t k = 0; k < th->nface; k++) {
-    esc += th->emis[k] * th->ch->escape[k];
+    esc += th->emis[k] * th->mesh->area[k / 2] * th->ch->escape[k];
+    emis += th->emis[k] * th->mesh->area[k / 2];
   }
-  if (!fixed && th->nu > 0 && !(esc > 0.0)) {
+  if (!fixed && th->nu > 0 && !(esc > RC_THERMAL_MIN_ESCAPE * emis)) {
     RC_FAIL(RC_ERR_INPUT, th->scene->file, th->scene->parts[0].line,
-            "no heat can leave the scene: no radiating face sees space (every escape fraction "
-            "is 0) and no part has a fixed temperature");
+            "no heat can leave the scene: no radiating face sees space (the mean escape "
+            "fraction of the radiating faces is %.3g, at most %g) and no part has a fixed "
+            "temperature",
+            emis > 0.0 ? esc / emis : 0.0, RC_THERMAL_MIN_ESCAPE);
   }
 cleanup:
   free(parent);

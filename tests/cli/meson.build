@@ -67,6 +67,7 @@ bad_cases_cmd = [
   ['thermal-heat-capacity-negative.xml', 'transient'],
   ['thermal-no-heat-path.xml', 'solve-thermal'],
   ['thermal-nothing-heats.xml', 'solve-thermal'],
+  ['thermal-closed-enclosure.xml', 'solve-thermal'],
   ['transient-no-capacity.xml', 'transient'],
   ['solve-no-mass.xml', 'transient'],
   ['pointlike-no-sources.xml', 'pointlike'],
