@@ -1,6 +1,7 @@
 /*
  * rc_thermal.c -- the thermal mode (see rc_thermal.h for the equations
- * (H1)-(H14), the node model and ownership).
+ * (H1)-(H16), the node model and ownership; the steady state, (H10),
+ * (H15), (H16), is in rc_thermal_steady.c).
  *
  * Layout: per-facet arrays (nfacet), per-face arrays (nface = 2 nfacet,
  * face 2f + s) and the unknowns (nu, facet_of / unknown maps).  The
@@ -748,8 +749,8 @@ rc_status rc_thermal_residual(rc_thermal *th, const double *x, double *r, rc_err
   for (size_t i = 0; i < th->nu; i++) {
     size_t f = th->facet_of[i];
     double T = x[i];
-    r[i] =
-        th->P[f] + th->Qc[f] + rc_thermal_absorbed_ir(th, th->dep, f) - SIGMA * th->a[f] * pow4(T) + th->q[f];
+    r[i] = th->P[f] + th->Qc[f] + rc_thermal_absorbed_ir(th, th->dep, f) -
+           SIGMA * th->a[f] * pow4(T) + th->q[f];
   }
 cleanup:
   return status;
@@ -775,8 +776,8 @@ rc_status rc_thermal_jvp(rc_thermal *th, const double *x, const double *v, doubl
   rc_conduct_flow(th->G, th->vs, th->q);
   for (size_t i = 0; i < th->nu; i++) {
     size_t f = th->facet_of[i];
-    jv[i] =
-        rc_thermal_absorbed_ir(th, th->dep, f) - 4.0 * SIGMA * th->a[f] * x[i] * x[i] * x[i] * v[i] + th->q[f];
+    jv[i] = rc_thermal_absorbed_ir(th, th->dep, f) -
+            4.0 * SIGMA * th->a[f] * x[i] * x[i] * x[i] * v[i] + th->q[f];
   }
 cleanup:
   return status;

@@ -454,8 +454,8 @@ static void test_guess_plates(void) {
      * T2 ~ F^(1/4): 4 standard errors of F / 4, relative */
     double tol2 = sqrt((1.0 - F) / (F * 32.0 * (double)rays));
     size_t n1 = fx.th->nu / 2;
-    printf("plates guess: %.6f K, %.6f K; analytic (F = %.6f) %.6f K, %.6f K\n", x[0], x[n1], F,
-           T1, T2);
+    printf("plates guess: %.6f K, %.6f K; analytic (F = %.6f) %.6f K, %.6f K\n", x[0], x[n1], F, T1,
+           T2);
     for (size_t i = 0; i < fx.th->nu; i++) {
       double want = i < n1 ? T1 : T2;
       RC_CHECK_CLOSE(x[i], want, i < n1 ? 1e-3 : tol2, 0.0, "plates: part temperature (H15)");
@@ -630,8 +630,9 @@ int main(int argc, char **argv) {
   test_guess_plates();
   test_continuation();
   test_failures();
-  const char *names[] = {"concave.xml", "flat.xml", "kirchhoff.xml", "sphere.xml", "plate.xml",
-                         "cube.xml",    "lost.xml", "nocap.xml",     "state.csv", "ball.xml", "plates.xml"};
+  const char *names[] = {"concave.xml", "flat.xml", "kirchhoff.xml", "sphere.xml",
+                         "plate.xml",   "cube.xml", "lost.xml",      "nocap.xml",
+                         "state.csv",   "ball.xml", "plates.xml"};
   for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
     char p[600];
     snprintf(p, sizeof p, "%s/%s", tmpdir, names[i]);
