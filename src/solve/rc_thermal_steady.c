@@ -523,17 +523,19 @@ static rc_status not_converged(rc_thermal *th, const double *x, const rc_thermal
   rc_thermal_facet_label(fl, sizeof fl, th, wf);
   if (rp->continuation_rounds > 0) {
     snprintf(how, sizeof how,
-             " and after pseudo-transient continuation (%zu steps, %zu rejected, %zu rounds)",
+             ", then pseudo-transient continuation (%zu steps, %zu rejected) and Newton (%zu "
+             "rounds)",
              rp->continuation_steps, rp->continuation_rejected, rp->continuation_rounds);
   }
   RC_FAIL(RC_ERR_INPUT, th->scene->file, rc_thermal_part_line(th, wf),
-          "the thermal steady state did not converge (KINSOL %s) from the first guess%s after "
-          "%zu Newton iterations (%zu linear): the largest heat residual, %g W at %s (T = %g K), "
-          "or the sum of all, %g W, exceeds the tolerance %g W (%g of the total power %g W); try "
-          "--max-newton, --guess or check that every part can lose its heat",
+          "the thermal steady state did not converge (KINSOL %s): Newton from the first "
+          "guess%s, %zu Newton iterations (%zu linear) in all; the largest heat residual, %g W "
+          "at %s (T = %g K), or the sum of all, %g W, exceeds the tolerance %g W (%g of the total "
+          "power %g W); try %s--max-newton, --guess or check that every part can lose its heat",
           rp->newton.flag, how, rp->newton.iterations, rp->newton.linear_iterations,
           rp->newton.max_residual, fl, x[wi], rp->sum_residual, rp->newton.tolerance,
-          th->opt.steady.ftol, rp->total_power);
+          th->opt.steady.ftol, rp->total_power,
+          th->opt.continuation ? "" : "without --no-continuation, ");
 cleanup:
   return status;
 }

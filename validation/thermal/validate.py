@@ -331,7 +331,7 @@ def main():
     # 9. Non-convergence is bad input: exit status 2, one FILE:LINE: line, no output.
     vtu = os.path.join(TMP, "never.vtu")
     proc = subprocess.run([exe, "solve", scene("settle.xml"), "--mode", "thermal", "--max-newton",
-                           "1", "--guess", "40", "--vtu", vtu, "--json"],
+                           "1", "--guess", "40", "--no-continuation", "--vtu", vtu, "--json"],
                           capture_output=True, text=True, timeout=600)
     lines = proc.stderr.splitlines()
     ok = (proc.returncode == 2 and len(lines) == 1 and proc.stdout == "" and not os.path.exists(vtu)
@@ -339,6 +339,18 @@ def main():
           is not None)
     print("non-convergence: %s" % (lines[0] if lines else ""))
     rep.check("non-convergence", "exit 2, one line, no output", 1.0, 1.0 if ok else 0.0, 0.0)
+    # ... and the same start with the pseudo-transient continuation (the default) converges
+    st_c = os.path.join(TMP, "continued.csv")
+    res = solve(exe, scene("settle.xml"), "--max-newton", "1", "--guess", "40", "--rays", 500,
+                "--save-state", st_c)
+    Tc = np.loadtxt(st_c, delimiter=",", skiprows=1, usecols=2)
+    rep.check("non-convergence", "with continuation: max abs(T - T_steady) (K)", 0.0,
+              float(np.max(np.abs(Tc - Ta))), 1e-5, "the steady state of case 7, from its guess")
+    rep.check("non-convergence", "with continuation: converged by it", 1.0,
+              1.0 if res["steady"]["start"] == "continuation" else 0.0, 0.0,
+              "%d pseudo-time steps" % res["steady"]["continuation_steps"])
+    rep.check("non-convergence", "with continuation: heat closure", 0.0, res["closure"]["heat"],
+              1e-9)
 
     return rep.write("Thermal mode: steady state, transients, thermal recoil and solar pressure "
                      "(scenes in this folder; references and derivations in validate.py).")
