@@ -13,7 +13,12 @@ independently of recoil's output:
     at launch and at the epoch, = recoil's powers (to 1e-9);
   * the sanity bound |a_z| < W_total / (m c) (all the power in one beam);
   * the mesh: a_z within 1 % (plus 2 standard errors of the rays) between the
-    scene's mesh-size and half of it (--full adds twice it to the table).
+    scene's mesh-size and half of it (--full adds twice it to the table);
+  * the start: with all electrical heat through the louvers (which stalled
+    Newton from the former automatic guess) Newton converges from the
+    per-part radiative balance without continuation, and the part emissions
+    and the force agree with a run from a uniform 150 K to the sum of the
+    two runs' heat tolerances (/ c for the force).
 Sensitivities (tabulated, not asserted): the electrical heat all through the
 louvers, the antenna back black, white or a mirror, the RTGs 0.3 m higher,
 the mass 258 kg, the start and the end of the data span.
