@@ -67,6 +67,7 @@ bad_cases_cmd = [
   ['thermal-heat-capacity-negative.xml', 'transient'],
   ['thermal-no-heat-path.xml', 'solve-thermal'],
   ['thermal-nothing-heats.xml', 'solve-thermal'],
+  ['thermal-closed-enclosure.xml', 'solve-thermal'],
   ['transient-no-capacity.xml', 'transient'],
   ['schedule-decreasing.xml', 'transient'],
   ['solve-no-mass.xml', 'transient'],
@@ -101,3 +102,5 @@ test('scene-options', python, args : [files('scene_options.py'), recoil_exe,
   suite : ['cli', 'sanitize'], timeout : 300)
 test('transient-cli', python, args : [files('transient.py'), recoil_exe],
   suite : ['cli', 'sanitize'], timeout : 300)
+test('thermal-start', python, args : [files('steady_start.py'), recoil_exe,
+  meson.project_source_root() / 'geometry'], suite : ['cli', 'thermal'], timeout : 600)
