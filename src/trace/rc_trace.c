@@ -185,16 +185,8 @@ const rc_trace_channel *rc_trace_channel_get(const rc_trace_result *r, int which
 }
 
 double rc_trace_factor(const rc_trace_channel *c, size_t i, size_t j) {
-  size_t lo = c->row[i], hi = c->row[i + 1];
-  while (lo < hi) {
-    size_t mid = lo + (hi - lo) / 2;
-    if (c->col[mid] < j) {
-      lo = mid + 1;
-    } else {
-      hi = mid;
-    }
-  }
-  return lo < c->row[i + 1] && c->col[lo] == j ? c->val[lo] : 0.0;
+  size_t e = rc_trace__find_entry(c->row, c->col, i, j);
+  return e == (size_t)-1 ? 0.0 : c->val[e];
 }
 
 size_t rc_trace__npart(const rc_mesh *m) {

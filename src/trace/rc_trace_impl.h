@@ -49,6 +49,10 @@ void rc_trace__finalize(rc_trace_result *r);
 rc_status rc_trace__aggregate(rc_trace_parts **out, const rc_trace_result *r, const rc_mesh *m,
                               int which, int raw, rc_error *err);
 
+/* Index of entry (i, j) in the CSR rows (row, col: columns ascending), or
+ * (size_t)-1 (binary search). */
+size_t rc_trace__find_entry(const size_t *row, const uint32_t *col, size_t i, size_t j);
+
 /* Number of parts of a mesh as the tracer counts them. */
 size_t rc_trace__npart(const rc_mesh *m);
 

@@ -209,7 +209,7 @@ static double face_weight(const rc_mesh *m, const double *specular, int spec, si
 }
 
 /* Index of entry (i, j) in CSR rows, or (size_t)-1. */
-static size_t find_entry(const size_t *row, const uint32_t *col, size_t i, size_t j) {
+size_t rc_trace__find_entry(const size_t *row, const uint32_t *col, size_t i, size_t j) {
   size_t lo = row[i], hi = row[i + 1];
   while (lo < hi) {
     size_t mid = lo + (hi - lo) / 2;
@@ -402,7 +402,7 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
       if (t < nrow[j + 1] && ncol[t] == i) {
         fill[j] = t + 1;
       } else {
-        t = find_entry(nrow, ncol, j, i);
+        t = rc_trace__find_entry(nrow, ncol, j, i);
       }
       partner[e] = t;
     }

@@ -20,20 +20,6 @@
 #include "rc_trace.h"
 #include "rc_trace_impl.h"
 
-/* Index of entry (i, j), or (size_t)-1. */
-static size_t entry_of(const rc_trace_channel *ch, size_t i, size_t j) {
-  size_t lo = ch->row[i], hi = ch->row[i + 1];
-  while (lo < hi) {
-    size_t mid = lo + (hi - lo) / 2;
-    if (ch->col[mid] < j) {
-      lo = mid + 1;
-    } else {
-      hi = mid;
-    }
-  }
-  return lo < ch->row[i + 1] && ch->col[lo] == j ? lo : (size_t)-1;
-}
-
 /* Workspace of one call. */
 typedef struct vws {
   const rc_trace_result *r;
@@ -233,7 +219,7 @@ static rc_status vws_init(vws *v, int *ok, const rc_trace_result *r, const rc_me
       for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
         size_t j = ch->col[e];
         int q = r->active[i] && r->active[j] && v->w[i] > 0.0 && v->w[j] > 0.0;
-        v->partner[e] = q ? entry_of(ch, j, i) : (size_t)-1;
+        v->partner[e] = q ? rc_trace__find_entry(ch->row, ch->col, j, i) : (size_t)-1;
         v->sym[e] = (uint8_t)(q && v->partner[e] != (size_t)-1);
         if (v->sym[e]) {
           v->rsum[i] += ch->val[e];
