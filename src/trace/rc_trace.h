@@ -237,6 +237,11 @@ double rc_trace_factor(const rc_trace_channel *c, size_t i, size_t j);
 uint64_t rc_trace_hash(const rc_mesh *m, const double *specular, const double *phong, size_t nmat,
                        const rc_trace_options *opt);
 
+/* The checksum of a saved file (rc_trace_save): its last 8 bytes are
+ * rc_trace_checksum of the n bytes before them, little-endian.  For tools
+ * and tests that build or patch files (tests/fuzz/fuzz_trace.c). */
+uint64_t rc_trace_checksum(const void *data, size_t n);
+
 /* Per-part aggregation of one channel. */
 typedef struct rc_trace_parts {
   size_t npart;

@@ -147,6 +147,13 @@ uint64_t rc_trace_hash(const rc_mesh *m, const double *specular, const double *p
   return hasher_final(&s);
 }
 
+uint64_t rc_trace_checksum(const void *data, size_t n) {
+  hasher s;
+  hasher_init(&s, 0);
+  hasher_feed(&s, data, n);
+  return hasher_final(&s);
+}
+
 /* ------------------------------------------------------------------------ */
 /* Writing                                                                   */
 

@@ -118,6 +118,23 @@ int main(void) {
   RC_CHECK(l && same_result(r, l), "loaded result identical to the saved one");
   rc_trace_destroy(&l);
 
+  /* the file's last 8 bytes: rc_trace_checksum of the bytes before them */
+  {
+    long n = file_size(path);
+    unsigned char *bytes = malloc((size_t)n);
+    FILE *fp = fopen(path, "rb");
+    RC_CHECK(bytes && fp && fread(bytes, 1, (size_t)n, fp) == (size_t)n, "read back the file");
+    fclose(fp);
+    uint64_t stored;
+    memcpy(&stored, bytes + n - 8, sizeof stored);
+    RC_CHECK(stored == rc_trace_checksum(bytes, (size_t)n - 8), "checksum %016llx, stored %016llx",
+             (unsigned long long)rc_trace_checksum(bytes, (size_t)n - 8),
+             (unsigned long long)stored);
+    bytes[n / 2] ^= 1;
+    RC_CHECK(stored != rc_trace_checksum(bytes, (size_t)n - 8), "a flipped bit changes it");
+    free(bytes);
+  }
+
   /* the hash follows the inputs */
   {
     rc_trace_options o2 = o;
