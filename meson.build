@@ -14,6 +14,17 @@ add_project_arguments(cc.get_supported_arguments([
 # depend on the instruction set the compiler picks.
 add_project_arguments('-ffp-contract=off', language : 'c')
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
+# -Dfuzz=true (scripts/fuzz): coverage instrumentation for libFuzzer in every
+# object; the harnesses link the fuzzer itself (tests/fuzz/meson.build).
+if get_option('fuzz')
+  if cc.get_id() != 'clang'
+    error('-Dfuzz=true needs clang (CC=clang), found ' + cc.get_id())
+  endif
+  # glibc's NAN is a float, which clang's -Wdouble-promotion flags (gcc's does not)
+  add_project_arguments('-fsanitize=fuzzer-no-link', '-fno-sanitize-recover=all',
+    '-Wno-double-promotion', language : 'c')
+  add_project_link_arguments('-fsanitize=fuzzer-no-link', language : 'c')
+endif
 
 m_dep = cc.find_library('m')
 thread_dep = dependency('threads')
@@ -59,6 +70,11 @@ python = find_program('python3')
 recoil_sources = []
 recoil_inc = include_directories('src')
 subdir('src')
-subdir('tests')
-subdir('bench')
-subdir('validation')
+if get_option('fuzz')
+  # scripts/fuzz: a tree of the instrumented library and the harnesses only
+  subdir('tests/fuzz')
+else
+  subdir('tests')
+  subdir('bench')
+  subdir('validation')
+endif

@@ -16,4 +16,7 @@ recoil_lib = static_library('recoil', recoil_sources,
 recoil_dep = declare_dependency(link_with : recoil_lib, include_directories : recoil_inc,
   dependencies : [m_dep, thread_dep])
 
-subdir('cli')
+# the fuzz tree (-Dfuzz=true) builds the library and the harnesses only
+if not get_option('fuzz')
+  subdir('cli')
+endif

@@ -1,0 +1,5 @@
+<!-- expect: truncated.obj:5: -->
+<scene>
+  <material name="m" diffuse="0.1" specular="0.1"/>
+  <part name="p" material="m"><mesh file="data/truncated.obj"/></part>
+</scene>

@@ -1,0 +1,5 @@
+<!-- expect: 4: <polygon> needs at least 3 points, got 2 -->
+<scene>
+  <material name="m" diffuse="0.1" specular="0.1"/>
+  <part name="p" material="m"><polygon points="0 0 0 1 0 0"/></part>
+</scene>

@@ -1,0 +1,6 @@
+<!-- expect: 4: conductivity="-3" on <material>: must be >= 0 -->
+<scene>
+  <spacecraft mass="1"/>
+  <material name="m" emissivity="0.9" conductivity="-3" density="2700" specific-heat="900"/>
+  <part name="p" material="m" power="10" thickness="0.001"><rectangle size="1 1"/></part>
+</scene>
