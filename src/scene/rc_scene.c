@@ -13,8 +13,9 @@
  * Passes 1 to 3 are the shared libxml2 plumbing of src/scene (rc_xml.h, also
  * used by the study reader); pass 4 is this file.  Material libraries named
  * by <materials file=...> go through the same passes.  The schema (table
- * and compiled RELAX NG) is built once per read; nothing is global except
- * libxml2's error hook, which is set and restored around each parse.
+ * and compiled RELAX NG) is built once per process (rc_xml_schema_shared);
+ * the only other global state is libxml2's error hook, which is set and
+ * restored around each parse.
  */
 #include "rc_scene.h"
 
@@ -61,8 +62,8 @@ typedef struct reader {
   rc_scene *scene;
   const char *file; /* file being read (scene or library) */
   rc_error *err;
-  rc_xml_schema *schema; /* the embedded scene schema, built once per read */
-  int depth;             /* library nesting */
+  const rc_xml_schema *schema; /* the embedded scene schema (rc_xml_schema_shared) */
+  int depth;                   /* library nesting */
 } reader;
 
 /* Parse up to `max` finite numbers from the attribute text. Returns count in
@@ -886,7 +887,7 @@ rc_status rc_scene_read_memory(rc_scene **out, const char *path, const char *tex
   r.scene = s;
   r.file = s->file;
   r.err = err;
-  RC_TRY(rc_xml_schema_create(&r.schema, rc_scene_schema_rng, "scene", err));
+  RC_TRY(rc_xml_schema_shared(&r.schema, rc_scene_schema_rng, "scene", err));
   RC_TRY(read_document(&r, path, text, size, "scene", &doc));
   const xmlNode *root = xmlDocGetRootElement(doc);
 
@@ -969,7 +970,6 @@ cleanup:
   if (doc) {
     xmlFreeDoc(doc);
   }
-  rc_xml_schema_destroy(&r.schema);
   rc_scene_destroy(&s);
   return status;
 }

@@ -410,7 +410,7 @@ rc_status rc_study_file_read(rc_study_file **out, const char *path, rc_error *er
   char *text = NULL;
   size_t size = 0;
   xmlDoc *doc = NULL;
-  rc_xml_schema *schema = NULL;
+  const rc_xml_schema *schema = NULL;
   *out = NULL;
   RC_TRY(rc_read_file(&text, &size, path, err));
   s = calloc(1, sizeof *s);
@@ -421,14 +421,13 @@ rc_status rc_study_file_read(rc_study_file **out, const char *path, rc_error *er
   s->seed = 1;
   s->hash = fnv1a64((const unsigned char *)text, size);
   RC_TRY(rc_xml_parse(&doc, path, text, size, err));
-  RC_TRY(rc_xml_schema_create(&schema, rc_study_schema_rng, "study", err));
+  RC_TRY(rc_xml_schema_shared(&schema, rc_study_schema_rng, "study", err));
   RC_TRY(rc_xml_check(schema, doc, "study", path, err));
   RC_TRY(read_study(s, xmlDocGetRootElement(doc), err));
   *out = s;
   s = NULL;
 cleanup:
   rc_study_file_destroy(&s);
-  rc_xml_schema_destroy(&schema);
   if (doc) {
     xmlFreeDoc(doc);
   }

@@ -16,6 +16,7 @@
 
 #include <libxml/parser.h>
 #include <libxml/relaxng.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -387,6 +388,36 @@ void rc_xml_schema_destroy(rc_xml_schema **schema) {
   *schema = NULL;
 }
 
+/* The shared schemas (rc_xml_schema_shared): the embedded text each was
+ * made from, and the schema. */
+static pthread_mutex_t shared_lock = PTHREAD_MUTEX_INITIALIZER;
+static struct {
+  const char *rng;
+  rc_xml_schema *schema;
+} shared[RC_XML_SHARED_MAX];
+
+rc_status rc_xml_schema_shared(const rc_xml_schema **out, const char *rng, const char *what,
+                               rc_error *err) {
+  rc_status status = RC_OK;
+  *out = NULL;
+  pthread_mutex_lock(&shared_lock);
+  size_t i = 0;
+  while (i < RC_XML_SHARED_MAX && shared[i].rng && shared[i].rng != rng) {
+    i++;
+  }
+  if (i == RC_XML_SHARED_MAX) {
+    RC_FAIL(RC_ERR_INTERNAL, NULL, 0, "more than %d embedded schemas", RC_XML_SHARED_MAX);
+  }
+  if (shared[i].rng == NULL) {
+    RC_TRY(rc_xml_schema_create(&shared[i].schema, rng, what, err));
+    shared[i].rng = rng;
+  }
+  *out = shared[i].schema;
+cleanup:
+  pthread_mutex_unlock(&shared_lock);
+  return status;
+}
+
 /* ------------------------------------------------------------------ */
 /* passes 2 and 3                                                       */
 
@@ -467,9 +498,12 @@ cleanup:
 }
 
 /* Pass 3: RELAX NG validation of the whole document. */
+static pthread_mutex_t validate_lock = PTHREAD_MUTEX_INITIALIZER;
+
 static rc_status validate_rng(const rc_xml_schema *t, xmlDoc *doc, const char *file,
                               rc_error *err) {
   rc_status status = RC_OK;
+  pthread_mutex_lock(&validate_lock); /* one validation at a time (rc_xml.h) */
   xmlRelaxNGValidCtxt *vctxt = xmlRelaxNGNewValidCtxt(t->rng);
   RC_CHECK_ALLOC(vctxt, sizeof(void *));
   xml_err_ctx ec = {err, file, 0};
@@ -484,6 +518,7 @@ cleanup:
   if (vctxt) {
     xmlRelaxNGFreeValidCtxt(vctxt);
   }
+  pthread_mutex_unlock(&validate_lock);
   return status;
 }
 

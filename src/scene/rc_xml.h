@@ -25,8 +25,14 @@
  * twice gets the union of the attributes, required only where every
  * definition requires it; RELAX NG then checks each context exactly) and the
  * compiled RELAX NG.  It is immutable after rc_xml_schema_create and may
- * check any number of documents.  Nothing here is global except libxml2's
- * structured-error hook, set and restored around each parse.
+ * check any number of documents.  The readers take theirs from
+ * rc_xml_schema_shared, which compiles each embedded schema once per
+ * process (compiling the scene schema costs more than reading a small
+ * scene).  Global state: libxml2's structured-error hook, set and restored
+ * around each parse; the table of shared schemas; and a lock that makes the
+ * RELAX NG validations of pass 3 run one at a time, so that documents
+ * checked from several threads never share a schema's libxml2 structures
+ * at once.
  *
  * Lines: libxml2 numbers an element by the line that ends its start tag;
  * rc_xml_line gives that number and the messages of pass 2 carry it; those
@@ -111,6 +117,17 @@ rc_status rc_xml_schema_create(rc_xml_schema **out, const char *rng, const char 
 
 /* Free the schema and set *schema to NULL (no-op for NULL or *schema NULL). */
 void rc_xml_schema_destroy(rc_xml_schema **schema);
+
+/* The schema of the embedded text `rng` compiled once per process: the
+ * first call for a given rng (the same pointer) creates it with
+ * rc_xml_schema_create, later calls return that one; it lives until the
+ * process exits (never freed; reachable, so not a leak).  A failed creation
+ * is not kept: its error is returned, and the next call tries again.  At
+ * most RC_XML_SHARED_MAX distinct texts (more: RC_ERR_INTERNAL).  Safe to
+ * call from several threads (a lock guards the table). */
+#define RC_XML_SHARED_MAX 4
+rc_status rc_xml_schema_shared(const rc_xml_schema **out, const char *rng, const char *what,
+                               rc_error *err);
 
 /* Passes 2 and 3 of the document `doc` read from `file`: its root must be
  * <root_name> ("root element is <X>, expected <root_name>" at the root's
