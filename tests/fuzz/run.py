@@ -53,7 +53,7 @@ def main():
               (name, p.returncode, artifacts, " ".join(found) or "none"))
         print("reproduce: %s FILE; keep the fixed input as tests/fuzz/crashes/%s/NAME" %
               (harness, name))
-        return p.returncode
+        return 1  # not 77, which libFuzzer uses for a crash and meson reads as a skip
     print("\n".join(l for l in tail if l.startswith(("#", "Done", "stat::"))))
     print("fuzz-%s: ok, %s runs in %d s, %s exec/s, corpus %d files" %
           (name, stats.get("number_of_executed_units", "?"), seconds,
