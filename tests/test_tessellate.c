@@ -1063,6 +1063,44 @@ static void test_scene(void) {
   rc_mesh_destroy(&m);
 }
 
+/* Finite sizes whose facets overflow (found by tests/fuzz/fuzz_scene): a
+ * sphere of radius 4e125 m (the cross products of its edges, ~1e251 per
+ * component, overflow when squared) and a box of side 1e300 m (face area
+ * 1e600 m^2) are refused at the primitive's line, not meshed with infinite
+ * areas. */
+static void test_overflow(void) {
+  rc_primitive sphere = prim(RC_PRIM_SPHERE, 90), box = prim(RC_PRIM_BOX, 91);
+  sphere.radius = 4e125;
+  sphere.segments = 8;
+  sphere.divisions[0] = 4;
+  sphere.closed = 1;
+  box.size[0] = box.size[1] = box.size[2] = 1e300;
+  box.divisions[0] = box.divisions[1] = box.divisions[2] = 1;
+  box.closed = 1;
+  const rc_primitive *cases[2] = {&sphere, &box};
+  for (int k = 0; k < 2; k++) {
+    rc_part part;
+    memset(&part, 0, sizeof part);
+    part.name = "huge";
+    part.prims = (rc_primitive *)cases[k];
+    part.nprims = 1;
+    rc_scene sc;
+    memset(&sc, 0, sizeof sc);
+    sc.file = TEST_FILE;
+    sc.parts = &part;
+    sc.nparts = 1;
+    rc_mesh *m = NULL;
+    rc_error err;
+    rc_error_clear(&err);
+    rc_status st = rc_tess_scene(&m, &sc, NULL, &err);
+    RC_CHECK(st == RC_ERR_INPUT && m == NULL && err.line == cases[k]->line &&
+                 strstr(err.message, "overflows") != NULL,
+             "overflowing primitive %d: status %d, line %ld: %s", k, (int)st, err.line,
+             err.message);
+    rc_mesh_destroy(&m);
+  }
+}
+
 static void test_mesh_file(void) {
   char path[256];
   snprintf(path, sizeof path, "/tmp/rc_test_tess_%ld.obj", (long)getpid());
@@ -1127,6 +1165,7 @@ int main(void) {
   test_limits();
   test_scene();
   test_mesh_file();
+  test_overflow();
   double dt = now_s() - t0;
   printf("  run time %.3f s\n", dt);
   RC_CHECK(dt < TIME_LIMIT_S, "the test took %.3g s (limit %g s)", dt, TIME_LIMIT_S);

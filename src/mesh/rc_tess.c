@@ -52,6 +52,7 @@
 
 #include <float.h>
 #include <limits.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -1025,6 +1026,33 @@ double rc_tess_count(const rc_primitive *p) {
   }
 }
 
+/* The vertices from v0 and the facets from f0 that primitive p added to m
+ * must have finite coordinates and areas: sizes, transforms and mesh scales
+ * are each finite, but their products can overflow (a sphere of radius
+ * 1e200 m has facets of infinite area). */
+static rc_status check_finite(const rc_mesh *m, size_t v0, size_t f0, const rc_part *part,
+                              const rc_primitive *p, rc_error *err) {
+  rc_status status = RC_OK;
+  for (size_t i = 3 * v0; i < 3 * m->nvert; i++) {
+    if (!isfinite(m->vert[i])) {
+      RC_FAIL(RC_ERR_INPUT, p->file, p->line,
+              "part %s: a vertex coordinate of the primitive overflows to %g (sizes, scale or "
+              "translation too large)",
+              part->name ? part->name : "?", m->vert[i]);
+    }
+  }
+  for (size_t f = f0; f < m->nfacet; f++) {
+    if (!isfinite(m->area[f])) {
+      RC_FAIL(RC_ERR_INPUT, p->file, p->line,
+              "part %s: a facet area of the primitive overflows to %g m^2 (sizes or scale too "
+              "large)",
+              part->name ? part->name : "?", m->area[f]);
+    }
+  }
+cleanup:
+  return status;
+}
+
 static void format_resolution(char *buf, size_t n, const rc_primitive *p) {
   rc_tess_resolution res;
   rc_tess_resolve(&res, p);
@@ -1139,7 +1167,9 @@ rc_status rc_tess_scene(rc_mesh **out, const rc_scene *scene, const rc_tess_opti
       }
       rc_mesh_set_attributes(m, (uint32_t)ip, (uint32_t)part->material,
                              (uint32_t)part->back_material, (uint8_t)sides);
+      size_t v0 = m->nvert, f0 = m->nfacet;
       RC_TRY(rc_tess_primitive(m, p, err));
+      RC_TRY(check_finite(m, v0, f0, part, p, err));
     }
   }
   RC_TRY(rc_mesh_end_parts(m, err));

@@ -31,7 +31,8 @@ void rc_tess_options_default(rc_tess_options *opt);
  * primitives and both for open ones when the part does not say).
  * Failure: RC_ERR_LIMIT (too many facets, FILE:LINE of the primitive that
  * crosses the limit), RC_ERR_INPUT (degenerate polygon, unreadable mesh
- * file, ...), RC_ERR_NOMEM.
+ * file, a vertex coordinate or facet area that overflows to infinity: FILE:LINE
+ * of the primitive, ...), RC_ERR_NOMEM.
  */
 rc_status rc_tess_scene(rc_mesh **out, const rc_scene *scene, const rc_tess_options *opt,
                         rc_error *err);

@@ -30,6 +30,7 @@ bad_cases = [
   'segments-fraction.xml',
   'size-count.xml',
   'size-inf.xml',
+  'size-overflow.xml',
   'size-nan.xml',
   'size-negative.xml',
   'size-unit-suffix.xml',
