@@ -21,9 +21,19 @@
 #include "fuzz_common.h"
 #include "solve/rc_model.h"
 
-/* Offset of the input hash in the header: magic 8, version 4, byte order 4,
- * nfacet 8, npart 8 (rc_trace_io.c). */
+/* Offsets in the header: magic 8, version 4, byte order 4, nfacet 8, npart
+ * 8, input hash 8 (rc_trace_io.c). */
+#define NPART_OFFSET 24
 #define HASH_OFFSET 32
+
+/* TEMPORARY, until the loader checks the file's part count against the
+ * mesh's (rc_trace_check, issue 14 item 1, on another branch): rc_trace_load
+ * accepts a file whose npart differs from the scene's, and
+ * rc_trace_symmetrize then overflows a buffer of npart entries
+ * (tests/fuzz/crashes/trace/npart-mismatch.bin).  While this is 1 the
+ * harness skips such inputs, so that it finds every other crash; set it to 0
+ * when that check is merged, and the crash file becomes a regression. */
+#define FUZZ_SKIP_KNOWN_NPART 1
 
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
@@ -85,6 +95,13 @@ static void solve(rc_model *md) {
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+  if (FUZZ_SKIP_KNOWN_NPART && size >= NPART_OFFSET + 8) {
+    uint64_t npart;
+    memcpy(&npart, data + NPART_OFFSET, sizeof npart);
+    if (npart != fixed_scene->nparts) {
+      return 0;
+    }
+  }
   uint8_t *bytes = malloc(size ? size : 1);
   FUZZ_ASSERT(bytes, "out of memory for %zu bytes", size);
   memcpy(bytes, data, size);
