@@ -447,6 +447,14 @@ static void test_obj_errors(void) {
   expect_fail(tmp_path("nan.obj"), RC_MESHIO_AUTO, 0, RC_ERR_INPUT, 4, "non-finite");
   write_text(tmp_path("inf.obj"), "v 0 0 1e999\n");
   expect_fail(tmp_path("inf.obj"), RC_MESHIO_AUTO, 0, RC_ERR_INPUT, 1, "non-finite");
+  /* finite coordinates whose facet area overflows (found by tests/fuzz/fuzz_mesh):
+   * |e1 x e2| with edges of 1e200 m is 1e400 m^2 */
+  write_text(tmp_path("huge.obj"), "v 0 0 0\nv 1e200 0 0\nv 0 1e200 0\n# big\nf 1 2 3\n");
+  expect_fail(tmp_path("huge.obj"), RC_MESHIO_AUTO, 0, RC_ERR_INPUT, 5, "area overflows");
+  write_text(tmp_path("huge.stl"), "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"
+                                   "vertex 1e200 0 0\nvertex 0 1e200 0\nendloop\nendfacet\n"
+                                   "endsolid s\n");
+  expect_fail(tmp_path("huge.stl"), RC_MESHIO_AUTO, 0, RC_ERR_INPUT, 2, "area overflows");
   write_text(tmp_path("short.obj"), "v 0 0 0\nv 1 2\n");
   expect_fail(tmp_path("short.obj"), RC_MESHIO_AUTO, 0, RC_ERR_INPUT, 2, "2 coordinates");
   write_text(tmp_path("badidx.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3x\n");

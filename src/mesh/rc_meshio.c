@@ -297,6 +297,22 @@ cleanup:
   return status;
 }
 
+/* rc_mesh_add_facet of (a, b, c), refused at path:line when the facet's
+ * area overflows to infinity: finite coordinates beyond about 1e154 m give
+ * edge cross products whose squares overflow.  (Binary STL stores floats,
+ * |x| <= 3.4e38, whose areas stay finite.) */
+static rc_status add_text_facet(rc_mesh *m, uint32_t a, uint32_t b, uint32_t c, const char *path,
+                                long line, rc_error *err) {
+  rc_status status = RC_OK;
+  RC_TRY(rc_mesh_add_facet(m, a, b, c, err));
+  if (!isfinite(m->area[m->nfacet - 1])) {
+    RC_FAIL(RC_ERR_INPUT, path, line,
+            "the facet's area overflows to %g m^2 (coordinates too large)", m->area[m->nfacet - 1]);
+  }
+cleanup:
+  return status;
+}
+
 static rc_status read_obj(rc_mesh *m, const char *data, size_t size, const char *path,
                           rc_error *err) {
   rc_status status = RC_OK;
@@ -385,7 +401,7 @@ static rc_status read_obj(rc_mesh *m, const char *data, size_t size, const char 
           RC_FAIL(RC_ERR_LIMIT, path, line, "more than %zu facets (the facet limit)",
                   m->max_facets);
         }
-        RC_TRY(rc_mesh_add_facet(m, poly[0], poly[k], poly[k + 1], err));
+        RC_TRY(add_text_facet(m, poly[0], poly[k], poly[k + 1], path, line, err));
       }
     }
   }
@@ -613,7 +629,7 @@ static rc_status read_stl_ascii(rc_mesh *m, const char *data, size_t size, const
     for (int k = 0; k < 3; k++) {
       RC_TRY(weld_vertex(&w, m, v[k], &idx[k], err));
     }
-    RC_TRY(rc_mesh_add_facet(m, idx[0], idx[1], idx[2], err));
+    RC_TRY(add_text_facet(m, idx[0], idx[1], idx[2], path, facet_line, err));
   }
   if (in_solid) {
     RC_FAIL(RC_ERR_INPUT, path, solid_line,

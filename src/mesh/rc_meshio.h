@@ -25,7 +25,8 @@ typedef enum rc_meshio_format {
  * extension and tells binary from ASCII STL by content; max_facets: 0 for
  * the default limit. *out is owned by the caller. Failure: RC_ERR_INPUT
  * (missing, a directory, empty, truncated, corrupt, non-finite coordinate,
- * bad index), RC_ERR_LIMIT, RC_ERR_NOMEM.
+ * a facet whose area overflows to infinity, bad index), RC_ERR_LIMIT,
+ * RC_ERR_NOMEM.
  */
 rc_status rc_meshio_read(rc_mesh **out, const char *path, rc_meshio_format format,
                          size_t max_facets, rc_error *err);
