@@ -16,6 +16,7 @@
 #ifndef RC_FUZZ_COMMON_H
 #define RC_FUZZ_COMMON_H
 
+#include <dirent.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -52,14 +53,21 @@ static inline void fuzz_check_failure(rc_status st, const rc_error *err) {
 
 static char fuzz_dir_path[256];
 
+/* atexit: remove the files of the private folder, then the folder. */
 static void fuzz_dir_remove(void) {
-  char cmd[300];
-  if (fuzz_dir_path[0]) {
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", fuzz_dir_path);
-    if (system(cmd) != 0) {
-      fprintf(stderr, "fuzz: could not remove %s\n", fuzz_dir_path);
+  DIR *d = fuzz_dir_path[0] ? opendir(fuzz_dir_path) : NULL;
+  if (d == NULL) {
+    return;
+  }
+  char path[512];
+  for (struct dirent *e = readdir(d); e; e = readdir(d)) {
+    if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0) {
+      snprintf(path, sizeof path, "%s/%s", fuzz_dir_path, e->d_name);
+      unlink(path);
     }
   }
+  closedir(d);
+  rmdir(fuzz_dir_path);
 }
 
 /* The process's private folder (created on first use). */
