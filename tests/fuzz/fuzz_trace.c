@@ -53,6 +53,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv) {
   rc_model_options_default(&mo);
   rc_model *md = NULL;
   mo.trace.rays = 20;
+  mo.trace.threads = 1; /* deterministic: the first face traced has no entries */
   st = rc_model_create(&md, fixed_scene, &mo, &err);
   FUZZ_ASSERT(st == RC_OK, "the fixed model: %s", err.message);
   fixed_hash = rc_trace_hash(md->mesh, md->specular, md->phong, md->nmat, &mo.trace);
