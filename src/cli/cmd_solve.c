@@ -87,6 +87,10 @@ int rc_cmd_solve_emission(int argc, char **argv) {
   char mkd[160] = "", mks[160] = "";
   rc_model_options mo;
   rc_model_options_default(&mo);
+  rc_cli_mesherr me;
+  rc_cli_mesherr_default(&me);
+  rc_mesherr_result mres;
+  memset(&mres, 0, sizeof mres);
   rc_cli_scene_options so;
   rc_cli_scene_options_default(&so);
   const rc_cli_option opts[] = {
@@ -104,6 +108,7 @@ int rc_cmd_solve_emission(int argc, char **argv) {
        "and specular reflectance (finite differences on the same rays)"},
       {"coefficient-step", RC_CLI_DOUBLE, &coeff_step, "H",
        "reflectance step of those finite differences (default 1e-3)"},
+      RC_CLI_MESHERR_OPTIONS(me),
       RC_CLI_MODEL_OPTIONS(mo),
   };
   const size_t nopts = sizeof opts / sizeof opts[0];
@@ -124,6 +129,7 @@ int rc_cmd_solve_emission(int argc, char **argv) {
             coeff_step);
   }
   RC_TRY(rc_cli_read_scene(&scene, scene_path, &so, err));
+  RC_TRY(rc_cli_mesherr_check(&me, scene, err));
   size_t np = scene->nparts;
   size_t cmat = (size_t)-1;
   if (coeff) {
@@ -191,6 +197,18 @@ int rc_cmd_solve_emission(int argc, char **argv) {
       rc_force_result_free(&r1);
       k++;
     }
+  }
+  if (me.enabled) {
+    /* the coarser levels, before any file is written (Eqs. R2-R5) */
+    double q[6], sq[6];
+    for (int d = 0; d < 3; d++) {
+      q[d] = res.force[d];
+      sq[d] = res.force_err[d];
+      q[3 + d] = force_only ? (double)NAN : res.force[d] / scene->mass;
+      sq[3 + d] = res.force_err[d] / scene->mass;
+    }
+    RC_TRY(rc_cli_mesherr_run(&mres, &me, scene_path, &so, &mo, NULL, 6, q, sq, model->mesh->nfacet,
+                              err));
   }
   if (coeff) {
     cval = calloc(3 * nemit, sizeof *cval);
@@ -285,6 +303,9 @@ int rc_cmd_solve_emission(int argc, char **argv) {
     rc_json_kv_string(&j, "radiosity_note", jinfo.message);
     rc_json_kv_integer(&j, "rays_per_face", (long long)model->trace->rays);
     rc_json_kv_integer(&j, "facets", (long long)model->mesh->nfacet);
+    if (me.enabled) {
+      rc_cli_mesherr_json(&j, &mres, scene, 0);
+    }
     rc_json_object_end(&j);
     rc_json_end(&j);
   } else {
@@ -321,6 +342,9 @@ int rc_cmd_solve_emission(int argc, char **argv) {
            res.escaped);
     printf("closure: energy %.2e, momentum %.2e, torque %.2e\n", res.closure_energy,
            res.closure_momentum, res.closure_torque);
+    if (me.enabled) {
+      rc_cli_mesherr_text(&mres, scene, 0, force_only);
+    }
     if (coeff) {
       const rc_material *mt = &scene->materials[cmat];
       printf("\nforce per watt as F = (W/c)[(a + b k_d + c k_s) e_x + ...], k_d = %g, k_s = %g "
@@ -342,6 +366,7 @@ int rc_cmd_solve_emission(int argc, char **argv) {
     }
   }
 cleanup:
+  rc_mesherr_result_free(&mres);
   rc_force_result_free(&res);
   free(power);
   free(E);

@@ -148,7 +148,8 @@ static void json_part(rc_json *j, const rc_scene *scene, const rc_thermal *th,
 
 static void print_steady_json(const rc_scene *scene, const rc_thermal *th,
                               const rc_thermal_books *b, const rc_thermal_steady_report *rep,
-                              const double *acc, const double *sacc) {
+                              const double *acc, const double *sacc,
+                              const rc_mesherr_result *mres) {
   const rc_force_result *r = &b->ir;
   const rc_thermal_solar *so = &th->solar;
   rc_json j;
@@ -215,6 +216,9 @@ static void print_steady_json(const rc_scene *scene, const rc_thermal *th,
   rc_json_kv_integer(&j, "rays_per_face", (long long)th->model->trace->rays);
   rc_json_kv_integer(&j, "facets", (long long)th->nfacet);
   rc_json_kv_integer(&j, "unknowns", (long long)th->nu);
+  if (mres) {
+    rc_cli_mesherr_json(&j, mres, scene, 1);
+  }
   rc_json_object_end(&j);
   rc_json_end(&j);
 }
@@ -320,6 +324,10 @@ int rc_cmd_solve_thermal(int argc, char **argv) {
   const char *mode = "thermal", *vtu = NULL;
   thermal_cli c;
   thermal_cli_default(&c);
+  rc_cli_mesherr me;
+  rc_cli_mesherr_default(&me);
+  rc_mesherr_result mres;
+  memset(&mres, 0, sizeof mres);
   rc_cli_scene_options so;
   rc_cli_scene_options_default(&so);
   const rc_cli_option opts[] = {
@@ -330,6 +338,7 @@ int rc_cmd_solve_thermal(int argc, char **argv) {
       {"vtu", RC_CLI_STRING, &vtu, "FILE",
        "write the mesh with temperatures and per-face radiosity, irradiation and absorbed "
        "infrared and solar flux"},
+      RC_CLI_MESHERR_OPTIONS(me),
       THERMAL_CLI_OPTIONS(c),
   };
   const size_t nopts = sizeof opts / sizeof opts[0];
@@ -345,6 +354,7 @@ int rc_cmd_solve_thermal(int argc, char **argv) {
   RC_TRY(thermal_cli_apply(&c, "solve", err));
   RC_TRY(rc_cli_read_scene(&scene, scene_path, &so, err));
   RC_TRY(check_mass(scene, c.force_only, err));
+  RC_TRY(rc_cli_mesherr_check(&me, scene, err));
   RC_TRY(rc_model_create(&model, scene, &c.mo, err));
   RC_TRY(rc_thermal_create(&th, model, &c.to, err));
   T = calloc(th->nfacet ? th->nfacet : 1, sizeof *T);
@@ -352,6 +362,10 @@ int rc_cmd_solve_thermal(int argc, char **argv) {
   rc_thermal_steady_report rep;
   RC_TRY(rc_thermal_steady(th, T, 0, &rep, err));
   RC_TRY(rc_thermal_books_compute(&books, th, T, vtu != NULL, 1, err));
+  if (me.enabled) {
+    RC_TRY(rc_cli_mesherr_thermal(&mres, &me, scene_path, &so, &c.mo, &c.to, c.force_only, scene,
+                                  &books, th->nfacet, err));
+  }
   if (vtu) {
     RC_TRY(write_steady_vtu(th, &books, vtu, err));
     vtu_written = 1;
@@ -365,11 +379,15 @@ int rc_cmd_solve_thermal(int argc, char **argv) {
     sacc[d] = c.force_only ? (double)NAN : th->solar.force[d] / scene->mass;
   }
   if (c.json) {
-    print_steady_json(scene, th, &books, &rep, acc, sacc);
+    print_steady_json(scene, th, &books, &rep, acc, sacc, me.enabled ? &mres : NULL);
   } else {
     print_steady_table(scene, th, &books, &rep, acc, sacc, c.force_only);
+    if (me.enabled) {
+      rc_cli_mesherr_text(&mres, scene, 1, c.force_only);
+    }
   }
 cleanup:
+  rc_mesherr_result_free(&mres);
   if (status != RC_OK && vtu_written) {
     remove_file(vtu);
   }

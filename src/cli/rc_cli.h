@@ -14,6 +14,7 @@
 
 #include "../core/rc_error.h"
 #include "../scene/rc_scene.h"
+#include "../solve/rc_mesherr.h"
 
 typedef enum rc_cli_kind {
   RC_CLI_FLAG,   /* int, set to 1 when present */
@@ -152,5 +153,54 @@ int rc_cmd_study(int argc, char **argv);     /* cmd_study.c */
     "max-facets", RC_CLI_SIZE, &(mo).tess.max_facets, "N",                                         \
         "refuse scenes with more than N facets (default 10000000)"                                 \
   }
+
+/* --mesh-error, --mesh-levels, --mesh-ratio of `solve` in both modes
+ * (cmd_mesherr.c; the estimate is src/solve/rc_mesherr.h). */
+typedef struct rc_cli_mesherr {
+  int enabled;            /* --mesh-error; default 0 */
+  rc_mesherr_options opt; /* --mesh-levels (default 2), --mesh-ratio (default 2) */
+} rc_cli_mesherr;
+
+void rc_cli_mesherr_default(rc_cli_mesherr *m);
+
+#define RC_CLI_MESHERR_OPTIONS(m)                                                                  \
+  {"mesh-error", RC_CLI_FLAG, &(m).enabled, NULL,                                                  \
+   "also estimate the discretisation error of force, acceleration and part temperatures by "       \
+   "Richardson extrapolation from solves at coarser meshes (same seed)"},                          \
+      {"mesh-levels", RC_CLI_INT, &(m).opt.levels, "N",                                            \
+       "meshes of --mesh-error: 2 (formal order 2) or 3 (observed order) (default 2)"},            \
+  {                                                                                                \
+    "mesh-ratio", RC_CLI_DOUBLE, &(m).opt.ratio, "R",                                              \
+        "edge-length factor between the meshes of --mesh-error; < 1: finer (default 2)"            \
+  }
+
+/* Before any solve: the options (RC_ERR_USAGE) and, with scene (may be
+ * NULL), a scene that can be coarsened (RC_ERR_INPUT, rc_mesherr_check_scene).
+ * Nothing to check when --mesh-error is not given. */
+rc_status rc_cli_mesherr_check(const rc_cli_mesherr *m, const rc_scene *scene, rc_error *err);
+
+/* Solve the other levels (the scene at `path` read again with so, its mesh
+ * scaled; mo and, in thermal mode, to as the fine solve's; to NULL:
+ * emission mode) and estimate; level 1 is value, sigma (nq each), nfacet. */
+rc_status rc_cli_mesherr_run(rc_mesherr_result *out, const rc_cli_mesherr *m, const char *path,
+                             const rc_cli_scene_options *so, const rc_model_options *mo,
+                             const rc_thermal_options *to, size_t nq, const double *value,
+                             const double *sigma, size_t nfacet, rc_error *err);
+
+/* rc_cli_mesherr_run in thermal mode, level 1 being the books b of the
+ * fine steady state (force, acceleration unless force_only, temperatures). */
+rc_status rc_cli_mesherr_thermal(rc_mesherr_result *out, const rc_cli_mesherr *me, const char *path,
+                                 const rc_cli_scene_options *so, const rc_model_options *mo,
+                                 const rc_thermal_options *to, int force_only,
+                                 const rc_scene *scene, const rc_thermal_books *b, size_t nfacet,
+                                 rc_error *err);
+
+/* Print the estimates: a text block, or the "mesh_error" member of a JSON
+ * object; temperatures: the quantities include the part temperatures. */
+struct rc_json;
+void rc_cli_mesherr_text(const rc_mesherr_result *r, const rc_scene *scene, int temperatures,
+                         int force_only);
+void rc_cli_mesherr_json(struct rc_json *j, const rc_mesherr_result *r, const rc_scene *scene,
+                         int temperatures);
 
 #endif /* RC_CLI_H */
