@@ -8,6 +8,7 @@ unit_tests = {
   'spd' : files('test_spd.c'),
   'radiosity' : files('test_radiosity.c'),
   'paper' : files('test_paper.c'),
+  'mesherr' : files('test_mesherr.c'),
 }
 foreach name, src : unit_tests
   exe = executable('test_' + name, src, dependencies : recoil_dep, include_directories : recoil_inc)

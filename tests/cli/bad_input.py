@@ -46,7 +46,10 @@ def main():
                   "transient": ["--output", target, "--duration", "60", "--output-interval", "60"],
                   }.get(command, ["--vtu", target])
         argv = {"solve": ["solve", "--mode", "emission"],
-                "solve-thermal": ["solve", "--mode", "thermal"]}.get(command, [command])
+                "solve-thermal": ["solve", "--mode", "thermal"],
+                "solve-mesh-error": ["solve", "--mode", "emission", "--mesh-error"],
+                "solve-thermal-mesh-error": ["solve", "--mode", "thermal", "--mesh-error"],
+                }.get(command, [command])
         proc = subprocess.run([recoil] + argv + [path] + outopt + ["--json"],
                               capture_output=True, text=True, timeout=120)
         failures = []

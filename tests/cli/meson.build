@@ -72,6 +72,8 @@ bad_cases_cmd = [
   ['pointlike-no-sources.xml', 'pointlike'],
   ['pointlike-rings-box.xml', 'pointlike'],
   ['pointlike-centroids-cylindrical.xml', 'pointlike'],
+  ['mesh-error-mesh-file.xml', 'solve-mesh-error'],
+  ['mesh-error-mesh-file.xml', 'solve-thermal-mesh-error'],
 ]
 bad_input = files('bad_input.py')
 foreach c : bad_cases
@@ -98,3 +100,6 @@ test('solve-vtu-force-density', vtk_python, args : [files('solve_vtu.py'), recoi
 test('scene-options', python, args : [files('scene_options.py'), recoil_exe,
   files('../../validation/force/plate.xml'), files('../scenes/disk-plain.xml')],
   suite : ['cli', 'sanitize'], timeout : 300)
+test('solve-mesh-error', python, args : [files('mesh_error.py'), recoil_exe,
+  files('../scenes/mesherr-cone.xml'), files('../scenes/mesherr-sphere.xml')],
+  suite : ['cli'], timeout : 300)
