@@ -18,6 +18,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from vlib import C_LIGHT, Report, gauss, recoil  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+MESH_RAYS = 32000  # rays per face of the mesh-error case (its differences over the ray noise)
 
 
 def square_exchange(a, h, n=64):
@@ -213,6 +214,51 @@ def main():
               b["radiosity_note"][:40])
     rep.check("PCG fallback", "F_z PCG vs CHOLMOD (N)", a["force_N"][2], b["force_N"][2],
               1e-9 * abs(a["force_N"][2]))
+
+    # 9. Discretisation error (--mesh-error, docs/theory.md section 11) on the
+    #    diffuse receiver at the default 0.1 m mesh, where the piecewise-constant
+    #    radiosity of the receiver errs by O(h^2).  The true error is F_z(h) - the
+    #    quadrature reference; the Richardson estimate must lie within 0.5x-2x
+    #    of it and the extrapolated value must be closer to the reference.
+    #    MESH_RAYS rays per face resolve the mesh differences over the ray noise.
+    ref = refs["diffuse"] * Wc
+    mscene = os.path.join(HERE, "parallel-diffuse-mesh.xml")
+    two = recoil(exe, "solve", "--mode", "emission", mscene, "--rays", MESH_RAYS, "--mesh-error")
+    three = recoil(exe, "solve", "--mode", "emission", mscene, "--rays", MESH_RAYS, "--mesh-error",
+                   "--max-edge", 0.05, "--mesh-levels", 3)
+
+    def mesh_checks(case, res):
+        me = res["mesh_error"]["force_N"]
+        f, est, ext = res["force_N"][2], me["error"][2], me["extrapolated"][2]
+        true = f - ref
+        rep.check(case, "resolved (1 = yes)", 1.0, float(est is not None), 0.0, me["kind"][2])
+        if est is None:
+            return
+        rep.check(case, "estimate / true error", 1.25, est / true, 0.75, "within 0.5x-2x")
+        rep.check(case, "|extrapolated - ref| < |F_z - ref|", 1.0,
+                  float(abs(ext - ref) < abs(f - ref)), 0.0,
+                  "%.2e < %.2e N" % (abs(ext - ref), abs(f - ref)))
+
+    mesh_checks("mesh error, 0.1 m, 2 levels", two)
+    mesh_checks("mesh error, 0.05 m, 3 levels", three)
+    me3 = three["mesh_error"]["force_N"]
+    rep.check("mesh error, 0.05 m, 3 levels", "observed order", 2.0, me3["order"][2], 0.5,
+              "h^2 expected")
+    est_at = {0.05: me3["error"][2], 0.1: two["mesh_error"]["force_N"]["error"][2]}
+    rows = []
+    for k, e in enumerate((0.05, 0.1, 0.2)):
+        f = me3["levels"][k][2]
+        sig = me3["ray_sigma"][k][2]
+        est = est_at.get(e)
+        rows.append(("%.2f" % e, three["mesh_error"]["facets"][k], "%.6e" % f,
+                     "%+.2e" % ((f - ref) / abs(ref)), "%.2e" % (sig / abs(ref)),
+                     "%+.2e" % (est / abs(ref)) if est is not None else "",
+                     "%.2f" % (est / (f - ref)) if est is not None else ""))
+    rep.table("Mesh convergence, parallel-diffuse F_z (reference %.6e N, %d rays per face; "
+              "estimate: --mesh-error at that mesh, 3 levels at 0.05 m (observed order %.2f), "
+              "2 levels at 0.1 m (formal order 2))" % (ref, MESH_RAYS, me3["order"][2]),
+              ["max-edge m", "facets", "F_z (N)", "relative error", "relative ray sigma",
+               "estimated relative error", "estimate / error"], rows, key="force-mesh-error")
 
     # Convergence: the black parallel case against rays per face.
     rows = []
