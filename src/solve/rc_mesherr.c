@@ -5,6 +5,7 @@
 #include "rc_mesherr.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -277,8 +278,16 @@ rc_status rc_mesherr_run(rc_mesherr_result *out, const rc_mesherr_options *opt, 
   memcpy(out->sigma[0], sigma1, nq * sizeof *sigma1);
   out->nfacet[0] = nfacet1;
   for (int k = 1; k < opt->levels; k++) {
-    RC_TRY(solve(ctx, out->scale[k], out->value[k], out->sigma[k], &out->nfacet[k], &out->held[k],
-                 err));
+    status = solve(ctx, out->scale[k], out->value[k], out->sigma[k], &out->nfacet[k], &out->held[k],
+                   err);
+    if (status != RC_OK) {
+      /* say which mesh failed (e.g. a steady state that does not converge there) */
+      char msg[RC_ERROR_MSG_MAX];
+      snprintf(msg, sizeof msg, "--mesh-error, edge length x %g: %.900s", out->scale[k],
+               err->message);
+      memcpy(err->message, msg, sizeof msg);
+      goto cleanup;
+    }
   }
   for (size_t q = 0; q < nq; q++) {
     double f[RC_MESHERR_MAX_LEVELS], s[RC_MESHERR_MAX_LEVELS];

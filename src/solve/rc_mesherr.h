@@ -153,7 +153,8 @@ typedef struct rc_mesherr_result {
  * (rc_mesherr_richardson).  *out is owned by the caller
  * (rc_mesherr_result_free; zeroed first, freed on failure).
  * Failure: RC_ERR_USAGE for options out of range (levels not 2 or 3,
- * ratio <= 0 or 1), a level's status, RC_ERR_NOMEM.
+ * ratio <= 0 or 1); a level's status, its message prefixed with
+ * "--mesh-error, edge length x S: "; RC_ERR_NOMEM.
  */
 rc_status rc_mesherr_run(rc_mesherr_result *out, const rc_mesherr_options *opt, size_t nq,
                          const double *value1, const double *sigma1, size_t nfacet1,

@@ -30,7 +30,9 @@ independently of recoil's output:
     pointlike result when the mesh is halved (the O(h^2) midpoint error);
   * the scenario order a_z(1) < a_z(2) < a_z(3) in every method (more light
     reflected down out of the covers);
-  * the mesh: a_z within 1 % between successive refinements (--full).
+  * the mesh: a_z within 1 % between successive refinements (--full), and
+    the Richardson estimate of its discretisation error at the model's mesh
+    (solve --mesh-error) below 1 %.
 
 Default run (meson test, < 3 min on 2 cores): coarse FE mesh (0.3 m, 256
 rays) and pointlike mesh (0.6 m, at most 50 quadrature cells).  --full runs
@@ -465,6 +467,34 @@ def main():
         rep.check("scenario order", "%s: a_z(1) < a_z(2) < a_z(3)" % meth, 1.0,
                   1.0 if az[0] < az[1] < az[2] else 0.0, 0.0,
                   "%.1f, %.1f, %.1f e-11" % tuple(a / U for a in az))
+
+    # ---- 8. discretisation error at the model's mesh (--mesh-error) ----------
+    # Richardson over the scene's mesh-size and coarser meshes (docs/theory.md,
+    # section 11), both modes, the scene's optics and powers; --full observes the
+    # order from three levels.  Claim checked: the mesh error of a_z at the
+    # model's mesh is below 1 % (the convergence criterion of --full).
+    me_rows = []
+    for mode in ("thermal", "emission"):
+        r = run("mesh error %s" % mode, exe, "solve", SCENE, "--mode", mode, "--rays", FE_RAYS,
+                "--mesh-error", "--mesh-levels", 3 if FULL else 2)
+        me = r["mesh_error"]
+        ma = me["acceleration_m_s2"]
+        az, sig = r["acceleration_m_s2"][2], me["ray_sigma"][0][5]
+        kind, order, bound = ma["kind"][2], ma["order"][2], ma["bound"][2]
+        rep.check("mesh error", "%s: |a_z mesh error| / a_z (%s)" % (mode, kind), 0.0,
+                  bound / abs(az), 0.01, "bound when unresolved")
+        held = ", ".join("%d" % h for h in me["held_primitives"][1:])
+        me_rows.append((mode, " / ".join(str(n) for n in me["facets"]), held,
+                        "%.2f ± %.2f (ray) %s %.2f (mesh)" % (
+                            az / U, sig / U, "± <" if kind == "unresolved" else "±", bound / U),
+                        "%s, p = %.2f" % (kind, order),
+                        "" if ma["extrapolated"][2] is None else "%.2f" % (ma["extrapolated"][2] / U)))
+    rep.table("Discretisation error of a_z at the model's mesh (--mesh-error, %d rays per face, "
+              "levels: the scene's mesh-size times %s; 1e-11 m/s^2; \"± <\": the mesh "
+              "differences are within 2 ray sigma, the bound of Eq. R4)"
+              % (FE_RAYS, ", ".join("%g" % x for x in me["mesh_scale"])),
+              ["mode", "facets per level", "primitives held at their lowest resolution",
+               "a_z", "estimate", "extrapolated a_z"], me_rows, key="cassini-mesh-error")
 
     # ---- tables -------------------------------------------------------------
     az_rows, vec_rows = [], []
