@@ -479,7 +479,7 @@ def main():
                 "--mesh-error", "--mesh-levels", 3 if FULL else 2)
         me = r["mesh_error"]
         ma = me["acceleration_m_s2"]
-        az, sig = r["acceleration_m_s2"][2], me["ray_sigma"][0][5]
+        az, sig = r["acceleration_m_s2"][2], ma["ray_sigma"][0][2]
         kind, order, bound = ma["kind"][2], ma["order"][2], ma["bound"][2]
         rep.check("mesh error", "%s: |a_z mesh error| / a_z (%s)" % (mode, kind), 0.0,
                   bound / abs(az), 0.01, "bound when unresolved")
