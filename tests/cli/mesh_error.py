@@ -7,7 +7,10 @@ errors known in closed form, never against recoil's own output:
   F_z = -(2/3)(W/c) r / sqrt(r^2 + L^2) (base area over lateral area, Eq. 9),
   and the inscribed facets' error (O(h^2)) is f_h - F_z.  Over four seeds the
   two-level estimate (formal order 2) must lie within 0.5x-2x of that true
-  error and the extrapolated value must be closer to F_z than f_h;
+  error and the extrapolated value must be closer to F_z than f_h; F_x and
+  F_y have no mesh error (symmetry), so their level differences are ray
+  noise: at least 6 of 8 must be reported unresolved (|f_2 - f_1| < 2
+  sigma_12), and their rms in units of sigma_12 must be near 1;
   three finer levels (--mesh-ratio 0.5) must observe an order in [1.5, 2.5]
   with the same accuracy;
 - three coarser levels of the default mesh hold the cone at its lowest 12
@@ -71,15 +74,27 @@ def main():
     # cone: exact force
     r, L, W = 0.5, 1.0, 100.0
     Fz = -2.0 / 3.0 * W / C * r / math.hypot(r, L)
+    unresolved, z = 0, []
     for seed in (1, 2, 3, 4):
         res = solve(cone, "--mode", "emission", "--seed", seed)
         if res:
+            # x, y: no mesh error (symmetry), so f_2 - f_1 is ray noise of sigma_12
+            g = res["mesh_error"]["force_N"]
+            for d in (0, 1):
+                unresolved += g["kind"][d] == "unresolved"
+                s12 = math.hypot(g["ray_sigma"][0][d], g["ray_sigma"][1][d])
+                z.append((g["levels"][1][d] - g["levels"][0][d]) / s12)
             me = res["mesh_error"]
             check(me["levels"] == 2 and me["mesh_scale"] == [1, 2], "cone: levels 1, 2")
             against("cone seed %d F_z" % seed, res["force_N"][2], pick(me["force_N"], 2), Fz,
                     "formal")
             against("cone seed %d a_z" % seed, res["acceleration_m_s2"][2],
                     pick(me["acceleration_m_s2"], 2), Fz / 2.0, "formal")
+    # P(|N(0,1)| > 2) = 4.6 %: at most 2 of 8 resolved (P < 1 % if sigma_12 is right)
+    check(unresolved >= 6, "cone F_x, F_y (no mesh error): %d of 8 unresolved (want >= 6)"
+          % unresolved)
+    rms = math.sqrt(sum(v * v for v in z) / len(z)) if z else float("nan")
+    check(0.3 <= rms <= 2.0, "cone F_x, F_y: rms of (f_2 - f_1) / sigma_12 = %.2f (want ~1)" % rms)
     res = solve(cone, "--mode", "emission", "--max-edge", 0.2, "--mesh-levels", 3,
                 "--mesh-ratio", 0.5)
     if res:
