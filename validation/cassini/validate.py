@@ -469,32 +469,39 @@ def main():
                   "%.1f, %.1f, %.1f e-11" % tuple(a / U for a in az))
 
     # ---- 8. discretisation error at the model's mesh (--mesh-error) ----------
-    # Richardson over the scene's mesh-size and coarser meshes (docs/theory.md,
-    # section 11), both modes, the scene's optics and powers; --full observes the
-    # order from three levels.  Claim checked: the mesh error of a_z at the
-    # model's mesh is below 1 % (the convergence criterion of --full).
+    # Richardson over the scene's mesh-size and coarser meshes (ratio 2; --full
+    # observes the order from three levels) or a finer one (ratio 0.5: no
+    # primitive is held at its lowest resolution), docs/theory.md section 11,
+    # both modes, the scene's optics and powers.  Claim checked: the mesh error
+    # of a_z at the model's mesh is below 1 % (the convergence criterion of --full).
     me_rows = []
     for mode in ("thermal", "emission"):
-        r = run("mesh error %s" % mode, exe, "solve", SCENE, "--mode", mode, "--rays", FE_RAYS,
-                "--mesh-error", "--mesh-levels", 3 if FULL else 2)
-        me = r["mesh_error"]
-        ma = me["acceleration_m_s2"]
-        az, sig = r["acceleration_m_s2"][2], ma["ray_sigma"][0][2]
-        kind, order, bound = ma["kind"][2], ma["order"][2], ma["bound"][2]
-        rep.check("mesh error", "%s: |a_z mesh error| / a_z (%s)" % (mode, kind), 0.0,
-                  bound / abs(az), 0.01, "bound when unresolved")
-        held = ", ".join("%d" % h for h in me["held_primitives"][1:])
-        me_rows.append((mode, " / ".join(str(n) for n in me["facets"]), held,
-                        "%.2f ± %.2f (ray) %s %.2f (mesh)" % (
-                            az / U, sig / U, "± <" if kind == "unresolved" else "±", bound / U),
-                        "%s, p = %.2f" % (kind, order),
-                        "" if ma["extrapolated"][2] is None else "%.2f" % (ma["extrapolated"][2] / U)))
-    rep.table("Discretisation error of a_z at the model's mesh (--mesh-error, %d rays per face, "
-              "levels: the scene's mesh-size times %s; 1e-11 m/s^2; \"± <\": the mesh "
-              "differences are within 2 ray sigma, the bound of Eq. R4)"
-              % (FE_RAYS, ", ".join("%g" % x for x in me["mesh_scale"])),
-              ["mode", "facets per level", "primitives held at their lowest resolution",
-               "a_z", "estimate", "extrapolated a_z"], me_rows, key="cassini-mesh-error")
+        for ratio, levels in ((2, 3 if FULL else 2), (0.5, 2)):
+            r = run("mesh error %s x %g" % (mode, ratio), exe, "solve", SCENE, "--mode", mode,
+                    "--rays", FE_RAYS, "--mesh-error", "--mesh-levels", levels,
+                    "--mesh-ratio", ratio)
+            me = r["mesh_error"]
+            ma = me["acceleration_m_s2"]
+            az, sig = r["acceleration_m_s2"][2], ma["ray_sigma"][0][2]
+            kind, order, bound = ma["kind"][2], ma["order"][2], ma["bound"][2]
+            rep.check("mesh error", "%s x %g: |a_z mesh error| / a_z (%s)" % (mode, ratio, kind),
+                      0.0, bound / abs(az), 0.01, "bound when unresolved")
+            me_rows.append((mode, " x ".join("%g" % x for x in me["mesh_scale"]),
+                            " / ".join(str(n) for n in me["facets"]),
+                            ", ".join("%d" % h for h in me["held_primitives"][1:]),
+                            " / ".join("%.2f" % (lv[2] / U) for lv in ma["levels"]),
+                            "%.2f ± %.2f (ray) %s %.2f (mesh)" % (
+                                az / U, sig / U, "± <" if kind == "unresolved" else "±", bound / U),
+                            "%s, p = %.2f" % (kind, order),
+                            "" if ma["extrapolated"][2] is None else
+                            "%.2f" % (ma["extrapolated"][2] / U)))
+    rep.table("Discretisation error of a_z at the model's mesh (--mesh-error, %d rays per face; "
+              "levels: the scene's mesh-size times the factors; 1e-11 m/s^2; \"± <\": the mesh "
+              "difference is within 2 ray sigma, the bound of Eq. R4; coarser levels hold "
+              "primitives at their lowest resolution, where the ratio is not 2)" % FE_RAYS,
+              ["mode", "edge-length factors", "facets", "primitives held", "a_z per level",
+               "a_z ± ray ± mesh", "estimate", "extrapolated a_z"], me_rows,
+              key="cassini-mesh-error")
 
     # ---- tables -------------------------------------------------------------
     az_rows, vec_rows = [], []
