@@ -75,6 +75,8 @@ bad_cases_cmd = [
   ['pointlike-no-sources.xml', 'pointlike'],
   ['pointlike-rings-box.xml', 'pointlike'],
   ['pointlike-centroids-cylindrical.xml', 'pointlike'],
+  ['mesh-error-mesh-file.xml', 'solve-mesh-error'],
+  ['mesh-error-mesh-file.xml', 'solve-thermal-mesh-error'],
 ]
 bad_input = files('bad_input.py')
 foreach c : bad_cases
@@ -105,3 +107,6 @@ test('transient-cli', python, args : [files('transient.py'), recoil_exe],
   suite : ['cli', 'sanitize'], timeout : 300)
 test('thermal-start', python, args : [files('steady_start.py'), recoil_exe,
   meson.project_source_root() / 'geometry'], suite : ['cli', 'thermal'], timeout : 600)
+test('solve-mesh-error', python, args : [files('mesh_error.py'), recoil_exe,
+  files('../scenes/mesherr-cone.xml'), files('../scenes/mesherr-sphere.xml')],
+  suite : ['cli'], timeout : 300)
