@@ -29,6 +29,7 @@ subdir('trace')
 subdir('thermal')
 subdir('pointlike')
 subdir('study')
+subdir('hostile')
 
 test('format', files('../scripts/check-format'), args : [meson.project_build_root()],
   suite : ['lint'], timeout : 600)

@@ -650,21 +650,32 @@ static void gp_quote(FILE *fp, const char *s) {
   fputc('\'', fp);
 }
 
-/* A label for gnuplot's enhanced text: '_' '^' '{' '}' '@' '&' '~' escaped. */
+/* A label for gnuplot's enhanced text, to be written as a single-quoted
+ * literal by gp_quote (no backquote or macro substitution happens there):
+ * enhanced-text specials '\\' '_' '^' '{' '}' '@' '&' '~' get a backslash,
+ * control characters (newline included) become spaces.  No user string
+ * reaches a gnuplot script any other way. */
 static void gp_label(char *buf, size_t n, const char *s) {
   size_t j = 0;
   for (; *s && j + 3 < n; s++) {
-    if (strchr("_^{}@&~", *s)) {
-      buf[j++] = '\\';
+    unsigned char ch = (unsigned char)*s;
+    if (strchr("\\_^{}@&~", *s)) {
       buf[j++] = '\\';
     }
-    if (*s == '\'' || *s == '"') {
-      buf[j++] = ' ';
-      continue;
-    }
-    buf[j++] = *s;
+    buf[j++] = (ch < 0x20 || ch == 0x7f) ? ' ' : *s;
   }
   buf[j] = '\0';
+}
+
+/* gp_quote of gp_label(s), followed by SUFFIX (a literal of ours, quoted too). */
+static void gp_text(FILE *fp, const char *s, const char *suffix) {
+  char lab[512];
+  gp_label(lab, sizeof lab, s);
+  if (suffix != NULL) {
+    size_t l = strlen(lab);
+    snprintf(lab + l, sizeof lab - l, "%s", suffix);
+  }
+  gp_quote(fp, lab);
 }
 
 typedef struct plot_dir {
@@ -798,19 +809,25 @@ static rc_status plot_histogram(study_cli *c, const double *x, size_t n, const r
   if (fp == NULL) {
     RC_FAIL(err->status, NULL, 0, "%s", "");
   }
-  char lab[256];
-  gp_label(lab, sizeof lab, name);
+  char suffix[160];
+  snprintf(suffix, sizeof suffix, ": %zu samples, mean %.4g, std %.4g", n, s->mean, s->std);
   gp_terminal(fp, c->of[OUT_HIST].tmp_path, 900, 600);
   double lo = fmin(s->min, s->mean - 4 * s->std), hi = fmax(s->max, s->mean + 4 * s->std);
   fprintf(fp,
           "mu = %.17g\nsg = %.17g\nf(x) = exp(-0.5 * ((x - mu) / sg)**2) / (sg * sqrt(2 * pi))\n"
-          "set title \"%s: %zu samples, mean %.4g, std %.4g\"\nset xlabel \"%s\"\n"
-          "set ylabel 'probability density'\nset xrange [%.17g:%.17g]\nset samples 400\n"
+          "set title ",
+          s->mean, s->std);
+  gp_text(fp, name, suffix);
+  fprintf(fp, "\nset xlabel ");
+  gp_text(fp, name, NULL);
+  fprintf(fp,
+          "\nset ylabel 'probability density'\nset xrange [%.17g:%.17g]\nset samples 400\n"
           "set style fill solid 0.5 border -1\nset boxwidth %.17g absolute\nset key top right\n"
-          "set format x '%%.3g'\n"
-          "plot '%s/hist.dat' using 1:2 with boxes lc rgb '#4060a0' title 'samples', \\\n"
-          "  f(x) with lines lw 2 lc rgb '#c03020' title 'normal of the same mean and sigma'\n",
-          s->mean, s->std, lab, n, s->mean, s->std, lab, lo, hi, w, pd.dir);
+          "set format x '%%.3g'\nplot ",
+          lo, hi, w);
+  gp_quote(fp, pd.files[0]);
+  fprintf(fp, " using 1:2 with boxes lc rgb '#4060a0' title 'samples', \\\n"
+              "  f(x) with lines lw 2 lc rgb '#c03020' title 'normal of the same mean and sigma'\n");
   fclose(fp);
   fp = NULL;
   RC_TRY(run_gnuplot(&pd, pd.files[1], target, err));
@@ -847,19 +864,18 @@ static rc_status plot_convergence(study_cli *c, const double *x, size_t n, const
   if (fp == NULL) {
     RC_FAIL(err->status, NULL, 0, "%s", "");
   }
-  char lab[256];
-  gp_label(lab, sizeof lab, name);
   gp_terminal(fp, c->of[OUT_CONV].tmp_path, 900, 800);
-  fprintf(fp,
-          "set multiplot layout 2,1 title \"%s: convergence with the sample count\"\n"
-          "set logscale x\nset format y '%%.4g'\nset key top right\nset ylabel 'running mean'\n"
-          "plot '%s/conv.dat' using 1:($2 - 2 * $4):($2 + 2 * $4) with filledcurves "
-          "fs solid 0.3 lc rgb '#80a0d0' title 'mean +- 2 mean errors', \\\n"
-          "  '' using 1:2 with lines lw 2 lc rgb '#203070' title 'mean'\n"
-          "set xlabel 'samples'\nset ylabel 'running standard deviation'\n"
-          "plot '%s/conv.dat' using 1:3 with lines lw 2 lc rgb '#c03020' title 'std'\n"
-          "unset multiplot\n",
-          lab, pd.dir, pd.dir);
+  fprintf(fp, "set multiplot layout 2,1 title ");
+  gp_text(fp, name, ": convergence with the sample count");
+  fprintf(fp, "\nset logscale x\nset format y '%%.4g'\nset key top right\n"
+              "set ylabel 'running mean'\nplot ");
+  gp_quote(fp, pd.files[0]);
+  fprintf(fp, " using 1:($2 - 2 * $4):($2 + 2 * $4) with filledcurves "
+              "fs solid 0.3 lc rgb '#80a0d0' title 'mean +- 2 mean errors', \\\n"
+              "  '' using 1:2 with lines lw 2 lc rgb '#203070' title 'mean'\n"
+              "set xlabel 'samples'\nset ylabel 'running standard deviation'\nplot ");
+  gp_quote(fp, pd.files[0]);
+  fprintf(fp, " using 1:3 with lines lw 2 lc rgb '#c03020' title 'std'\nunset multiplot\n");
   fclose(fp);
   fp = NULL;
   RC_TRY(run_gnuplot(&pd, pd.files[1], target, err));
@@ -909,9 +925,7 @@ static rc_status plot_tornado(study_cli *c, const tornado_res *t, size_t o, cons
   }
   for (size_t r = 0; r < d; r++) {
     size_t i = order[r];
-    char lab[256];
-    gp_label(lab, sizeof lab, c->file->params[i].name);
-    fprintf(fp, "%zu \"%s\" %.17g %.17g\n", r, lab, t->flo[i * no + o] - t->base[o],
+    fprintf(fp, "%zu %.17g %.17g\n", r, t->flo[i * no + o] - t->base[o],
             t->fhi[i * no + o] - t->base[o]);
   }
   fclose(fp);
@@ -919,20 +933,32 @@ static rc_status plot_tornado(study_cli *c, const tornado_res *t, size_t o, cons
   if (fp == NULL) {
     RC_FAIL(err->status, NULL, 0, "%s", "");
   }
-  char lab[256];
-  gp_label(lab, sizeof lab, out_name(c, o));
+  char suffix[200];
   gp_terminal(fp, c->of[OUT_TORNADO].tmp_path, 900, 150 + 50 * (int)d);
+  snprintf(suffix, sizeof suffix,
+           ": one at a time, each parameter at its %g and %g quantiles, the others at their "
+           "medians",
+           STUDY_TORNADO_LOW, STUDY_TORNADO_HIGH);
+  fprintf(fp, "set title ");
+  gp_text(fp, out_name(c, o), suffix);
+  fprintf(fp, "\nset xlabel 'change of ' . ");
+  snprintf(suffix, sizeof suffix, " from %.6g (all at their medians)", t->base[o]);
+  gp_text(fp, out_name(c, o), suffix);
+  /* the parameter names as tic labels, each a quoted literal of the script */
+  fprintf(fp, "\nset ytics scale 0 (");
+  for (size_t r = 0; r < d; r++) {
+    gp_text(fp, c->file->params[order[r]].name, NULL);
+    fprintf(fp, " %zu%s", r, r + 1 < d ? ", " : "");
+  }
   fprintf(fp,
-          "set title \"%s: one at a time, each parameter at its %g and %g quantiles, the others "
-          "at their medians\"\n"
-          "set xlabel \"change of %s from %.6g (all at their medians)\"\n"
-          "set yrange [-0.7:%zu - 0.3]\nset ytics scale 0\nset format x '%%.3g'\n"
-          "set style fill solid 0.7 border -1\nset key bottom right\nset xzeroaxis\n"
-          "plot '%s/tornado.dat' using ($3 / 2):1:(abs($3) / 2):(0.35):ytic(2) with boxxyerror "
-          "lc rgb '#4060a0' title 'low quantile', \\\n"
-          "  '' using ($4 / 2):1:(abs($4) / 2):(0.35) with boxxyerror lc rgb '#c03020' "
-          "title 'high quantile'\n",
-          lab, STUDY_TORNADO_LOW, STUDY_TORNADO_HIGH, lab, t->base[o], d, pd.dir);
+          ")\nset yrange [-0.7:%zu - 0.3]\nset format x '%%.3g'\n"
+          "set style fill solid 0.7 border -1\nset key bottom right\nset xzeroaxis\nplot ",
+          d);
+  gp_quote(fp, pd.files[0]);
+  fprintf(fp, " using ($2 / 2):1:(abs($2) / 2):(0.35) with boxxyerror "
+              "lc rgb '#4060a0' title 'low quantile', \\\n"
+              "  '' using ($3 / 2):1:(abs($3) / 2):(0.35) with boxxyerror lc rgb '#c03020' "
+              "title 'high quantile'\n");
   fclose(fp);
   fp = NULL;
   RC_TRY(run_gnuplot(&pd, pd.files[1], target, err));

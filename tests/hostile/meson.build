@@ -1,0 +1,5 @@
+# tests/hostile: hostile input files and environments (issue 14), each a
+# regression test of one finding; in the release suite and under ASan+UBSan.
+hostile_python = find_program('/usr/bin/python3')
+test('hostile-plot-labels', hostile_python, args : [files('plot_labels.py'), recoil_exe],
+  suite : ['hostile', 'sanitize'], timeout : 300)
