@@ -63,6 +63,13 @@ rc_status rc_model_create(rc_model **out, const rc_scene *scene, const rc_model_
   if (md->opt.load) {
     uint64_t h = rc_trace_hash(md->mesh, md->specular, md->phong, md->nmat, &md->opt.trace);
     RC_TRY(rc_trace_load(&md->trace, md->opt.load, h, err));
+    status = rc_trace_check(md->trace, md->mesh, err);
+    if (status != RC_OK) {
+      if (err != NULL && err->file[0] == '\0') {
+        snprintf(err->file, sizeof err->file, "%s", md->opt.load);
+      }
+      goto cleanup;
+    }
   } else {
     RC_TRY(rc_trace_compute(&md->trace, md->mesh, md->specular, md->phong, md->nmat, &md->opt.trace,
                             err));

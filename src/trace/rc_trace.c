@@ -43,7 +43,6 @@
 #define RC_TRACE_WAVE 64 /* rays handed to Embree at once */
 #endif
 #define RC_TRACE_MAX_RETRY 4 /* self-hit re-traces of one ray segment */
-#define RC_TRACE_BOUNCE_LIMIT 255
 #define EMPTY_SLOT UINT32_MAX
 
 /* ------------------------------------------------------------------------ */
@@ -270,7 +269,7 @@ static double scene_size(const rc_mesh *m) {
   return l > 0.0 ? l : 1.0;
 }
 
-static int face_active(const rc_mesh *m, size_t face) {
+int rc_trace__face_active(const rc_mesh *m, size_t face) {
   size_t f = face >> 1;
   int bit = (face & 1) ? RC_SIDE_BACK : RC_SIDE_FRONT;
   return (m->sides[f] & bit) && m->area[f] > 0.0 && isfinite(m->area[f]);
@@ -1623,7 +1622,7 @@ rc_status rc_trace_compute(rc_trace_result **out, const rc_mesh *m, const double
   active = malloc(nface);
   RC_CHECK_ALLOC(active, nface);
   for (size_t i = 0; i < nface; i++) {
-    active[i] = (uint8_t)face_active(m, i);
+    active[i] = (uint8_t)rc_trace__face_active(m, i);
     nactive += active[i];
   }
   int nchan = 1;
@@ -1701,7 +1700,7 @@ rc_status rc_trace_primary_rays(const rc_mesh *m, const rc_trace_options *opt, s
   size_t n = rays_per_batch(&o), w = 0;
   face_end = face_end < 2 * m->nfacet ? face_end : 2 * m->nfacet;
   for (size_t face = face_begin; face < face_end && w < cap; face++) {
-    if (!face_active(m, face)) {
+    if (!rc_trace__face_active(m, face)) {
       continue;
     }
     emitter em;

@@ -397,6 +397,22 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
                         rc_error *err);
 
 /*
+ * Check a result (normally one just loaded: its header hash is only the
+ * writer's claim) against the mesh m it is to be used with, field by field:
+ * facet and part counts (rc_trace_aggregate's npart), active flags, CSR
+ * offsets (from 0, never decreasing, ending at nnz) and indices (columns <
+ * nface, part columns < npart, path events < nface), rows of inactive faces
+ * empty, and every value finite and in its physical range (factors and
+ * escapes in [0, 1], closure sum_j F_ij + E_i = 1 to 1e-9 on active faces,
+ * variances >= 0 and bounded, |e_i|, |r_i| <= 1, |p_iq| bounded by the most
+ * hits of a path, path directions unit vectors).  Every later use of r
+ * (aggregation, symmetrisation, reweighting, solves) relies on these.
+ * Failure: RC_ERR_INPUT with the message naming the field, its index and
+ * value; err->file is left empty (line 0): the caller names the file.
+ */
+rc_status rc_trace_check(const rc_trace_result *r, const rc_mesh *m, rc_error *err);
+
+/*
  * The primary rays of active faces [face_begin, face_end) exactly as
  * rc_trace_compute traces them (for benchmarks): ray k of a face (k < N in
  * batch-major order) is written to org[3 (base + k)], dir[...], base counting

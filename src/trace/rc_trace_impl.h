@@ -49,6 +49,13 @@ rc_status rc_trace__aggregate(rc_trace_parts **out, const rc_trace_result *r, co
 /* Number of parts of a mesh as the tracer counts them. */
 size_t rc_trace__npart(const rc_mesh *m);
 
+/* 1 if face `face` (2f front, 2f + 1 back) of m is active: its side bit is
+ * set and the facet has a positive finite area. */
+int rc_trace__face_active(const rc_mesh *m, size_t face);
+
+/* Largest options.max_bounces. */
+#define RC_TRACE_BOUNCE_LIMIT 255
+
 /* Monotonic wall clock, seconds. */
 double rc_trace__now(void);
 

@@ -3,3 +3,5 @@
 hostile_python = find_program('/usr/bin/python3')
 test('hostile-plot-labels', hostile_python, args : [files('plot_labels.py'), recoil_exe],
   suite : ['hostile', 'sanitize'], timeout : 300)
+test('hostile-trace-file', hostile_python, args : [files('trace_file.py'), recoil_exe],
+  suite : ['hostile', 'sanitize'], timeout : 300)
