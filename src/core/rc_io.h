@@ -3,6 +3,20 @@
  * temporary file next to the target, which is renamed over the target only
  * when complete.  A failed or abandoned write removes the temporary file
  * and leaves any existing target untouched.
+ *
+ * Safety (issue 14).  The temporary is `PATH.tmp.XXXXXXXXXXXX` (12 random
+ * characters from getrandom(2)) in the target's folder, created with
+ * O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC and mode 0666 & ~umask: it can
+ * be neither guessed nor pre-planted (a planted file or link makes the
+ * open fail and another name is drawn).  Only a regular file (or nothing)
+ * is ever replaced: a target that is a symbolic link, a directory, a
+ * device, a FIFO or a socket is refused when opened (RC_ERR_INPUT, exit
+ * status 2, before any work) and again just before the rename (RC_ERR_IO,
+ * exit status 1), the temporary removed.  Open temporaries are kept in a
+ * registry; SIGINT, SIGTERM and SIGHUP remove them (unlink(2) only, from
+ * the signal handler, which is async-signal-safe) and then end the process
+ * as the signal would have (a handler installed before is chained to).
+ * At most RC_OUTFILE_MAX temporaries are open at once.
  */
 #ifndef RC_IO_H
 #define RC_IO_H
@@ -17,12 +31,18 @@ typedef struct rc_outfile {
   char *tmp_path; /* temporary path (owned) */
 } rc_outfile;
 
-/* Open a temporary file for `path`. Failure: RC_ERR_IO (e.g. the folder does
- * not exist or `path` is a directory). */
+#define RC_OUTFILE_MAX 64
+
+/* Open a temporary file for `path`. Failure: RC_ERR_INPUT when `path`
+ * exists and is not a regular file (symbolic link, directory, device,
+ * FIFO, socket); RC_ERR_IO when the temporary cannot be created (e.g. the
+ * folder does not exist) or RC_OUTFILE_MAX are already open. */
 rc_status rc_outfile_open(rc_outfile *f, const char *path, rc_error *err);
 
-/* Flush, close and rename into place. On any failure the temporary file is
- * removed and RC_ERR_IO returned. The record is reset either way. */
+/* Flush, close and rename into place. On any failure (a write error, the
+ * target replaced meanwhile by something that is not a regular file, the
+ * rename) the temporary file is removed and RC_ERR_IO returned. The record
+ * is reset either way. */
 rc_status rc_outfile_commit(rc_outfile *f, rc_error *err);
 
 /* Close and remove the temporary file (no-op on a reset record). */

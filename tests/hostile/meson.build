@@ -5,3 +5,5 @@ test('hostile-plot-labels', hostile_python, args : [files('plot_labels.py'), rec
   suite : ['hostile', 'sanitize'], timeout : 300)
 test('hostile-trace-file', hostile_python, args : [files('trace_file.py'), recoil_exe],
   suite : ['hostile', 'sanitize'], timeout : 300)
+test('hostile-outfiles', hostile_python, args : [files('outfiles.py'), recoil_exe],
+  suite : ['hostile', 'sanitize'], timeout : 300)
