@@ -14,6 +14,7 @@
  */
 #include "rc_xml.h"
 
+#include <libxml/SAX2.h>
 #include <libxml/parser.h>
 #include <libxml/relaxng.h>
 #include <stdint.h>
@@ -114,6 +115,68 @@ static void xml_error(void *user, xmlErrorPtr e) {
 /* ------------------------------------------------------------------ */
 /* pass 1                                                               */
 
+/* SAX hook of <!DOCTYPE ...>: scene and study files need neither DTDs nor
+ * entities (an internal entity repeated in attributes costs CPU and memory
+ * far beyond the file's size), so the first DOCTYPE stops the parser before
+ * its internal subset is read. */
+static void on_doctype(void *ctx, const xmlChar *name, const xmlChar *external_id,
+                       const xmlChar *system_id) {
+  (void)name;
+  (void)external_id;
+  (void)system_id;
+  xmlParserCtxt *ctxt = ctx;
+  xml_err_ctx *c = ctxt->_private;
+  if (!c->seen) {
+    c->seen = 1;
+    rc_error_set(c->err, RC_ERR_INPUT, c->file, xmlSAX2GetLineNumber(ctx),
+                 "DTDs and entities are not accepted (a <!DOCTYPE> declaration)");
+  }
+  xmlStopParser(ctxt);
+}
+
+/* Every attribute of the tree below n made one text node (what
+ * rc_xml_attr_text returns is then the whole value); an entity reference
+ * anywhere (in an attribute or in content) refused.  Returns the first
+ * offending node, or NULL. */
+static const xmlNode *flatten_attrs(xmlNode *n) {
+  for (; n; n = n->next) {
+    if (n->type == XML_ENTITY_REF_NODE || n->type == XML_ENTITY_NODE) {
+      return n->parent ? n->parent : n;
+    }
+    if (n->type != XML_ELEMENT_NODE) {
+      continue;
+    }
+    for (xmlAttr *a = n->properties; a; a = a->next) {
+      int text_only = 1, count = 0;
+      for (const xmlNode *c = a->children; c; c = c->next) {
+        text_only &= c->type == XML_TEXT_NODE;
+        count++;
+      }
+      if (!text_only) {
+        return n;
+      }
+      if (count > 1) {
+        xmlChar *v = xmlNodeListGetString(n->doc, a->children, 1);
+        xmlNode *first = a->children;
+        while (first->next) {
+          xmlNode *c = first->next;
+          xmlUnlinkNode(c);
+          xmlFreeNode(c);
+        }
+        xmlNodeSetContent(first, NULL);
+        xmlNodeAddContent(first, v);
+        xmlFree(v);
+        a->last = first;
+      }
+    }
+    const xmlNode *bad = flatten_attrs(n->children);
+    if (bad) {
+      return bad;
+    }
+  }
+  return NULL;
+}
+
 rc_status rc_xml_parse(xmlDoc **doc, const char *path, const char *text, size_t size,
                        rc_error *err) {
   rc_status status = RC_OK;
@@ -131,10 +194,25 @@ rc_status rc_xml_parse(xmlDoc **doc, const char *path, const char *text, size_t 
   xml_err_ctx ec = {err, path, 0};
   ctxt = xmlNewParserCtxt();
   RC_CHECK_ALLOC(ctxt, sizeof(void *));
+  ctxt->_private = &ec;
+  ctxt->sax->internalSubset = on_doctype;
   xmlSetStructuredErrorFunc(&ec, xml_error);
+  /* no XML_PARSE_NOENT, DTDLOAD or DTDATTR: nothing is substituted or loaded */
   *doc = xmlCtxtReadMemory(ctxt, text, (int)size, path, NULL,
                            XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING);
   xmlSetStructuredErrorFunc(NULL, NULL);
+  if (*doc != NULL && !ec.seen && ((*doc)->intSubset != NULL || (*doc)->extSubset != NULL)) {
+    ec.seen = 1;
+    rc_error_set(err, RC_ERR_INPUT, path, 1, "DTDs and entities are not accepted");
+  }
+  if (*doc != NULL && !ec.seen) {
+    const xmlNode *bad = flatten_attrs((*doc)->children);
+    if (bad != NULL) {
+      ec.seen = 1;
+      rc_error_set(err, RC_ERR_INPUT, path, rc_xml_line(bad) > 0 ? rc_xml_line(bad) : 1,
+                   "DTDs and entities are not accepted (an entity reference)");
+    }
+  }
   if (*doc == NULL || ec.seen) {
     if (!ec.seen) {
       rc_error_set(err, RC_ERR_INPUT, path, 1, "not a well-formed XML document");

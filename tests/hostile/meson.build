@@ -7,3 +7,5 @@ test('hostile-trace-file', hostile_python, args : [files('trace_file.py'), recoi
   suite : ['hostile', 'sanitize'], timeout : 300)
 test('hostile-outfiles', hostile_python, args : [files('outfiles.py'), recoil_exe],
   suite : ['hostile', 'sanitize'], timeout : 300)
+test('hostile-xml-entities', hostile_python, args : [files('xml_entities.py'), recoil_exe],
+  suite : ['hostile', 'sanitize'], timeout : 120)
