@@ -5,6 +5,7 @@
  * name; it prints results on stdout, errors as one `FILE:LINE: message` line
  * on stderr, and returns 0, 2 (bad input or usage) or 1 (other failures).
  */
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -96,6 +97,23 @@ static void print_usage(FILE *fp) {
               "and the libraries it was built with\n");
 }
 
+/* Every write to standard output checked (issue 14): a full device or a
+ * closed pipe must not end in exit status 0.  Flush stdout once the command
+ * is done; a write error now or earlier (ferror) is reported as
+ * `recoil: writing standard output: ...` and turns status 0 into 1. */
+static int finish(int rc) {
+  errno = 0;
+  int bad = fflush(stdout) != 0;
+  int e = errno;
+  bad |= ferror(stdout) != 0;
+  if (bad) {
+    fprintf(stderr, "recoil: writing standard output: %s\n",
+            e != 0 ? strerror(e) : "write error");
+    return rc != 0 ? rc : 1;
+  }
+  return rc;
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) {
     print_usage(stderr);
@@ -104,18 +122,18 @@ int main(int argc, char **argv) {
   if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
       strcmp(argv[1], "help") == 0) {
     print_usage(stdout);
-    return 0;
+    return finish(0);
   }
   if (strcmp(argv[1], "--version") == 0) {
     printf("recoil %s\nlibxml2 %s\nEmbree %s\nCHOLMOD %s\nSUNDIALS %s\nMPI %s\n", RC_VERSION,
            rc_scene_xml_version(), rc_embree_version(), rc_spd_cholmod_version(),
            rc_sundials_version(), RC_HAVE_MPI ? "enabled" : "disabled");
-    return 0;
+    return finish(0);
   }
   const rc_cli_command *cmd = rc_cli_find(argv[1]);
   if (cmd == NULL) {
     fprintf(stderr, "recoil: unknown command '%s' (see recoil --help)\n", argv[1]);
     return 2;
   }
-  return cmd->run(argc - 1, argv + 1);
+  return finish(cmd->run(argc - 1, argv + 1));
 }

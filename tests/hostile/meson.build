@@ -9,3 +9,7 @@ test('hostile-outfiles', hostile_python, args : [files('outfiles.py'), recoil_ex
   suite : ['hostile', 'sanitize'], timeout : 300)
 test('hostile-xml-entities', hostile_python, args : [files('xml_entities.py'), recoil_exe],
   suite : ['hostile', 'sanitize'], timeout : 120)
+test('hostile-stdout-full', hostile_python, args : [files('stdout_full.py'), recoil_exe,
+  files('../scenes/analytic-areas.xml'), files('../../validation/force/plate.xml'),
+  files('../../validation/thermal/cube-cooling.xml')],
+  suite : ['hostile', 'sanitize'], timeout : 300)
