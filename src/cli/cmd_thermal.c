@@ -11,6 +11,7 @@
  * are written as the run goes (each atomically) and removed again if the
  * run fails, so that a failure leaves no partial output.
  */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,6 +19,7 @@
 #include <unistd.h>
 
 #include "../core/rc_io.h"
+#include "../core/rc_num.h"
 #include "../mesh/rc_vtu.h"
 #include "../solve/rc_thermal.h"
 #include "rc_cli.h"
@@ -728,9 +730,9 @@ int rc_cmd_transient(int argc, char **argv) {
   int init_steady = strcmp(initial, "steady") == 0;
   if (!init_steady) {
     char *end = NULL;
-    double v = strtod(initial, &end);
+    double v = rc_strtod(initial, &end);
     if (end != initial && *end == '\0') {
-      if (!(v > 0.0) || !isfinite(v)) {
+      if (!(v > 0.0) || !isfinite(v) || errno == ERANGE) {
         RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: --initial %s: a temperature must be > 0 K",
                 initial);
       }

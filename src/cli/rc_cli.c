@@ -2,6 +2,7 @@
  * rc_cli.c -- option parsing and help text for the subcommands (rc_cli.h).
  */
 #include "rc_cli.h"
+#include "../core/rc_num.h"
 
 #include "../scene/rc_target.h"
 
@@ -54,8 +55,8 @@ static rc_status parse_value(const rc_cli_option *o, const char *cmd, const char
     return RC_OK;
   }
   case RC_CLI_DOUBLE: {
-    double v = strtod(text, &end);
-    if (end == text || *end != '\0' || !isfinite(v)) {
+    double v = rc_strtod(text, &end);
+    if (end == text || *end != '\0' || !isfinite(v) || errno == ERANGE) {
       break;
     }
     *(double *)o->value = v;

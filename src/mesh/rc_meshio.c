@@ -35,6 +35,7 @@
 #include <string.h>
 
 #include "../core/rc_io.h"
+#include "../core/rc_num.h"
 #include "../scene/rc_scene.h"
 
 /* Longest part of an offending token quoted in an error message. */
@@ -99,15 +100,15 @@ static int quote_len(size_t n) {
   return (int)(n < TOKEN_QUOTE_MAX ? n : TOKEN_QUOTE_MAX);
 }
 
-/* Parse the token [s, s + n) as a whole decimal/hex floating-point number
- * (strtod syntax, including nan and inf). Returns 1 on success. The caller
+/* Parse the token [s, s + n) as a whole decimal floating-point number
+ * (rc_strtod: decimal only, including nan and inf). Returns 1 on success. The caller
  * guarantees that s[n] is whitespace or the terminating NUL. */
 static int parse_double(const char *s, size_t n, double *out) {
   char *end = NULL;
   if (n == 0 || is_space(s[0])) {
     return 0;
   }
-  double v = strtod(s, &end);
+  double v = rc_strtod(s, &end);
   if (end != s + n) {
     return 0;
   }

@@ -17,6 +17,7 @@
  * libxml2's error hook, which is set and restored around each parse.
  */
 #include "rc_scene.h"
+#include "../core/rc_num.h"
 
 #include <errno.h>
 #include <libxml/xmlversion.h>
@@ -82,15 +83,21 @@ static rc_status parse_numbers(reader *r, const xmlNode *node, const char *attr,
     }
     char *end = NULL;
     errno = 0;
-    double v = strtod(p, &end);
+    double v = rc_strtod(p, &end);
     if (end == p) {
       RC_FAIL(RC_ERR_INPUT, r->file, rc_xml_line(node),
               "%s=\"%s\" on <%s>: '%.20s' is not a number", attr, text, rc_xml_name(node), p);
     }
-    if (!isfinite(v) || errno == ERANGE) {
+    if (!isfinite(v)) {
       RC_FAIL(RC_ERR_INPUT, r->file, rc_xml_line(node),
               "%s=\"%s\" on <%s>: %.*s is not a finite number", attr, text, rc_xml_name(node),
               (int)(end - p), p);
+    }
+    if (errno == ERANGE) {
+      RC_FAIL(RC_ERR_INPUT, r->file, rc_xml_line(node),
+              "%s=\"%s\" on <%s>: %.*s is out of range (a nonzero magnitude must lie in "
+              "[2.2250738585072014e-308, 1.7976931348623157e308])",
+              attr, text, rc_xml_name(node), (int)(end - p), p);
     }
     if (k >= max) {
       RC_FAIL(RC_ERR_INPUT, r->file, rc_xml_line(node), "%s=\"%s\" on <%s>: more than %zu numbers",

@@ -20,6 +20,7 @@
  * (rc_xml.h); pass 4 is this file's.
  */
 #include "rc_study_file.h"
+#include "../core/rc_num.h"
 
 #include <errno.h>
 #include <math.h>
@@ -50,7 +51,7 @@ static rc_status get_number(const xmlNode *n, const char *attr, double *v, int *
   }
   char *end = NULL;
   errno = 0;
-  double x = strtod(text, &end);
+  double x = rc_strtod(text, &end);
   while (end && is_space(*end)) {
     end++;
   }
@@ -58,9 +59,15 @@ static rc_status get_number(const xmlNode *n, const char *attr, double *v, int *
     RC_FAIL(RC_ERR_INPUT, file, rc_xml_line(n), "%s=\"%s\" on <%s>: not a number", attr, text,
             (const char *)n->name);
   }
-  if (!isfinite(x) || errno == ERANGE) {
+  if (!isfinite(x)) {
     RC_FAIL(RC_ERR_INPUT, file, rc_xml_line(n), "%s=\"%s\" on <%s>: not a finite number", attr,
             text, (const char *)n->name);
+  }
+  if (errno == ERANGE) {
+    RC_FAIL(RC_ERR_INPUT, file, rc_xml_line(n),
+            "%s=\"%s\" on <%s>: out of range (a nonzero magnitude must lie in "
+            "[2.2250738585072014e-308, 1.7976931348623157e308])",
+            attr, text, (const char *)n->name);
   }
   *v = x;
 cleanup:

@@ -6,6 +6,7 @@
  * temperature).  Nothing is clamped: an unphysical value is an error.
  */
 #include "rc_target.h"
+#include "../core/rc_num.h"
 
 #include <errno.h>
 #include <math.h>
@@ -207,7 +208,7 @@ static rc_status parse_assignment(rc_target *t, double *v, const rc_scene *scene
   target[eq - assignment] = '\0';
   char *end = NULL;
   errno = 0;
-  *v = strtod(eq + 1, &end);
+  *v = rc_strtod(eq + 1, &end);
   if (eq[1] == '\0' || *end != '\0' || errno == ERANGE) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "--set '%s': '%s' is not a number", assignment, eq + 1);
   }

@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "../core/rc_io.h"
+#include "../core/rc_num.h"
 #include "../trace/rc_embree.h"
 #include "../core/rc_ksum.h"
 
@@ -102,6 +103,32 @@ static size_t uf_find(size_t *parent, size_t i) {
     i = parent[i];
   }
   return i;
+}
+
+/* A part that is given a power (attribute, schedule or decay terms, at any
+ * time) must have a facet of positive area to put it in: otherwise the
+ * power would be dropped (0 W reported) and the part's temperature
+ * undefined, so it is refused as emission mode refuses it. */
+static rc_status check_powered_areas(const rc_thermal *th, rc_error *err) {
+  rc_status status = RC_OK;
+  const rc_scene *sc = th->scene;
+  for (size_t p = 0; p < sc->nparts; p++) {
+    const rc_part *pt = &sc->parts[p];
+    int powered = !isnan(pt->power) && pt->power != 0.0;
+    for (size_t k = 0; k < pt->nschedule; k++) {
+      powered |= pt->schedule[k].power != 0.0;
+    }
+    for (size_t k = 0; k < pt->nterms; k++) {
+      powered |= pt->terms[k].power != 0.0;
+    }
+    if (powered && isnan(pt->temperature) && !(th->part_area[p] > 0.0)) {
+      RC_FAIL(RC_ERR_INPUT, sc->file, pt->power_line > 0 ? pt->power_line : pt->line,
+              "part '%s' has a power but no face that radiates: every facet has zero area",
+              pt->name);
+    }
+  }
+cleanup:
+  return status;
 }
 
 /*
@@ -657,6 +684,7 @@ rc_status rc_thermal_create(rc_thermal **out, rc_model *model, const rc_thermal_
                           th->part_names, &th->opt.conduct, err));
   RC_TRY(rc_conduct_pattern(th->G, th->unknown, th->nu, &th->rowptr, &th->col, err));
   th->nnz = (size_t)th->rowptr[th->nu];
+  RC_TRY(check_powered_areas(th, err));
   RC_TRY(check_heat_paths(th, err));
   RC_TRY(constant_loads(th, err));
   rc_thermal_set_time(th, th->scene->epoch); /* steady solves take the scene's epoch */
@@ -1392,8 +1420,8 @@ rc_status rc_thermal_load_state(const rc_thermal *th, double *T, const char *pat
       RC_FAIL(RC_ERR_INPUT, path, line, "facet %zu belongs to part '%s', the file says '%.80s'", f,
               pname, c1 + 1);
     }
-    double v = strtod(c2 + 1, &end);
-    if (end == c2 + 1 || *end != '\0' || !isfinite(v) || !(v > 0.0)) {
+    double v = rc_strtod(c2 + 1, &end);
+    if (end == c2 + 1 || *end != '\0' || !isfinite(v) || !(v > 0.0) || errno == ERANGE) {
       RC_FAIL(RC_ERR_INPUT, path, line, "temperature '%.40s' of facet %zu is not a number > 0 K",
               c2 + 1, f);
     }

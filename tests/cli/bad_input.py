@@ -5,7 +5,7 @@ containing the expected text, nothing on stdout, and no output file (nor
 temporary file) left behind.
 
 usage: bad_input.py RECOIL CASE [COMMAND]
-CASE is a scene file whose first line is `<!-- expect: [FILE:]LINE: TEXT -->`
+CASE is a scene file (in tests/bad, or a path) whose first line is `<!-- expect: [FILE:]LINE: TEXT -->`
 (FILE defaults to the case itself), or one of the special cases
 @empty, @directory, @missing.
 """
@@ -30,7 +30,7 @@ def main():
         path = os.path.join(bad, "empty.xml")
         want_file, want_line, want_text = path, "1", "empty file"
     else:
-        path = os.path.join(bad, case)
+        path = case if os.sep in case else os.path.join(bad, case)
         first = open(path, encoding="utf-8").readline()
         m = re.match(r"<!-- expect: (?:(\S+?):)?(\d+):\s*(.*?)\s*-->", first)
         if not m:

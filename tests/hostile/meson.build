@@ -13,3 +13,18 @@ test('hostile-stdout-full', hostile_python, args : [files('stdout_full.py'), rec
   files('../scenes/analytic-areas.xml'), files('../../validation/force/plate.xml'),
   files('../../validation/thermal/cube-cooling.xml')],
   suite : ['hostile', 'sanitize'], timeout : 300)
+
+# hostile scenes in the bad-input contract (tests/cli/bad_input.py): one
+# FILE:LINE: line, exit 2, nothing on stdout, no output file; [file, command]
+hostile_cases = [
+  ['power-hex-subnormal.xml', 'mesh'],
+  ['power-subnormal.xml', 'mesh'],
+  ['size-hex.xml', 'mesh'],
+  ['thermal-powered-zero-area.xml', 'solve-thermal'],
+  ['thermal-powered-zero-area.xml', 'solve'],
+]
+foreach c : hostile_cases
+  test('hostile-' + c[1] + '-' + c[0].replace('.xml', ''), hostile_python,
+    args : [bad_input, recoil_exe, files(c[0]), c[1]],
+    suite : ['hostile', 'sanitize'], timeout : 120)
+endforeach
