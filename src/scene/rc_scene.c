@@ -26,6 +26,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "rc_names.h"
 #include "rc_xml.h"
 
 extern const char rc_scene_schema_rng[];
@@ -64,6 +65,9 @@ typedef struct reader {
   rc_error *err;
   rc_xml_schema *schema; /* the embedded scene schema, built once per read */
   int depth;             /* library nesting */
+  rc_names part_index;   /* part name -> index (borrowed keys: the parts' names) */
+  rc_names mat_index;    /* material name -> index */
+  rc_names src_index;    /* pointlike source name -> index */
 } reader;
 
 /* Parse up to `max` finite numbers from the attribute text. Returns count in
@@ -244,7 +248,7 @@ static rc_status add_material(reader *r, const xmlNode *node) {
   if (m.name[0] == '\0') {
     RC_FAIL(RC_ERR_INPUT, r->file, m.line, "<material> has an empty name");
   }
-  size_t prev = rc_scene_find_material(s, m.name);
+  size_t prev = rc_names_get(&r->mat_index, m.name);
   if (prev != (size_t)-1) {
     RC_FAIL(RC_ERR_INPUT, r->file, m.line, "material '%s' is defined twice (first at %s:%ld)",
             m.name, s->materials[prev].file, s->materials[prev].line);
@@ -305,6 +309,11 @@ static rc_status add_material(reader *r, const xmlNode *node) {
     RC_CHECK_ALLOC(NULL, (s->nmaterials + 1) * sizeof m);
   }
   memset(&m, 0, sizeof m);
+  RC_CHECK_ALLOC(rc_names_put(&r->mat_index, s->materials[s->nmaterials - 1].name,
+                              s->nmaterials - 1)
+                     ? s
+                     : NULL,
+                 64);
 cleanup:
   free(m.name);
   free(m.file);
@@ -615,7 +624,7 @@ static rc_status read_part(reader *r, const xmlNode *node, pending_refs *refs) {
   if (part.name[0] == '\0') {
     RC_FAIL(RC_ERR_INPUT, r->file, part.line, "<part> has an empty name");
   }
-  size_t prev = rc_scene_find_part(s, part.name);
+  size_t prev = rc_names_get(&r->part_index, part.name);
   if (prev != (size_t)-1) {
     RC_FAIL(RC_ERR_INPUT, r->file, part.line, "duplicate part name '%s' (first at line %ld)",
             part.name, s->parts[prev].line);
@@ -663,6 +672,7 @@ static rc_status read_part(reader *r, const xmlNode *node, pending_refs *refs) {
     s->parts = a;
   }
   RC_CHECK_ALLOC(a && m1 && m2 ? a : NULL, (s->nparts + 1) * sizeof *a);
+  RC_CHECK_ALLOC(rc_names_put(&r->part_index, part.name, s->nparts) ? a : NULL, 64);
   refs->material[s->nparts] = mat;
   refs->back[s->nparts] = back;
   refs->n = s->nparts + 1;
@@ -726,7 +736,7 @@ static rc_status part_ref(reader *r, const xmlNode *node, const char *attr, size
   rc_error *err = r->err;
   char *name = rc_xml_attr_dup(node, attr);
   RC_CHECK_ALLOC(name, 1);
-  *out = rc_scene_find_part(r->scene, name);
+  *out = rc_names_get(&r->part_index, name);
   if (*out == (size_t)-1) {
     RC_FAIL(RC_ERR_INPUT, r->file, rc_xml_line(node), "<%s> %s=\"%s\": no part of that name",
             rc_xml_name(node), attr, name);
@@ -814,16 +824,20 @@ static rc_status read_pl_source(reader *r, const xmlNode *node) {
   if (xmlHasProp(node, (const xmlChar *)"part")) {
     RC_TRY(part_ref(r, node, "part", &src.part));
   }
-  for (size_t i = 0; i < s->npl_sources; i++) {
-    if (strcmp(s->pl_sources[i].name, src.name) == 0) {
-      RC_FAIL(RC_ERR_INPUT, r->file, src.line, "duplicate source name '%s' (first at line %ld)",
-              src.name, s->pl_sources[i].line);
-    }
+  size_t prev = rc_names_get(&r->src_index, src.name);
+  if (prev != (size_t)-1) {
+    RC_FAIL(RC_ERR_INPUT, r->file, src.line, "duplicate source name '%s' (first at line %ld)",
+            src.name, s->pl_sources[prev].line);
   }
   if (!append(&s->pl_sources, &s->npl_sources, &src, sizeof src)) {
     RC_CHECK_ALLOC(NULL, (s->npl_sources + 1) * sizeof src);
   }
   src.name = NULL;
+  RC_CHECK_ALLOC(rc_names_put(&r->src_index, s->pl_sources[s->npl_sources - 1].name,
+                              s->npl_sources - 1)
+                     ? s
+                     : NULL,
+                 64);
 cleanup:
   free(src.name);
   return status;
@@ -942,7 +956,7 @@ rc_status rc_scene_read_memory(rc_scene **out, const char *path, const char *tex
     const char *names[2] = {refs.material[i], refs.back[i] ? refs.back[i] : refs.material[i]};
     size_t *slots[2] = {&p->material, &p->back_material};
     for (int k = 0; k < 2; k++) {
-      size_t m = rc_scene_find_material(s, names[k]);
+      size_t m = rc_names_get(&r.mat_index, names[k]);
       if (m == (size_t)-1) {
         RC_FAIL(RC_ERR_INPUT, s->file, p->line, "part '%s': unknown %s '%s'", p->name,
                 k ? "back-material" : "material", names[k]);
@@ -977,6 +991,9 @@ cleanup:
     xmlFreeDoc(doc);
   }
   rc_xml_schema_destroy(&r.schema);
+  rc_names_free(&r.part_index);
+  rc_names_free(&r.mat_index);
+  rc_names_free(&r.src_index);
   rc_scene_destroy(&s);
   return status;
 }

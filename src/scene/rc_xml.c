@@ -43,8 +43,18 @@ char *rc_xml_strdup(const char *s) {
   return d;
 }
 
+/* Elements carry their start line in _private (set by on_start_element
+ * while parsing): libxml2 keeps only 16 bits of it, and xmlGetLineNo walks
+ * the siblings of a node past line 65535 (quadratic on large scenes, and
+ * wrong lines). */
 long rc_xml_line(const xmlNode *node) {
-  return node ? (long)xmlGetLineNo(node) : 0;
+  if (node == NULL) {
+    return 0;
+  }
+  if (node->type == XML_ELEMENT_NODE && node->_private != NULL) {
+    return (long)(intptr_t)node->_private;
+  }
+  return (long)xmlGetLineNo(node);
 }
 
 const char *rc_xml_name(const xmlNode *node) {
@@ -119,6 +129,18 @@ static void xml_error(void *user, xmlErrorPtr e) {
  * entities (an internal entity repeated in attributes costs CPU and memory
  * far beyond the file's size), so the first DOCTYPE stops the parser before
  * its internal subset is read. */
+static void on_start_element(void *ctx, const xmlChar *localname, const xmlChar *prefix,
+                             const xmlChar *uri, int nb_namespaces, const xmlChar **namespaces,
+                             int nb_attributes, int nb_defaulted, const xmlChar **attributes) {
+  xmlParserCtxt *ctxt = ctx;
+  long line = ctxt->input ? (long)ctxt->input->line : 0;
+  xmlSAX2StartElementNs(ctx, localname, prefix, uri, nb_namespaces, namespaces, nb_attributes,
+                        nb_defaulted, attributes);
+  if (ctxt->node != NULL && line > 0) {
+    ctxt->node->_private = (void *)(intptr_t)line;
+  }
+}
+
 static void on_doctype(void *ctx, const xmlChar *name, const xmlChar *external_id,
                        const xmlChar *system_id) {
   (void)name;
@@ -196,6 +218,7 @@ rc_status rc_xml_parse(xmlDoc **doc, const char *path, const char *text, size_t 
   RC_CHECK_ALLOC(ctxt, sizeof(void *));
   ctxt->_private = &ec;
   ctxt->sax->internalSubset = on_doctype;
+  ctxt->sax->startElementNs = on_start_element;
   xmlSetStructuredErrorFunc(&ec, xml_error);
   /* no XML_PARSE_NOENT, DTDLOAD or DTDATTR: nothing is substituted or loaded */
   *doc = xmlCtxtReadMemory(ctxt, text, (int)size, path, NULL,

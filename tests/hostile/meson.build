@@ -28,3 +28,5 @@ foreach c : hostile_cases
     args : [bad_input, recoil_exe, files(c[0]), c[1]],
     suite : ['hostile', 'sanitize'], timeout : 120)
 endforeach
+test('hostile-many-parts', hostile_python, args : [files('many_parts.py'), recoil_exe],
+  suite : ['hostile', 'sanitize'], timeout : 600)
