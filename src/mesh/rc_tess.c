@@ -270,6 +270,12 @@ static rc_status validate(const rc_primitive *p, rc_error *err) {
     RC_TRY(check_count(p, p->rings, 1, "rings", err));
     break;
   case RC_PRIM_POLYGON:
+    if (p->npoints > RC_TESS_POLYGON_MAX_POINTS) {
+      RC_FAIL(RC_ERR_LIMIT, p->file, p->line,
+              "polygon has %zu points, more than the limit of %d (its checks are quadratic in "
+              "the point count): split it, or give it as a mesh file",
+              p->npoints, RC_TESS_POLYGON_MAX_POINTS);
+    }
     if (p->npoints > 0 && p->points == NULL) {
       RC_FAIL(RC_ERR_INPUT, p->file, p->line, "polygon: %zu points but no coordinates", p->npoints);
     }
@@ -721,6 +727,19 @@ static double orient2(const double *a, const double *b, const double *c) {
   return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
 }
 
+/* orient2(a, b, c) is |b - a| times the signed distance of c from the line
+ * a -> b (positive on its left); these compare that distance with tol, so
+ * that every tolerance of the polygon is the one length tol, whatever the
+ * lengths of its edges (a convex 10 000-gon has triangles of consecutive
+ * points far below tol x D, but its vertices stand well clear of tol). */
+static int left_of(const double *a, const double *b, const double *c, double tol) {
+  return orient2(a, b, c) > tol * hypot(b[0] - a[0], b[1] - a[1]);
+}
+
+static int not_right_of(const double *a, const double *b, const double *c, double tol) {
+  return orient2(a, b, c) >= -tol * hypot(b[0] - a[0], b[1] - a[1]);
+}
+
 /* c on the segment [a, b], given that the three are collinear. */
 static int on_segment(const double *a, const double *b, const double *c) {
   return fmin(a[0], b[0]) <= c[0] && c[0] <= fmax(a[0], b[0]) && fmin(a[1], b[1]) <= c[1] &&
@@ -789,8 +808,10 @@ static void sym3_eigen(double a[3][3], double v[3][3]) {
  * meeting except consecutive ones at their shared point (nor folding back
  * onto each other).  Then ear clipping in the plane's 2D coordinates
  * (n - 2 triangles of the original points); collinear consecutive points
- * are kept as vertices and never become the tip of a degenerate ear.  Twice
- * a 2D triangle area below RC_TESS_POLYGON_REL_TOL x D^2 counts as zero. */
+ * are kept as vertices and never become the tip of a degenerate ear.  A
+ * point within tol = RC_TESS_POLYGON_REL_TOL x D of a line counts as on it
+ * (left_of, not_right_of).  At most RC_TESS_POLYGON_MAX_POINTS points: the
+ * diameter, the crossing test and the ear clipping are quadratic. */
 static rc_status tess_polygon(rc_mesh *m, const rc_primitive *p, rc_error *err) {
   rc_status status = RC_OK;
   size_t *keep = NULL;
@@ -872,8 +893,6 @@ static rc_status tess_polygon(rc_mesh *m, const rc_primitive *p, rc_error *err) 
     e3 = rc_v3_scale(e3, -1.0);
   }
   rc_vec3 e2 = rc_v3_cross(e3, e1); /* (e1, e2) anticlockwise seen from the front */
-  /* twice a triangle area below this counts as zero (collinear points) */
-  double eps_area = RC_TESS_POLYGON_REL_TOL * D * D;
   xy = malloc(2 * n * sizeof *xy);
   RC_CHECK_ALLOC(xy, 2 * n * sizeof *xy);
   for (size_t i = 0; i < n; i++) {
@@ -885,7 +904,7 @@ static rc_status tess_polygon(rc_mesh *m, const rc_primitive *p, rc_error *err) 
   for (size_t i = 0; i < n; i++) {
     size_t i1 = (i + 1) % n, i2 = (i + 2) % n;
     const double *a = xy + 2 * i, *b = xy + 2 * i1, *cc = xy + 2 * i2;
-    if (fabs(orient2(a, b, cc)) <= eps_area &&
+    if (!left_of(a, b, cc, tol) && not_right_of(a, b, cc, tol) &&
         (a[0] - b[0]) * (cc[0] - b[0]) + (a[1] - b[1]) * (cc[1] - b[1]) > 0.0) {
       RC_FAIL(RC_ERR_INPUT, p->file, p->line,
               "polygon is self-intersecting: edges %zu-%zu and %zu-%zu overlap", keep[i] + 1,
@@ -920,13 +939,13 @@ static rc_status tess_polygon(rc_mesh *m, const rc_primitive *p, rc_error *err) 
   while (left > 3) {
     size_t a = prv[cur], b = next[cur];
     const double *pa = xy + 2 * a, *pc = xy + 2 * cur, *pb = xy + 2 * b;
-    /* an ear: strictly convex (not collinear within eps_area), and no other
-     * remaining vertex inside it or on its boundary (within eps_area) */
-    int ear = orient2(pa, pc, pb) > eps_area;
+    /* an ear: strictly convex (cur farther than tol from the line a b), and
+     * no other remaining vertex inside it or on its boundary (within tol) */
+    int ear = left_of(pb, pa, pc, tol);
     for (size_t k = next[b]; ear && k != a; k = next[k]) {
       const double *pk = xy + 2 * k;
-      if (orient2(pa, pc, pk) >= -eps_area && orient2(pc, pb, pk) >= -eps_area &&
-          orient2(pb, pa, pk) >= -eps_area) {
+      if (not_right_of(pa, pc, pk, tol) && not_right_of(pc, pb, pk, tol) &&
+          not_right_of(pb, pa, pk, tol)) {
         ear = 0;
       }
     }

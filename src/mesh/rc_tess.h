@@ -16,6 +16,11 @@
 #include "../scene/rc_scene.h"
 #include "rc_mesh.h"
 
+/* Most points of one <polygon> (after which it is refused with
+ * RC_ERR_LIMIT): its checks and ear clipping are quadratic in the count
+ * (20 000 points: about 3 CPU seconds). */
+#define RC_TESS_POLYGON_MAX_POINTS 20000
+
 typedef struct rc_tess_options {
   size_t max_facets; /* limit on the facet count; default RC_MESH_DEFAULT_MAX_FACETS */
 } rc_tess_options;

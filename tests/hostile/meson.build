@@ -30,3 +30,5 @@ foreach c : hostile_cases
 endforeach
 test('hostile-many-parts', hostile_python, args : [files('many_parts.py'), recoil_exe],
   suite : ['hostile', 'sanitize'], timeout : 600)
+test('hostile-polygon-points', hostile_python, args : [files('polygon_points.py'), recoil_exe],
+  suite : ['hostile', 'sanitize'], timeout : 300)
