@@ -259,6 +259,11 @@ void rc_outfile_abort(rc_outfile *f) {
 }
 
 rc_status rc_read_file(char **data, size_t *size, const char *path, rc_error *err) {
+  return rc_read_file_max(data, size, path, RC_IO_MAX_TEXT, err);
+}
+
+rc_status rc_read_file_max(char **data, size_t *size, const char *path, size_t max,
+                           rc_error *err) {
   rc_status status = RC_OK;
   FILE *fp = NULL;
   char *buf = NULL;
@@ -273,6 +278,16 @@ rc_status rc_read_file(char **data, size_t *size, const char *path, rc_error *er
   if (S_ISDIR(st.st_mode)) {
     RC_FAIL(RC_ERR_INPUT, path, 0, "is a directory, not a file");
   }
+  if (!S_ISREG(st.st_mode)) {
+    RC_FAIL(RC_ERR_INPUT, path, 0, "is not a regular file (%s)",
+            S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
+            : S_ISFIFO(st.st_mode)                     ? "a FIFO"
+                                                       : "a socket or special file");
+  }
+  if ((uintmax_t)st.st_size > (uintmax_t)max) {
+    RC_FAIL(RC_ERR_LIMIT, path, 0, "file too large: %lld bytes, the limit is %zu MiB",
+            (long long)st.st_size, max >> 20);
+  }
   fp = fopen(path, "rb");
   if (fp == NULL) {
     RC_FAIL(RC_ERR_INPUT, path, 0, "cannot open: %s", strerror(errno));
@@ -281,6 +296,10 @@ rc_status rc_read_file(char **data, size_t *size, const char *path, rc_error *er
   buf = malloc(cap);
   RC_CHECK_ALLOC(buf, cap);
   for (;;) {
+    if (n > max) {
+      RC_FAIL(RC_ERR_LIMIT, path, 0, "file too large: more than the limit of %zu MiB",
+              max >> 20);
+    }
     if (n + 1 >= cap) {
       char *b = realloc(buf, cap * 2);
       RC_CHECK_ALLOC(b, cap * 2);

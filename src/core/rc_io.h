@@ -48,9 +48,21 @@ rc_status rc_outfile_commit(rc_outfile *f, rc_error *err);
 /* Close and remove the temporary file (no-op on a reset record). */
 void rc_outfile_abort(rc_outfile *f);
 
-/* Read a whole file into a NUL-terminated buffer (*data owned by caller).
- * Failure: RC_ERR_INPUT for a missing file or a directory (message names
- * it), RC_ERR_IO otherwise. */
+/* Input size limits (issue 14): text inputs (scene, material library,
+ * study, state and checkpoint files) and mesh files (OBJ, STL). */
+#define RC_IO_MAX_TEXT ((size_t)64 << 20) /* 64 MiB */
+#define RC_IO_MAX_MESH ((size_t)1 << 30)  /* 1 GiB */
+
+/* Read a whole regular file of at most `max` bytes into a NUL-terminated
+ * buffer (*data owned by caller).  Failure: RC_ERR_INPUT for a missing
+ * file, a directory or anything else that is not a regular file (a device
+ * such as /dev/zero, a FIFO: message names it); RC_ERR_LIMIT for a file
+ * larger than max (checked before reading and while reading, so a growing
+ * file is stopped at the limit); RC_ERR_IO otherwise. */
+rc_status rc_read_file_max(char **data, size_t *size, const char *path, size_t max,
+                           rc_error *err);
+
+/* rc_read_file_max with max = RC_IO_MAX_TEXT. */
 rc_status rc_read_file(char **data, size_t *size, const char *path, rc_error *err);
 
 #endif /* RC_IO_H */

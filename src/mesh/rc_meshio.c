@@ -682,7 +682,7 @@ rc_status rc_meshio_read(rc_mesh **out, const char *path, rc_meshio_format forma
               "cannot tell the mesh format of '%s': expected the extension .obj or .stl", path);
     }
   }
-  RC_TRY(rc_read_file(&data, &size, path, err));
+  RC_TRY(rc_read_file_max(&data, &size, path, RC_IO_MAX_MESH, err));
   if (size == 0) {
     RC_FAIL(RC_ERR_INPUT, path, 0, "empty mesh file (0 bytes)");
   }

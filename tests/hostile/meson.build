@@ -32,3 +32,5 @@ test('hostile-many-parts', hostile_python, args : [files('many_parts.py'), recoi
   suite : ['hostile', 'sanitize'], timeout : 600)
 test('hostile-polygon-points', hostile_python, args : [files('polygon_points.py'), recoil_exe],
   suite : ['hostile', 'sanitize'], timeout : 300)
+test('hostile-input-limits', hostile_python, args : [files('input_limits.py'), recoil_exe],
+  suite : ['hostile', 'sanitize'], timeout : 120)
