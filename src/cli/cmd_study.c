@@ -35,6 +35,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "../core/rc_csv.h"
 #include "../core/rc_io.h"
 #include "../scene/rc_study_file.h"
 #include "../study/rc_mpi.h"
@@ -976,10 +977,12 @@ static void write_csv(study_cli *c, FILE *fp) {
   size_t d = b->nparam;
   fprintf(fp, "sample");
   for (size_t i = 0; i < d; i++) {
-    fprintf(fp, ",%s", c->file->params[i].name);
+    fputc(',', fp);
+    rc_csv_field(fp, c->file->params[i].name); /* RFC 4180 quoting */
   }
   for (size_t o = 0; o < c->nuser; o++) {
-    fprintf(fp, ",%s", out_name(c, o));
+    fputc(',', fp);
+    rc_csv_field(fp, out_name(c, o));
   }
   fprintf(fp, "\n");
   for (uint64_t k = 0; k < b->hi; k++) {

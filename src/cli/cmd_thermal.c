@@ -18,6 +18,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "../core/rc_csv.h"
 #include "../core/rc_io.h"
 #include "../core/rc_num.h"
 #include "../mesh/rc_vtu.h"
@@ -507,7 +508,8 @@ static void csv_header(FILE *fp, const series *s) {
   for (size_t c = 0; c < s->ncol; c++) {
     char name[1200];
     column_name(s, c, name, sizeof name);
-    fprintf(fp, c ? ",%s" : "%s", name);
+    fprintf(fp, c ? "," : "");
+    rc_csv_field(fp, name); /* RFC 4180: part names may hold commas and quotes */
   }
   fprintf(fp, "\n");
 }

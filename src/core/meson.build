@@ -1,1 +1,1 @@
-recoil_sources += files('rc_error.c', 'rc_io.c', 'rc_num.c')
+recoil_sources += files('rc_csv.c', 'rc_error.c', 'rc_io.c', 'rc_num.c')

@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../core/rc_csv.h"
 #include "../core/rc_io.h"
 #include "../core/rc_num.h"
 #include "../trace/rc_embree.h"
@@ -1362,7 +1363,9 @@ rc_status rc_thermal_save_state(const rc_thermal *th, const double *T, const cha
   RC_TRY(rc_outfile_open(&of, path, err));
   fprintf(of.fp, "facet,part,temperature_K\n");
   for (size_t f = 0; f < th->nfacet; f++) {
-    fprintf(of.fp, "%zu,%s,%.17g\n", f, th->scene->parts[th->mesh->part[f]].name, T[f]);
+    fprintf(of.fp, "%zu,", f);
+    rc_csv_field(of.fp, th->scene->parts[th->mesh->part[f]].name); /* RFC 4180 quoting */
+    fprintf(of.fp, ",%.17g\n", T[f]);
   }
   RC_TRY(rc_outfile_commit(&of, err));
 cleanup:
@@ -1375,59 +1378,50 @@ rc_status rc_thermal_load_state(const rc_thermal *th, double *T, const char *pat
   char *data = NULL;
   size_t size = 0;
   RC_TRY(rc_read_file(&data, &size, path, err));
-  char *s = data;
-  long line = 1;
-  char *nl = strchr(s, '\n');
-  if (nl) {
-    *nl = '\0';
-  }
-  if (strcmp(s, "facet,part,temperature_K") != 0 && strcmp(s, "facet,part,temperature_K\r") != 0) {
+  char *s = data, *fld[3];
+  long line = 1, next_line = 1;
+  int nf = rc_csv_record(&s, fld, 3, &next_line);
+  if (nf != 3 || strcmp(fld[0], "facet") != 0 || strcmp(fld[1], "part") != 0 ||
+      strcmp(fld[2], "temperature_K") != 0) {
     RC_FAIL(RC_ERR_INPUT, path, 1,
             "not a state file: the first line must be 'facet,part,temperature_K'");
   }
-  s = nl ? nl + 1 : s + strlen(s);
   size_t f = 0;
   while (*s != '\0') {
-    line++;
-    nl = strchr(s, '\n');
-    if (nl) {
-      *nl = '\0';
+    line = next_line;
+    nf = rc_csv_record(&s, fld, 3, &next_line);
+    if (nf == 1 && fld[0][0] == '\0') {
+      continue; /* an empty line */
     }
-    size_t len = strlen(s);
-    if (len > 0 && s[len - 1] == '\r') {
-      s[--len] = '\0';
+    if (nf < 0) {
+      RC_FAIL(RC_ERR_INPUT, path, line,
+              "malformed quoted field (RFC 4180: a field in double quotes, \"\" for a quote)");
     }
-    if (len == 0) {
-      s = nl ? nl + 1 : s + len;
-      continue;
+    if (nf != 3) {
+      RC_FAIL(RC_ERR_INPUT, path, line, "expected 'facet,part,temperature_K', got %d fields", nf);
     }
-    char *c1 = strchr(s, ','), *c2 = c1 ? strchr(c1 + 1, ',') : NULL;
-    if (c1 == NULL || c2 == NULL) {
-      RC_FAIL(RC_ERR_INPUT, path, line, "expected 'facet,part,temperature_K', got '%.80s'", s);
-    }
-    *c1 = *c2 = '\0';
     char *end = NULL;
     errno = 0;
-    unsigned long long idx = strtoull(s, &end, 10);
-    if (end == s || *end != '\0' || errno != 0 || idx != f) {
-      RC_FAIL(RC_ERR_INPUT, path, line, "facet index '%.40s' where facet %zu was expected", s, f);
+    unsigned long long idx = strtoull(fld[0], &end, 10);
+    if (end == fld[0] || *end != '\0' || errno != 0 || idx != f) {
+      RC_FAIL(RC_ERR_INPUT, path, line, "facet index '%.40s' where facet %zu was expected", fld[0],
+              f);
     }
     if (f >= th->nfacet) {
       RC_FAIL(RC_ERR_INPUT, path, line, "more facets than the scene's %zu", th->nfacet);
     }
     const char *pname = th->scene->parts[th->mesh->part[f]].name;
-    if (strcmp(c1 + 1, pname) != 0) {
+    if (strcmp(fld[1], pname) != 0) {
       RC_FAIL(RC_ERR_INPUT, path, line, "facet %zu belongs to part '%s', the file says '%.80s'", f,
-              pname, c1 + 1);
+              pname, fld[1]);
     }
-    double v = rc_strtod(c2 + 1, &end);
-    if (end == c2 + 1 || *end != '\0' || !isfinite(v) || !(v > 0.0) || errno == ERANGE) {
+    double v = rc_strtod(fld[2], &end);
+    if (end == fld[2] || *end != '\0' || !isfinite(v) || !(v > 0.0) || errno == ERANGE) {
       RC_FAIL(RC_ERR_INPUT, path, line, "temperature '%.40s' of facet %zu is not a number > 0 K",
-              c2 + 1, f);
+              fld[2], f);
     }
     T[f] = th->unknown[f] < 0 && th->mesh->area[f] > 0.0 ? th->T[f] : v;
     f++;
-    s = nl ? nl + 1 : s + len;
   }
   if (f != th->nfacet) {
     RC_FAIL(RC_ERR_INPUT, path, line, "the file has %zu facets, the scene %zu", f, th->nfacet);

@@ -34,3 +34,5 @@ test('hostile-polygon-points', hostile_python, args : [files('polygon_points.py'
   suite : ['hostile', 'sanitize'], timeout : 300)
 test('hostile-input-limits', hostile_python, args : [files('input_limits.py'), recoil_exe],
   suite : ['hostile', 'sanitize'], timeout : 120)
+test('hostile-csv-names', hostile_python, args : [files('csv_names.py'), recoil_exe],
+  suite : ['hostile', 'sanitize'], timeout : 300)
