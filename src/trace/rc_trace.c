@@ -1041,9 +1041,11 @@ static int emit_face(worker *w, block_out *o, size_t face) {
         !rc_trace__push(&o->val[c], NULL, a->n * sizeof(double))) {
       return 0;
     }
-    double *dst = (double *)(void *)(o->val[c].p + o->val[c].n) - a->n;
-    for (size_t e = 0; e < a->n; e++) {
-      dst[e] = a->val[w->si[e]];
+    if (a->n > 0) { /* o->val[c].p may still be NULL for an empty row */
+      double *dst = (double *)(void *)(o->val[c].p + o->val[c].n) - a->n;
+      for (size_t e = 0; e < a->n; e++) {
+        dst[e] = a->val[w->si[e]];
+      }
     }
     if (x->opt->face_momentum && a->n > 0) {
       if (!rc_trace__push(&o->fmom[c], NULL, 3 * a->n * sizeof(double))) {
