@@ -827,8 +827,9 @@ static rc_status plot_histogram(study_cli *c, const double *x, size_t n, const r
           "set format x '%%.3g'\nplot ",
           lo, hi, w);
   gp_quote(fp, pd.files[0]);
-  fprintf(fp, " using 1:2 with boxes lc rgb '#4060a0' title 'samples', \\\n"
-              "  f(x) with lines lw 2 lc rgb '#c03020' title 'normal of the same mean and sigma'\n");
+  fprintf(fp,
+          " using 1:2 with boxes lc rgb '#4060a0' title 'samples', \\\n"
+          "  f(x) with lines lw 2 lc rgb '#c03020' title 'normal of the same mean and sigma'\n");
   fclose(fp);
   fp = NULL;
   RC_TRY(run_gnuplot(&pd, pd.files[1], target, err));

@@ -107,8 +107,7 @@ static int finish(int rc) {
   int e = errno;
   bad |= ferror(stdout) != 0;
   if (bad) {
-    fprintf(stderr, "recoil: writing standard output: %s\n",
-            e != 0 ? strerror(e) : "write error");
+    fprintf(stderr, "recoil: writing standard output: %s\n", e != 0 ? strerror(e) : "write error");
     return rc != 0 ? rc : 1;
   }
   return rc;

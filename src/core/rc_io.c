@@ -128,10 +128,10 @@ static const char *not_regular(const char *path) {
   if (lstat(path, &st) != 0 || S_ISREG(st.st_mode)) {
     return NULL;
   }
-  return S_ISLNK(st.st_mode)    ? "a symbolic link"
-         : S_ISDIR(st.st_mode)  ? "a directory"
-         : S_ISFIFO(st.st_mode) ? "a FIFO"
-         : S_ISSOCK(st.st_mode) ? "a socket"
+  return S_ISLNK(st.st_mode)                          ? "a symbolic link"
+         : S_ISDIR(st.st_mode)                        ? "a directory"
+         : S_ISFIFO(st.st_mode)                       ? "a FIFO"
+         : S_ISSOCK(st.st_mode)                       ? "a socket"
          : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
                                                       : "not a regular file";
 }
@@ -262,8 +262,7 @@ rc_status rc_read_file(char **data, size_t *size, const char *path, rc_error *er
   return rc_read_file_max(data, size, path, RC_IO_MAX_TEXT, err);
 }
 
-rc_status rc_read_file_max(char **data, size_t *size, const char *path, size_t max,
-                           rc_error *err) {
+rc_status rc_read_file_max(char **data, size_t *size, const char *path, size_t max, rc_error *err) {
   rc_status status = RC_OK;
   FILE *fp = NULL;
   char *buf = NULL;
@@ -297,8 +296,7 @@ rc_status rc_read_file_max(char **data, size_t *size, const char *path, size_t m
   RC_CHECK_ALLOC(buf, cap);
   for (;;) {
     if (n > max) {
-      RC_FAIL(RC_ERR_LIMIT, path, 0, "file too large: more than the limit of %zu MiB",
-              max >> 20);
+      RC_FAIL(RC_ERR_LIMIT, path, 0, "file too large: more than the limit of %zu MiB", max >> 20);
     }
     if (n + 1 >= cap) {
       char *b = realloc(buf, cap * 2);

@@ -59,8 +59,7 @@ void rc_outfile_abort(rc_outfile *f);
  * such as /dev/zero, a FIFO: message names it); RC_ERR_LIMIT for a file
  * larger than max (checked before reading and while reading, so a growing
  * file is stopped at the limit); RC_ERR_IO otherwise. */
-rc_status rc_read_file_max(char **data, size_t *size, const char *path, size_t max,
-                           rc_error *err);
+rc_status rc_read_file_max(char **data, size_t *size, const char *path, size_t max, rc_error *err);
 
 /* rc_read_file_max with max = RC_IO_MAX_TEXT. */
 rc_status rc_read_file(char **data, size_t *size, const char *path, rc_error *err);

@@ -309,11 +309,10 @@ static rc_status add_material(reader *r, const xmlNode *node) {
     RC_CHECK_ALLOC(NULL, (s->nmaterials + 1) * sizeof m);
   }
   memset(&m, 0, sizeof m);
-  RC_CHECK_ALLOC(rc_names_put(&r->mat_index, s->materials[s->nmaterials - 1].name,
-                              s->nmaterials - 1)
-                     ? s
-                     : NULL,
-                 64);
+  RC_CHECK_ALLOC(
+      rc_names_put(&r->mat_index, s->materials[s->nmaterials - 1].name, s->nmaterials - 1) ? s
+                                                                                           : NULL,
+      64);
 cleanup:
   free(m.name);
   free(m.file);
@@ -833,11 +832,11 @@ static rc_status read_pl_source(reader *r, const xmlNode *node) {
     RC_CHECK_ALLOC(NULL, (s->npl_sources + 1) * sizeof src);
   }
   src.name = NULL;
-  RC_CHECK_ALLOC(rc_names_put(&r->src_index, s->pl_sources[s->npl_sources - 1].name,
-                              s->npl_sources - 1)
-                     ? s
-                     : NULL,
-                 64);
+  RC_CHECK_ALLOC(
+      rc_names_put(&r->src_index, s->pl_sources[s->npl_sources - 1].name, s->npl_sources - 1)
+          ? s
+          : NULL,
+      64);
 cleanup:
   free(src.name);
   return status;

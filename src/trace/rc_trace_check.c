@@ -9,10 +9,10 @@
  * (docs/theory.md, Eqs. 10a-10f): factors F_ij, F_iq and escapes E_i in
  * [0, 1], the row closure sum_j F_ij + E_i = 1 (it holds ray by ray),
  * variances in [0, 1] ([0, 4] for vector components: a batch mean is in
- * [0, 1] or [-1, 1] and s^2 = sum_b (x_b - x)^2 / (B (B - 1)) <= range^2 / (B - 1)), escape and recoil vectors |e_i|, |r_i| <= 1, momenta
- * |p_iq| <= 2 (RC_TRACE_BOUNCE_LIMIT + 1) (each of a ray's at most
- * max_bounces + 1 hits delivers at most 2 units), moments finite, path
- * directions unit vectors.
+ * [0, 1] or [-1, 1] and s^2 = sum_b (x_b - x)^2 / (B (B - 1)) <= range^2 / (B - 1)), escape and
+ * recoil vectors |e_i|, |r_i| <= 1, momenta |p_iq| <= 2 (RC_TRACE_BOUNCE_LIMIT + 1) (each of a
+ * ray's at most max_bounces + 1 hits delivers at most 2 units), moments finite, path directions
+ * unit vectors.
  */
 #include <math.h>
 #include <stdarg.h>
@@ -34,7 +34,8 @@ typedef struct checker {
 #if defined(__GNUC__)
 __attribute__((format(printf, 2, 3)))
 #endif
-static rc_status bad(checker *k, const char *fmt, ...) {
+static rc_status
+bad(checker *k, const char *fmt, ...) {
   char msg[200];
   va_list ap;
   va_start(ap, fmt);
@@ -58,7 +59,8 @@ static rc_status range(checker *k, const char *field, const double *a, size_t n,
 /* n 3-vectors, each finite with length <= hi. */
 static rc_status vectors(checker *k, const char *field, const double *a, size_t n, double hi) {
   for (size_t i = 0; i < n; i++) {
-    double l = sqrt(a[3 * i] * a[3 * i] + a[3 * i + 1] * a[3 * i + 1] + a[3 * i + 2] * a[3 * i + 2]);
+    double l =
+        sqrt(a[3 * i] * a[3 * i] + a[3 * i + 1] * a[3 * i + 1] + a[3 * i + 2] * a[3 * i + 2]);
     if (!(isfinite(a[3 * i]) && isfinite(a[3 * i + 1]) && isfinite(a[3 * i + 2]) && l <= hi)) {
       return bad(k, "%s[%zu] has length %.17g or is not finite", field, i, l);
     }
@@ -81,8 +83,8 @@ static rc_status offsets(checker *k, const char *field, const size_t *a, size_t 
 
 /* Indices strictly ascending within each row, below `limit`; rows of
  * inactive faces empty. */
-static rc_status columns(checker *k, const char *field, const rc_trace_result *r,
-                         const size_t *row, const uint32_t *col, size_t limit) {
+static rc_status columns(checker *k, const char *field, const rc_trace_result *r, const size_t *row,
+                         const uint32_t *col, size_t limit) {
   for (size_t i = 0; i < r->nface; i++) {
     if (!r->active[i] && row[i + 1] != row[i]) {
       return bad(k, "%s: row %zu of an inactive face has %g entries", field, i,

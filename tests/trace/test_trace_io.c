@@ -182,7 +182,8 @@ int main(void) {
     RC_CHECK(rc_trace_load(&l, dir, h, &err) == RC_ERR_INPUT && contains(&err, "directory"),
              "directory: %s", err.message);
     rc_error_clear(&err);
-    RC_CHECK(rc_trace_save(r, dir, &err) == RC_ERR_INPUT, "saving onto a directory: %s", err.message);
+    RC_CHECK(rc_trace_save(r, dir, &err) == RC_ERR_INPUT, "saving onto a directory: %s",
+             err.message);
     rc_error_clear(&err);
     RC_CHECK(rc_trace_save(r, "/nonexistent/dir/x.bin", &err) == RC_ERR_IO,
              "saving into a missing folder: %s", err.message);
