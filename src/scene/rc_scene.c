@@ -26,6 +26,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "../core/rc_array.h"
 #include "rc_names.h"
 #include "rc_xml.h"
 
@@ -43,15 +44,14 @@ const char *rc_scene_xml_version(void) {
 /* small helpers                                                        */
 
 /* Append one element of `size` bytes (copied from elem) to the array *arr
- * of *n elements, growing it by one. 0 on allocation failure (unchanged). */
+ * of *n elements (rc_array_reserve: amortised O(1)). 0 on allocation
+ * failure (unchanged). */
 static int append(void *arr, size_t *n, const void *elem, size_t size) {
   void **a = arr;
-  char *q = realloc(*a, (*n + 1) * size);
-  if (q == NULL) {
+  if (!rc_array_reserve(a, *n, *n + 1, size)) {
     return 0;
   }
-  memcpy(q + *n * size, elem, size);
-  *a = q;
+  memcpy((char *)*a + *n * size, elem, size);
   (*n)++;
   return 1;
 }
@@ -658,19 +658,15 @@ static rc_status read_part(reader *r, const xmlNode *node, pending_refs *refs) {
       }
     }
   }
-  rc_part *a = realloc(s->parts, (s->nparts + 1) * sizeof *a);
-  char **m1 = realloc(refs->material, (s->nparts + 1) * sizeof *m1);
-  if (m1) {
-    refs->material = m1;
-  }
-  char **m2 = realloc(refs->back, (s->nparts + 1) * sizeof *m2);
-  if (m2) {
-    refs->back = m2;
-  }
-  if (a) {
-    s->parts = a;
-  }
-  RC_CHECK_ALLOC(a && m1 && m2 ? a : NULL, (s->nparts + 1) * sizeof *a);
+  size_t np = s->nparts;
+  void *a = s->parts, *m1 = refs->material, *m2 = refs->back;
+  int ok = rc_array_reserve(&a, np, np + 1, sizeof *s->parts);
+  s->parts = a;
+  ok = ok && rc_array_reserve(&m1, np, np + 1, sizeof *refs->material);
+  refs->material = m1;
+  ok = ok && rc_array_reserve(&m2, np, np + 1, sizeof *refs->back);
+  refs->back = m2;
+  RC_CHECK_ALLOC(ok ? a : NULL, (np + 1) * sizeof *s->parts);
   RC_CHECK_ALLOC(rc_names_put(&r->part_index, part.name, s->nparts) ? a : NULL, 64);
   refs->material[s->nparts] = mat;
   refs->back[s->nparts] = back;

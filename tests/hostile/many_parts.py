@@ -21,7 +21,8 @@ import tempfile
 
 N = 40000
 # CPU seconds (the machine may be shared: wall time says little).  Measured
-# on 2 shared cores: 3 s release (10 s before the fix, 90 s in the report).
+# on 2 shared cores: 3 s release, 8 s under ASan+UBSan (before the fix: 10 s
+# release, over 600 s under ASan (realloc by one part), 90 s in the report).
 LIMIT_S = 20.0
 
 
