@@ -1,6 +1,10 @@
 # tests/hostile: hostile input files and environments (issue 14), each a
 # regression test of one finding; in the release suite and under ASan+UBSan.
 hostile_python = find_program('/usr/bin/python3')
+
+test_parsers_exe = executable('test_parsers', files('test_parsers.c'), dependencies : recoil_dep,
+  include_directories : [recoil_inc, include_directories('..')])
+test('hostile-parsers', test_parsers_exe, suite : ['hostile', 'unit', 'sanitize'], timeout : 120)
 test('hostile-plot-labels', hostile_python, args : [files('plot_labels.py'), recoil_exe],
   suite : ['hostile', 'sanitize'], timeout : 300)
 test('hostile-trace-file', hostile_python, args : [files('trace_file.py'), recoil_exe],
