@@ -689,6 +689,36 @@ cleanup:
   return status;
 }
 
+/* What the schema leaves to the reader (scene.rng: no <interleave>, which
+ * libxml2 validates in quadratic time): each of <spacecraft>,
+ * <environment>, <mesh-size> and <pointlike> at most once, and at least one
+ * <part>. */
+static rc_status check_scene_children(reader *r, const xmlNode *root) {
+  rc_status status = RC_OK;
+  rc_error *err = r->err;
+  static const char *const once[] = {"spacecraft", "environment", "mesh-size", "pointlike"};
+  long first[4] = {0, 0, 0, 0};
+  size_t nparts = 0;
+  for (const xmlNode *n = root->children; n; n = n->next) {
+    nparts += rc_xml_is(n, "part");
+    for (int k = 0; k < 4; k++) {
+      if (!rc_xml_is(n, once[k])) {
+        continue;
+      }
+      if (first[k] > 0) {
+        RC_FAIL(RC_ERR_INPUT, r->file, rc_xml_line(n),
+                "a second <%s> (the first is at line %ld): give it once", once[k], first[k]);
+      }
+      first[k] = rc_xml_line(n);
+    }
+  }
+  if (nparts == 0) {
+    RC_FAIL(RC_ERR_INPUT, r->file, rc_xml_line(root), "the scene has no <part>");
+  }
+cleanup:
+  return status;
+}
+
 /* Parse `path`, check its names and schema, and require root `root_name`. */
 static rc_status read_document(reader *r, const char *path, const char *mem, size_t mem_size,
                                const char *root_name, xmlDoc **doc_out) {
@@ -905,6 +935,7 @@ rc_status rc_scene_read_memory(rc_scene **out, const char *path, const char *tex
   RC_TRY(rc_xml_schema_create(&r.schema, rc_scene_schema_rng, "scene", err));
   RC_TRY(read_document(&r, path, text, size, "scene", &doc));
   const xmlNode *root = xmlDocGetRootElement(doc);
+  RC_TRY(check_scene_children(&r, root));
 
   /* Scene-wide settings first: parts depend on mesh-size. */
   for (const xmlNode *n = root->children; n; n = n->next) {

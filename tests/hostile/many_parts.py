@@ -21,7 +21,7 @@ import tempfile
 
 N = 40000
 # CPU seconds (the machine may be shared: wall time says little).  Measured
-# on 2 shared cores: 3 s release, 8 s under ASan+UBSan (before the fix: 10 s
+# on 2 shared cores: 1 s release (before the fixes: 10 s
 # release, over 600 s under ASan (realloc by one part), 90 s in the report).
 LIMIT_S = 20.0
 

@@ -26,6 +26,9 @@ hostile_cases = [
   ['size-hex.xml', 'mesh'],
   ['thermal-powered-zero-area.xml', 'solve-thermal'],
   ['thermal-powered-zero-area.xml', 'solve'],
+  ['scene-two-spacecraft.xml', 'mesh'],
+  ['scene-two-environments.xml', 'mesh'],
+  ['scene-no-part.xml', 'mesh'],
 ]
 foreach c : hostile_cases
   test('hostile-' + c[1] + '-' + c[0].replace('.xml', ''), hostile_python,
