@@ -23,7 +23,7 @@ N = 40000
 # CPU seconds (the machine may be shared: wall time says little).  Measured
 # on 2 shared cores: 1 s release (before the fixes: 10 s
 # release, over 600 s under ASan (realloc by one part), 90 s in the report).
-LIMIT_S = 20.0
+LIMIT_S = 10.0
 
 
 def scene(dup):
