@@ -7,6 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "../core/rc_csv.h"
 #include "../core/rc_io.h"
 #include "../mesh/rc_vtu.h"
 
@@ -108,7 +109,8 @@ void rc_series_csv(FILE *fp, const rc_series *s) {
   for (size_t c = 0; c < s->ncol; c++) {
     char name[1200];
     rc_series_column_name(s, c, name, sizeof name);
-    fprintf(fp, c ? ",%s" : "%s", name);
+    fprintf(fp, c ? "," : "");
+    rc_csv_field(fp, name); /* RFC 4180: part names may hold commas and quotes */
   }
   fprintf(fp, "\n");
   for (size_t i = 0; i < s->nrow; i++) {

@@ -18,6 +18,7 @@
  * restored around each parse.
  */
 #include "rc_scene.h"
+#include "../core/rc_num.h"
 
 #include <errno.h>
 #include <libxml/xmlversion.h>
@@ -26,6 +27,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "../core/rc_array.h"
+#include "rc_names.h"
 #include "rc_xml.h"
 
 extern const char rc_scene_schema_rng[];
@@ -42,15 +45,14 @@ const char *rc_scene_xml_version(void) {
 /* small helpers                                                        */
 
 /* Append one element of `size` bytes (copied from elem) to the array *arr
- * of *n elements, growing it by one. 0 on allocation failure (unchanged). */
+ * of *n elements (rc_array_reserve: amortised O(1)). 0 on allocation
+ * failure (unchanged). */
 static int append(void *arr, size_t *n, const void *elem, size_t size) {
   void **a = arr;
-  char *q = realloc(*a, (*n + 1) * size);
-  if (q == NULL) {
+  if (!rc_array_reserve(a, *n, *n + 1, size)) {
     return 0;
   }
-  memcpy(q + *n * size, elem, size);
-  *a = q;
+  memcpy((char *)*a + *n * size, elem, size);
   (*n)++;
   return 1;
 }
@@ -64,6 +66,9 @@ typedef struct reader {
   rc_error *err;
   const rc_xml_schema *schema; /* the embedded scene schema (rc_xml_schema_shared) */
   int depth;                   /* library nesting */
+  rc_names part_index;         /* part name -> index (borrowed keys: the parts' names) */
+  rc_names mat_index;          /* material name -> index */
+  rc_names src_index;          /* pointlike source name -> index */
 } reader;
 
 /* Parse up to `max` finite numbers from the attribute text. Returns count in
@@ -83,15 +88,21 @@ static rc_status parse_numbers(reader *r, const xmlNode *node, const char *attr,
     }
     char *end = NULL;
     errno = 0;
-    double v = strtod(p, &end);
+    double v = rc_strtod(p, &end);
     if (end == p) {
       RC_FAIL(RC_ERR_INPUT, r->file, rc_xml_line(node),
               "%s=\"%s\" on <%s>: '%.20s' is not a number", attr, text, rc_xml_name(node), p);
     }
-    if (!isfinite(v) || errno == ERANGE) {
+    if (!isfinite(v)) {
       RC_FAIL(RC_ERR_INPUT, r->file, rc_xml_line(node),
               "%s=\"%s\" on <%s>: %.*s is not a finite number", attr, text, rc_xml_name(node),
               (int)(end - p), p);
+    }
+    if (errno == ERANGE) {
+      RC_FAIL(RC_ERR_INPUT, r->file, rc_xml_line(node),
+              "%s=\"%s\" on <%s>: %.*s is out of range (a nonzero magnitude must lie in "
+              "[2.2250738585072014e-308, 1.7976931348623157e308])",
+              attr, text, rc_xml_name(node), (int)(end - p), p);
     }
     if (k >= max) {
       RC_FAIL(RC_ERR_INPUT, r->file, rc_xml_line(node), "%s=\"%s\" on <%s>: more than %zu numbers",
@@ -238,7 +249,7 @@ static rc_status add_material(reader *r, const xmlNode *node) {
   if (m.name[0] == '\0') {
     RC_FAIL(RC_ERR_INPUT, r->file, m.line, "<material> has an empty name");
   }
-  size_t prev = rc_scene_find_material(s, m.name);
+  size_t prev = rc_names_get(&r->mat_index, m.name);
   if (prev != (size_t)-1) {
     RC_FAIL(RC_ERR_INPUT, r->file, m.line, "material '%s' is defined twice (first at %s:%ld)",
             m.name, s->materials[prev].file, s->materials[prev].line);
@@ -299,6 +310,10 @@ static rc_status add_material(reader *r, const xmlNode *node) {
     RC_CHECK_ALLOC(NULL, (s->nmaterials + 1) * sizeof m);
   }
   memset(&m, 0, sizeof m);
+  RC_CHECK_ALLOC(
+      rc_names_put(&r->mat_index, s->materials[s->nmaterials - 1].name, s->nmaterials - 1) ? s
+                                                                                           : NULL,
+      64);
 cleanup:
   free(m.name);
   free(m.file);
@@ -609,7 +624,7 @@ static rc_status read_part(reader *r, const xmlNode *node, pending_refs *refs) {
   if (part.name[0] == '\0') {
     RC_FAIL(RC_ERR_INPUT, r->file, part.line, "<part> has an empty name");
   }
-  size_t prev = rc_scene_find_part(s, part.name);
+  size_t prev = rc_names_get(&r->part_index, part.name);
   if (prev != (size_t)-1) {
     RC_FAIL(RC_ERR_INPUT, r->file, part.line, "duplicate part name '%s' (first at line %ld)",
             part.name, s->parts[prev].line);
@@ -644,19 +659,16 @@ static rc_status read_part(reader *r, const xmlNode *node, pending_refs *refs) {
       }
     }
   }
-  rc_part *a = realloc(s->parts, (s->nparts + 1) * sizeof *a);
-  char **m1 = realloc(refs->material, (s->nparts + 1) * sizeof *m1);
-  if (m1) {
-    refs->material = m1;
-  }
-  char **m2 = realloc(refs->back, (s->nparts + 1) * sizeof *m2);
-  if (m2) {
-    refs->back = m2;
-  }
-  if (a) {
-    s->parts = a;
-  }
-  RC_CHECK_ALLOC(a && m1 && m2 ? a : NULL, (s->nparts + 1) * sizeof *a);
+  size_t np = s->nparts;
+  void *a = s->parts, *m1 = refs->material, *m2 = refs->back;
+  int ok = rc_array_reserve(&a, np, np + 1, sizeof *s->parts);
+  s->parts = a;
+  ok = ok && rc_array_reserve(&m1, np, np + 1, sizeof *refs->material);
+  refs->material = m1;
+  ok = ok && rc_array_reserve(&m2, np, np + 1, sizeof *refs->back);
+  refs->back = m2;
+  RC_CHECK_ALLOC(ok ? a : NULL, (np + 1) * sizeof *s->parts);
+  RC_CHECK_ALLOC(rc_names_put(&r->part_index, part.name, s->nparts) ? a : NULL, 64);
   refs->material[s->nparts] = mat;
   refs->back[s->nparts] = back;
   refs->n = s->nparts + 1;
@@ -675,6 +687,36 @@ cleanup:
   free(part.prims);
   free(part.schedule);
   free(part.terms);
+  return status;
+}
+
+/* What the schema leaves to the reader (scene.rng: no <interleave>, which
+ * libxml2 validates in quadratic time): each of <spacecraft>,
+ * <environment>, <mesh-size> and <pointlike> at most once, and at least one
+ * <part>. */
+static rc_status check_scene_children(reader *r, const xmlNode *root) {
+  rc_status status = RC_OK;
+  rc_error *err = r->err;
+  static const char *const once[] = {"spacecraft", "environment", "mesh-size", "pointlike"};
+  long first[4] = {0, 0, 0, 0};
+  size_t nparts = 0;
+  for (const xmlNode *n = root->children; n; n = n->next) {
+    nparts += rc_xml_is(n, "part");
+    for (int k = 0; k < 4; k++) {
+      if (!rc_xml_is(n, once[k])) {
+        continue;
+      }
+      if (first[k] > 0) {
+        RC_FAIL(RC_ERR_INPUT, r->file, rc_xml_line(n),
+                "a second <%s> (the first is at line %ld): give it once", once[k], first[k]);
+      }
+      first[k] = rc_xml_line(n);
+    }
+  }
+  if (nparts == 0) {
+    RC_FAIL(RC_ERR_INPUT, r->file, rc_xml_line(root), "the scene has no <part>");
+  }
+cleanup:
   return status;
 }
 
@@ -720,7 +762,7 @@ static rc_status part_ref(reader *r, const xmlNode *node, const char *attr, size
   rc_error *err = r->err;
   char *name = rc_xml_attr_dup(node, attr);
   RC_CHECK_ALLOC(name, 1);
-  *out = rc_scene_find_part(r->scene, name);
+  *out = rc_names_get(&r->part_index, name);
   if (*out == (size_t)-1) {
     RC_FAIL(RC_ERR_INPUT, r->file, rc_xml_line(node), "<%s> %s=\"%s\": no part of that name",
             rc_xml_name(node), attr, name);
@@ -808,16 +850,20 @@ static rc_status read_pl_source(reader *r, const xmlNode *node) {
   if (xmlHasProp(node, (const xmlChar *)"part")) {
     RC_TRY(part_ref(r, node, "part", &src.part));
   }
-  for (size_t i = 0; i < s->npl_sources; i++) {
-    if (strcmp(s->pl_sources[i].name, src.name) == 0) {
-      RC_FAIL(RC_ERR_INPUT, r->file, src.line, "duplicate source name '%s' (first at line %ld)",
-              src.name, s->pl_sources[i].line);
-    }
+  size_t prev = rc_names_get(&r->src_index, src.name);
+  if (prev != (size_t)-1) {
+    RC_FAIL(RC_ERR_INPUT, r->file, src.line, "duplicate source name '%s' (first at line %ld)",
+            src.name, s->pl_sources[prev].line);
   }
   if (!append(&s->pl_sources, &s->npl_sources, &src, sizeof src)) {
     RC_CHECK_ALLOC(NULL, (s->npl_sources + 1) * sizeof src);
   }
   src.name = NULL;
+  RC_CHECK_ALLOC(
+      rc_names_put(&r->src_index, s->pl_sources[s->npl_sources - 1].name, s->npl_sources - 1)
+          ? s
+          : NULL,
+      64);
 cleanup:
   free(src.name);
   return status;
@@ -890,6 +936,7 @@ rc_status rc_scene_read_memory(rc_scene **out, const char *path, const char *tex
   RC_TRY(rc_xml_schema_shared(&r.schema, rc_scene_schema_rng, "scene", err));
   RC_TRY(read_document(&r, path, text, size, "scene", &doc));
   const xmlNode *root = xmlDocGetRootElement(doc);
+  RC_TRY(check_scene_children(&r, root));
 
   /* Scene-wide settings first: parts depend on mesh-size. */
   for (const xmlNode *n = root->children; n; n = n->next) {
@@ -936,7 +983,7 @@ rc_status rc_scene_read_memory(rc_scene **out, const char *path, const char *tex
     const char *names[2] = {refs.material[i], refs.back[i] ? refs.back[i] : refs.material[i]};
     size_t *slots[2] = {&p->material, &p->back_material};
     for (int k = 0; k < 2; k++) {
-      size_t m = rc_scene_find_material(s, names[k]);
+      size_t m = rc_names_get(&r.mat_index, names[k]);
       if (m == (size_t)-1) {
         RC_FAIL(RC_ERR_INPUT, s->file, p->line, "part '%s': unknown %s '%s'", p->name,
                 k ? "back-material" : "material", names[k]);
@@ -970,6 +1017,9 @@ cleanup:
   if (doc) {
     xmlFreeDoc(doc);
   }
+  rc_names_free(&r.part_index);
+  rc_names_free(&r.mat_index);
+  rc_names_free(&r.src_index);
   rc_scene_destroy(&s);
   return status;
 }

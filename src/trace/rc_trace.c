@@ -43,7 +43,6 @@
 #define RC_TRACE_WAVE 64 /* rays handed to Embree at once */
 #endif
 #define RC_TRACE_MAX_RETRY 4 /* self-hit re-traces of one ray segment */
-#define RC_TRACE_BOUNCE_LIMIT 255
 #define EMPTY_SLOT UINT32_MAX
 
 /* ------------------------------------------------------------------------ */
@@ -288,7 +287,7 @@ static double scene_size(const rc_mesh *m) {
   return l > 0.0 ? l : 1.0;
 }
 
-static int face_active(const rc_mesh *m, size_t face) {
+int rc_trace__face_active(const rc_mesh *m, size_t face) {
   size_t f = face >> 1;
   int bit = (face & 1) ? RC_SIDE_BACK : RC_SIDE_FRONT;
   return (m->sides[f] & bit) && m->area[f] > 0.0 && isfinite(m->area[f]);
@@ -1091,14 +1090,16 @@ static int emit_face(worker *w, block_out *o, size_t face) {
       }
     }
     size_t ng = (size_t)x->ng;
-    if (!rc_trace__push(&o->bval[c], NULL, ng * a->n * sizeof(float))) {
-      return 0;
-    }
-    float *bd = (float *)(void *)(o->bval[c].p + o->bval[c].n) - ng * a->n;
-    for (size_t e = 0; e < a->n; e++) {
-      const double *bs = a->bv + ng * (size_t)w->si[e];
-      for (size_t g = 0; g < ng; g++) {
-        bd[ng * e + g] = (float)bs[g];
+    if (a->n > 0) { /* the same for the batch-group values */
+      if (!rc_trace__push(&o->bval[c], NULL, ng * a->n * sizeof(float))) {
+        return 0;
+      }
+      float *bd = (float *)(void *)(o->bval[c].p + o->bval[c].n) - ng * a->n;
+      for (size_t e = 0; e < a->n; e++) {
+        const double *bs = a->bv + ng * (size_t)w->si[e];
+        for (size_t g = 0; g < ng; g++) {
+          bd[ng * e + g] = (float)bs[g];
+        }
       }
     }
     if (x->opt->face_momentum && a->n > 0) {
@@ -1706,7 +1707,7 @@ rc_status rc_trace_compute(rc_trace_result **out, const rc_mesh *m, const double
   active = malloc(nface);
   RC_CHECK_ALLOC(active, nface);
   for (size_t i = 0; i < nface; i++) {
-    active[i] = (uint8_t)face_active(m, i);
+    active[i] = (uint8_t)rc_trace__face_active(m, i);
     nactive += active[i];
   }
   int nchan = 1;
@@ -1784,7 +1785,7 @@ rc_status rc_trace_primary_rays(const rc_mesh *m, const rc_trace_options *opt, s
   size_t n = rays_per_batch(&o), w = 0;
   face_end = face_end < 2 * m->nfacet ? face_end : 2 * m->nfacet;
   for (size_t face = face_begin; face < face_end && w < cap; face++) {
-    if (!face_active(m, face)) {
+    if (!rc_trace__face_active(m, face)) {
       continue;
     }
     emitter em;
