@@ -37,15 +37,14 @@ static const int cleanup_signals[] = {SIGINT, SIGTERM, SIGHUP};
 static struct sigaction old_action[NSIG_CLEAN];
 static pthread_once_t handlers_once = PTHREAD_ONCE_INIT;
 
-/* Async-signal-safe: unlink(2), sigaction(2), raise(3) only. */
+/* Async-signal-safe: unlink(2), sigaction(2), raise(3) only.  When the
+ * disposition this handler replaced is a handler of the program's own (a
+ * computation that stops cleanly on the signal, rc_signal.h), the signal is
+ * passed on and the temporaries are left to the writers, which go on and
+ * commit or remove them; otherwise the process is about to end: the
+ * temporaries are removed and the signal raised again with its default
+ * action. */
 static void on_signal(int sig, siginfo_t *info, void *ctx) {
-  int saved = errno;
-  for (size_t k = 0; k < RC_OUTFILE_MAX; k++) {
-    if (atomic_load(&slots[k].state) == SLOT_LIVE) {
-      unlink(slots[k].path);
-    }
-  }
-  errno = saved;
   for (size_t i = 0; i < NSIG_CLEAN; i++) {
     if (cleanup_signals[i] != sig) {
       continue;
@@ -53,13 +52,22 @@ static void on_signal(int sig, siginfo_t *info, void *ctx) {
     struct sigaction *o = &old_action[i];
     if (o->sa_flags & SA_SIGINFO) {
       o->sa_sigaction(sig, info, ctx);
-    } else if (o->sa_handler != SIG_DFL && o->sa_handler != SIG_IGN) {
-      o->sa_handler(sig);
-    } else {
-      /* end as the signal would have: default action, raised again */
-      sigaction(sig, o, NULL);
-      raise(sig);
+      return;
     }
+    if (o->sa_handler != SIG_DFL && o->sa_handler != SIG_IGN) {
+      o->sa_handler(sig);
+      return;
+    }
+    int saved = errno;
+    for (size_t k = 0; k < RC_OUTFILE_MAX; k++) {
+      if (atomic_load(&slots[k].state) == SLOT_LIVE) {
+        unlink(slots[k].path);
+      }
+    }
+    errno = saved;
+    /* end as the signal would have: default action, raised again */
+    sigaction(sig, o, NULL);
+    raise(sig);
   }
 }
 

@@ -60,7 +60,9 @@ def layout(data):
     nchannel = struct.unpack_from("<I", data, 52)[0]
     nnz = [struct.unpack_from("<Q", data, 56 + 16 * c)[0] for c in range(2)]
     pnnz = [struct.unpack_from("<Q", data, 64 + 16 * c)[0] for c in range(2)]
+    groups = struct.unpack_from("<I", data, 124)[0]
     off["npart"] = 24
+    off["groups"] = 124
     pos = 8 + 4 + 4 + 8 * 4 + 4 + 4 + 16 * 2 + 4 + 4 + 8 * 3 + 4 + 4 + 8 * 3
     nface = 2 * nfacet
     off["active"] = pos
@@ -72,7 +74,9 @@ def layout(data):
                            ("etorque", 24 * nface), ("rmom", 24 * nface),
                            ("rtorque", 24 * nface), ("prow", 8 * (nface + 1)),
                            ("pcol", 4 * pnnz[c]), ("pval", 8 * pnnz[c]), ("pvar", 8 * pnnz[c]),
-                           ("pmom", 24 * pnnz[c]), ("ptorque", 24 * pnnz[c])):
+                           ("pmom", 24 * pnnz[c]), ("ptorque", 24 * pnnz[c]),
+                           ("bval", 4 * groups * nnz[c]), ("besc", 8 * groups * nface),
+                           ("bemom", 24 * groups * nface), ("betor", 24 * groups * nface)):
             off["%s%d" % (name, c)] = pos
             pos += size
     return off, nface, nnz, nchannel
@@ -127,6 +131,10 @@ def main():
             ("part momentum", [("pmom0", 0, f64, 1e6)], "part momentum"),
             ("NaN part factor", [("pval0", 0, f64, math.nan)], "part factor"),
             ("active flag", [("active", inactive, "<B", 1)], "face %d is active there" % inactive),
+            ("group count", [("groups", 0, "<I", 3)], "corrupt saved factors"),
+            ("group factor", [("bval0", 0, "<f", 1.5)], "group factor[0] = 1.5"),
+            ("NaN group escape", [("besc1", 0, f64, math.nan)], "group escape"),
+            ("group momentum", [("bemom0", 0, f64, 7.0)], "group escape momentum"),
         ]
         for name, patches, want in cases:
             b = bytearray(data)

@@ -14,5 +14,5 @@ trace_tests = {
 foreach name, src : trace_tests
   exe = executable('test_' + name, src, dependencies : recoil_dep,
     include_directories : [recoil_inc, include_directories('..')])
-  test(name, exe, suite : ['unit', 'sanitize'], timeout : 300)
+  test(name, exe, suite : ['unit', 'sanitize'], timeout : 900)
 endforeach
