@@ -140,6 +140,8 @@ static void json_part(rc_json *j, const rc_scene *scene, const rc_thermal *th,
   rc_json_kv_number(j, "sink_absorbed_W", tp->sink_absorbed);
   rc_json_kv_number(j, "conducted_in_W", tp->conducted_in);
   rc_json_kv_number(j, "supply_W", tp->supply);
+  rc_json_kv_number(j, "blanket_W", tp->blanket_W);
+  rc_json_kv_number(j, "outer_temperature_K", tp->T_outer_mean);
   rc_json_kv_number(j, "temperature_K", tp->T_mean);
   rc_json_kv_number(j, "temperature_min_K", tp->T_min);
   rc_json_kv_number(j, "temperature_max_K", tp->T_max);
@@ -277,15 +279,24 @@ static void print_steady_table(const rc_scene *scene, const rc_thermal *th,
          "(tolerance %.3e W)\n\n",
          rep->newton.iterations, rep->newton.linear_iterations, b->max_residual,
          th->opt.steady.ftol * b->total_power);
-  printf("%-16s %10s %10s %10s %10s %10s %10s %10s %10s  %s\n", "part", "T_K", "T_min_K", "T_max_K",
-         "power_W", "solar_W", "emitted_W", "absorbed_W", "supply_W", "force_N");
+  /* with blankets (H17), the heat through each and its outer-face temperature */
+  int bl = th->nblanket > 0;
+  printf("%-16s %10s %10s %10s %10s %10s %10s %10s %10s", "part", "T_K", "T_min_K", "T_max_K",
+         "power_W", "solar_W", "emitted_W", "absorbed_W", "supply_W");
+  if (bl) {
+    printf(" %10s %10s", "blanket_W", "T_outer_K");
+  }
+  printf("  %s\n", "force_N");
   for (size_t p = 0; p < scene->nparts; p++) {
     const rc_thermal_part *tp = &b->parts[p];
-    printf("%-16.16s %10.4f %10.4f %10.4f %10.4g %10.4g %10.4g %10.4g %10.4g  [% .3e % .3e "
-           "% .3e]%s\n",
+    printf("%-16.16s %10.4f %10.4f %10.4f %10.4g %10.4g %10.4g %10.4g %10.4g",
            scene->parts[p].name, tp->T_mean, tp->T_min, tp->T_max, tp->internal, tp->solar_absorbed,
-           r->parts[p].emitted, r->parts[p].absorbed, tp->supply, r->parts[p].force[0],
-           r->parts[p].force[1], r->parts[p].force[2], tp->fixed ? " (fixed)" : "");
+           r->parts[p].emitted, r->parts[p].absorbed, tp->supply);
+    if (bl) {
+      printf(" %10.4g %10.4f", tp->blanket_W, tp->T_outer_mean);
+    }
+    printf("  [% .3e % .3e % .3e]%s\n", r->parts[p].force[0], r->parts[p].force[1],
+           r->parts[p].force[2], tp->fixed ? " (fixed)" : "");
   }
   printf("\n");
   print_vec("thermal recoil force", r->force, "N");

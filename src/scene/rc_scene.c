@@ -595,6 +595,66 @@ typedef struct pending_refs {
   size_t n; /* entries filled */
 } pending_refs;
 
+/*
+ * <blanket inner="front|back" epsilon-star | layers + layer-emissivity
+ * conductance areal-capacity>: eps* given, or from N shields of emissivity e
+ * between the inner and outer layers, all N + 1 gaps between surfaces of
+ * emissivity e (docs/theory.md, Eq. 7.11):
+ *   eps* = 1 / ((N + 1) (2 / e - 1)).
+ */
+static rc_status read_blanket(reader *r, rc_part *part, const xmlNode *node) {
+  rc_status status = RC_OK;
+  rc_error *err = r->err;
+  long line = rc_xml_line(node);
+  char *inner = NULL;
+  if (part->blanket_line != 0) {
+    RC_FAIL(RC_ERR_INPUT, r->file, line, "part '%s' has a second <blanket> (first at line %ld)",
+            part->name, part->blanket_line);
+  }
+  part->blanket_line = line;
+  inner = rc_xml_attr_dup(node, "inner");
+  if (inner == NULL || (strcmp(inner, "front") != 0 && strcmp(inner, "back") != 0)) {
+    RC_FAIL(RC_ERR_INPUT, r->file, line, "<blanket> needs inner=\"front\" or inner=\"back\"");
+  }
+  part->blanket_inner = strcmp(inner, "front") == 0 ? RC_SIDE_FRONT : RC_SIDE_BACK;
+  int has_eps = 0, has_n = 0, has_e = 0;
+  double eps = NAN, n = NAN, e = NAN;
+  RC_TRY(get_numbers(r, node, "epsilon-star", &eps, 1, ANY, 0, &has_eps));
+  RC_TRY(get_numbers(r, node, "layers", &n, 1, ANY, 0, &has_n));
+  RC_TRY(get_numbers(r, node, "layer-emissivity", &e, 1, ANY, 0, &has_e));
+  if (has_eps == (has_n || has_e) || has_n != has_e) {
+    RC_FAIL(RC_ERR_INPUT, r->file, line,
+            "<blanket> needs either epsilon-star or both layers and layer-emissivity");
+  }
+  if (has_eps && !(eps > 0.0 && eps <= 1.0)) {
+    RC_FAIL(RC_ERR_INPUT, r->file, line, "<blanket> epsilon-star=\"%g\": must be in (0, 1]",
+            eps);
+  }
+  if (has_n) {
+    if (!(n >= 1.0 && n <= 1e6 && n == floor(n))) {
+      RC_FAIL(RC_ERR_INPUT, r->file, line, "<blanket> layers=\"%g\": must be an integer >= 1",
+              n);
+    }
+    if (!(e > 0.0 && e <= 1.0)) {
+      RC_FAIL(RC_ERR_INPUT, r->file, line,
+              "<blanket> layer-emissivity=\"%g\": must be in (0, 1]", e);
+    }
+    part->blanket_layers = (int)n;
+    part->blanket_layer_emissivity = e;
+    eps = 1.0 / ((n + 1.0) * (2.0 / e - 1.0)); /* Eq. 7.11 */
+  }
+  part->blanket_epsilon = eps;
+  part->blanket_conductance = part->blanket_capacity = 0.0;
+  RC_TRY(get_double(r, node, "conductance", &part->blanket_conductance, NONNEG, 0));
+  RC_TRY(get_double(r, node, "areal-capacity", &part->blanket_capacity, NONNEG, 0));
+  if (!isfinite(part->blanket_conductance) || !isfinite(part->blanket_capacity)) {
+    RC_FAIL(RC_ERR_INPUT, r->file, line, "<blanket> conductance and areal-capacity must be finite");
+  }
+cleanup:
+  free(inner);
+  return status;
+}
+
 static rc_status read_part(reader *r, const xmlNode *node, pending_refs *refs) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
@@ -629,9 +689,14 @@ static rc_status read_part(reader *r, const xmlNode *node, pending_refs *refs) {
   double max_edge = s->max_edge;
   RC_TRY(get_double(r, node, "max-edge", &max_edge, POSITIVE, 0));
   part.half_life = NAN;
+  part.blanket_epsilon = part.blanket_layer_emissivity = NAN;
   for (const xmlNode *n = node->children; n; n = n->next) {
     if (rc_xml_is(n, "power")) {
       RC_TRY(read_power(r, &part, n));
+      continue;
+    }
+    if (rc_xml_is(n, "blanket")) {
+      RC_TRY(read_blanket(r, &part, n));
       continue;
     }
     if (n->type != XML_ELEMENT_NODE) {

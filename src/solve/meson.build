@@ -1,2 +1,2 @@
 recoil_sources += files('rc_model.c', 'rc_thermal.c', 'rc_thermal_breaks.c',
-                        'rc_thermal_steady.c')
+                        'rc_thermal_steady.c', 'rc_thermal_blanket.c')

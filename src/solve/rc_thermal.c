@@ -11,7 +11,7 @@
  * Sums that are compared against each other (books, closures) use Neumaier
  * compensation, so that closures measure the model, not the summation.
  */
-#include "rc_thermal_impl.h"
+#include "rc_thermal_blanket.h"
 
 #include <errno.h>
 #include <math.h>
@@ -90,6 +90,7 @@ void rc_thermal_emission(const rc_thermal *th, const double *T, double *E) {
   for (size_t k = 0; k < th->nface; k++) {
     E[k] = th->emis[k] > 0.0 ? th->emis[k] * SIGMA * pow4(T[k / 2]) : 0.0;
   }
+  rc_thermal_blanket_emission(th, E); /* the outer faces of blankets (H17) */
 }
 
 /* ------------------------------------------------------------- create */
@@ -479,6 +480,7 @@ static rc_status constant_loads(rc_thermal *th, rc_error *err) {
     th->Qc[f] =
         th->sol_abs[2 * f] + th->sol_abs[2 * f + 1] + th->sink_abs[2 * f] + th->sink_abs[2 * f + 1];
   }
+  rc_thermal_blanket_loads(th);
   /* solar books */
   rc_thermal_solar *so = &th->solar;
   rc_ksum tinc = {0, 0}, tabs = {0, 0};
@@ -639,6 +641,7 @@ rc_status rc_thermal_create(rc_thermal **out, rc_model *model, const rc_thermal_
   }
   RC_TRY(rc_conduct_capacitance(m, th->thickness, th->density, th->specific_heat, th->part_names,
                                 th->cap, err));
+  RC_TRY(rc_thermal_blanket_setup(th, err));
   /* conduction network, <conductor>s as couplings (T4) */
   if (sc->nconductors > 0) {
     cp = malloc(sc->nconductors * sizeof *cp);
@@ -660,8 +663,9 @@ rc_status rc_thermal_create(rc_thermal **out, rc_model *model, const rc_thermal_
   }
   RC_TRY(rc_conduct_build(&th->G, m, th->thickness, th->conductivity, cp, sc->nconductors,
                           th->part_names, &th->opt.conduct, err));
-  RC_TRY(rc_conduct_pattern(th->G, th->unknown, th->nu, &th->rowptr, &th->col, err));
-  th->nnz = (size_t)th->rowptr[th->nu];
+  RC_TRY(rc_conduct_pattern(th->G, th->unknown, th->nuf, &th->rowptr, &th->col, err));
+  th->nnz = (size_t)th->rowptr[th->nuf];
+  RC_TRY(rc_thermal_blanket_pattern(th, err));
   RC_TRY(check_heat_paths(th, err));
   RC_TRY(constant_loads(th, err));
   rc_thermal_set_time(th, th->scene->epoch); /* steady solves take the scene's epoch */
@@ -715,6 +719,7 @@ void rc_thermal_destroy(rc_thermal **thp) {
   free(th->solar.part_torque);
   free(th->solar.part_incident);
   free(th->solar.part_absorbed);
+  rc_thermal_blanket_free(th);
   free(th);
   *thp = NULL;
 }
@@ -735,8 +740,11 @@ void rc_thermal_set_time(rc_thermal *th, double t) {
 /* ------------------------------------------------------------ residual */
 
 void rc_thermal_scatter(rc_thermal *th, const double *x) {
-  for (size_t i = 0; i < th->nu; i++) {
+  for (size_t i = 0; i < th->nuf; i++) {
     th->T[th->facet_of[i]] = x[i];
+  }
+  for (size_t b = 0; b < th->nblanket; b++) {
+    th->Tout[b] = x[th->nuf + b];
   }
 }
 
@@ -747,12 +755,13 @@ rc_status rc_thermal_residual(rc_thermal *th, const double *x, double *r, rc_err
   RC_TRY(rc_radiosity_solve(th->rad, th->J, th->E, 1, err));
   rc_thermal_deposits(th, th->J, th->dep);
   rc_conduct_flow(th->G, th->T, th->q);
-  for (size_t i = 0; i < th->nu; i++) {
+  for (size_t i = 0; i < th->nuf; i++) {
     size_t f = th->facet_of[i];
     double T = x[i];
     r[i] = th->P[f] + th->Qc[f] + rc_thermal_absorbed_ir(th, th->dep, f) -
            SIGMA * th->a[f] * pow4(T) + th->q[f];
   }
+  rc_thermal_blanket_residual(th, x, r);
 cleanup:
   return status;
 }
@@ -761,31 +770,34 @@ rc_status rc_thermal_jvp(rc_thermal *th, const double *x, const double *v, doubl
                          rc_error *err) {
   rc_status status = RC_OK;
   memset(th->vs, 0, th->nfacet * sizeof *th->vs);
-  for (size_t i = 0; i < th->nu; i++) {
+  for (size_t i = 0; i < th->nuf; i++) {
     th->vs[th->facet_of[i]] = v[i];
   }
   /* dE_k = 4 eps_k sigma T_f^3 v_f (v = 0 on fixed nodes) */
   memset(th->E, 0, th->nface * sizeof *th->E);
-  for (size_t i = 0; i < th->nu; i++) {
+  for (size_t i = 0; i < th->nuf; i++) {
     size_t f = th->facet_of[i];
     double d = 4.0 * SIGMA * x[i] * x[i] * x[i] * v[i];
     th->E[2 * f] = th->emis[2 * f] * d;
     th->E[2 * f + 1] = th->emis[2 * f + 1] * d;
   }
+  rc_thermal_blanket_jvp_emission(th, x, v, th->E);
   RC_TRY(rc_radiosity_solve(th->rad, th->J, th->E, 1, err));
   rc_thermal_deposits(th, th->J, th->dep);
   rc_conduct_flow(th->G, th->vs, th->q);
-  for (size_t i = 0; i < th->nu; i++) {
+  for (size_t i = 0; i < th->nuf; i++) {
     size_t f = th->facet_of[i];
     jv[i] = rc_thermal_absorbed_ir(th, th->dep, f) -
             4.0 * SIGMA * th->a[f] * x[i] * x[i] * x[i] * v[i] + th->q[f];
   }
+  rc_thermal_blanket_jvp(th, x, v, jv);
 cleanup:
   return status;
 }
 
 rc_status rc_thermal_matrix(rc_thermal *th, const double *x, double *val, rc_error *err) {
-  for (size_t i = 0; i < th->nu; i++) {
+  rc_thermal_blanket_matrix(th, x, val);
+  for (size_t i = 0; i < th->nuf; i++) {
     size_t f = th->facet_of[i];
     for (int64_t p = th->rowptr[i]; p < th->rowptr[i + 1]; p++) {
       if (th->col[p] == (int64_t)i) {
@@ -794,7 +806,8 @@ rc_status rc_thermal_matrix(rc_thermal *th, const double *x, double *val, rc_err
       }
     }
   }
-  return rc_conduct_add_laplacian(th->G, th->unknown, th->nu, -1.0, th->rowptr, th->col, val, err);
+  return rc_conduct_add_laplacian(th->G, th->unknown, th->nuf, -1.0, th->rowptr, th->col, val,
+                                  err);
 }
 
 double rc_thermal_total_power(rc_thermal *th, const double *x) {
@@ -831,6 +844,11 @@ static rc_status check_interrupt(double t, rc_error *err) {
                       rc_interrupt_name(sig), t);
 }
 
+/* The heat capacity of unknown i (T5), (H17), J/K. */
+static double node_cap(const rc_thermal *th, size_t i) {
+  return i < th->nuf ? th->cap[th->facet_of[i]] : th->bl_cap[i - th->nuf];
+}
+
 static rc_status cb_rhs(void *ctx, double t, const double *x, double *xdot, rc_error *err) {
   rc_thermal *th = ctx;
   rc_status st0 = check_interrupt(t, err);
@@ -840,7 +858,7 @@ static rc_status cb_rhs(void *ctx, double t, const double *x, double *xdot, rc_e
   rc_thermal_set_time(th, t);
   rc_status st = rc_thermal_residual(th, x, xdot, err);
   for (size_t i = 0; i < th->nu; i++) {
-    xdot[i] /= th->cap[th->facet_of[i]];
+    xdot[i] /= node_cap(th, i);
   }
   return st;
 }
@@ -850,7 +868,7 @@ static rc_status cb_rhs_matrix(void *ctx, double t, const double *x, double *val
   (void)t;
   rc_status st = rc_thermal_matrix(th, x, val, err);
   for (size_t i = 0; i < th->nu; i++) {
-    double c = th->cap[th->facet_of[i]];
+    double c = node_cap(th, i);
     for (int64_t p = th->rowptr[i]; p < th->rowptr[i + 1]; p++) {
       val[p] /= c;
     }
@@ -864,7 +882,7 @@ static rc_status cb_rhs_jvp(void *ctx, double t, const double *x, const double *
   (void)t;
   rc_status st = rc_thermal_jvp(th, x, v, jv, err);
   for (size_t i = 0; i < th->nu; i++) {
-    jv[i] /= th->cap[th->facet_of[i]];
+    jv[i] /= node_cap(th, i);
   }
   return st;
 }
@@ -915,6 +933,7 @@ rc_status rc_thermal_transient(rc_thermal *th, double *T, double t0, const doubl
               e.message, pt->name, th->thickness[bad], mt->name, mt->density, mt->specific_heat);
     }
   }
+  RC_TRY(rc_thermal_blanket_check_transient(th, err));
   size_t nu = th->nu;
   for (size_t f = 0; f < th->nfacet; f++) {
     if (th->unknown[f] < 0 && th->mesh->area[f] > 0.0) {
@@ -936,9 +955,7 @@ rc_status rc_thermal_transient(rc_thermal *th, double *T, double t0, const doubl
   }
   x = malloc(nu * sizeof *x);
   RC_CHECK_ALLOC(x, nu * sizeof *x);
-  for (size_t i = 0; i < nu; i++) {
-    x[i] = T[th->facet_of[i]];
-  }
+  rc_thermal_gather(th, T, x);
   if (th->transient == NULL) {
     rc_sundials_transient_problem prob;
     memset(&prob, 0, sizeof prob);
@@ -982,6 +999,30 @@ cleanup:
 
 /* --------------------------------------------------------------- books */
 
+/* Per-part sums of the books: A T, P, emitted, IR, solar, sink, conducted, blanket, A_o T_o, A_o. */
+#define NPS 10
+
+/* Emission (W) of facet f at its temperatures and the residual of its node(s):
+ * *r the inner node's (or the facet's), *ro the outer node's (0 without a blanket),
+ * *Qb the heat through its blanket (H17). */
+static double facet_balance(const rc_thermal *th, size_t f, double qi, double qc, double *r,
+                            double *ro, double *Qb) {
+  double Tf = th->T[f], e = SIGMA * th->a[f] * pow4(Tf);
+  *r = th->P[f] + th->Qc[f] + qi - e + qc;
+  *ro = *Qb = 0.0;
+  int64_t b = th->blanket_of ? th->blanket_of[f] : -1;
+  if (b >= 0) {
+    size_t k = th->bl_face[b];
+    double To = th->Tout[b], own = th->bl_Qc[b] + th->beta[k] * th->dep[k];
+    double eo = SIGMA * th->bl_a[b] * pow4(To), ei = e - SIGMA * th->bl_a[b] * pow4(Tf);
+    *Qb = rc_thermal_blanket_flow(th, (size_t)b, Tf, To);
+    *r = th->P[f] + th->Qc[f] - th->bl_Qc[b] + qi - th->beta[k] * th->dep[k] - ei + qc - *Qb;
+    *ro = own - eo + *Qb;
+    e = ei + eo;
+  }
+  return e;
+}
+
 rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const double *T,
                                    int per_face, int force_per_W, rc_error *err) {
   rc_status status = RC_OK;
@@ -995,7 +1036,7 @@ rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const 
   out->worst_facet = SIZE_MAX;
   out->parts = calloc(npart ? npart : 1, sizeof *out->parts);
   out->temperature = malloc((n ? n : 1) * sizeof *out->temperature);
-  ps = calloc(7 * (npart ? npart : 1), sizeof *ps);
+  ps = calloc(NPS * (npart ? npart : 1), sizeof *ps);
   RC_CHECK_ALLOC(out->parts && out->temperature && ps ? ps : NULL, npart * 200 + n * 8);
   memcpy(out->temperature, T, n * sizeof *T);
   /* the unknowns at T (the fixed facets keep theirs) */
@@ -1029,17 +1070,24 @@ rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const 
     size_t p = m->part[f];
     rc_thermal_part *pp = &out->parts[p];
     double Tf = th->T[f];
-    double e = SIGMA * th->a[f] * pow4(Tf), qi = rc_thermal_absorbed_ir(th, th->dep, f);
+    double qi = rc_thermal_absorbed_ir(th, th->dep, f);
     double qs = th->sol_abs[2 * f] + th->sol_abs[2 * f + 1];
     double qk = th->sink_abs[2 * f] + th->sink_abs[2 * f + 1];
-    double P = th->P[f], qc = th->q[f];
-    rc_ksum_add(&ps[7 * p + 0], m->area[f] * Tf);
-    rc_ksum_add(&ps[7 * p + 1], P);
-    rc_ksum_add(&ps[7 * p + 2], e);
-    rc_ksum_add(&ps[7 * p + 3], qi);
-    rc_ksum_add(&ps[7 * p + 4], qs);
-    rc_ksum_add(&ps[7 * p + 5], qk);
-    rc_ksum_add(&ps[7 * p + 6], qc);
+    double P = th->P[f], qc = th->q[f], rf, ro, Qb;
+    double e = facet_balance(th, f, qi, qc, &rf, &ro, &Qb);
+    rc_ksum *pk = &ps[NPS * p];
+    rc_ksum_add(&pk[0], m->area[f] * Tf);
+    rc_ksum_add(&pk[1], P);
+    rc_ksum_add(&pk[2], e);
+    rc_ksum_add(&pk[3], qi);
+    rc_ksum_add(&pk[4], qs);
+    rc_ksum_add(&pk[5], qk);
+    rc_ksum_add(&pk[6], qc);
+    if (th->blanket_of && th->blanket_of[f] >= 0) {
+      rc_ksum_add(&pk[7], Qb);
+      rc_ksum_add(&pk[8], m->area[f] * th->Tout[th->blanket_of[f]]);
+      rc_ksum_add(&pk[9], m->area[f]);
+    }
     pp->area += m->area[f];
     pp->T_min = fmin(pp->T_min, Tf);
     pp->T_max = fmax(pp->T_max, Tf);
@@ -1050,7 +1098,7 @@ rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const 
       rc_ksum_add(&snk, qk);
       rc_ksum_add(&cond, qc);
       rc_ksum_add(&em, e);
-      double r = fabs(P + th->Qc[f] + qi - e + qc);
+      double r = fmax(fabs(rf), fabs(ro));
       if (r > worst) {
         worst = r;
         out->worst_facet = f;
@@ -1059,16 +1107,20 @@ rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const 
   }
   for (size_t p = 0; p < npart; p++) {
     rc_thermal_part *pp = &out->parts[p];
-    pp->T_mean = pp->area > 0.0 ? rc_ksum_value(&ps[7 * p]) / pp->area : (double)NAN;
+    const rc_ksum *pk = &ps[NPS * p];
+    pp->T_mean = pp->area > 0.0 ? rc_ksum_value(&pk[0]) / pp->area : (double)NAN;
     if (!(pp->area > 0.0)) {
       pp->T_min = pp->T_max = (double)NAN;
     }
-    pp->internal = rc_ksum_value(&ps[7 * p + 1]);
-    pp->emitted = rc_ksum_value(&ps[7 * p + 2]);
-    pp->ir_absorbed = rc_ksum_value(&ps[7 * p + 3]);
-    pp->solar_absorbed = rc_ksum_value(&ps[7 * p + 4]);
-    pp->sink_absorbed = rc_ksum_value(&ps[7 * p + 5]);
-    pp->conducted_in = rc_ksum_value(&ps[7 * p + 6]);
+    pp->internal = rc_ksum_value(&pk[1]);
+    pp->emitted = rc_ksum_value(&pk[2]);
+    pp->ir_absorbed = rc_ksum_value(&pk[3]);
+    pp->solar_absorbed = rc_ksum_value(&pk[4]);
+    pp->sink_absorbed = rc_ksum_value(&pk[5]);
+    pp->conducted_in = rc_ksum_value(&pk[6]);
+    pp->blanket_W = rc_ksum_value(&pk[7]);
+    pp->T_outer_mean =
+        rc_ksum_value(&pk[9]) > 0.0 ? rc_ksum_value(&pk[8]) / rc_ksum_value(&pk[9]) : (double)NAN;
     pp->supply = pp->emitted - pp->internal - pp->ir_absorbed - pp->solar_absorbed -
                  pp->sink_absorbed - pp->conducted_in;
   }

@@ -123,6 +123,19 @@
  *          guess, and the SER rule dt_{k+1} = dt_k ||R_{k-1}||_2 / ||R_k||_2
  *          (growth within [0.1, 10]); Newton again once max_f |R_f| <=
  *          1e-3 P_tot (then 1e-6, then (H10) itself).
+ *   (H17) blanket (docs/theory.md Eqs. 7.10-7.11): a facet f of a part with
+ *          a <blanket> has an inner node T_f (the facet's: its inner face,
+ *          in-plane conduction, internal power, (H8)) and an outer node
+ *          T^o_b (its outer face k_o), each with the emission, absorbed
+ *          infrared and constant loads of its own face; the heat through
+ *          the blanket, inner to outer,
+ *            Q^b = A_f [sigma eps* (T_f^4 - (T^o_b)^4) + h (T_f - T^o_b)],
+ *          leaves R_f and enters R^o_b = Q^c_o + beta D_o - sigma eps_o A_f
+ *          (T^o_b)^4 + Q^b, with its exact derivatives in (H9) and the KLU
+ *          matrix.  Transient capacities: C_f + c_b A_f / 2 inside,
+ *          c_b A_f / 2 outside.  The outer nodes start from the last state
+ *          solved (Tout), else from T_f.  A blanket part may not be fixed;
+ *          both its faces must be active and the outer one must radiate.
  *   (H14) per part: T_mean = sum A_f T_f / sum A_f, T_min, T_max over its
  *          facets of positive area; a part's supply = emitted - internal
  *          - absorbed (IR, solar, sink) - conducted in, W: the heat that
@@ -194,6 +207,8 @@ typedef struct rc_thermal_part {
                                   the heat that holds a fixed part (H14); ~0 on a free one */
   double force_per_W[3];       /* (H11); NAN when the part emits nothing or it was not asked */
   double torque_per_W[3];
+  double blanket_W;    /* (H17): sum Q^b over a blanket part's facets, W; 0 on others */
+  double T_outer_mean; /* area-weighted mean outer-face temperature of a blanket, K; NAN else */
 } rc_thermal_part;
 
 typedef struct rc_thermal_books {
@@ -253,6 +268,19 @@ typedef struct rc_thermal {
   double *ptc_cap;  /* nu: the fictitious capacities C_f, J/K */
   double *ptc_prev; /* nu: T at the start of the pseudo-time step, K */
   double ptc_dt;    /* the pseudo-time step, s */
+  /* blankets (H17): the outer faces of the facets of blanket parts are nodes of
+   * their own, unknowns nuf + b (b < nblanket); the inner node is the facet's */
+  size_t nuf;          /* unknowns of facets; nu = nuf + nblanket */
+  size_t nblanket;     /* facets of blanket parts with positive area */
+  int64_t *blanket_of; /* nfacet: b of facet f, or -1; NULL when nblanket = 0 */
+  size_t *bl_facet;    /* nblanket: the facet */
+  size_t *bl_face;     /* nblanket: its outer face k = 2f + s */
+  double *bl_eps;      /* nblanket: eps* of (H17) */
+  double *bl_h;        /* nblanket: h, W/(m^2 K) */
+  double *bl_a;        /* nblanket: eps_out A_f, m^2 */
+  double *bl_Qc;       /* nblanket: constant load of the outer face (solar, sink), W */
+  double *bl_cap;      /* nblanket: c_b A_f / 2, J/K */
+  double *Tout;        /* nblanket: outer-face temperatures of the last state, K (0: none yet) */
 } rc_thermal;
 
 /*

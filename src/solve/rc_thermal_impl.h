@@ -25,14 +25,28 @@ long rc_thermal_part_line(const rc_thermal *th, size_t f);
 /* D_k = sum_i A_i J_i F_ik over the active rows (Eq. 13) into dep (nface). */
 void rc_thermal_deposits(const rc_thermal *th, const double *J, double *dep);
 
-/* Absorbed infrared of facet f from the deposits (H2), W. */
+/* Absorbed infrared of facet f (both faces) from the deposits (H2), W. */
 double rc_thermal_absorbed_ir(const rc_thermal *th, const double *dep, size_t f);
 
 /* E (nface) of (H1) for temperatures T (nfacet). */
 void rc_thermal_emission(const rc_thermal *th, const double *T, double *E);
 
-/* th->T[facet_of[i]] = x[i] for the unknowns. */
+/* th->T[facet_of[i]] = x[i] for the facet unknowns, th->Tout[b] = x[nuf + b]. */
 void rc_thermal_scatter(rc_thermal *th, const double *x);
+
+/* x[i] = T[facet_of[i]] (T: nfacet); the outer nodes from th->Tout where set (> 0),
+ * else from their facet's temperature (H17). */
+void rc_thermal_gather(const rc_thermal *th, const double *T, double *x);
+
+/* The radiating area of unknown i: a_f, or eps_out A_f of an outer node (H17), m^2. */
+double rc_thermal_node_a(const rc_thermal *th, size_t i);
+
+/* Heat through blanket b, inner to outer, at Ti, To (H17), W. */
+static inline double rc_thermal_blanket_flow(const rc_thermal *th, size_t b, double Ti,
+                                             double To) {
+  double A = th->mesh->area[th->bl_facet[b]];
+  return A * (SIGMA * th->bl_eps[b] * (pow4(Ti) - pow4(To)) + th->bl_h[b] * (Ti - To));
+}
 
 /* Degenerate facets of T (nfacet) at their part's area-weighted mean. */
 void rc_thermal_fill_degenerate(const rc_thermal *th, double *T);

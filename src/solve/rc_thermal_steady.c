@@ -404,7 +404,7 @@ static void ptc_start(rc_thermal *th, const double *x, ptc_state *ps) {
     size_t f = th->facet_of[i];
     th->ptc_cap[i] = PTC_AREAL_CAPACITY * th->mesh->area[f];
     rc_ksum_add(&cap, th->ptc_cap[i]);
-    rc_ksum_add(&rad, 4.0 * SIGMA * th->a[f] * x[i] * x[i] * x[i]);
+    rc_ksum_add(&rad, 4.0 * SIGMA * rc_thermal_node_a(th, i) * x[i] * x[i] * x[i]);
   }
   double den = rc_ksum_value(&rad);
   ps->tau = den > 0.0 ? rc_ksum_value(&cap) / den : 1.0;
@@ -561,9 +561,7 @@ rc_status rc_thermal_steady(rc_thermal *th, double *T, int use_T, rc_thermal_ste
   x0 = malloc((nu ? nu : 1) * sizeof *x0);
   RC_CHECK_ALLOC(x && r && x0 ? x : NULL, 3 * nu * sizeof *x);
   if (use_T) {
-    for (size_t i = 0; i < nu; i++) {
-      x[i] = T[th->facet_of[i]];
-    }
+    rc_thermal_gather(th, T, x);
   } else {
     RC_TRY(rc_thermal_guess(th, x, err));
   }

@@ -50,6 +50,12 @@ bad_cases = [
   'source-cylinder-degenerate.xml',
   'source-unknown-part.xml',
   'sources-unknown-part.xml',
+  'blanket-epsilon-zero.xml',
+  'blanket-epsilon-large.xml',
+  'blanket-layers-zero.xml',
+  'blanket-layer-emissivity.xml',
+  'blanket-conductance-negative.xml',
+  'blanket-capacity-negative.xml',
   '@empty', '@directory', '@missing',
 ]
 # cases for other commands: [case, command]
@@ -71,6 +77,9 @@ bad_cases_cmd = [
   ['transient-no-capacity.xml', 'transient'],
   ['schedule-decreasing.xml', 'transient'],
   ['solve-no-mass.xml', 'transient'],
+  ['blanket-fixed.xml', 'solve-thermal'],
+  ['blanket-one-side.xml', 'solve-thermal'],
+  ['blanket-no-capacity.xml', 'transient'],
   ['pointlike-no-sources.xml', 'pointlike'],
   ['pointlike-rings-box.xml', 'pointlike'],
   ['pointlike-centroids-cylindrical.xml', 'pointlike'],

@@ -1,0 +1,7 @@
+<!-- expect: 6: layer-emissivity="1.2": must be in (0, 1] -->
+<scene>
+  <spacecraft mass="1"/>
+  <material name="m" emissivity="0.9"/>
+  <part name="p" material="m" power="10"><rectangle size="1 1"/>
+    <blanket inner="back" layers="10" layer-emissivity="1.2"/></part>
+</scene>
