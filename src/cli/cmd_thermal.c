@@ -289,9 +289,9 @@ static void print_steady_table(const rc_scene *scene, const rc_thermal *th,
   printf("  %s\n", "force_N");
   for (size_t p = 0; p < scene->nparts; p++) {
     const rc_thermal_part *tp = &b->parts[p];
-    printf("%-16.16s %10.4f %10.4f %10.4f %10.4g %10.4g %10.4g %10.4g %10.4g",
-           scene->parts[p].name, tp->T_mean, tp->T_min, tp->T_max, tp->internal, tp->solar_absorbed,
-           r->parts[p].emitted, r->parts[p].absorbed, tp->supply);
+    printf("%-16.16s %10.4f %10.4f %10.4f %10.4g %10.4g %10.4g %10.4g %10.4g", scene->parts[p].name,
+           tp->T_mean, tp->T_min, tp->T_max, tp->internal, tp->solar_absorbed, r->parts[p].emitted,
+           r->parts[p].absorbed, tp->supply);
     if (bl) {
       printf(" %10.4g %10.4f", tp->blanket_W, tp->T_outer_mean);
     }

@@ -627,17 +627,15 @@ static rc_status read_blanket(reader *r, rc_part *part, const xmlNode *node) {
             "<blanket> needs either epsilon-star or both layers and layer-emissivity");
   }
   if (has_eps && !(eps > 0.0 && eps <= 1.0)) {
-    RC_FAIL(RC_ERR_INPUT, r->file, line, "<blanket> epsilon-star=\"%g\": must be in (0, 1]",
-            eps);
+    RC_FAIL(RC_ERR_INPUT, r->file, line, "<blanket> epsilon-star=\"%g\": must be in (0, 1]", eps);
   }
   if (has_n) {
     if (!(n >= 1.0 && n <= 1e6 && n == floor(n))) {
-      RC_FAIL(RC_ERR_INPUT, r->file, line, "<blanket> layers=\"%g\": must be an integer >= 1",
-              n);
+      RC_FAIL(RC_ERR_INPUT, r->file, line, "<blanket> layers=\"%g\": must be an integer >= 1", n);
     }
     if (!(e > 0.0 && e <= 1.0)) {
-      RC_FAIL(RC_ERR_INPUT, r->file, line,
-              "<blanket> layer-emissivity=\"%g\": must be in (0, 1]", e);
+      RC_FAIL(RC_ERR_INPUT, r->file, line, "<blanket> layer-emissivity=\"%g\": must be in (0, 1]",
+              e);
     }
     part->blanket_layers = (int)n;
     part->blanket_layer_emissivity = e;

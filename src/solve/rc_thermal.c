@@ -806,8 +806,7 @@ rc_status rc_thermal_matrix(rc_thermal *th, const double *x, double *val, rc_err
       }
     }
   }
-  return rc_conduct_add_laplacian(th->G, th->unknown, th->nuf, -1.0, th->rowptr, th->col, val,
-                                  err);
+  return rc_conduct_add_laplacian(th->G, th->unknown, th->nuf, -1.0, th->rowptr, th->col, val, err);
 }
 
 double rc_thermal_total_power(rc_thermal *th, const double *x) {
@@ -999,7 +998,8 @@ cleanup:
 
 /* --------------------------------------------------------------- books */
 
-/* Per-part sums of the books: A T, P, emitted, IR, solar, sink, conducted, blanket, A_o T_o, A_o. */
+/* Per-part sums of the books: A T, P, emitted, IR, solar, sink, conducted, blanket, A_o T_o, A_o.
+ */
 #define NPS 10
 
 /* Emission (W) of facet f at its temperatures and the residual of its node(s):

@@ -42,8 +42,7 @@ void rc_thermal_gather(const rc_thermal *th, const double *T, double *x);
 double rc_thermal_node_a(const rc_thermal *th, size_t i);
 
 /* Heat through blanket b, inner to outer, at Ti, To (H17), W. */
-static inline double rc_thermal_blanket_flow(const rc_thermal *th, size_t b, double Ti,
-                                             double To) {
+static inline double rc_thermal_blanket_flow(const rc_thermal *th, size_t b, double Ti, double To) {
   double A = th->mesh->area[th->bl_facet[b]];
   return A * (SIGMA * th->bl_eps[b] * (pow4(Ti) - pow4(To)) + th->bl_h[b] * (Ti - To));
 }
