@@ -5,6 +5,7 @@ thermal_tests = {
   'thermal_transient' : files('test_transient.c'),
   'thermal_model' : files('test_thermal_model.c'),
   'thermal_breakpoints' : files('test_breakpoints.c'),
+  'thermal_blanket' : files('test_blanket.c'),
 }
 foreach name, src : thermal_tests
   exe = executable('test_' + name, src, dependencies : recoil_dep,
