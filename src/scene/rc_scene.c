@@ -599,7 +599,7 @@ typedef struct pending_refs {
  * <blanket inner="front|back" epsilon-star | layers + layer-emissivity
  * conductance areal-capacity>: eps* given, or from N shields of emissivity e
  * between the inner and outer layers, all N + 1 gaps between surfaces of
- * emissivity e (docs/theory.md, Eq. 7.11):
+ * emissivity e (docs/theory.md 9.8, (H18)):
  *   eps* = 1 / ((N + 1) (2 / e - 1)).
  */
 static rc_status read_blanket(reader *r, rc_part *part, const xmlNode *node) {
@@ -639,7 +639,7 @@ static rc_status read_blanket(reader *r, rc_part *part, const xmlNode *node) {
     }
     part->blanket_layers = (int)n;
     part->blanket_layer_emissivity = e;
-    eps = 1.0 / ((n + 1.0) * (2.0 / e - 1.0)); /* Eq. 7.11 */
+    eps = 1.0 / ((n + 1.0) * (2.0 / e - 1.0)); /* (H18) */
   }
   part->blanket_epsilon = eps;
   part->blanket_conductance = part->blanket_capacity = 0.0;

@@ -123,7 +123,7 @@
  *          guess, and the SER rule dt_{k+1} = dt_k ||R_{k-1}||_2 / ||R_k||_2
  *          (growth within [0.1, 10]); Newton again once max_f |R_f| <=
  *          1e-3 P_tot (then 1e-6, then (H10) itself).
- *   (H17) blanket (docs/theory.md Eqs. 7.10-7.11): a facet f of a part with
+ *   (H17) blanket (docs/theory.md 9.8; eps* of N shields (H18)): a facet f of a part with
  *          a <blanket> has an inner node T_f (the facet's: its inner face,
  *          in-plane conduction, internal power, (H8)) and an outer node
  *          T^o_b (its outer face k_o), each with the emission, absorbed

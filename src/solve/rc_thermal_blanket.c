@@ -1,6 +1,6 @@
 /*
  * rc_thermal_blanket.c -- multilayer insulation blankets in the thermal mode
- * (rc_thermal.h (H17), docs/theory.md section 7.4, Eqs. 7.10-7.11).
+ * (rc_thermal.h (H17), docs/theory.md section 9.8).
  *
  * A facet f of a blanket part has two nodes: the inner node is the facet's
  * (unknown unknown[f] < nuf, as without blankets) and the outer node is
@@ -9,7 +9,7 @@
  * faces; the functions here move the outer face's share -- its emission,
  * absorbed infrared and constant load -- from the inner node's balance to
  * the outer node's, and add the heat through the blanket
- *   Q^b = A_f [sigma eps* (T_f^4 - T_o^4) + h (T_f - T_o)]      (Eq. 7.10)
+ *   Q^b = A_f [sigma eps* (T_f^4 - T_o^4) + h (T_f - T_o)]      (H17)
  * to both.  Scenes without blankets never reach this file (nblanket = 0),
  * so their arithmetic is unchanged.
  */
