@@ -118,6 +118,89 @@ def part(res, name):
     return next(p for p in res["parts"] if p["name"] == name)
 
 
+def blankets(exe, rep):
+    """10-13: multilayer insulation blankets (docs/theory.md 9.8, (H17)-(H18))."""
+    # 10. A blanket of N shields between two infinite plates (mirror walls):
+    #     the series of resistances of infinite parallel plates,
+    #     q = sigma (Th^4 - Tc^4) / (1/eh + 1/ei - 1 + 1/eps* + 1/eo + 1/ec - 1),
+    #     eps* = 1 / ((N + 1)(2/e - 1)) (Siegel & Howell, radiation shields).
+    Th, Tc, eh, ec, ei, eo, N, e = 350.0, 100.0, 0.9, 0.9, 0.8, 0.05, 5, 0.05
+    es = 1.0 / ((N + 1) * (2.0 / e - 1.0))
+    q = SIGMA * (Th ** 4 - Tc ** 4) / (1 / eh + 1 / ei - 1 + 1 / es + 1 / eo + 1 / ec - 1)
+    Ti = (Th ** 4 - q * (1 / eh + 1 / ei - 1) / SIGMA) ** 0.25
+    To = (Tc ** 4 + q * (1 / eo + 1 / ec - 1) / SIGMA) ** 0.25
+    res = solve(exe, scene("blanket-shields.xml"), "--rays", 4000, "--max-bounces", 64)
+    bl = part(res, "blanket")
+    case = "blanket-shields"
+    rep.check(case, "heat through the blanket (W/m^2)", q, bl["blanket_W"], 3e-3 * q,
+              "series formula, eps* = %.6g; tol 0.3 %% (wall losses)" % es)
+    rep.check(case, "heat removed from 'cold' (W)", -q, part(res, "cold")["supply_W"], 3e-3 * q,
+              "tol 0.3 %")
+    rep.check(case, "inner-face T (K)", Ti, bl["temperature_K"], 1e-3 * Ti)
+    rep.check(case, "outer-face T (K)", To, bl["outer_temperature_K"], 1e-3 * To)
+    closures(rep, case, res)
+    # 11. The same blanket built from N + 2 explicit single sheets: the heat that
+    #     crosses it lies between what 'hot' supplies and 'cold' removes (the
+    #     mirror walls of the 0.02 m gaps leak a little: reported as escaped).
+    st = solve(exe, scene("blanket-stack.xml"), "--rays", 4000, "--max-bounces", 64)
+    hot_in, cold_out = part(st, "hot")["supply_W"], -part(st, "cold")["supply_W"]
+    case = "blanket-stack"
+    rep.check(case, "series q inside [cold removes, hot supplies] (W)", 1.0,
+              1.0 if cold_out <= q <= hot_in else 0.0, 0.0,
+              "%.4f <= %.4f <= %.4f; escaped %.3f W" % (cold_out, q, hot_in,
+                                                       st["energy"]["escaped_W"]))
+    rep.check(case, "inner layer T vs blanket inner face (K)", bl["temperature_K"],
+              part(st, "inner-layer")["temperature_K"], 1e-3 * Ti)
+    rep.check(case, "outer layer T vs blanket outer face (K)", bl["outer_temperature_K"],
+              part(st, "outer-layer")["temperature_K"], 1e-2 * To, "tol 1 % (the leaks)")
+    closures(rep, case, st)
+
+    # 12. The two limits on an emitter under a cover: eps* = 1e-6 is a cover that
+    #     radiates from its inner face only; eps* = 1 with h = 1e6 W/(m^2 K) is
+    #     today's single sheet.
+    def cover(tag, attr, blanket, kd=0.3, rays=4000):
+        path = variant("blanket-cover.xml", [("COVER", attr), ("BLANKET", blanket),
+                                             ('diffuse="KD"', 'diffuse="%g"' % kd)], tag)
+        r = solve(exe, path, "--rays", rays)
+        closures(rep, "blanket-cover %s" % tag, r)
+        return r
+    ideal = '<blanket inner="front" epsilon-star="1e-6"/>'
+    pairs = (("eps* = 1e-6", cover("ideal", "", ideal), cover("inner-only", 'sides="front"', "")),
+             ("eps* = 1, h = 1e6", cover("sheet2", "", '<blanket inner="front" epsilon-star="1" '
+                                         'conductance="1e6"/>'), cover("sheet", "", "")))
+    rows = []
+    for name, a, b in pairs:
+        sig = math.hypot(a["force_err_N"][2], b["force_err_N"][2])
+        for pn in ("emitter", "cover"):
+            rep.check("blanket limit " + name, "%s T (K)" % pn, part(b, pn)["temperature_K"],
+                      part(a, pn)["temperature_K"], 1e-5 * part(b, pn)["temperature_K"])
+        rep.check("blanket limit " + name, "F_z (N)", b["force_N"][2], a["force_N"][2],
+                  3 * sig + 1e-5 * abs(b["force_N"][2]), "3 sigma + 1e-5")
+        rows.append((name, "%.6f" % part(a, "emitter")["temperature_K"],
+                     "%.6f" % part(b, "emitter")["temperature_K"], "%.9e" % a["force_N"][2],
+                     "%.9e" % b["force_N"][2], "%.2e" % sig))
+    rep.table("Blanket limits: the emitter under a blanket cover against the cover radiating "
+              "from its inner side only (eps* -> 0) and against today's single sheet "
+              "(eps* = 1, h = 1e6 W/(m^2 K))",
+              ["limit", "T_emitter blanket (K)", "T_emitter reference (K)", "F_z blanket (N)",
+               "F_z reference (N)", "sigma (N)"], rows)
+
+    # 13. k_d independence: under an ideal (eps* -> 0) diffuse cover every facet
+    #     re-emits what it absorbs, J = H whatever k_d; a single sheet depends on k_d.
+    rows, fz = [], []
+    for kd in (0.05, 0.3, 0.6, 0.9):
+        a = cover("kd%g" % kd, "", ideal, kd)
+        b = cover("kds%g" % kd, "", "", kd)
+        fz.append(a["force_N"][2])
+        rows.append(("%g" % kd, "%.9e" % a["force_N"][2], "%.2e" % a["force_err_N"][2],
+                     "%.9e" % b["force_N"][2]))
+    rep.table("k_d independence: F_z of the emitter under an ideal blanket cover (eps* = 1e-6) and "
+              "under today's single-sheet cover, for the cover's inner diffuse reflectance k_d",
+              ["k_d", "F_z, blanket (N)", "sigma (N)", "F_z, single sheet (N)"], rows)
+    rep.check("blanket k_d", "max |F_z - F_z(k_d = 0.05)| / F_z", 0.0,
+              max(abs(f / fz[0] - 1) for f in fz), 1e-5, "k_d 0.05 to 0.9")
+
+
 def main():
     exe = sys.argv[1]
     rep = Report("thermal", HERE)
@@ -351,6 +434,8 @@ def main():
               "%d pseudo-time steps" % res["steady"]["continuation_steps"])
     rep.check("non-convergence", "with continuation: heat closure", 0.0, res["closure"]["heat"],
               1e-9)
+
+    blankets(exe, rep)
 
     return rep.write("Thermal mode: steady state, transients, thermal recoil and solar pressure "
                      "(scenes in this folder; references and derivations in validate.py).")
