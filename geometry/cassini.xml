@@ -257,9 +257,18 @@
        centre Pm + Rc cos(Phi/16) (cos psi_k u0 + sin psi_k y), Pm the RTG's mid-axis
        point; rotate = the axis-angle of the rotation taking the rectangle's (x, y, z)
        to (t_k, a, n_k), n_k = -(cos psi_k u0 + sin psi_k y) facing the axis (front =
-       inside = black Kapton), t_k = -sin psi_k u0 + cos psi_k y (t_k x a = n_k). -->
+       inside = black Kapton), t_k = -sin psi_k u0 + cos psi_k y (t_k x a = n_k).
+       The three covers are MLI blankets ([B] III.A/IV.A "the temperature on the inner
+       layers remains low"; 24-layer blankets [D]): the front (black Kapton) is the inner
+       layer, the back (amber) the outer one, coupled by an effective emittance eps* = 0.01
+       (docs/theory.md 9.8, (H17)): ASSUMPTION, the middle of the range 0.005-0.03 that
+       Gilmore, Spacecraft Thermal Control Handbook Vol. I (2002), ch. 5, gives for
+       practical blankets (seams and penetrations; the ideal 24-layer stack of (H18) at
+       e = 0.05 gives 1.0e-3).  a_z for eps* over that range and the ideal limit:
+       validation/cassini/MLI.md (validation/cassini/mli.py). -->
   <part name="rtg1-umbrella" material="kapton-umbrella-inner" back-material="mli-amber"
         sides="both">
+    <blanket inner="front" epsilon-star="0.01"/>
     <rectangle size="0.088724 1.3" rotate="-0.648575 -0.689013 -0.323437 154.664038" translate="1.322279 -0.278993 0.713757"/>
     <rectangle size="0.088724 1.3" rotate="-0.670813 -0.699645 -0.24598 163.511515" translate="1.314277 -0.209703 0.767702"/>
     <rectangle size="0.088724 1.3" rotate="-0.688272 -0.705572 -0.168673 172.464053" translate="1.308714 -0.130096 0.805211"/>
@@ -279,6 +288,7 @@
   </part>
   <part name="rtg2-umbrella" material="kapton-umbrella-inner" back-material="mli-amber"
         sides="both" rotate="0 0 1 120">
+    <blanket inner="front" epsilon-star="0.01"/>
     <rectangle size="0.088724 1.3" rotate="-0.648575 -0.689013 -0.323437 154.664038" translate="1.322279 -0.278993 0.713757"/>
     <rectangle size="0.088724 1.3" rotate="-0.670813 -0.699645 -0.24598 163.511515" translate="1.314277 -0.209703 0.767702"/>
     <rectangle size="0.088724 1.3" rotate="-0.688272 -0.705572 -0.168673 172.464053" translate="1.308714 -0.130096 0.805211"/>
@@ -298,6 +308,7 @@
   </part>
   <part name="rtg3-umbrella" material="kapton-umbrella-inner" back-material="mli-amber"
         sides="both" rotate="0 0 1 180">
+    <blanket inner="front" epsilon-star="0.01"/>
     <rectangle size="0.088724 1.3" rotate="-0.648575 -0.689013 -0.323437 154.664038" translate="1.322279 -0.278993 0.713757"/>
     <rectangle size="0.088724 1.3" rotate="-0.670813 -0.699645 -0.24598 163.511515" translate="1.314277 -0.209703 0.767702"/>
     <rectangle size="0.088724 1.3" rotate="-0.688272 -0.705572 -0.168673 172.464053" translate="1.308714 -0.130096 0.805211"/>
