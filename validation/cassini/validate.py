@@ -459,7 +459,10 @@ def main():
     pl_w = {1: (0.0, 0.0), 2: (0.0, 0.0), 3: (0.0, 0.0), 4: (0.0, w_elec),
             5: (ppw["bus-top"], ppw["bottom-wall"])}
     pl_a = {i: pl_accel(PAPER[i - 1][3], PAPER[i - 1][4], *pl_w[i]) for i in range(1, 6)}
-    for meth in ("pointlike", "emission", "thermal"):
+    # (not thermal: the scene's covers are MLI blankets (eps* = 0.01), whose inner faces
+    # re-emit what they absorb, so a_z hardly depends on the covers' reflectance there;
+    # validation/cassini/mli.py checks that k_d independence)
+    for meth in ("pointlike", "emission"):
         az = [pl_a[i][2] if meth == "pointlike" else fe[(i, meth)]["acceleration_m_s2"][2]
               for i in (1, 2, 3)]
         rep.check("scenario order", "%s: a_z(1) < a_z(2) < a_z(3)" % meth, 1.0,
@@ -642,13 +645,15 @@ max-edge {pl_edge} m (its reflectors are the facets).  Accelerations in
   follows every reflection (the pointlike method one), and what the RTGs, the
   lower module and the covers absorb is lost; thermal mode re-emits it.
 * **Re-emission by the covers in thermal mode.**  A cover absorbs several
-  hundred watts and, as a thin shell at one temperature, re-emits them from
-  both faces: the inner face (emissivity 1 - k_d - k_s) downwards (a push
-  +z, partly onto the RTG) and the outer amber MLI (emissivity 0.63) upwards
-  (a push -z).  In scenario 5 the three covers push {umb_e:+.0f} (emission)
-  and {umb_t:+.0f} (thermal), the RTGs {rtg_e:+.0f} and {rtg_t:+.0f}: the
-  inner faces' re-emission goes down, much of it onto the RTGs (table by
-  part).  A real multilayer blanket would keep its outer layer colder.
+  hundred watts; as an MLI blanket (eps* = 0.01, docs/theory.md 9.8) it
+  re-emits nearly all of them from its inner face (emissivity 1 - k_d - k_s)
+  downwards (a push +z, partly onto the RTG), and only the heat through the
+  blanket from its outer amber face (emissivity 0.63) upwards (a push -z).
+  In scenario 5 the three covers push {umb_e:+.0f} (emission) and
+  {umb_t:+.0f} (thermal), the RTGs {rtg_e:+.0f} and {rtg_t:+.0f} (table by
+  part).  As single sheets the covers re-emitted about half of it upwards;
+  validation/cassini/MLI.md gives a_z for eps* from 0.005 to 0.05, the ideal
+  limit and single sheets.
 * **The top wall and the antenna: the same normalisation.**  The HGA's height
   and focal length were chosen so that the 12 top-wall sources send
   {top_frac:.3f} of their power to the antenna back (paper 0.611); the
