@@ -7,7 +7,8 @@
  * pressure, temperatures, heat balance).
  *
  * Data.  One thermal node per facet: a thin shell whose two faces share the
- * facet's temperature T_f (K).  Node f is an *unknown* when its part has no
+ * facet's temperature T_f (K); a facet of a blanket part has a second node,
+ * its outer face (H17), unknown nuf + b after the nuf facet unknowns.  Node f is an *unknown* when its part has no
  * fixed `temperature` and the facet has a positive area; facets of a
  * fixed-temperature part keep that temperature; degenerate facets (area 0)
  * take no part in anything and are shown at their part's mean temperature.
@@ -235,9 +236,9 @@ typedef struct rc_thermal {
   const rc_trace_channel *ch;
   rc_radiosity *rad; /* the model's factor (borrowed) */
   size_t nfacet, nface, npart;
-  size_t nu;         /* unknowns */
+  size_t nu;         /* unknowns: nuf facets, then nblanket outer faces (H17) */
   int64_t *unknown;  /* nfacet: index among the unknowns, or -1 */
-  size_t *facet_of;  /* nu: facet of each unknown */
+  size_t *facet_of;  /* nu: facet of each unknown (of an outer face: its facet) */
   double *T;         /* nfacet: the current temperatures (fixed ones held), K */
   double *emis;      /* nface: eps_k on active faces, 0 else */
   double *beta;      /* nface: (H2) */
