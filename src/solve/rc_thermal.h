@@ -10,8 +10,9 @@
  * facet's temperature T_f (K); a facet of a blanket part has a second node,
  * its outer face (H17), unknown nuf + b after the nuf facet unknowns.
  * Node f is an *unknown* when its part has no fixed `temperature` and the
- * facet has a positive area; facets of a fixed-temperature part keep that temperature; degenerate facets (area 0)
- * take no part in anything and are shown at their part's mean temperature.
+ * facet has a positive area; facets of a fixed-temperature part keep that
+ * temperature; degenerate facets (area 0) take no part in anything and are
+ * shown at their part's mean temperature.
  * rc_thermal borrows the model (which must outlive it, with the scene) and
  * owns everything else: per-facet properties, the conduction network and
  * its Jacobian pattern over the unknowns, the constant loads (solar and
