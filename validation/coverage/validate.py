@@ -57,8 +57,8 @@ def run(prog, seeds, rays):
 
 
 def main():
-    recoil = os.path.abspath(sys.argv[1])
-    build = os.path.dirname(os.path.dirname(os.path.dirname(recoil)))
+    exe = os.path.abspath(sys.argv[1])
+    build = os.path.dirname(os.path.dirname(os.path.dirname(exe)))
     prog = os.path.join(build, "tests", "trace", "test_trace_coverage")
     rep = Report("coverage of the error bars", HERE)
     table = []
@@ -75,7 +75,7 @@ def main():
     if full:
         ctab = []
         for mode in ("emission", "thermal"):
-            runs = [recoil(sys.argv[1], "solve", "--mode", mode, "--seed", s) for s in range(1, 13)]
+            runs = [recoil(exe, "solve", "--mode", mode, "--seed", s) for s in range(1, 13)]
             for d, axis in enumerate("xyz"):
                 vals = [r["acceleration_m_s2"][d] for r in runs]
                 sig = statistics.mean(r["acceleration_err_m_s2"][d] for r in runs)
