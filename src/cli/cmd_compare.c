@@ -49,7 +49,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
+#include "../core/rc_progress.h"
 #include "../pointlike/rc_pointlike.h"
 #include "../solve/rc_model.h"
 #include "../solve/rc_thermal.h"
@@ -201,8 +203,8 @@ int rc_cmd_compare(int argc, char **argv) {
   memset(&trep, 0, sizeof trep);
   int th_ok = 0;
   char th_reason[RC_ERROR_MSG_MAX + RC_ERROR_FILE_MAX + 32];
-  int json = 0, help = 0;
-  const char *norm = "paper";
+  int json = 0, help = 0, progress = 0, quiet = 0;
+  const char *norm = "paper", *reflectors = "farfield";
   rc_pointlike_options po;
   rc_pointlike_options_default(&po);
   rc_model_options mo;
@@ -219,6 +221,10 @@ int rc_cmd_compare(int argc, char **argv) {
        "relative tolerance of the pointlike facet quadrature (default 1e-5)"},
       {"max-cells", RC_CLI_SIZE, &po.quad.max_cells, "N",
        "most pointlike quadrature cells per source and facet (default 4000)"},
+      RC_CLI_REFLECTOR_OPTIONS(reflectors, po),
+      {"progress", RC_CLI_FLAG, &progress, NULL,
+       "progress bar of the pointlike run on stderr even when it is not a terminal"},
+      {"quiet", RC_CLI_FLAG, &quiet, NULL, "no progress bar"},
       {"json", RC_CLI_FLAG, &json, NULL, "print the result as JSON"},
       RC_CLI_MODEL_OPTIONS(mo),
   };
@@ -247,6 +253,11 @@ int rc_cmd_compare(int argc, char **argv) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: unknown --phong-normalisation '%s' (paper or energy)",
             norm);
   }
+  RC_TRY(rc_cli_parse_reflectors(reflectors, &po.reflectors, err));
+  if (!(po.far_ratio > 0.0 && po.far_ratio < 1.0)) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: --far-ratio must lie in (0, 1), got %g",
+            po.far_ratio);
+  }
   po.quad.threads = mo.trace.threads;
   po.tess = mo.tess;
   RC_TRY(rc_cli_read_scene(&scene, scene_path, &so, err));
@@ -258,7 +269,13 @@ int rc_cmd_compare(int argc, char **argv) {
               scene->pl_sources[k].name);
     }
   }
-  RC_TRY(rc_pointlike_compute(&pl, scene, &po, err));
+  rc_progress bar;
+  rc_progress_start(&bar, "compare: pointlike", !quiet && (progress || isatty(STDERR_FILENO)));
+  po.progress = rc_progress_update;
+  po.progress_ctx = &bar;
+  status = rc_pointlike_compute(&pl, scene, &po, err);
+  rc_progress_finish(&bar);
+  RC_TRY(status);
   size_t np = scene->nparts;
   power = calloc(np, sizeof *power);
   fpw_pl = calloc(3 * np, sizeof *fpw_pl);

@@ -9,7 +9,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
+#include "../core/rc_progress.h"
 #include "../force/rc_force.h"
 #include "../mesh/rc_vtu.h"
 #include "../pointlike/rc_pointlike.h"
@@ -33,6 +35,19 @@ static rc_status parse_norm(const char *text, rc_pl_norm *norm, rc_error *err) {
   }
   return rc_error_set(err, RC_ERR_USAGE, NULL, 0,
                       "pointlike: unknown --phong-normalisation '%s' (paper or energy)", text);
+}
+
+rc_status rc_cli_parse_reflectors(const char *text, rc_pl_reflectors *mode, rc_error *err) {
+  if (strcmp(text, "farfield") == 0) {
+    *mode = RC_PL_REFLECTORS_FARFIELD;
+    return RC_OK;
+  }
+  if (strcmp(text, "exact") == 0) {
+    *mode = RC_PL_REFLECTORS_EXACT;
+    return RC_OK;
+  }
+  return rc_error_set(err, RC_ERR_USAGE, NULL, 0,
+                      "unknown --reflectors '%s' (farfield or exact)", text);
 }
 
 static void print_coefficients(const rc_scene *s, const rc_pointlike_result *r,
@@ -115,8 +130,8 @@ int rc_cmd_pointlike(int argc, char **argv) {
   rc_scene *scene = NULL;
   rc_pointlike_result *res = NULL;
   double *vtu_data = NULL;
-  int json = 0, help = 0;
-  const char *norm = "paper", *vtu = NULL;
+  int json = 0, help = 0, progress = 0, quiet = 0;
+  const char *norm = "paper", *vtu = NULL, *reflectors = "farfield";
   rc_pointlike_options po;
   rc_pointlike_options_default(&po);
   rc_cli_scene_options so;
@@ -133,6 +148,10 @@ int rc_cmd_pointlike(int argc, char **argv) {
       {"max-cells", RC_CLI_SIZE, &po.quad.max_cells, "N",
        "most quadrature cells per source and facet (default 4000)"},
       {"threads", RC_CLI_INT, &po.quad.threads, "N", "worker threads, 0 = all cores (default 0)"},
+      RC_CLI_REFLECTOR_OPTIONS(reflectors, po),
+      {"progress", RC_CLI_FLAG, &progress, NULL,
+       "progress bar on stderr even when it is not a terminal"},
+      {"quiet", RC_CLI_FLAG, &quiet, NULL, "no progress bar"},
       {"json", RC_CLI_FLAG, &json, NULL, "print the result as JSON"},
       {"vtu", RC_CLI_STRING, &vtu, "FILE",
        "write the mesh with the incident and absorbed flux of both faces (W/m^2)"},
@@ -160,8 +179,19 @@ int rc_cmd_pointlike(int argc, char **argv) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "pointlike: --threads must be >= 0, got %d", po.quad.threads);
   }
   RC_TRY(parse_norm(norm, &po.phong_norm, err));
+  RC_TRY(rc_cli_parse_reflectors(reflectors, &po.reflectors, err));
+  if (!(po.far_ratio > 0.0 && po.far_ratio < 1.0)) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "pointlike: --far-ratio must lie in (0, 1), got %g",
+            po.far_ratio);
+  }
   RC_TRY(rc_cli_read_scene(&scene, scene_path, &so, err));
-  RC_TRY(rc_pointlike_compute(&res, scene, &po, err));
+  rc_progress bar;
+  rc_progress_start(&bar, "pointlike", !quiet && (progress || isatty(STDERR_FILENO)));
+  po.progress = rc_progress_update;
+  po.progress_ctx = &bar;
+  status = rc_pointlike_compute(&res, scene, &po, err);
+  rc_progress_finish(&bar);
+  RC_TRY(status);
   if (vtu) {
     size_t nf = res->mesh->nfacet;
     vtu_data = calloc(4 * nf + 1, sizeof *vtu_data);
@@ -222,6 +252,10 @@ int rc_cmd_pointlike(int argc, char **argv) {
     rc_json_kv_number(&j, "max_emitter_err", res->stats.max_emitter_err);
     rc_json_object_end(&j);
     rc_json_kv_integer(&j, "reflectors", (long long)res->reflectors);
+    rc_json_kv_string(&j, "reflector_mode", reflectors);
+    rc_json_kv_number(&j, "far_ratio", po.far_ratio);
+    rc_json_kv_integer(&j, "fast_pairs", (long long)res->fast_pairs);
+    rc_json_kv_integer(&j, "fast_cells", (long long)res->fast_cells);
     rc_json_kv_integer(&j, "emitters", (long long)res->nemitter);
     rc_json_kv_integer(&j, "facets", (long long)res->mesh->nfacet);
     rc_json_object_end(&j);
@@ -277,6 +311,14 @@ int rc_cmd_pointlike(int argc, char **argv) {
     printf("largest error estimates: %.2e of what one facet receives, %.2e of one emitter's "
            "power (all facets)\n",
            res->stats.max_rel_err, res->stats.max_emitter_err);
+    if (po.reflectors == RC_PL_REFLECTORS_FARFIELD && res->reflections > 0) {
+      printf("reflectors: %zu, farfield (--far-ratio %g): %llu lit site-facet pairs, %llu cells "
+             "of the 7-point rule\n",
+             res->reflectors, po.far_ratio, (unsigned long long)res->fast_pairs,
+             (unsigned long long)res->fast_cells);
+    } else {
+      printf("reflectors: %zu, exact (each by the adaptive quadrature)\n", res->reflectors);
+    }
   }
 cleanup:
   free(vtu_data);

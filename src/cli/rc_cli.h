@@ -13,6 +13,7 @@
 #include <stddef.h>
 
 #include "../core/rc_error.h"
+#include "../pointlike/rc_pointlike.h"
 #include "../scene/rc_scene.h"
 
 typedef enum rc_cli_kind {
@@ -90,6 +91,21 @@ void rc_cli_scene_options_default(rc_cli_scene_options *so);
     "mesh-scale", RC_CLI_DOUBLE, &(so).mesh_scale, "S",                                            \
         "multiply every primitive's edge length by S (default 1)"                                  \
   }
+
+/* The options of the pointlike reflection steps shared by pointlike and
+ * compare: --reflectors farfield|exact (a string, parsed by
+ * rc_cli_parse_reflectors) and --far-ratio into rc_pointlike_options po. */
+#define RC_CLI_REFLECTOR_OPTIONS(text, po)                                                         \
+  {"reflectors", RC_CLI_STRING, &(text), "MODE",                                                   \
+   "reflection steps: farfield (default: far receivers by the 7-point rule, docs/theory.md "       \
+   "Eq. 8.1) or exact (every reflector by the adaptive quadrature; slow)"},                        \
+  {                                                                                                \
+    "far-ratio", RC_CLI_DOUBLE, &(po).far_ratio, "Q",                                              \
+        "farfield: receivers with circumradius <= Q x distance are far (default 0.2)"              \
+  }
+
+/* Parse --reflectors (RC_ERR_USAGE for an unknown mode). */
+rc_status rc_cli_parse_reflectors(const char *text, rc_pl_reflectors *mode, rc_error *err);
 
 /* Name of the built-in scene used when a command is given no SCENE. */
 #define RC_CLI_BUILTIN_SCENE "geometry/cassini.xml (built in)"

@@ -1,1 +1,1 @@
-recoil_sources += files('rc_error.c', 'rc_io.c', 'rc_signal.c')
+recoil_sources += files('rc_error.c', 'rc_io.c', 'rc_progress.c', 'rc_signal.c')

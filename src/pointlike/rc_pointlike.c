@@ -15,10 +15,13 @@
 #include <string.h>
 
 #include "../force/rc_force.h"
+#include "rc_plfast.h"
 
 void rc_pointlike_options_default(rc_pointlike_options *opt) {
   memset(opt, 0, sizeof *opt);
   opt->reflections = 1;
+  opt->reflectors = RC_PL_REFLECTORS_FARFIELD;
+  opt->far_ratio = 0.2;
   opt->phong_norm = RC_PL_NORM_PAPER;
   opt->reflector_floor = 1e-9;
   opt->lobe_tolerance = 1e-10;
@@ -304,17 +307,19 @@ static void absorb(rc_pointlike_result *r, work *w, size_t i, double kept) {
   w->absorbed_face[i] += kept;
 }
 
-static rc_status run_entry(rc_pl_context *ctx, const rc_scene *s, const rc_pointlike_options *opt,
-                           rc_pointlike_result *r, work *w, rc_pointlike_entry *en, rc_error *err) {
+/* Step 0 of an entry: its primary emitters into w->En, w->Mn (zeroed here). */
+static rc_status entry_step0(rc_pl_context *ctx, const rc_pointlike_options *opt,
+                             rc_pointlike_result *r, work *w, rc_pointlike_entry *en,
+                             double *emitted, rc_error *err) {
   rc_status status = RC_OK;
   const rc_mesh *m = r->mesh;
-  size_t nf = m->nfacet, nface = 2 * nf;
+  size_t nface = 2 * m->nfacet;
   double c = RC_SPEED_OF_LIGHT, W = en->power;
   uint32_t epart = en->part == (size_t)-1 ? RC_PL_NONE : (uint32_t)en->part;
   memset(w->En, 0, nface * sizeof(double));
   memset(w->Mn, 0, 3 * nface * sizeof(double));
   memset(w->absorbed_face, 0, nface * sizeof(double));
-  double emitted_total = 0.0, incident_total = 0.0;
+  double emitted_total = 0.0;
   /* step 0: the primary emitters */
   for (size_t k = en->first; k < en->first + en->count; k++) {
     double F[3], pw;
@@ -334,84 +339,74 @@ static rc_status run_entry(rc_pl_context *ctx, const rc_scene *s, const rc_point
   for (int d = 0; d < 3; d++) {
     en->coef_a[d] = en->force_direct[d] * c / W;
   }
-  int coef = opt->reflections == 1;
-  for (int step = 1; step <= opt->reflections + 1; step++) {
-    /* the current step's incident arrays */
-    double *t = w->E;
-    w->E = w->En;
-    w->En = t;
-    t = w->M;
-    w->M = w->Mn;
-    w->Mn = t;
-    memset(w->En, 0, nface * sizeof(double));
-    memset(w->Mn, 0, 3 * nface * sizeof(double));
-    for (size_t i = 0; i < nface; i++) {
-      incident_total += w->E[i];
-    }
-    if (step > opt->reflections) {
-      /* the last light is absorbed where it lands */
-      for (size_t i = 0; i < nface; i++) {
-        if (w->E[i] > 0.0) {
-          absorb(r, w, i, w->E[i]);
-        }
-      }
-      break;
-    }
-    for (size_t i = 0; i < nface; i++) {
-      double Ein = w->E[i];
-      if (!(Ein > opt->reflector_floor * W)) {
-        if (Ein > 0.0) {
-          absorb(r, w, i, Ein);
-        }
-        continue;
-      }
-      size_t f = i / 2, side = i % 2;
-      size_t mat = side ? m->mat_back[f] : m->mat_front[f];
-      int active = (m->sides[f] & (side ? RC_SIDE_BACK : RC_SIDE_FRONT)) != 0;
-      double kd = active ? s->materials[mat].diffuse : 0.0, ks = s->materials[mat].specular;
-      rc_vec3 n = rc_v3_load(m->normal + 3 * f);
-      if (side) {
-        n = rc_v3_scale(n, -1.0);
-      }
-      rc_vec3 ctr = rc_v3_load(m->centroid + 3 * f);
-      double out = 0.0; /* W the face's reflectors send out */
-      if (kd > 0.0 || (coef && active)) {
-        rc_pl_emitter e = emitter_init(RC_PL_EM_LAMBERTIAN, Ein, (size_t)-1);
-        e.pos = ctr;
-        e.normal = n;
-        e.skip_facet = (uint32_t)f;
-        double F[3], pw;
-        RC_TRY(run_emitter(ctx, opt, r, w, &e, m->part[f], kd, F, &pw, err));
-        r->reflectors++;
-        add_vec(en->force, F, kd);
-        out += kd * pw;
-        if (coef) {
-          add_vec(en->coef_d + 3 * mat, F, c / W);
-          en->coef_mat[mat] = 1;
-        }
-      }
-      rc_vec3 din = rc_v3_normalize(rc_v3_load(w->M + 3 * i));
-      double dn = rc_v3_dot(din, n);
-      if ((ks > 0.0 || coef) && dn < 0.0) {
-        rc_pl_emitter e = emitter_init(RC_PL_EM_PHONG, Ein, (size_t)-1);
-        e.pos = ctr;
-        e.normal = n;
-        e.axis = rc_v3_normalize(rc_v3_sub(din, rc_v3_scale(n, 2.0 * dn))); /* mirror */
-        e.alpha = s->materials[mat].phong;
-        e.norm = opt->phong_norm;
-        e.skip_facet = (uint32_t)f;
-        double F[3], pw;
-        RC_TRY(run_emitter(ctx, opt, r, w, &e, m->part[f], ks, F, &pw, err));
-        r->reflectors++;
-        add_vec(en->force, F, ks);
-        out += ks * pw;
-        if (coef) {
-          add_vec(en->coef_s + 3 * mat, F, c / W);
-          en->coef_mat[mat] = 1;
-        }
-      }
-      emitted_total += out;
-      absorb(r, w, i, Ein - out);
+  *emitted = emitted_total;
+cleanup:
+  return status;
+}
+
+/* Swap the step arrays of w and zero the next ones; returns the power incident now. */
+static double next_step(work *w, size_t nface) {
+  double *t = w->E;
+  w->E = w->En;
+  w->En = t;
+  t = w->M;
+  w->M = w->Mn;
+  w->Mn = t;
+  memset(w->En, 0, nface * sizeof(double));
+  memset(w->Mn, 0, 3 * nface * sizeof(double));
+  double inc = 0.0;
+  for (size_t i = 0; i < nface; i++) {
+    inc += w->E[i];
+  }
+  return inc;
+}
+
+/* The reflectors of face i (incident power Ein, mean direction from M):
+ * paper Eqs. S_rd and S_rs, rc_pointlike.h. */
+typedef struct face_refl {
+  size_t f, mat;
+  int diffuse, specular; /* which reflectors it carries */
+  double kd, ks;
+  rc_pl_emitter d, sp; /* at power Ein */
+} face_refl;
+
+static void face_reflectors(const rc_scene *s, const rc_pointlike_options *opt, const rc_mesh *m,
+                            const double *M, size_t i, double Ein, int coef, face_refl *fr) {
+  size_t f = i / 2, side = i % 2;
+  size_t mat = side ? m->mat_back[f] : m->mat_front[f];
+  int active = (m->sides[f] & (side ? RC_SIDE_BACK : RC_SIDE_FRONT)) != 0;
+  fr->f = f;
+  fr->mat = mat;
+  fr->kd = active ? s->materials[mat].diffuse : 0.0;
+  fr->ks = s->materials[mat].specular;
+  rc_vec3 n = rc_v3_load(m->normal + 3 * f);
+  if (side) {
+    n = rc_v3_scale(n, -1.0);
+  }
+  rc_vec3 ctr = rc_v3_load(m->centroid + 3 * f);
+  fr->diffuse = fr->kd > 0.0 || (coef && active);
+  fr->d = emitter_init(RC_PL_EM_LAMBERTIAN, Ein, (size_t)-1);
+  fr->d.pos = ctr;
+  fr->d.normal = n;
+  fr->d.skip_facet = (uint32_t)f;
+  rc_vec3 din = rc_v3_normalize(rc_v3_load(M + 3 * i));
+  double dn = rc_v3_dot(din, n);
+  fr->specular = (fr->ks > 0.0 || coef) && dn < 0.0;
+  fr->sp = emitter_init(RC_PL_EM_PHONG, Ein, (size_t)-1);
+  fr->sp.pos = ctr;
+  fr->sp.normal = n;
+  fr->sp.axis = rc_v3_normalize(rc_v3_sub(din, rc_v3_scale(n, 2.0 * dn))); /* mirror */
+  fr->sp.alpha = s->materials[mat].phong;
+  fr->sp.norm = opt->phong_norm;
+  fr->sp.skip_facet = (uint32_t)f;
+}
+
+/* The last light of an entry is absorbed where it lands; its books. */
+static void entry_close(rc_pointlike_result *r, work *w, rc_pointlike_entry *en, size_t nface,
+                        double emitted_total, double incident_total) {
+  for (size_t i = 0; i < nface; i++) {
+    if (w->E[i] > 0.0) {
+      absorb(r, w, i, w->E[i]);
     }
   }
   double ab = 0.0;
@@ -420,7 +415,263 @@ static rc_status run_entry(rc_pl_context *ctx, const rc_scene *s, const rc_point
   }
   en->absorbed = ab;
   en->escaped = emitted_total - incident_total;
+}
+
+/* The exact path: every reflector of the entry by rc_pl_illuminate. */
+static rc_status run_entry(rc_pl_context *ctx, const rc_scene *s, const rc_pointlike_options *opt,
+                           rc_pointlike_result *r, work *w, rc_pointlike_entry *en, rc_error *err) {
+  rc_status status = RC_OK;
+  const rc_mesh *m = r->mesh;
+  size_t nface = 2 * m->nfacet;
+  double c = RC_SPEED_OF_LIGHT, W = en->power;
+  double emitted_total = 0.0, incident_total = 0.0;
+  RC_TRY(entry_step0(ctx, opt, r, w, en, &emitted_total, err));
+  int coef = opt->reflections == 1;
+  for (int step = 1; step <= opt->reflections; step++) {
+    incident_total += next_step(w, nface); /* the current step's incident arrays */
+    for (size_t i = 0; i < nface; i++) {
+      double Ein = w->E[i];
+      if (!(Ein > opt->reflector_floor * W)) {
+        if (Ein > 0.0) {
+          absorb(r, w, i, Ein);
+        }
+        continue;
+      }
+      face_refl fr;
+      face_reflectors(s, opt, m, w->M, i, Ein, coef, &fr);
+      double out = 0.0; /* W the face's reflectors send out */
+      for (int l = 0; l < 2; l++) {
+        if (!(l ? fr.specular : fr.diffuse)) {
+          continue;
+        }
+        double k = l ? fr.ks : fr.kd, F[3], pw;
+        RC_TRY(run_emitter(ctx, opt, r, w, l ? &fr.sp : &fr.d, m->part[fr.f], k, F, &pw, err));
+        r->reflectors++;
+        add_vec(en->force, F, k);
+        out += k * pw;
+        if (coef) {
+          add_vec((l ? en->coef_s : en->coef_d) + 3 * fr.mat, F, c / W);
+          en->coef_mat[fr.mat] = 1;
+        }
+      }
+      emitted_total += out;
+      absorb(r, w, i, Ein - out);
+    }
+  }
+  incident_total += next_step(w, nface);
+  entry_close(r, w, en, nface, emitted_total, incident_total);
 cleanup:
+  return status;
+}
+
+/* The farfield path's state of all entries. */
+typedef struct fast_all {
+  work *w;          /* nentry work arrays (E, M, En, Mn, absorbed_face own) */
+  double *emitted;  /* nentry */
+  double *incident; /* nentry */
+  rc_plfast_site *site;
+  rc_plfast_refl *refl;
+  double **En, **Mn, *U;
+} fast_all;
+
+/* One face's reflectors for all entries into site/refl; books of their
+ * recoil and emitted power.  Returns 1 if the face is a site. */
+static int fast_face(const rc_scene *s, const rc_pointlike_options *opt, rc_pointlike_result *r,
+                     fast_all *fa, size_t i, int coef, rc_plfast_site *st, size_t *nrefl) {
+  const rc_mesh *m = r->mesh;
+  double c = RC_SPEED_OF_LIGHT;
+  st->count = 0;
+  st->first = *nrefl;
+  for (size_t e = 0; e < r->nentry; e++) {
+    rc_pointlike_entry *en = &r->entry[e];
+    work *w = &fa->w[e];
+    double Ein = w->E[i], W = en->power;
+    if (!(Ein > opt->reflector_floor * W)) {
+      if (Ein > 0.0) {
+        absorb(r, w, i, Ein);
+      }
+      continue;
+    }
+    face_refl fr;
+    face_reflectors(s, opt, m, w->M, i, Ein, coef, &fr);
+    rc_plfast_refl *rf = &fa->refl[*nrefl];
+    memset(rf, 0, sizeof *rf);
+    rf->entry = (uint32_t)e;
+    rf->axis = fr.sp.axis;
+    double out = 0.0;
+    for (int l = 0; l < 2; l++) {
+      if (!(l ? fr.specular : fr.diffuse)) {
+        continue;
+      }
+      const rc_pl_emitter *em = l ? &fr.sp : &fr.d;
+      double k = l ? fr.ks : fr.kd, pw, F[3];
+      rc_vec3 mom;
+      rc_pl_emitted(em, opt->lobe_tolerance, &pw, &mom);
+      F[0] = -mom.x / c; /* the reflector's recoil; the light it sends comes from rc_plfast */
+      F[1] = -mom.y / c;
+      F[2] = -mom.z / c;
+      if (k != 0.0) {
+        add_vec(r->part_force + 3 * m->part[fr.f], F, k);
+      }
+      add_vec(en->force, F, k);
+      out += k * pw;
+      if (coef) {
+        add_vec((l ? en->coef_s : en->coef_d) + 3 * fr.mat, F, c / W);
+        en->coef_mat[fr.mat] = 1;
+      }
+      *(l ? &rf->ps : &rf->pd) = Ein;
+      r->reflectors++;
+    }
+    fa->emitted[e] += out;
+    absorb(r, w, i, Ein - out);
+    if (rf->pd > 0.0 || rf->ps > 0.0) {
+      st->count++;
+      (*nrefl)++;
+      st->face = (uint32_t)i;
+      st->mat = (uint32_t)fr.mat;
+      st->normal = fr.d.normal;
+      st->kd = fr.kd;
+      st->ks = fr.ks;
+      st->alpha = fr.sp.alpha;
+    }
+  }
+  return st->count > 0;
+}
+
+/* The books of a farfield step: what arrived (En, Mn, U) into forces. */
+static void fast_books(rc_pointlike_result *r, fast_all *fa, int coef) {
+  const rc_mesh *m = r->mesh;
+  size_t nface = 2 * m->nfacet;
+  double c = RC_SPEED_OF_LIGHT;
+  for (size_t e = 0; e < r->nentry; e++) {
+    rc_pointlike_entry *en = &r->entry[e];
+    for (size_t i = 0; i < nface; i++) {
+      double E = fa->En[e][i];
+      if (E == 0.0) {
+        continue;
+      }
+      const double *mi = fa->Mn[e] + 3 * i;
+      double fi[3] = {mi[0] / c, mi[1] / c, mi[2] / c};
+      size_t p = m->part[i / 2];
+      add_vec(en->force, fi, 1.0);
+      add_vec(r->part_force + 3 * p, fi, 1.0);
+      r->part_incident[p] += E;
+      r->face_incident[i] += E / m->area[i / 2];
+    }
+    for (size_t k = 0; coef && k < r->nmat; k++) {
+      const double *u = fa->U + 6 * (e * r->nmat + k);
+      add_vec(en->coef_d + 3 * k, u, 1.0 / en->power);
+      add_vec(en->coef_s + 3 * k, u + 3, 1.0 / en->power);
+    }
+  }
+}
+
+typedef struct fast_progress {
+  const rc_pointlike_options *opt;
+  double base, span;
+} fast_progress;
+
+static void fast_progress_cb(void *vp, double fraction) {
+  fast_progress *p = vp;
+  p->opt->progress(p->opt->progress_ctx, p->base + p->span * fraction);
+}
+
+static void fast_free(fast_all *fa, size_t nentry) {
+  for (size_t e = 0; fa->w && e < nentry; e++) {
+    free(fa->w[e].E);
+    free(fa->w[e].En);
+    free(fa->w[e].M);
+    free(fa->w[e].Mn);
+    free(fa->w[e].absorbed_face);
+  }
+  free(fa->w);
+  free(fa->emitted);
+  free(fa->incident);
+  free(fa->site);
+  free(fa->refl);
+  free(fa->En);
+  free(fa->Mn);
+  free(fa->U);
+}
+
+/* The farfield path: step 0 entry by entry, then every reflection step of
+ * all entries at once through rc_plfast_run.  shared: tE, tM for step 0. */
+static rc_status run_fast(rc_pl_context *ctx, const rc_embree *bvh, const rc_scene *s,
+                          const rc_pointlike_options *opt, rc_pointlike_result *r,
+                          const work *shared, rc_error *err) {
+  rc_status status = RC_OK;
+  const rc_mesh *m = r->mesh;
+  size_t ne = r->nentry, nf = m->nfacet, nface = 2 * nf, nmat = r->nmat;
+  int coef = opt->reflections == 1;
+  fast_all fa;
+  memset(&fa, 0, sizeof fa);
+  fa.w = calloc(ne, sizeof *fa.w);
+  fa.emitted = calloc(ne, sizeof(double));
+  fa.incident = calloc(ne, sizeof(double));
+  fa.En = calloc(ne, sizeof(double *));
+  fa.Mn = calloc(ne, sizeof(double *));
+  fa.U = calloc(6 * ne * (nmat ? nmat : 1), sizeof(double));
+  fa.site = malloc((nface + 1) * sizeof *fa.site);
+  fa.refl = malloc((nface * ne + 1) * sizeof *fa.refl);
+  RC_CHECK_ALLOC(fa.w && fa.emitted && fa.incident && fa.En && fa.Mn && fa.U && fa.site && fa.refl
+                     ? fa.w
+                     : NULL,
+                 nface * ne * sizeof *fa.refl);
+  for (size_t e = 0; e < ne; e++) {
+    work *w = &fa.w[e];
+    w->E = calloc(nface + 1, sizeof(double));
+    w->En = calloc(nface + 1, sizeof(double));
+    w->absorbed_face = calloc(nface + 1, sizeof(double));
+    w->M = calloc(3 * nface + 1, sizeof(double));
+    w->Mn = calloc(3 * nface + 1, sizeof(double));
+    w->tE = shared->tE;
+    w->tM = shared->tM;
+    RC_CHECK_ALLOC(w->E && w->En && w->absorbed_face && w->M && w->Mn ? w : NULL,
+                   18 * nf * sizeof(double));
+  }
+  double share0 = opt->reflections > 0 ? 0.25 : 1.0;
+  for (size_t e = 0; e < ne; e++) {
+    RC_TRY(entry_step0(ctx, opt, r, &fa.w[e], &r->entry[e], &fa.emitted[e], err));
+    if (opt->progress) {
+      opt->progress(opt->progress_ctx, share0 * (double)(e + 1) / (double)ne);
+    }
+  }
+  for (int step = 1; step <= opt->reflections; step++) {
+    for (size_t e = 0; e < ne; e++) {
+      fa.incident[e] += next_step(&fa.w[e], nface);
+      fa.En[e] = fa.w[e].En;
+      fa.Mn[e] = fa.w[e].Mn;
+    }
+    size_t nsite = 0, nrefl = 0;
+    for (size_t i = 0; i < nface; i++) {
+      nsite += (size_t)fast_face(s, opt, r, &fa, i, coef, &fa.site[nsite], &nrefl);
+    }
+    memset(fa.U, 0, 6 * ne * nmat * sizeof(double));
+    fast_progress fp = {opt, share0 + (1.0 - share0) * (step - 1) / opt->reflections,
+                        (1.0 - share0) / opt->reflections};
+    rc_plfast_step st = {.nentry = ne,
+                         .nmat = nmat,
+                         .nsite = nsite,
+                         .site = fa.site,
+                         .refl = fa.refl,
+                         .norm = opt->phong_norm,
+                         .far_ratio = opt->far_ratio,
+                         .En = fa.En,
+                         .Mn = fa.Mn,
+                         .U = coef ? fa.U : NULL,
+                         .progress = opt->progress ? fast_progress_cb : NULL,
+                         .progress_ctx = &fp};
+    RC_TRY(rc_plfast_run(ctx, m, bvh, &st, &r->stats, err));
+    r->fast_pairs += st.pairs;
+    r->fast_cells += st.cells;
+    fast_books(r, &fa, coef);
+  }
+  for (size_t e = 0; e < ne; e++) {
+    fa.incident[e] += next_step(&fa.w[e], nface);
+    entry_close(r, &fa.w[e], &r->entry[e], nface, fa.emitted[e], fa.incident[e]);
+  }
+cleanup:
+  fast_free(&fa, ne);
   return status;
 }
 
@@ -442,6 +693,12 @@ rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *s,
   }
   if (o.reflections < 0) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "reflections must be >= 0, got %d", o.reflections);
+  }
+  if (o.reflectors != RC_PL_REFLECTORS_EXACT && o.reflectors != RC_PL_REFLECTORS_FARFIELD) {
+    RC_FAIL(RC_ERR_INPUT, NULL, 0, "unknown reflectors mode %d", (int)o.reflectors);
+  }
+  if (!(o.far_ratio > 0.0) || !(o.far_ratio < 1.0)) {
+    RC_FAIL(RC_ERR_INPUT, NULL, 0, "far-ratio must lie in (0, 1), got %g", o.far_ratio);
   }
   if (!(o.reflector_floor >= 0.0) || !(o.lobe_tolerance > 0.0)) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "bad options: reflector_floor %g, lobe_tolerance %g",
@@ -523,9 +780,18 @@ rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *s,
     RC_TRY(rc_embree_create(&bvh, m, o.quad.threads, err));
   }
   RC_TRY(rc_pl_context_create(&ctx, m, bvh, &o.quad, err));
+  if (o.reflectors == RC_PL_REFLECTORS_EXACT) {
+    for (size_t k = 0; k < nentry; k++) {
+      RC_TRY(run_entry(ctx, s, &o, r, &w, &r->entry[k], err));
+      if (o.progress) {
+        o.progress(o.progress_ctx, (double)(k + 1) / (double)nentry);
+      }
+    }
+  } else {
+    RC_TRY(run_fast(ctx, bvh, s, &o, r, &w, err));
+  }
   for (size_t k = 0; k < nentry; k++) {
     rc_pointlike_entry *en = &r->entry[k];
-    RC_TRY(run_entry(ctx, s, &o, r, &w, en, err));
     add_vec(r->force, en->force, 1.0);
     r->emitted += en->power;
     r->absorbed += en->absorbed;

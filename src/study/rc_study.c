@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include "../core/rc_io.h"
+#include "../core/rc_progress.h"
 
 #define CKPT_MAGIC "RCSTCKP1"
 #define CKPT_ORDER 0x0102030405060708ULL
@@ -783,18 +784,6 @@ static void eval_done(void *vctx, uint64_t item) {
   c->b->ndone++;
 }
 
-static void fmt_time(char *buf, size_t n, double s) {
-  if (!isfinite(s) || s < 0) {
-    snprintf(buf, n, "--");
-  } else if (s < 60) {
-    snprintf(buf, n, "%.0f s", s);
-  } else if (s < 3600) {
-    snprintf(buf, n, "%d:%02d", (int)(s / 60), (int)fmod(s, 60));
-  } else {
-    snprintf(buf, n, "%dh%02d", (int)(s / 3600), (int)fmod(s / 60, 60));
-  }
-}
-
 /* Under the pool's mutex: copy the done flags and count for the monitor. */
 static void run_snapshot(void *vctx) {
   run_ctx *c = vctx;
@@ -826,12 +815,8 @@ static int run_monitor(void *vctx, int final, rc_error *err) {
     double rate = el > 0 ? got / el : 0.0;
     double left = (double)(n - ndone);
     char eta[32], bar[33];
-    fmt_time(eta, sizeof eta, rate > 0 ? left / rate : (double)NAN);
-    int fill = n > 0 ? (int)(32.0 * (double)ndone / (double)n) : 32;
-    for (int i = 0; i < 32; i++) {
-      bar[i] = i < fill ? '#' : '.';
-    }
-    bar[32] = '\0';
+    rc_progress_fmt_time(eta, sizeof eta, rate > 0 ? left / rate : (double)NAN);
+    rc_progress_bar(bar, n > 0 ? (double)ndone / (double)n : 1.0);
     char who[48] = "";
     if (opt->nranks > 1) {
       snprintf(who, sizeof who, " (process %d of %d)", opt->rank + 1, opt->nranks);
