@@ -12,3 +12,6 @@ executable('bench_thermal', files('bench_thermal.c'), dependencies : recoil_dep,
 # bench_study_mpi.sh measures 1 and 2 MPI processes through `recoil study`
 executable('bench_study', files('bench_study.c'), dependencies : [recoil_dep, mpi_dep],
   include_directories : recoil_inc)
+# pointlike: `recoil pointlike` and `compare` against `solve` on the built-in model, and
+# the exact reflectors against the farfield ones on a small scene (issue 17)
+executable('bench_pointlike', files('bench_pointlike.c'))

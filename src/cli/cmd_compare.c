@@ -255,8 +255,7 @@ int rc_cmd_compare(int argc, char **argv) {
   }
   RC_TRY(rc_cli_parse_reflectors(reflectors, &po.reflectors, err));
   if (!(po.far_ratio > 0.0 && po.far_ratio < 1.0)) {
-    RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: --far-ratio must lie in (0, 1), got %g",
-            po.far_ratio);
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: --far-ratio must lie in (0, 1), got %g", po.far_ratio);
   }
   po.quad.threads = mo.trace.threads;
   po.tess = mo.tess;

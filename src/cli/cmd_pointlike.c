@@ -46,8 +46,8 @@ rc_status rc_cli_parse_reflectors(const char *text, rc_pl_reflectors *mode, rc_e
     *mode = RC_PL_REFLECTORS_EXACT;
     return RC_OK;
   }
-  return rc_error_set(err, RC_ERR_USAGE, NULL, 0,
-                      "unknown --reflectors '%s' (farfield or exact)", text);
+  return rc_error_set(err, RC_ERR_USAGE, NULL, 0, "unknown --reflectors '%s' (farfield or exact)",
+                      text);
 }
 
 static void print_coefficients(const rc_scene *s, const rc_pointlike_result *r,

@@ -97,11 +97,11 @@ void rc_cli_scene_options_default(rc_cli_scene_options *so);
  * rc_cli_parse_reflectors) and --far-ratio into rc_pointlike_options po. */
 #define RC_CLI_REFLECTOR_OPTIONS(text, po)                                                         \
   {"reflectors", RC_CLI_STRING, &(text), "MODE",                                                   \
-   "reflection steps: farfield (default: far receivers by the 7-point rule, docs/theory.md "       \
-   "Eq. 8.1) or exact (every reflector by the adaptive quadrature; slow)"},                        \
+   "reflection steps: farfield (default: the 7-point rule on cells of the receivers, "             \
+   "docs/theory.md Eq. PL1) or exact (every reflector by the adaptive quadrature; slow)"},         \
   {                                                                                                \
     "far-ratio", RC_CLI_DOUBLE, &(po).far_ratio, "Q",                                              \
-        "farfield: receivers with circumradius <= Q x distance are far (default 0.2)"              \
+        "farfield: cells of circumradius <= Q x their distance (default 0.2)"                      \
   }
 
 /* Parse --reflectors (RC_ERR_USAGE for an unknown mode). */

@@ -1,6 +1,6 @@
 /*
  * rc_plfast.c -- one reflection step of all entries, far receivers by a
- * fixed rule (rc_plfast.h; docs/theory.md, section 8, Eq. 8.1).
+ * fixed rule (rc_plfast.h; docs/theory.md, section 8, Eq. PL1).
  *
  * Work: blocks of RC_PLFAST_BLOCK receiving facets, handed out by an atomic
  * counter; a worker owns the faces of its block (En, Mn) and its block's
@@ -15,7 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define MAX_SUB 64      /* 4^3 sub-triangles of a leaf for a Phong lobe */
+#define MAX_SUB 64       /* 4^3 sub-triangles of a leaf for a Phong lobe */
 #define PROBE_INSET 1e-3 /* probes this fraction of the way in from a cell's vertices */
 #define MAX_DEPTH 6      /* most splits of a receiver for its distance */
 #define SHADOW_DEPTH 2   /* splits of a receiver that a shadow edge may cross */
@@ -51,7 +51,8 @@ typedef struct worker_arg {
 } worker_arg;
 
 static void midpoints4(const rc_vec3 v[3], rc_vec3 ch[4][3]) {
-  rc_vec3 m01 = rc_v3_scale(rc_v3_add(v[0], v[1]), 0.5), m12 = rc_v3_scale(rc_v3_add(v[1], v[2]), 0.5);
+  rc_vec3 m01 = rc_v3_scale(rc_v3_add(v[0], v[1]), 0.5),
+          m12 = rc_v3_scale(rc_v3_add(v[1], v[2]), 0.5);
   rc_vec3 m20 = rc_v3_scale(rc_v3_add(v[2], v[0]), 0.5);
   rc_vec3 t[4][3] = {{v[0], m01, m20}, {m01, v[1], m12}, {m20, m12, v[2]}, {m01, m12, m20}};
   memcpy(ch, t, sizeof t);
@@ -73,8 +74,8 @@ static void tri_split(rc_vec3 (*t)[3], int *n) {
 }
 
 /* The 7-point rule on the 4^k sub-triangles of (v0, v1, v2) seen from y. */
-static void rule_points(const fast_ctx *f, rc_vec3 (*sub)[3], const rc_vec3 v[3], int k,
-                        rc_vec3 y, rc_vec3 ng, rule_pts *rp) {
+static void rule_points(const fast_ctx *f, rc_vec3 (*sub)[3], const rc_vec3 v[3], int k, rc_vec3 y,
+                        rc_vec3 ng, rule_pts *rp) {
   int n = 1;
   memcpy(sub[0], v, 3 * sizeof *v);
   for (int i = 0; i < k; i++) {
@@ -83,11 +84,11 @@ static void rule_points(const fast_ctx *f, rc_vec3 (*sub)[3], const rc_vec3 v[3]
   rp->n = 0;
   for (int t = 0; t < n; t++) {
     const rc_vec3 *u = sub[t];
-    double area =
-        0.5 * rc_v3_norm(rc_v3_cross(rc_v3_sub(u[1], u[0]), rc_v3_sub(u[2], u[0])));
+    double area = 0.5 * rc_v3_norm(rc_v3_cross(rc_v3_sub(u[1], u[0]), rc_v3_sub(u[2], u[0])));
     for (int q = 0; q < 7; q++) {
-      rc_vec3 x = rc_v3_add(rc_v3_add(rc_v3_scale(u[0], f->l7[q][0]), rc_v3_scale(u[1], f->l7[q][1])),
-                            rc_v3_scale(u[2], f->l7[q][2]));
+      rc_vec3 x =
+          rc_v3_add(rc_v3_add(rc_v3_scale(u[0], f->l7[q][0]), rc_v3_scale(u[1], f->l7[q][1])),
+                    rc_v3_scale(u[2], f->l7[q][2]));
       rc_vec3 d = rc_v3_sub(x, y);
       double r2 = rc_v3_dot(d, d), r = sqrt(r2);
       rc_vec3 w = rc_v3_scale(d, 1.0 / r);
@@ -148,9 +149,9 @@ static void rule_sum(const rule_pts *rp, const double *I, int side, double o[8])
 }
 
 /* A leaf cell v of a receiver: the 7-point rule (sub-divided for Phong
- * lobes) times the lit fraction `lit` of its probes (Eq. 8.1). */
-static void leaf(worker_arg *a, const rc_plfast_site *st, rc_vec3 y, const rc_vec3 v[3],
-                 rc_vec3 ng, int side, double R, double d, double lit, double *Ub) {
+ * lobes) times the lit fraction `lit` of its probes (Eq. PL1). */
+static void leaf(worker_arg *a, const rc_plfast_site *st, rc_vec3 y, const rc_vec3 v[3], rc_vec3 ng,
+                 int side, double R, double d, double lit, double *Ub) {
   fast_ctx *f = a->f;
   const rc_plfast_step *s = f->s;
   rule_pts *rp = a->rp;
@@ -182,8 +183,8 @@ static void leaf(worker_arg *a, const rc_plfast_site *st, rc_vec3 y, const rc_ve
     double cc = exp(log(LOBE_CUT) / st->alpha);
     psi_cut = acos(cc > 1.0 ? 1.0 : cc);
   }
-  rc_vec3 wc = rc_v3_normalize(
-      rc_v3_sub(rc_v3_scale(rc_v3_add(rc_v3_add(v[0], v[1]), v[2]), 1.0 / 3.0), y));
+  rc_vec3 wc =
+      rc_v3_normalize(rc_v3_sub(rc_v3_scale(rc_v3_add(rc_v3_add(v[0], v[1]), v[2]), 1.0 / 3.0), y));
   for (size_t r = st->first; r < st->first + st->count; r++) {
     const rc_plfast_refl *rf = &s->refl[r];
     if (!(rf->ps > 0.0)) {
@@ -347,8 +348,8 @@ static void *worker(void *arg) {
   return NULL;
 }
 
-rc_status rc_plfast_run(rc_pl_context *c, const rc_mesh *m, const rc_embree *bvh,
-                        rc_plfast_step *s, rc_pl_stats *st, rc_error *err) {
+rc_status rc_plfast_run(rc_pl_context *c, const rc_mesh *m, const rc_embree *bvh, rc_plfast_step *s,
+                        rc_pl_stats *st, rc_error *err) {
   rc_status status = RC_OK;
   fast_ctx f;
   memset(&f, 0, sizeof f);

@@ -2,7 +2,7 @@
  * rc_plfast.h -- one reflection step of the pointlike method for all
  * entries at once, with far receivers by a fixed rule (the default
  * `--reflectors farfield` of rc_pointlike.h; docs/theory.md, section 8,
- * Eq. 8.1).
+ * Eq. PL1).
  *
  * Sites.  A site is a face i = 2 f + side carrying pointlike reflectors at
  * its facet's centroid y (normal n = the face's normal) for one or more
@@ -12,25 +12,23 @@
  * is 0 where the entry has none.  They are the reflectors of
  * rc_pointlike.h; only their integration over the receiving facets changes.
  *
- * Pairs.  For every receiving facet g != f (area > 0), with centroid c,
- * circumradius R about c, d = |c - y|:
- *   - g edge-on to y (|n_g . (y - v_0)| <= delta) or wholly behind the
- *     site's plane (n . (v_k - y) <= delta for its three vertices): nothing;
- *   - near: a vertex behind the plane, R > far_ratio d, or the four
- *     visibility probes (the centroid and points 1e-3 of the way in from the
- *     vertices) disagree: the adaptive quadrature of rc_plquad.h, the
- *     diffuse reflector once for all entries (its field does not depend on
- *     the entry), the specular one per entry;
- *   - far (all probes lit; all shadowed gives nothing): the 7-point degree-5
- *     rule on g, without further shadow rays, the diffuse field once for all
- *     entries; a Phong lobe on 4^k congruent sub-triangles, k the least with
- *     R / 2^k <= far_ratio d / max(1, sqrt(alpha)) (its width), k <= 4 (else
- *     near), and no lobe whose cone misses g (rc_plquad.h's lobe cut).
- * The error of the far rule is the difference of the 7-point rule from the
- * exact integral, O((R/d)^6) for the smooth field of a point seen by all of
- * g, plus what the probes miss of a shadow edge inside g (docs/theory.md,
- * Eq. 8.1); the test tests/pointlike/test_pl_fast.c measures both against
- * the exact path.
+ * Pairs.  For every receiving facet g != f (area > 0) not edge-on to y
+ * (|n_g . (y - v_0)| > delta), four visibility probes (g's centroid and
+ * points 1e-3 of the way in from its vertices) are traced to y: none lit,
+ * nothing; all lit, no further rays; else every cell below gets the
+ * visibility of its centroid and g is first cut into its 16 second-level
+ * sub-triangles (SHADOW_DEPTH).  g is split (midpoints, at most MAX_DEPTH
+ * times) into cells wholly in front of the site's face (n . (v - y) >
+ * delta) with circumradius R <= far_ratio d (d: the distance of the cell's
+ * centroid from y); cells behind it are dropped.  On each cell the 7-point
+ * degree-5 rule of rc_plquad.h integrates the fields (docs/theory.md,
+ * Eq. PL1): the diffuse one once for all entries (it does not depend on the
+ * entry), each Phong lobe on 4^k congruent sub-cells, k <= 3 the least with
+ * R / 2^k <= far_ratio d / sqrt(alpha), and not where the lobe's cone (cut
+ * at cos^alpha psi = 1e-12) misses the cell.  No adaptive quadrature, no
+ * per-entry shadow rays.  The error: O((R/d)^6) of the rule on smooth
+ * fields plus what the probes and the cell centroids miss of shadow edges;
+ * measured against the exact path in tests/pointlike/test_pl_fast.c.
  *
  * Threads.  The receiving facets are shared in blocks of RC_PLFAST_BLOCK
  * among the context's workers; each face's sums run over the sites in
@@ -55,12 +53,12 @@ typedef struct rc_plfast_refl {
 } rc_plfast_refl;
 
 typedef struct rc_plfast_site {
-  uint32_t face;           /* 2 f + side */
-  uint32_t mat;            /* the face's material */
-  rc_vec3 normal;          /* the face's unit normal (n of the back face = -n_f) */
-  double kd, ks;           /* scales of the diffuse and specular light into the books */
-  double alpha;            /* Phong exponent */
-  size_t first, count;     /* its reflectors: refl[first .. first + count) */
+  uint32_t face;       /* 2 f + side */
+  uint32_t mat;        /* the face's material */
+  rc_vec3 normal;      /* the face's unit normal (n of the back face = -n_f) */
+  double kd, ks;       /* scales of the diffuse and specular light into the books */
+  double alpha;        /* Phong exponent */
+  size_t first, count; /* its reflectors: refl[first .. first + count) */
 } rc_plfast_site;
 
 typedef struct rc_plfast_step {
@@ -69,7 +67,7 @@ typedef struct rc_plfast_step {
   const rc_plfast_site *site;
   const rc_plfast_refl *refl;
   rc_pl_norm norm;  /* Phong normalisation */
-  double far_ratio; /* R/d below which a receiver is far (default of rc_pointlike: 0.2) */
+  double far_ratio; /* largest R/d of a cell (rc_pointlike's default: 0.2) */
   /* out (zeroed by the caller): per entry e, En[e] (2 nf) and Mn[e] (6 nf),
    * the light of this step's reflectors arriving at every face, scaled by
    * the site's kd and ks (W); U (6 nentry nmat, if not NULL): U[6 (e nmat

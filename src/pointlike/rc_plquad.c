@@ -765,7 +765,9 @@ void rc_pl_integrate_triangle(rc_pl_context *c, const rc_pl_emitter *e, const rc
 
 /* ------------------------------------------------- per-worker entry points */
 
-int rc_pl_nworkers(const rc_pl_context *c) { return c->nwork; }
+int rc_pl_nworkers(const rc_pl_context *c) {
+  return c->nwork;
+}
 
 void rc_pl_q7(double l[7][3], double w[7]) {
   pthread_once(&q7_once, q7_init);
@@ -773,21 +775,8 @@ void rc_pl_q7(double l[7][3], double w[7]) {
   memcpy(w, q7_w, sizeof q7_w);
 }
 
-double rc_pl_delta(const rc_pl_context *c) { return c->delta; }
-
-void rc_pl_integrate_facet(rc_pl_context *c, int worker, const rc_pl_emitter *e, size_t f,
-                           double out[8]) {
-  pthread_once(&q7_once, q7_init);
-  const rc_mesh *m = c->mesh;
-  memset(out, 0, NCOMP * sizeof(double));
-  if (!(m->area[f] > 0.0) || (uint32_t)f == e->skip_facet || m->part[f] == e->skip_part) {
-    return;
-  }
-  rc_vec3 v[3];
-  for (int k = 0; k < 3; k++) {
-    v[k] = rc_v3_load(m->vert + 3 * (size_t)m->tri[3 * f + (size_t)k]);
-  }
-  integrate(c, &c->ws[worker], e, v, rc_v3_load(m->normal + 3 * f), (uint32_t)f, out);
+double rc_pl_delta(const rc_pl_context *c) {
+  return c->delta;
 }
 
 int rc_pl_visible(rc_pl_context *c, int worker, const rc_pl_emitter *e, size_t f, rc_vec3 x) {

@@ -219,17 +219,14 @@ void rc_pl_integrate_triangle(rc_pl_context *c, const rc_pl_emitter *e, const rc
  * concurrently.  Statistics accumulate in the worker's workspace until
  * rc_pl_worker_stats_take adds them to *st (max_emitter_err untouched)
  * and clears them.
- *   rc_pl_integrate_facet: the integral of rc_pl_illuminate for facet f
- *     alone, out[0..1] = E front/back, out[2..7] = M front/back (W);
  *   rc_pl_visible: 1 if the shadow ray from x (on facet f) to the emitter
  *     meets nothing (the rules of the top of this file), else 0.
  */
 int rc_pl_nworkers(const rc_pl_context *c);
 /* The 7-point degree-5 rule of the quadrature: barycentric points, weights (sum 1). */
 void rc_pl_q7(double l[7][3], double w[7]);
+/* The shadow-ray offset delta, m. */
 double rc_pl_delta(const rc_pl_context *c);
-void rc_pl_integrate_facet(rc_pl_context *c, int worker, const rc_pl_emitter *e, size_t f,
-                           double out[8]);
 int rc_pl_visible(rc_pl_context *c, int worker, const rc_pl_emitter *e, size_t f, rc_vec3 x);
 void rc_pl_worker_stats_take(rc_pl_context *c, int worker, rc_pl_stats *st);
 

@@ -58,10 +58,10 @@
  * Reflectors (opt.reflectors).  exact: every reflector is integrated by
  * rc_pl_illuminate over every facet, entry by entry.  farfield (default):
  * the same reflectors, all entries' reflectors of a step at once, each
- * (site, receiving facet) pair by rc_plfast.h: near pairs and pairs that a
- * shadow edge may cross by the same adaptive quadrature (the diffuse
- * reflector once for all entries, by linearity), far pairs by the 7-point
- * rule (docs/theory.md, Eq. 8.1).  Step 0 is the same in both.
+ * (site, receiving facet) pair by rc_plfast.h: the receiver split into cells
+ * small against their distance, the 7-point rule on each, shadow probes
+ * per pair (per cell where they disagree), the diffuse field once for all
+ * entries (docs/theory.md, Eq. PL1).  Step 0 is the same in both.
  */
 #ifndef RC_POINTLIKE_H
 #define RC_POINTLIKE_H
@@ -76,23 +76,23 @@
 
 /* How the reflectors of the reflection steps are integrated (--reflectors). */
 typedef enum rc_pl_reflectors {
-  RC_PL_REFLECTORS_FARFIELD = 0, /* default: rc_plfast.h, far receivers by the 7-point rule,
-                                  * all entries at once (docs/theory.md, Eq. 8.1) */
+  RC_PL_REFLECTORS_FARFIELD = 0, /* default: rc_plfast.h, the 7-point rule on cells,
+                                  * all entries at once (docs/theory.md, Eq. PL1) */
   RC_PL_REFLECTORS_EXACT = 1     /* every reflector by the adaptive quadrature over every
                                   * facet, entry by entry (cost ~ facets^2 x entries) */
 } rc_pl_reflectors;
 
 typedef struct rc_pointlike_options {
-  int reflections;         /* --reflections: reflection steps, default 1, >= 0 */
+  int reflections;             /* --reflections: reflection steps, default 1, >= 0 */
   rc_pl_reflectors reflectors; /* --reflectors: default RC_PL_REFLECTORS_FARFIELD */
-  double far_ratio;        /* --far-ratio: farfield receivers have circumradius <= this
-                            * times their distance; default 0.2, in (0, 1) */
-  rc_pl_norm phong_norm;   /* --phong-normalisation: default RC_PL_NORM_PAPER */
-  double reflector_floor;  /* faces receiving <= this times the entry's power get no
-                            * reflectors; default 1e-9 */
-  double lobe_tolerance;   /* absolute tolerance of rc_pl_lobe_moments; default 1e-10 */
-  rc_pl_quad_options quad; /* --tolerance sets quad.tolerance, --threads quad.threads */
-  rc_tess_options tess;    /* --max-facets */
+  double far_ratio;            /* --far-ratio: farfield cells have circumradius <= this times
+                                * their distance from the reflector; default 0.2, in (0, 1) */
+  rc_pl_norm phong_norm;       /* --phong-normalisation: default RC_PL_NORM_PAPER */
+  double reflector_floor;      /* faces receiving <= this times the entry's power get no
+                                * reflectors; default 1e-9 */
+  double lobe_tolerance;       /* absolute tolerance of rc_pl_lobe_moments; default 1e-10 */
+  rc_pl_quad_options quad;     /* --tolerance sets quad.tolerance, --threads quad.threads */
+  rc_tess_options tess;        /* --max-facets */
   /* progress (NULL: none): called from the calling thread with the fraction done */
   void (*progress)(void *ctx, double fraction);
   void *progress_ctx;

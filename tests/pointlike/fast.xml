@@ -7,10 +7,10 @@
   <material name="matte" diffuse="0.5" specular="0.2" phong="3"/>
   <material name="glossy" diffuse="0.1" specular="0.6" phong="100"/>
   <part name="floor" material="matte" sides="both">
-    <rectangle size="2 2" divisions="8 8"/>
+    <rectangle size="2 2" divisions="4 4"/>
   </part>
   <part name="wall" material="glossy" rotate="1 0 0 -70" translate="0 1.2 0.8">
-    <rectangle size="2 1.2" divisions="6 4"/>
+    <rectangle size="2 1.2" divisions="4 2"/>
   </part>
   <part name="box" material="matte" translate="0.3 0.1 0.35">
     <box size="0.4 0.4 0.4"/>

@@ -4,7 +4,7 @@
  * tests/pointlike/fast.xml: a floor, a tilted glossy wall and a box casting
  * shadows, three kinds of source, one and two reflection steps.
  *
- * Claims checked (docs/theory.md, section 8, Eq. 8.1): per source, the
+ * Claims checked (docs/theory.md, section 8, Eq. PL1): per source, the
  * force, the absorbed power and the coefficients of one reflection step
  * agree with the exact path to FAST_TOL of the source's force (the paper's
  * three-digit accuracy), and the step-0 illuminated fractions (the same
@@ -24,7 +24,9 @@
 
 #define FAST_TOL 1e-3
 
-static double norm3(const double *v) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+static double norm3(const double *v) {
+  return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
 
 static double dist3(const double *a, const double *b) {
   double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
@@ -37,6 +39,8 @@ static rc_pointlike_result *run(const rc_scene *s, rc_pl_reflectors mode, int re
   o.reflectors = mode;
   o.reflections = refl;
   o.quad.threads = threads;
+  o.quad.max_cells = 300; /* keeps the exact path affordable: it differs from 4000 cells by
+                           * 1.2e-4 of the force here, the farfield path by 4.6e-4 */
   rc_pointlike_result *r = NULL;
   rc_error err;
   RC_CHECK(rc_pointlike_compute(&r, s, &o, &err) == RC_OK, "pointlike: %s", err.message);

@@ -1,0 +1,111 @@
+/*
+ * bench_pointlike.c -- the pointlike method against the finite-element
+ * solve in one run (not a test; issue 17, "pointlike in seconds").
+ *
+ * Runs the recoil executable as the user does, one command after the
+ * other, and prints for each its wall time, CPU time (all threads) and peak
+ * resident memory (wait4), then the ratios:
+ *   solve                      on the built-in Cassini model;
+ *   pointlike                  on the built-in model (--reflectors farfield, the default);
+ *   compare                    on the built-in model (pointlike beside the FE model);
+ *   pointlike --reflectors exact and farfield on SMALL (default
+ *                              tests/pointlike/fast.xml), where exact is affordable.
+ * The machine's load average is printed with the figures: on a shared
+ * machine the CPU times are the steadier measure.
+ *
+ * usage: bench_pointlike [RECOIL [SMALL]]
+ * Defaults: RECOIL = build/src/cli/recoil, SMALL = tests/pointlike/fast.xml
+ * (run from the source root).
+ */
+#define _DEFAULT_SOURCE /* wait4, getloadavg */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/time.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+typedef struct run_stat {
+  double wall_s, cpu_s, rss_mib;
+  int ok;
+} run_stat;
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Run argv with stdout to /dev/null; its wall and CPU time, peak memory. */
+static run_stat run(char *const argv[]) {
+  run_stat r = {0, 0, 0, 0};
+  double t0 = now();
+  pid_t pid = fork();
+  if (pid < 0) {
+    return r;
+  }
+  if (pid == 0) {
+    if (freopen("/dev/null", "w", stdout) == NULL) {
+      _exit(127);
+    }
+    execv(argv[0], argv);
+    _exit(127);
+  }
+  int st = 0;
+  struct rusage ru;
+  if (wait4(pid, &st, 0, &ru) < 0) {
+    return r;
+  }
+  r.wall_s = now() - t0;
+  r.cpu_s = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+            (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+  r.rss_mib = (double)ru.ru_maxrss / 1024.0;
+  r.ok = WIFEXITED(st) && WEXITSTATUS(st) == 0;
+  return r;
+}
+
+static void show(const char *what, run_stat r) {
+  printf("%-44s %9.2f %9.2f %9.1f %s\n", what, r.wall_s, r.cpu_s, r.rss_mib,
+         r.ok ? "" : "(FAILED)");
+}
+
+int main(int argc, char **argv) {
+  char *recoil = argc > 1 ? argv[1] : "build/src/cli/recoil";
+  char *small = argc > 2 ? argv[2] : "tests/pointlike/fast.xml";
+  double load[3] = {0, 0, 0};
+  if (getloadavg(load, 3) < 0) {
+    load[0] = -1;
+  }
+  printf("bench_pointlike: %s, %ld cores online, load average %.2f before\n\n", recoil,
+         sysconf(_SC_NPROCESSORS_ONLN), load[0]);
+  printf("%-44s %9s %9s %9s\n", "command", "wall_s", "cpu_s", "peak_MiB");
+  char *a_solve[] = {recoil, "solve", NULL};
+  char *a_pl[] = {recoil, "pointlike", "--quiet", NULL};
+  char *a_cmp[] = {recoil, "compare", "--quiet", NULL};
+  char *a_sx[] = {recoil, "pointlike", small, "--quiet", "--reflectors", "exact", NULL};
+  char *a_sf[] = {recoil, "pointlike", small, "--quiet", NULL};
+  run_stat solve = run(a_solve);
+  show("solve (built-in Cassini)", solve);
+  run_stat pl = run(a_pl);
+  show("pointlike (built-in, farfield)", pl);
+  run_stat cmp = run(a_cmp);
+  show("compare (built-in, farfield)", cmp);
+  run_stat sx = run(a_sx);
+  show("pointlike SMALL --reflectors exact", sx);
+  run_stat sf = run(a_sf);
+  show("pointlike SMALL (farfield)", sf);
+  if (getloadavg(load, 3) < 0) {
+    load[0] = -1;
+  }
+  printf("\nload average %.2f after\n", load[0]);
+  printf(
+      "pointlike / solve (built-in): wall %.2f, cpu %.2f   (target: pointlike < 5 s, ratio < 3)\n",
+      pl.wall_s / solve.wall_s, pl.cpu_s / solve.cpu_s);
+  printf("compare / solve (built-in):   wall %.2f, cpu %.2f\n", cmp.wall_s / solve.wall_s,
+         cmp.cpu_s / solve.cpu_s);
+  printf("exact / farfield (SMALL):     wall %.1f, cpu %.1f\n", sx.wall_s / sf.wall_s,
+         sx.cpu_s / sf.cpu_s);
+  return solve.ok && pl.ok && cmp.ok && sx.ok && sf.ok ? 0 : 1;
+}
