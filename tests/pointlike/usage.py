@@ -40,14 +40,30 @@ def main():
         (["pointlike", scene, "--phong-normalisation", "blinn"],
          r"^recoil: pointlike: unknown --phong-normalisation 'blinn'"),
         (["pointlike", scene, "--tolerance", "0"], r"^recoil: pointlike: --tolerance must lie in"),
+        (["pointlike", scene, "--reflectors", "fast"],
+         r"^recoil: unknown --reflectors 'fast' \(farfield or exact\)$"),
+        (["pointlike", scene, "--far-ratio", "1"], r"^recoil: pointlike: --far-ratio must lie in"),
+        (["compare", scene, "--reflectors", "exactly"], r"^recoil: unknown --reflectors 'exactly'"),
+        (["compare", scene, "--far-ratio", "0"], r"^recoil: compare: --far-ratio must lie in"),
         (["compare", scene, "--reflections", "-2"],
          r"^recoil: compare: --reflections must be >= 0, got -2$"),
         # a <source> without part=: the finite-element run would not know its part
         (["compare", scene], r"sources\.xml:\d+: compare: source 'one' names no part"),
     ]
     ok = sum(run(recoil, a, w) for a, w in cases)
-    print("%d passed, %d failed" % (ok, len(cases) - ok))
-    return 0 if ok == len(cases) else 1
+    n = len(cases)
+    # the progress bar: on stderr with --progress (stderr is a pipe here), not with --quiet
+    for args, want in ((["--progress"], True), (["--progress", "--quiet"], False), ([], False)):
+        proc = subprocess.run([recoil, "pointlike", scene, "--reflections", "0"] + args,
+                              capture_output=True, text=True, timeout=120)
+        drawn = "pointlike [" in proc.stderr and "100.0 %" in proc.stderr
+        good = proc.returncode == 0 and drawn == want and (want or proc.stderr == "")
+        print("pointlike %s: progress bar %s%s" % (" ".join(args), "drawn" if drawn else "absent",
+                                                   "" if good else "  FAIL"))
+        ok += good
+        n += 1
+    print("%d passed, %d failed" % (ok, n - ok))
+    return 0 if ok == n else 1
 
 
 if __name__ == "__main__":
