@@ -41,6 +41,7 @@ static double now(void) {
 /* Run argv with stdout to /dev/null; its wall and CPU time, peak memory. */
 static run_stat run(char *const argv[]) {
   run_stat r = {0, 0, 0, 0};
+  fflush(stdout); /* the child must not repeat what is buffered */
   double t0 = now();
   pid_t pid = fork();
   if (pid < 0) {
@@ -69,6 +70,7 @@ static run_stat run(char *const argv[]) {
 static void show(const char *what, run_stat r) {
   printf("%-44s %9.2f %9.2f %9.1f %s\n", what, r.wall_s, r.cpu_s, r.rss_mib,
          r.ok ? "" : "(FAILED)");
+  fflush(stdout);
 }
 
 int main(int argc, char **argv) {

@@ -105,7 +105,12 @@ static double phong_I(rc_vec3 w, rc_vec3 n, rc_vec3 axis, double alpha, rc_pl_no
   if (!(cn > 0.0) || !(cp > 0.0)) {
     return 0.0;
   }
-  double ca = alpha == 0.0 ? 1.0 : exp(alpha * log(cp));
+  double ca;
+  if (alpha == 3.0) {
+    ca = cp * cp * cp; /* the common shininess, without exp and log */
+  } else {
+    ca = alpha == 0.0 ? 1.0 : exp(alpha * log(cp));
+  }
   return norm == RC_PL_NORM_ENERGY ? (alpha + 2.0) / (2.0 * RC_PI) * ca * cn
                                    : (alpha + 1.0) / (2.0 * RC_PI) * ca; /* paper, Eq. S_rs */
 }
