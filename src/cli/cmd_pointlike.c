@@ -123,6 +123,69 @@ static void json_entry(rc_json *j, const rc_scene *s, const rc_pointlike_result 
   rc_json_object_end(j);
 }
 
+/* The text output. */
+static void print_text(const rc_scene *scene, const rc_pointlike_result *res,
+                       const rc_pointlike_options *po, const char *norm) {
+  printf("scene %s: pointlike method, %zu sources (%zu emitters), %zu facets, %d reflection "
+         "step%s, Phong normalisation %s\n\n",
+         scene->file, res->nentry, res->nemitter, res->mesh->nfacet, res->reflections,
+         res->reflections == 1 ? "" : "s", norm);
+  printf("%-16s %-11s %10s %-14s %s\n", "source", "type", "power_W", "part",
+         "illuminated (fraction of its power first arriving at each part)");
+  for (size_t k = 0; k < res->nentry; k++) {
+    const rc_pointlike_entry *en = &res->entry[k];
+    printf("%-16.16s %-11s %10.4g %-14.14s", en->name, type_name(en->type), en->power,
+           en->part == (size_t)-1 ? "-" : scene->parts[en->part].name);
+    int any = 0;
+    for (size_t p = 0; p < res->npart; p++) {
+      if (en->illuminated[p] > 0.0) {
+        printf("%s%s %.4f", any ? ", " : " ", scene->parts[p].name, en->illuminated[p]);
+        any = 1;
+      }
+    }
+    printf("%s\n", any ? "" : " (none)");
+  }
+  printf("\n%-16s %-40s %-40s\n", "source", "force_per_W (N/W)", "force_N");
+  for (size_t k = 0; k < res->nentry; k++) {
+    const rc_pointlike_entry *en = &res->entry[k];
+    printf("%-16.16s [% .4e % .4e % .4e] [% .4e % .4e % .4e]\n", en->name, en->force[0] / en->power,
+           en->force[1] / en->power, en->force[2] / en->power, en->force[0], en->force[1],
+           en->force[2]);
+  }
+  if (res->has_coefficients) {
+    printf("\nforce per source, linear in the reflection coefficients (one reflection step):\n");
+    for (size_t k = 0; k < res->nentry; k++) {
+      print_coefficients(scene, res, &res->entry[k]);
+    }
+  }
+  printf("\n%-28s [% .6e % .6e % .6e] N\n", "net force", res->force[0], res->force[1],
+         res->force[2]);
+  if (scene->mass > 0) {
+    printf("%-28s [% .6e % .6e % .6e] m/s^2 (mass %g kg)\n", "acceleration", res->acceleration[0],
+           res->acceleration[1], res->acceleration[2], scene->mass);
+  } else {
+    printf("%-28s n/a (the scene gives no <spacecraft mass>)\n", "acceleration");
+  }
+  printf("energy: emitted %.9g W = absorbed %.9g W + escaped %.9g W\n", res->emitted, res->absorbed,
+         res->escaped);
+  printf("quadrature: tolerance %.1e, %llu source-facet pairs, %llu rule evaluations, %llu "
+         "shadow rays, %llu pairs capped at --max-cells\n",
+         po->quad.tolerance, (unsigned long long)res->stats.pairs,
+         (unsigned long long)res->stats.cells, (unsigned long long)res->stats.rays,
+         (unsigned long long)res->stats.capped);
+  printf("largest error estimates: %.2e of what one facet receives, %.2e of one emitter's "
+         "power (all facets)\n",
+         res->stats.max_rel_err, res->stats.max_emitter_err);
+  if (po->reflectors == RC_PL_REFLECTORS_FARFIELD && res->reflections > 0) {
+    printf("reflectors: %zu, farfield (--far-ratio %g): %llu lit site-facet pairs, %llu cells "
+           "of the 7-point rule\n",
+           res->reflectors, po->far_ratio, (unsigned long long)res->fast_pairs,
+           (unsigned long long)res->fast_cells);
+  } else {
+    printf("reflectors: %zu, exact (each by the adaptive quadrature)\n", res->reflectors);
+  }
+}
+
 int rc_cmd_pointlike(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
@@ -261,64 +324,7 @@ int rc_cmd_pointlike(int argc, char **argv) {
     rc_json_object_end(&j);
     rc_json_end(&j);
   } else {
-    printf("scene %s: pointlike method, %zu sources (%zu emitters), %zu facets, %d reflection "
-           "step%s, Phong normalisation %s\n\n",
-           scene->file, res->nentry, res->nemitter, res->mesh->nfacet, res->reflections,
-           res->reflections == 1 ? "" : "s", norm);
-    printf("%-16s %-11s %10s %-14s %s\n", "source", "type", "power_W", "part",
-           "illuminated (fraction of its power first arriving at each part)");
-    for (size_t k = 0; k < res->nentry; k++) {
-      const rc_pointlike_entry *en = &res->entry[k];
-      printf("%-16.16s %-11s %10.4g %-14.14s", en->name, type_name(en->type), en->power,
-             en->part == (size_t)-1 ? "-" : scene->parts[en->part].name);
-      int any = 0;
-      for (size_t p = 0; p < res->npart; p++) {
-        if (en->illuminated[p] > 0.0) {
-          printf("%s%s %.4f", any ? ", " : " ", scene->parts[p].name, en->illuminated[p]);
-          any = 1;
-        }
-      }
-      printf("%s\n", any ? "" : " (none)");
-    }
-    printf("\n%-16s %-40s %-40s\n", "source", "force_per_W (N/W)", "force_N");
-    for (size_t k = 0; k < res->nentry; k++) {
-      const rc_pointlike_entry *en = &res->entry[k];
-      printf("%-16.16s [% .4e % .4e % .4e] [% .4e % .4e % .4e]\n", en->name,
-             en->force[0] / en->power, en->force[1] / en->power, en->force[2] / en->power,
-             en->force[0], en->force[1], en->force[2]);
-    }
-    if (res->has_coefficients) {
-      printf("\nforce per source, linear in the reflection coefficients (one reflection step):\n");
-      for (size_t k = 0; k < res->nentry; k++) {
-        print_coefficients(scene, res, &res->entry[k]);
-      }
-    }
-    printf("\n%-28s [% .6e % .6e % .6e] N\n", "net force", res->force[0], res->force[1],
-           res->force[2]);
-    if (scene->mass > 0) {
-      printf("%-28s [% .6e % .6e % .6e] m/s^2 (mass %g kg)\n", "acceleration", res->acceleration[0],
-             res->acceleration[1], res->acceleration[2], scene->mass);
-    } else {
-      printf("%-28s n/a (the scene gives no <spacecraft mass>)\n", "acceleration");
-    }
-    printf("energy: emitted %.9g W = absorbed %.9g W + escaped %.9g W\n", res->emitted,
-           res->absorbed, res->escaped);
-    printf("quadrature: tolerance %.1e, %llu source-facet pairs, %llu rule evaluations, %llu "
-           "shadow rays, %llu pairs capped at --max-cells\n",
-           po.quad.tolerance, (unsigned long long)res->stats.pairs,
-           (unsigned long long)res->stats.cells, (unsigned long long)res->stats.rays,
-           (unsigned long long)res->stats.capped);
-    printf("largest error estimates: %.2e of what one facet receives, %.2e of one emitter's "
-           "power (all facets)\n",
-           res->stats.max_rel_err, res->stats.max_emitter_err);
-    if (po.reflectors == RC_PL_REFLECTORS_FARFIELD && res->reflections > 0) {
-      printf("reflectors: %zu, farfield (--far-ratio %g): %llu lit site-facet pairs, %llu cells "
-             "of the 7-point rule\n",
-             res->reflectors, po.far_ratio, (unsigned long long)res->fast_pairs,
-             (unsigned long long)res->fast_cells);
-    } else {
-      printf("reflectors: %zu, exact (each by the adaptive quadrature)\n", res->reflectors);
-    }
+    print_text(scene, res, &po, norm);
   }
 cleanup:
   free(vtu_data);
