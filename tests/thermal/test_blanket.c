@@ -28,49 +28,10 @@
 #include <unistd.h>
 
 #include "rc_test.h"
+#include "model_fixture.h"
 #include "solve/rc_thermal.h"
 
 #define SIG 5.670374419e-8 /* W/(m^2 K^4), CODATA 2018, written here independently */
-
-static char tmpdir[256];
-
-typedef struct fixture {
-  rc_scene *scene;
-  rc_model *model;
-  rc_thermal *th;
-} fixture;
-
-static rc_status fixture_open(fixture *fx, const char *name, const char *xml, size_t rays,
-                              const rc_thermal_options *to, rc_error *err) {
-  memset(fx, 0, sizeof fx[0]);
-  char path[600];
-  snprintf(path, sizeof path, "%s/%s", tmpdir, name);
-  FILE *fp = fopen(path, "w");
-  if (fp) {
-    fputs(xml, fp);
-    fclose(fp);
-  }
-  rc_status st = rc_scene_read(&fx->scene, path, err);
-  unlink(path);
-  if (st != RC_OK) {
-    return st;
-  }
-  rc_model_options mo;
-  rc_model_options_default(&mo);
-  mo.trace.rays = rays;
-  mo.trace.threads = 2;
-  st = rc_model_create(&fx->model, fx->scene, &mo, err);
-  if (st != RC_OK) {
-    return st;
-  }
-  return rc_thermal_create(&fx->th, fx->model, to, err);
-}
-
-static void fixture_close(fixture *fx) {
-  rc_thermal_destroy(&fx->th);
-  rc_model_destroy(&fx->model);
-  rc_scene_destroy(&fx->scene);
-}
 
 /* Steady state and books; 0 on failure (reported). */
 static int solve(fixture *fx, double **T, rc_thermal_books *b) {
@@ -89,14 +50,6 @@ static int solve(fixture *fx, double **T, rc_thermal_books *b) {
              b->max_residual, b->total_power);
   }
   return st == RC_OK;
-}
-
-static double max_abs(const double *v, size_t n) {
-  double m = 0.0;
-  for (size_t i = 0; i < n; i++) {
-    m = fmax(m, fabs(v[i]));
-  }
-  return m;
 }
 
 /* An emitter (power 100 W) under a cover 0.3 m above it whose front faces
@@ -174,32 +127,10 @@ static void test_derivatives(void) {
   st = fixture_open(&fx, "flat.xml", flat, 16, NULL, &err);
   RC_CHECK(st == RC_OK, "flat: %s", err.message);
   if (st == RC_OK) {
-    rc_thermal *th = fx.th;
-    size_t nu = th->nu;
-    double *x = malloc(nu * 8), *v = malloc(nu * 8), *jv = malloc(nu * 8);
-    double *val = calloc(th->nnz, 8), *mv = calloc(nu, 8);
-    for (size_t i = 0; i < nu; i++) {
-      x[i] = 280.0 + 30.0 * sin((double)i);
-      v[i] = sin(2.1 * (double)i + 0.3);
-    }
-    st = rc_thermal_jvp(th, x, v, jv, &err);
-    st |= rc_thermal_matrix(th, x, val, &err);
+    double d = 0.0, scale = 0.0;
+    st = fixture_matrix_defect(fx.th, 30.0, &d, &scale, &err);
     RC_CHECK(st == RC_OK, "flat jvp/matrix: %s", err.message);
-    for (size_t i = 0; i < nu; i++) {
-      for (int64_t p = th->rowptr[i]; p < th->rowptr[i + 1]; p++) {
-        mv[i] += val[p] * v[(size_t)th->col[p]];
-      }
-    }
-    double d = 0.0;
-    for (size_t i = 0; i < nu; i++) {
-      d = fmax(d, fabs(mv[i] - jv[i]));
-    }
-    RC_CHECK(d <= 1e-12 * max_abs(jv, nu), "flat blanket: matrix v - J v = %.3e", d);
-    free(x);
-    free(v);
-    free(jv);
-    free(val);
-    free(mv);
+    RC_CHECK(d <= 1e-12 * scale, "flat blanket: matrix v - J v = %.3e", d);
   }
   fixture_close(&fx);
 }

@@ -26,6 +26,7 @@
 
 #include "core/rc_signal.h"
 #include "rc_test.h"
+#include "model_fixture.h"
 #include "solve/rc_thermal.h"
 #include "thermal/rc_sundials.h"
 
@@ -170,48 +171,6 @@ static void test_scalar(void) {
 
 /* ------------------------------------------------------ scenes, lumped */
 
-static char tmpdir[256];
-
-static const char *write_scene(const char *name, const char *text) {
-  static char path[512];
-  snprintf(path, sizeof path, "%s/%s", tmpdir, name);
-  FILE *fp = fopen(path, "w");
-  if (fp) {
-    fputs(text, fp);
-    fclose(fp);
-  }
-  return path;
-}
-
-typedef struct fixture {
-  rc_scene *scene;
-  rc_model *model;
-  rc_thermal *th;
-} fixture;
-
-static rc_status fixture_open(fixture *fx, const char *name, const char *xml, rc_error *err) {
-  memset(fx, 0, sizeof fx[0]);
-  rc_status st = rc_scene_read(&fx->scene, write_scene(name, xml), err);
-  if (st != RC_OK) {
-    return st;
-  }
-  rc_model_options mo;
-  rc_model_options_default(&mo);
-  mo.trace.rays = 64;
-  mo.trace.threads = 2;
-  st = rc_model_create(&fx->model, fx->scene, &mo, err);
-  if (st != RC_OK) {
-    return st;
-  }
-  return rc_thermal_create(&fx->th, fx->model, NULL, err);
-}
-
-static void fixture_close(fixture *fx) {
-  rc_thermal_destroy(&fx->th);
-  rc_model_destroy(&fx->model);
-  rc_scene_destroy(&fx->scene);
-}
-
 static void test_breakpoint_list(void) {
   rc_error err;
   rc_error_clear(&err);
@@ -228,7 +187,7 @@ static void test_breakpoint_list(void) {
       "  <power><point time='200' power='1'/><point time='400' power='2'/></power></part>\n"
       "</scene>\n";
   fixture fx;
-  rc_status st = fixture_open(&fx, "list.xml", xml, &err);
+  rc_status st = fixture_open(&fx, "list.xml", xml, 64, NULL, &err);
   RC_CHECK(st == RC_OK, "list scene: %s", err.message);
   if (st == RC_OK) {
     double *b = NULL;
@@ -342,7 +301,7 @@ static void test_lumped_box(void) {
   char xml[2048];
   box_xml(xml, sizeof xml);
   fixture fx;
-  rc_status st = fixture_open(&fx, "box.xml", xml, &err);
+  rc_status st = fixture_open(&fx, "box.xml", xml, 64, NULL, &err);
   RC_CHECK(st == RC_OK, "box scene: %s", err.message);
   if (st != RC_OK) {
     fixture_close(&fx);
