@@ -117,6 +117,7 @@ int rc_cmd_viewfactors(int argc, char **argv) {
     rc_json_kv_number(&j, "after", sym->closure_after);
     rc_json_object_end(&j);
     rc_json_kv_bool(&j, "tolerance_met", tr->tolerance_met);
+    rc_json_kv_bool(&j, "errors_bound", agg->errors_bound);
     rc_json_kv_number(&j, "max_relative_error", tr->max_rel_error);
     rc_json_kv_number(&j, "trace_s", tr->trace_seconds);
     rc_json_object_end(&j);
@@ -147,7 +148,10 @@ int rc_cmd_viewfactors(int argc, char **argv) {
     for (size_t k = 0; k < np * np; k++) {
       worst = agg->F_err[k] > worst ? agg->F_err[k] : worst;
     }
-    printf("\nlargest standard error of F[p][q]: %.2g\n", worst);
+    printf("\nlargest standard error of F[p][q]: %.2g%s\n", worst,
+           agg->errors_bound ? " (upper bounds: the closure fitting's correction is left out "
+                               "for this many parts)"
+                             : "");
     printf("reciprocity defect %.2g before, %.2g after; closure defect %.2g before, %.2g after\n",
            sym->reciprocity_before, sym->reciprocity_after, sym->closure_before,
            sym->closure_after);

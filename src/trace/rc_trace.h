@@ -274,7 +274,14 @@ typedef struct rc_trace_parts {
   double *emom_err;   /* 3 npart */
   double *mom;        /* 3 npart^2: momentum delivered to q per unit energy emitted by p */
   double *torque;     /* 3 npart^2: its moment about the origin, m */
+  int errors_bound;   /* 1: the errors leave out the closure fitting's correction (more
+                       * than RC_TRACE_PART_FIT_MAX values with fitted rows): upper bounds
+                       * where the fitting pins the values (rc_trace_parts_errors) */
 } rc_trace_parts;
+
+/* Most part values (npart^2 + 4 npart) whose errors rc_trace_parts_errors
+ * propagates through the closure fitting (one conjugate-gradient solve each). */
+#define RC_TRACE_PART_FIT_MAX 256
 
 /*
  * Aggregate channel `which` over parts: with A_p = sum of A_i over the active
@@ -302,8 +309,10 @@ void rc_trace_parts_destroy(rc_trace_parts **p);
  * the symmetrisation when the channel was symmetrised.  Left unchanged for
  * a channel as traced (the aggregation's per-batch errors are then those of
  * Eq. 10k, with every batch its own group) or one without groups.
- * Cost: O(npart^2 nnz G), plus a conjugate-gradient solve per value when
- * rows were fitted.  Failure: RC_ERR_INPUT, RC_ERR_NOMEM.
+ * Cost: O(nnz G) for all values when no row was fitted; with fitted rows
+ * O(nnz G) plus a conjugate-gradient solve per value, for at most
+ * RC_TRACE_PART_FIT_MAX values (beyond, the fitting's correction is left out
+ * and p->errors_bound set).  Failure: RC_ERR_INPUT, RC_ERR_NOMEM.
  */
 rc_status rc_trace_parts_errors(rc_trace_parts *p, const rc_trace_result *r, const rc_mesh *m,
                                 int which, rc_error *err);

@@ -101,7 +101,7 @@ static void s_solve(vws *v, const double *b) {
       rr += v->res[i] * v->res[i];
       rz1 += v->res[i] * v->res[i] * v->dinv[i];
     }
-    if (rr <= 1e-24 * bb) {
+    if (rr <= 1e-12 * bb) {
       break;
     }
     double beta = rz1 / rz;
@@ -423,7 +423,14 @@ rc_status rc_trace_parts_errors(rc_trace_parts *p, const rc_trace_result *r, con
   for (size_t i = 0; i < n; i++) {
     fitted |= ch->sym_fit[i];
   }
-  if (!fitted) {
+  /* with fitted rows every value needs a conjugate-gradient solve (Eq. 10m);
+   * beyond RC_TRACE_PART_FIT_MAX values the fitting's correction is left
+   * out: the errors of the unfitted mean, larger where the closure pins the
+   * values (measured on a cube: 1.24 and 1.88 times the scatter), and
+   * flagged in p->errors_bound */
+  size_t nval = np * np + 4 * np;
+  p->errors_bound = fitted && nval > RC_TRACE_PART_FIT_MAX;
+  if (!fitted || p->errors_bound) {
     double *var = calloc(np * np + 4 * np + 1, sizeof *var);
     RC_CHECK_ALLOC(var, (np * np + 4 * np) * sizeof *var);
     status = parts_var_fast(&v, p, var, err);
