@@ -10,6 +10,19 @@
 #include "rc_cli.h"
 #include "rc_json.h"
 
+/* The largest standard error of the part factors, and what it bounds. */
+static void print_worst_error(const rc_trace_parts *agg) {
+  size_t np = agg->npart;
+  double worst = 0;
+  for (size_t k = 0; k < np * np; k++) {
+    worst = agg->F_err[k] > worst ? agg->F_err[k] : worst;
+  }
+  printf("\nlargest standard error of F[p][q]: %.2g%s\n", worst,
+         agg->errors_bound ? " (upper bounds: the closure fitting's correction is left out "
+                             "for this many parts)"
+                           : "");
+}
+
 int rc_cmd_viewfactors(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
@@ -144,14 +157,7 @@ int rc_cmd_viewfactors(int argc, char **argv) {
       printf(" %11.5f  [%8.5f %8.5f %8.5f]\n", agg->escape[p], agg->emom[3 * p],
              agg->emom[3 * p + 1], agg->emom[3 * p + 2]);
     }
-    double worst = 0;
-    for (size_t k = 0; k < np * np; k++) {
-      worst = agg->F_err[k] > worst ? agg->F_err[k] : worst;
-    }
-    printf("\nlargest standard error of F[p][q]: %.2g%s\n", worst,
-           agg->errors_bound ? " (upper bounds: the closure fitting's correction is left out "
-                               "for this many parts)"
-                             : "");
+    print_worst_error(agg);
     printf("reciprocity defect %.2g before, %.2g after; closure defect %.2g before, %.2g after\n",
            sym->reciprocity_before, sym->reciprocity_after, sym->closure_before,
            sym->closure_after);
