@@ -173,6 +173,7 @@ static rc_status thermal_column(rc_scene *scene, rc_model *model, const double *
   }
   RC_TRY(status);
   RC_TRY(rc_thermal_books_compute(books, th, T, 0, 1, err));
+  RC_TRY(rc_thermal_books_errors(books, th, err));
   *ok = 1;
 cleanup:
   free(T);

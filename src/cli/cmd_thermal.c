@@ -425,6 +425,7 @@ int rc_cmd_solve_thermal(int argc, char **argv) {
   rc_thermal_steady_report rep;
   RC_TRY(rc_thermal_steady(th, T, 0, &rep, err));
   RC_TRY(rc_thermal_books_compute(&books, th, T, vtu != NULL, 1, err));
+  RC_TRY(rc_thermal_books_errors(&books, th, err));
   if (me.enabled) {
     RC_TRY(rc_cli_mesherr_thermal(&mres, &me, scene_path, &so, &c.mo, &c.to, c.force_only, scene,
                                   &books, th->nfacet, err));

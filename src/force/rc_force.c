@@ -193,6 +193,9 @@ rc_status rc_force_errors(rc_force_result *res, const rc_mesh *m, const rc_trace
   size_t n = r->nface, nnz = ch->nnz;
   const double c = RC_SPEED_OF_LIGHT;
   double *g = NULL, *psi = NULL, *sF = NULL, *se = NULL, *st = NULL;
+  if (ch->besc == NULL || r->groups < 2) {
+    return RC_OK; /* no batch groups (a reweighted channel): nothing to propagate */
+  }
   g = calloc(6 * (n ? n : 1), sizeof *g);
   psi = calloc(6 * (n ? n : 1), sizeof *psi);
   sF = calloc(6 * (nnz ? nnz : 1), sizeof *sF);

@@ -220,6 +220,7 @@ rc_status rc_mesherr_solve_thermal(const rc_scene *scene, const rc_model_options
   RC_CHECK_ALLOC(T, th->nfacet * sizeof *T);
   RC_TRY(rc_thermal_steady(th, T, 0, NULL, err));
   RC_TRY(rc_thermal_books_compute(&books, th, T, 0, 0, err));
+  RC_TRY(rc_thermal_books_errors(&books, th, err));
   for (int d = 0; d < 3; d++) {
     value[d] = books.ir.force[d];
     sigma[d] = books.ir.force_err[d];

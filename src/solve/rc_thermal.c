@@ -1077,8 +1077,6 @@ rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const 
   const double *com = &th->scene->center_of_mass.x;
   RC_TRY(rc_force_compute(&out->ir, m, th->model->trace, th->which, &th->model->optics, th->E,
                           th->J, com, per_face, err));
-  RC_TRY(rc_force_errors(&out->ir, m, th->model->trace, th->which, &th->model->optics, th->rad,
-                         th->J, com, err));
   rc_thermal_deposits(th, th->J, th->dep);
   rc_conduct_flow(th->G, th->T, th->q);
   rc_ksum in = {0, 0}, sol = {0, 0}, ir = {0, 0}, snk = {0, 0}, cond = {0, 0}, em = {0, 0};
@@ -1305,4 +1303,9 @@ rc_status rc_thermal_load_state(const rc_thermal *th, double *T, const char *pat
 cleanup:
   free(data);
   return status;
+}
+
+rc_status rc_thermal_books_errors(rc_thermal_books *b, rc_thermal *th, rc_error *err) {
+  return rc_force_errors(&b->ir, th->mesh, th->model->trace, th->which, &th->model->optics, th->rad,
+                         th->J, &th->scene->center_of_mass.x, err);
 }

@@ -424,6 +424,16 @@ rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const 
                                    int per_face, int force_per_W, rc_error *err);
 
 /*
+ * The ray-noise standard errors of b's net force and torque
+ * (rc_force_errors, docs/theory.md Eqs. 18a-18c, at the temperatures held
+ * fixed), right after rc_thermal_books_compute(b, th, ...) (it uses the
+ * radiosity solution that call left in th).  Apart because it costs six more
+ * radiosity solves: callers that print the errors call it, transient frames
+ * and study samples do not.  Failure: radiosity, RC_ERR_NOMEM.
+ */
+rc_status rc_thermal_books_errors(rc_thermal_books *b, rc_thermal *th, rc_error *err);
+
+/*
  * Facet temperatures as CSV (the state file of --save-state / --initial):
  * a header line `facet,part,temperature_K`, then one line `f,PART,T` per
  * facet in mesh order (T with 17 significant digits, so it reads back

@@ -27,6 +27,7 @@ typedef struct vws {
   const rc_trace_channel *ch;
   size_t ng;                          /* batch groups */
   int symd;                           /* the channel was symmetrised */
+  int fitted;                         /* some row was fitted (Eq. 10j) */
   const double *w;                    /* nface weights (the symmetrisation's) */
   uint8_t *sym;                       /* nnz: entry in the symmetric block */
   size_t *partner;                    /* nnz: index of (j, i) for symmetric entries */
@@ -118,11 +119,7 @@ static void pull_back(vws *v) {
   const rc_trace_channel *ch = v->ch;
   const rc_mesh *m = v->m;
   size_t n = v->r->nface;
-  int fitted = 0;
-  for (size_t i = 0; i < n; i++) {
-    fitted |= ch->sym_fit[i];
-  }
-  if (fitted) {
+  if (v->fitted) {
     /* c_k = sum_j sig_kj F'_kj + sum_i sig_ik F'_ik over symmetric entries */
     memset(v->c, 0, n * sizeof *v->c);
     for (size_t i = 0; i < n; i++) {
@@ -232,6 +229,7 @@ static rc_status vws_init(vws *v, int *ok, const rc_trace_result *r, const rc_me
       RC_CHECK_ALLOC(*vec[k], n * sizeof(double));
     }
     for (size_t i = 0; i < n; i++) {
+      v->fitted |= ch->sym_fit[i];
       double d = 0.0;
       if (ch->sym_fit[i]) {
         d = m->area[i >> 1] * v->rsum[i] / v->w[i];
@@ -419,10 +417,7 @@ rc_status rc_trace_parts_errors(rc_trace_parts *p, const rc_trace_result *r, con
   }
   const rc_trace_channel *ch = v.ch;
   size_t n = r->nface, np = p->npart;
-  int fitted = 0;
-  for (size_t i = 0; i < n; i++) {
-    fitted |= ch->sym_fit[i];
-  }
+  int fitted = v.fitted;
   /* with fitted rows every value needs a conjugate-gradient solve (Eq. 10m);
    * beyond RC_TRACE_PART_FIT_MAX values the fitting's correction is left
    * out: the errors of the unfitted mean, larger where the closure pins the
