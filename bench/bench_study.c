@@ -29,7 +29,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "scene/rc_study_file.h"
+#include "study/rc_study_file.h"
 #include "study/rc_study.h"
 
 static double now(void) {

@@ -30,7 +30,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "solve/rc_thermal.h"
+#include "thermal/rc_thermal.h"
 
 static double now(void) {
   struct timespec ts;

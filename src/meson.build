@@ -1,20 +1,24 @@
 configure_file(output : 'rc_config.h', configuration : conf)
+# One static library per stage, each given only its own third-party
+# dependency (docs/architecture.md); scripts/check-fences refuses a
+# third-party header included outside its stage.
 subdir('core')
 subdir('scene')
 subdir('mesh')
 subdir('trace')
+subdir('spd')
 subdir('radiosity')
-subdir('thermal')
+subdir('conduct')
+subdir('sundials')
 subdir('force')
-subdir('solve')
+subdir('model')
+subdir('thermal')
+subdir('mesherr')
 subdir('pointlike')
 subdir('study')
 
-recoil_lib = static_library('recoil', recoil_sources,
-  include_directories : recoil_inc,
-  dependencies : [xml_dep, m_dep, thread_dep, embree_dep, suitesparse_dep, sundials_dep, mpi_dep])
-recoil_dep = declare_dependency(link_with : recoil_lib, include_directories : recoil_inc,
-  dependencies : [m_dep, thread_dep])
+recoil_dep = declare_dependency(include_directories : recoil_inc,
+  dependencies : [rc_study_dep, rc_mesherr_dep])
 
 # the fuzz tree (-Dfuzz=true) builds the library and the harnesses only
 if not get_option('fuzz')

@@ -52,9 +52,10 @@
 #include <unistd.h>
 
 #include "../core/rc_progress.h"
+#include "../core/rc_alloc.h"
 #include "../pointlike/rc_pointlike.h"
-#include "../solve/rc_model.h"
-#include "../solve/rc_thermal.h"
+#include "../model/rc_model.h"
+#include "../thermal/rc_thermal.h"
 #include "rc_cli.h"
 #include "rc_json.h"
 
@@ -161,7 +162,7 @@ static rc_status thermal_column(rc_scene *scene, rc_model *model, const double *
   rc_thermal_options_default(&to);
   status = rc_thermal_create(&th, model, &to, err);
   if (status == RC_OK) {
-    T = calloc(th->nfacet ? th->nfacet : 1, sizeof *T);
+    T = rc_calloc(th->nfacet ? th->nfacet : 1, sizeof *T);
     RC_CHECK_ALLOC(T, th->nfacet * sizeof *T);
     status = rc_thermal_steady(th, T, 0, rep, err);
   }
@@ -176,7 +177,7 @@ static rc_status thermal_column(rc_scene *scene, rc_model *model, const double *
   RC_TRY(rc_thermal_books_errors(books, th, err));
   *ok = 1;
 cleanup:
-  free(T);
+  rc_free(T);
   rc_thermal_destroy(&th);
   return status;
 }
@@ -277,9 +278,9 @@ int rc_cmd_compare(int argc, char **argv) {
   rc_progress_finish(&bar);
   RC_TRY(status);
   size_t np = scene->nparts;
-  power = calloc(np, sizeof *power);
-  fpw_pl = calloc(3 * np, sizeof *fpw_pl);
-  frac_pl = calloc(np * np, sizeof *frac_pl);
+  power = rc_calloc(np, sizeof *power);
+  fpw_pl = rc_calloc(3 * np, sizeof *fpw_pl);
+  frac_pl = rc_calloc(np * np, sizeof *frac_pl);
   RC_CHECK_ALLOC(power && fpw_pl && frac_pl ? power : NULL, (4 + np) * np * sizeof(double));
   for (size_t k = 0; k < pl->nentry; k++) {
     const rc_pointlike_entry *en = &pl->entry[k];
@@ -309,12 +310,12 @@ int rc_cmd_compare(int argc, char **argv) {
   RC_TRY(rc_model_radiosity(model, RC_TRACE_SPECULAR, err));
   int which = model->trace->nchannel > 1 ? RC_TRACE_SPECULAR : RC_TRACE_DIRECT;
   size_t nface = model->trace->nface, nrhs = 1 + nemit;
-  E = calloc(nface * nrhs, sizeof *E);
-  J = calloc(nface * nrhs, sizeof *J);
-  J1 = calloc(nface, sizeof *J1);
-  unit = calloc(np, sizeof *unit);
-  fpw_fe = calloc(3 * np, sizeof *fpw_fe);
-  fpw_fe1 = calloc(3 * np, sizeof *fpw_fe1);
+  E = rc_calloc(nface * nrhs, sizeof *E);
+  J = rc_calloc(nface * nrhs, sizeof *J);
+  J1 = rc_calloc(nface, sizeof *J1);
+  unit = rc_calloc(np, sizeof *unit);
+  fpw_fe = rc_calloc(3 * np, sizeof *fpw_fe);
+  fpw_fe1 = rc_calloc(3 * np, sizeof *fpw_fe1);
   RC_CHECK_ALLOC(E && J && J1 && unit && fpw_fe && fpw_fe1 ? E : NULL,
                  (2 * nrhs + 1) * nface * sizeof(double));
   RC_TRY(rc_model_emission(model, power, E, err));
@@ -545,15 +546,15 @@ cleanup:
   rc_force_result_free(&res);
   rc_thermal_books_free(&books);
   rc_trace_parts_destroy(&agg);
-  free(power);
-  free(E);
-  free(J);
-  free(J1);
-  free(unit);
-  free(fpw_fe);
-  free(fpw_fe1);
-  free(fpw_pl);
-  free(frac_pl);
+  rc_free(power);
+  rc_free(E);
+  rc_free(J);
+  rc_free(J1);
+  rc_free(unit);
+  rc_free(fpw_fe);
+  rc_free(fpw_fe1);
+  rc_free(fpw_pl);
+  rc_free(frac_pl);
   rc_model_destroy(&model1);
   rc_model_destroy(&model);
   rc_pointlike_destroy(&pl);

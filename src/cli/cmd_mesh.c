@@ -8,6 +8,7 @@
 #include <stdlib.h>
 
 #include "../mesh/rc_meshio.h"
+#include "../core/rc_alloc.h"
 #include "../mesh/rc_quality.h"
 #include "../mesh/rc_tess.h"
 #include "../mesh/rc_vtu.h"
@@ -58,7 +59,7 @@ int rc_cmd_mesh(int argc, char **argv) {
   }
   RC_TRY(rc_cli_read_scene(&scene, scene_path, &so, err));
   RC_TRY(rc_tess_scene(&mesh, scene, &topt, err));
-  rep = calloc(scene->nparts, sizeof *rep);
+  rep = rc_calloc(scene->nparts, sizeof *rep);
   RC_CHECK_ALLOC(rep, scene->nparts * sizeof *rep);
   for (size_t p = 0; p < scene->nparts; p++) {
     size_t first = mesh->part_first[p], n = mesh->part_first[p + 1] - first;
@@ -141,7 +142,7 @@ int rc_cmd_mesh(int argc, char **argv) {
     }
   }
 cleanup:
-  free(rep);
+  rc_free(rep);
   rc_mesh_destroy(&mesh);
   rc_scene_destroy(&scene);
   return status == RC_OK ? 0 : rc_cli_report(err);

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "rc_cli.h"
+#include "../core/rc_alloc.h"
 #include "rc_json.h"
 
 void rc_cli_mesherr_default(rc_cli_mesherr *m) {
@@ -68,7 +69,7 @@ rc_status rc_cli_mesherr_thermal(rc_mesherr_result *out, const rc_cli_mesherr *m
                                  rc_error *err) {
   rc_status status = RC_OK;
   size_t nq = RC_MESHERR_NQ(scene->nparts);
-  double *q = calloc(2 * nq, sizeof *q);
+  double *q = rc_calloc(2 * nq, sizeof *q);
   RC_CHECK_ALLOC(q, 16 * nq);
   for (int d = 0; d < 3; d++) {
     q[d] = b->ir.force[d];
@@ -82,7 +83,7 @@ rc_status rc_cli_mesherr_thermal(rc_mesherr_result *out, const rc_cli_mesherr *m
   }
   RC_TRY(rc_cli_mesherr_run(out, me, path, so, mo, to, nq, q, q + nq, nfacet, err));
 cleanup:
-  free(q);
+  rc_free(q);
   return status;
 }
 

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "../core/rc_progress.h"
+#include "../core/rc_alloc.h"
 #include "../force/rc_force.h"
 #include "../mesh/rc_vtu.h"
 #include "../pointlike/rc_pointlike.h"
@@ -257,7 +258,7 @@ int rc_cmd_pointlike(int argc, char **argv) {
   RC_TRY(status);
   if (vtu) {
     size_t nf = res->mesh->nfacet;
-    vtu_data = calloc(4 * nf + 1, sizeof *vtu_data);
+    vtu_data = rc_calloc(4 * nf + 1, sizeof *vtu_data);
     RC_CHECK_ALLOC(vtu_data, 32 * nf);
     for (size_t f = 0; f < nf; f++) {
       for (size_t sd = 0; sd < 2; sd++) {
@@ -327,7 +328,7 @@ int rc_cmd_pointlike(int argc, char **argv) {
     print_text(scene, res, &po, norm);
   }
 cleanup:
-  free(vtu_data);
+  rc_free(vtu_data);
   rc_pointlike_destroy(&res);
   rc_scene_destroy(&scene);
   return status == RC_OK ? 0 : rc_cli_report(err);

@@ -9,7 +9,8 @@
 #include <string.h>
 
 #include "../mesh/rc_vtu.h"
-#include "../solve/rc_model.h"
+#include "../core/rc_alloc.h"
+#include "../model/rc_model.h"
 #include "rc_cli.h"
 #include "rc_json.h"
 
@@ -140,7 +141,7 @@ int rc_cmd_solve_emission(int argc, char **argv) {
     }
     mo.trace.record_paths = 1;
   }
-  power = calloc(np, sizeof *power);
+  power = rc_calloc(np, sizeof *power);
   RC_CHECK_ALLOC(power, np * sizeof *power);
   size_t nemit = 0;
   for (size_t p = 0; p < np; p++) {
@@ -165,9 +166,9 @@ int rc_cmd_solve_emission(int argc, char **argv) {
   size_t nface = model->trace->nface;
   /* column 0: the scene's powers; column 1 + k: 1 W from the k-th emitting part */
   size_t nrhs = 1 + nemit;
-  E = calloc(nface * nrhs, sizeof *E);
-  J = calloc(nface * nrhs, sizeof *J);
-  double *unit = calloc(np, sizeof *unit);
+  E = rc_calloc(nface * nrhs, sizeof *E);
+  J = rc_calloc(nface * nrhs, sizeof *J);
+  double *unit = rc_calloc(np, sizeof *unit);
   RC_CHECK_ALLOC(E && J && unit ? E : NULL, 16 * nface * nrhs);
   status = rc_model_emission(model, power, E, err);
   for (size_t p = 0, k = 1; p < np && status == RC_OK; p++) {
@@ -178,15 +179,15 @@ int rc_cmd_solve_emission(int argc, char **argv) {
       k++;
     }
   }
-  free(unit);
+  rc_free(unit);
   RC_TRY(status);
   RC_TRY(rc_radiosity_solve(rad, J, E, nrhs, err));
   const double *com = &scene->center_of_mass.x;
   RC_TRY(rc_force_compute(&res, model->mesh, model->trace, which, &model->optics, E, J, com,
                           vtu != NULL, err));
   RC_TRY(rc_force_errors(&res, model->mesh, model->trace, which, &model->optics, rad, J, com, err));
-  fpw = calloc(3 * np, sizeof *fpw);
-  tpw = calloc(3 * np, sizeof *tpw);
+  fpw = rc_calloc(3 * np, sizeof *fpw);
+  tpw = rc_calloc(3 * np, sizeof *tpw);
   RC_CHECK_ALLOC(fpw && tpw ? fpw : NULL, 48 * np);
   for (size_t p = 0, k = 1; p < np; p++) {
     if (power[p] > 0) {
@@ -212,16 +213,16 @@ int rc_cmd_solve_emission(int argc, char **argv) {
                               err));
   }
   if (coeff) {
-    cval = calloc(3 * nemit, sizeof *cval);
-    cdkd = calloc(3 * nemit, sizeof *cdkd);
-    cdks = calloc(3 * nemit, sizeof *cdks);
+    cval = rc_calloc(3 * nemit, sizeof *cval);
+    cdkd = rc_calloc(3 * nemit, sizeof *cdkd);
+    cdks = rc_calloc(3 * nemit, sizeof *cdks);
     RC_CHECK_ALLOC(cval && cdkd && cdks ? cval : NULL, 72 * nemit);
     RC_TRY(rc_model_coefficients(model, cmat, coeff_step, E + nface, nemit, cval, cdkd, cdks, mkd,
                                  mks, sizeof mkd, err));
   }
   if (vtu) {
     size_t nf = model->mesh->nfacet;
-    vtu_data = calloc(9 * nf, sizeof *vtu_data);
+    vtu_data = rc_calloc(9 * nf, sizeof *vtu_data);
     RC_CHECK_ALLOC(vtu_data, 72 * nf);
     for (size_t f = 0; f < nf; f++) {
       for (int s = 0; s < 2; s++) {
@@ -374,15 +375,15 @@ int rc_cmd_solve_emission(int argc, char **argv) {
 cleanup:
   rc_mesherr_result_free(&mres);
   rc_force_result_free(&res);
-  free(power);
-  free(E);
-  free(J);
-  free(fpw);
-  free(tpw);
-  free(vtu_data);
-  free(cval);
-  free(cdkd);
-  free(cdks);
+  rc_free(power);
+  rc_free(E);
+  rc_free(J);
+  rc_free(fpw);
+  rc_free(tpw);
+  rc_free(vtu_data);
+  rc_free(cval);
+  rc_free(cdkd);
+  rc_free(cdks);
   rc_model_destroy(&model);
   rc_scene_destroy(&scene);
   return status == RC_OK ? 0 : rc_cli_report(err);

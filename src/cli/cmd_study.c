@@ -36,8 +36,9 @@
 #include <unistd.h>
 
 #include "../core/rc_csv.h"
+#include "../core/rc_alloc.h"
 #include "../core/rc_io.h"
-#include "../scene/rc_study_file.h"
+#include "../study/rc_study_file.h"
 #include "../study/rc_mpi.h"
 #include "../study/rc_study.h"
 #include "rc_cli.h"
@@ -109,7 +110,7 @@ static int has_option(int argc, char **argv, const char *name) {
 
 static char *dup_str(const char *s) {
   size_t n = strlen(s) + 1;
-  char *d = malloc(n);
+  char *d = rc_malloc(n);
   if (d) {
     memcpy(d, s, n);
   }
@@ -271,7 +272,7 @@ static rc_status hash_file(const char *path, uint64_t *h, rc_error *err) {
   if (status == RC_OK) {
     *h = rc_study_fnv1a(RC_STUDY_FNV_OFFSET, data, size);
   }
-  free(data);
+  rc_free(data);
   return status;
 }
 
@@ -289,7 +290,7 @@ cleanup:
 static rc_status rank_path(const study_cli *c, const char *base, char **out, rc_error *err) {
   rc_status status = RC_OK;
   size_t n = strlen(base) + 32;
-  *out = malloc(n);
+  *out = rc_malloc(n);
   RC_CHECK_ALLOC(*out, n);
   if (c->mpi.size > 1) {
     snprintf(*out, n, "%s.rank%d", base, c->mpi.rank);
@@ -320,7 +321,7 @@ static rc_status checkpoint_path(study_cli *c, rc_error *err) {
     const char *csv = c->out_path[OUT_CSV];
     const char *slash = csv ? strrchr(csv, '/') : NULL;
     size_t ld = slash ? (size_t)(slash - csv) + 1 : 0;
-    def = malloc(ld + ls + 8);
+    def = rc_malloc(ld + ls + 8);
     RC_CHECK_ALLOC(def, ld + ls + 8);
     if (ld > 0) {
       memcpy(def, csv, ld);
@@ -335,7 +336,7 @@ static rc_status checkpoint_path(study_cli *c, rc_error *err) {
     RC_TRY(rank_path(c, c->resume, &c->resume_path, err));
   }
 cleanup:
-  free(def);
+  rc_free(def);
   return status;
 }
 
@@ -350,9 +351,9 @@ static rc_status phase_setup(study_cli *c, rc_error *err) {
     RC_TRY(rc_cli_read_scene(&c->scene, f->scene, &c->so, err));
     RC_TRY(hash_file(f->scene, &scene_hash, err));
   }
-  c->targets = calloc(d, sizeof *c->targets);
-  dists = calloc(d, sizeof *dists);
-  tv = calloc(d, sizeof *tv);
+  c->targets = rc_calloc(d, sizeof *c->targets);
+  dists = rc_calloc(d, sizeof *dists);
+  tv = rc_calloc(d, sizeof *tv);
   RC_CHECK_ALLOC(c->targets && dists && tv ? tv : NULL, d * (sizeof *dists + 64));
   for (size_t i = 0; i < d; i++) {
     RC_TRY(rc_target_parse(&c->targets[i], c->scene, f->params[i].target, f->file,
@@ -361,7 +362,7 @@ static rc_status phase_setup(study_cli *c, rc_error *err) {
     tv[i] = rc_dist_quantile(&dists[i], 0.5);
   }
   if (f->ncorr > 0) {
-    corr = calloc(d * d, sizeof *corr);
+    corr = rc_calloc(d * d, sizeof *corr);
     RC_CHECK_ALLOC(corr, d * d * sizeof *corr);
     for (size_t i = 0; i < d; i++) {
       corr[i * d + i] = 1.0;
@@ -374,8 +375,8 @@ static rc_status phase_setup(study_cli *c, rc_error *err) {
   RC_TRY(rc_sampler_create(&c->sampler, dists, d, corr, c->seed, err));
   /* outputs: the file's (or the default three), then the closures */
   size_t cap = f->noutput + 5;
-  c->out_names = calloc(cap, sizeof *c->out_names);
-  c->out_lines = calloc(cap, sizeof *c->out_lines);
+  c->out_names = rc_calloc(cap, sizeof *c->out_names);
+  c->out_lines = rc_calloc(cap, sizeof *c->out_lines);
   RC_CHECK_ALLOC(c->out_names && c->out_lines ? c->out_lines : NULL, cap * 16);
   if (f->noutput == 0) {
     static const char *const def[3] = {"acceleration_x_m_s2", "acceleration_y_m_s2",
@@ -426,10 +427,10 @@ static rc_status phase_setup(study_cli *c, rc_error *err) {
   if (f->surrogate) {
     /* (S1)-(S2): the Taylor model about the distributions' means, steps of
      * one standard deviation */
-    double *center = malloc(d * sizeof *center), *step = malloc(d * sizeof *step);
+    double *center = rc_malloc(d * sizeof *center), *step = rc_malloc(d * sizeof *step);
     if (center == NULL || step == NULL) {
-      free(center);
-      free(step);
+      rc_free(center);
+      rc_free(step);
       RC_CHECK_ALLOC(NULL, 16 * d);
     }
     for (size_t i = 0; i < d; i++) {
@@ -440,7 +441,7 @@ static rc_status phase_setup(study_cli *c, rc_error *err) {
     size_t np = 0;
     status = rc_study_surrogate_design(c->setup, f->surrogate, center, step, &pts, &np, err);
     if (status == RC_OK) {
-      y = malloc((np * c->nout > 0 ? np * c->nout : 1) * sizeof *y);
+      y = rc_malloc((np * c->nout > 0 ? np * c->nout : 1) * sizeof *y);
       status = y ? RC_OK : rc_error_set(err, RC_ERR_NOMEM, NULL, 0, "out of memory");
     }
     if (status == RC_OK) {
@@ -460,10 +461,10 @@ static rc_status phase_setup(study_cli *c, rc_error *err) {
     if (status == RC_OK) {
       status = rc_study_surrogate_fit(c->setup, f->surrogate, y, np, err);
     }
-    free(pts);
-    free(y);
-    free(center);
-    free(step);
+    rc_free(pts);
+    rc_free(y);
+    rc_free(center);
+    rc_free(step);
     if (status != RC_OK && err->file[0] == '\0') {
       char msg[RC_ERROR_MSG_MAX];
       snprintf(msg, sizeof msg, "%s", err->message);
@@ -517,11 +518,11 @@ static rc_status phase_setup(study_cli *c, rc_error *err) {
     status = rc_study_block_load(&c->mine, &c->prob, &c->sopt, c->resume_path, err);
     if (status != RC_OK && c->mpi.size == 1 && access(c->resume_path, F_OK) != 0) {
       size_t n = strlen(c->resume_path) + 16;
-      char *r0 = malloc(n);
+      char *r0 = rc_malloc(n);
       RC_CHECK_ALLOC(r0, n);
       snprintf(r0, n, "%s.rank0", c->resume_path);
       int mpi_files = access(r0, F_OK) == 0;
-      free(r0);
+      rc_free(r0);
       if (mpi_files) {
         rc_error_clear(err);
         RC_FAIL(RC_ERR_INPUT, c->resume_path, 0,
@@ -533,9 +534,9 @@ static rc_status phase_setup(study_cli *c, rc_error *err) {
     RC_TRY(status);
   }
 cleanup:
-  free(dists);
-  free(corr);
-  free(tv);
+  rc_free(dists);
+  rc_free(corr);
+  rc_free(tv);
   return status;
 }
 
@@ -567,16 +568,16 @@ static rc_status surrogate_check(study_cli *c, rc_error *err) {
   size_t no = c->nout, d = b->nparam;
   double *y = NULL, *xs = NULL, *ye = NULL;
   c->ncheck = (size_t)(c->file->check_samples < b->nsample ? c->file->check_samples : b->nsample);
-  c->check_max = calloc(no ? no : 1, sizeof(double));
-  c->check_rms = calloc(no ? no : 1, sizeof(double));
-  y = malloc((no ? no : 1) * sizeof *y);
+  c->check_max = rc_calloc(no ? no : 1, sizeof(double));
+  c->check_rms = rc_calloc(no ? no : 1, sizeof(double));
+  y = rc_malloc((no ? no : 1) * sizeof *y);
   RC_CHECK_ALLOC(c->check_max && c->check_rms && y ? y : NULL, 24 * no);
   if (c->ncheck == 0) {
     goto cleanup;
   }
   /* the check rows (row A of the first groups) evaluated exactly, in parallel */
-  xs = malloc(c->ncheck * d * sizeof *xs);
-  ye = malloc(c->ncheck * no * sizeof *ye);
+  xs = rc_malloc(c->ncheck * d * sizeof *xs);
+  ye = rc_malloc(c->ncheck * no * sizeof *ye);
   RC_CHECK_ALLOC(xs && ye ? xs : NULL, c->ncheck * (d + no) * sizeof(double));
   for (size_t k = 0; k < c->ncheck; k++) {
     memcpy(xs + k * d, b->values + k * b->vrows * d, d * sizeof *xs);
@@ -595,9 +596,9 @@ static rc_status surrogate_check(study_cli *c, rc_error *err) {
     c->check_rms[o] = sqrt(c->check_rms[o] / (double)c->ncheck);
   }
 cleanup:
-  free(xs);
-  free(ye);
-  free(y);
+  rc_free(xs);
+  rc_free(ye);
+  rc_free(y);
   return status;
 }
 
@@ -793,7 +794,7 @@ static rc_status plot_histogram(study_cli *c, const double *x, size_t n, const r
     RC_FAIL(RC_ERR_INPUT, c->file->file, 0,
             "output %s is constant (%.17g) over the samples: no histogram", name, s->min);
   }
-  counts = calloc(c->bins, sizeof *counts);
+  counts = rc_calloc(c->bins, sizeof *counts);
   RC_CHECK_ALLOC(counts, c->bins * sizeof *counts);
   rc_stats_histogram(counts, c->bins, s->min, s->max, x, n);
   double w = (s->max - s->min) / (double)c->bins;
@@ -837,7 +838,7 @@ cleanup:
   if (fp) {
     fclose(fp);
   }
-  free(counts);
+  rc_free(counts);
   plot_dir_close(&pd);
   return status;
 }
@@ -848,9 +849,9 @@ static rc_status plot_convergence(study_cli *c, const double *x, size_t n, const
   plot_dir pd;
   FILE *fp = NULL;
   size_t np = STUDY_CONVERGENCE_POINTS;
-  size_t *cnt = malloc(np * sizeof *cnt);
-  double *mean = malloc(np * sizeof *mean), *sd = malloc(np * sizeof *sd),
-         *me = malloc(np * sizeof *me);
+  size_t *cnt = rc_malloc(np * sizeof *cnt);
+  double *mean = rc_malloc(np * sizeof *mean), *sd = rc_malloc(np * sizeof *sd),
+         *me = rc_malloc(np * sizeof *me);
   RC_TRY(plot_dir_open(&pd, err));
   RC_CHECK_ALLOC(cnt && mean && sd && me ? mean : NULL, np * 32);
   size_t m = rc_study_convergence(x, n, np, cnt, mean, sd, me);
@@ -885,10 +886,10 @@ cleanup:
   if (fp) {
     fclose(fp);
   }
-  free(cnt);
-  free(mean);
-  free(sd);
-  free(me);
+  rc_free(cnt);
+  rc_free(mean);
+  rc_free(sd);
+  rc_free(me);
   plot_dir_close(&pd);
   return status;
 }
@@ -903,7 +904,7 @@ static rc_status plot_tornado(study_cli *c, const tornado_res *t, size_t o, cons
   plot_dir pd;
   FILE *fp = NULL;
   size_t d = c->file->nparam, no = c->nout;
-  size_t *order = malloc(d * sizeof *order);
+  size_t *order = rc_malloc(d * sizeof *order);
   RC_TRY(plot_dir_open(&pd, err));
   RC_CHECK_ALLOC(order, d * sizeof *order);
   /* ascending swing, so that the largest bar is on top */
@@ -968,7 +969,7 @@ cleanup:
   if (fp) {
     fclose(fp);
   }
-  free(order);
+  rc_free(order);
   plot_dir_close(&pd);
   return status;
 }
@@ -1051,28 +1052,28 @@ static rc_status phase_report(study_cli *c, rc_error *err) {
   int *constant = NULL;
   tornado_res t = {0};
   int want_tornado = c->sobol || c->out_path[OUT_TORNADO] != NULL;
-  sum = calloc(no, sizeof *sum);
-  x = malloc(n * sizeof *x);
+  sum = rc_calloc(no, sizeof *sum);
+  x = rc_malloc(n * sizeof *x);
   RC_CHECK_ALLOC(sum && x ? x : NULL, no * sizeof *sum + n * 8);
   RC_TRY(rc_study_summarize(b, &c->prob, sum, err));
   if (c->file->surrogate) {
     RC_TRY(surrogate_check(c, err));
   }
   if (c->sobol) {
-    S1 = malloc(no * d * sizeof *S1);
-    ST = malloc(no * d * sizeof *ST);
-    S1e = malloc(no * d * sizeof *S1e);
-    STe = malloc(no * d * sizeof *STe);
-    constant = calloc(no, sizeof *constant);
+    S1 = rc_malloc(no * d * sizeof *S1);
+    ST = rc_malloc(no * d * sizeof *ST);
+    S1e = rc_malloc(no * d * sizeof *S1e);
+    STe = rc_malloc(no * d * sizeof *STe);
+    constant = rc_calloc(no, sizeof *constant);
     RC_CHECK_ALLOC(S1 && ST && S1e && STe && constant ? S1 : NULL, no * d * 32 + no * 4);
     RC_TRY(rc_study_sobol(b, S1, ST, S1e, STe, constant, err));
   }
   if (want_tornado) {
-    t.base = malloc(no * sizeof(double));
-    t.xlo = malloc(d * sizeof(double));
-    t.xhi = malloc(d * sizeof(double));
-    t.flo = malloc(d * no * sizeof(double));
-    t.fhi = malloc(d * no * sizeof(double));
+    t.base = rc_malloc(no * sizeof(double));
+    t.xlo = rc_malloc(d * sizeof(double));
+    t.xhi = rc_malloc(d * sizeof(double));
+    t.flo = rc_malloc(d * no * sizeof(double));
+    t.fhi = rc_malloc(d * no * sizeof(double));
     RC_CHECK_ALLOC(t.base && t.xlo && t.xhi && t.flo && t.fhi ? t.base : NULL, d * no * 32);
     RC_TRY(rc_study_tornado(&c->prob, c->sopt.threads, STUDY_TORNADO_LOW, STUDY_TORNADO_HIGH,
                             t.base, t.xlo, t.xhi, t.flo, t.fhi, err));
@@ -1312,18 +1313,18 @@ static rc_status phase_report(study_cli *c, rc_error *err) {
     }
   }
 cleanup:
-  free(sum);
-  free(x);
-  free(S1);
-  free(ST);
-  free(S1e);
-  free(STe);
-  free(constant);
-  free(t.base);
-  free(t.xlo);
-  free(t.xhi);
-  free(t.flo);
-  free(t.fhi);
+  rc_free(sum);
+  rc_free(x);
+  rc_free(S1);
+  rc_free(ST);
+  rc_free(S1e);
+  rc_free(STe);
+  rc_free(constant);
+  rc_free(t.base);
+  rc_free(t.xlo);
+  rc_free(t.xhi);
+  rc_free(t.flo);
+  rc_free(t.fhi);
   return status;
 }
 
@@ -1339,7 +1340,7 @@ int rc_cmd_study(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
   rc_error_clear(err);
-  study_cli *c = calloc(1, sizeof *c);
+  study_cli *c = rc_calloc(1, sizeof *c);
   if (c == NULL) {
     fprintf(stderr, "recoil: out of memory\n");
     return 1;
@@ -1404,20 +1405,20 @@ cleanup:
   }
   rc_study_block_free(&c->mine);
   rc_study_block_free(&c->all);
-  free(c->ckpt_path);
-  free(c->check_max);
-  free(c->check_rms);
-  free(c->resume_path);
+  rc_free(c->ckpt_path);
+  rc_free(c->check_max);
+  rc_free(c->check_rms);
+  rc_free(c->resume_path);
   if (c->out_names) {
     for (size_t k = 0; k < c->nout; k++) {
-      free(c->out_names[k]);
+      rc_free(c->out_names[k]);
     }
   }
-  free(c->out_names);
-  free(c->out_lines);
+  rc_free(c->out_names);
+  rc_free(c->out_lines);
   rc_study_setup_destroy(&c->setup);
   rc_sampler_destroy(&c->sampler);
-  free(c->targets);
+  rc_free(c->targets);
   rc_scene_destroy(&c->scene);
   rc_study_file_destroy(&c->file);
   /* rank 0 prints the error before MPI_Finalize: the other ranks leave
@@ -1429,6 +1430,6 @@ cleanup:
     fflush(stderr);
   }
   rc_mpi_finalize(&c->mpi);
-  free(c);
+  rc_free(c);
   return code;
 }

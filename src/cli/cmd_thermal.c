@@ -19,11 +19,12 @@
 #include <unistd.h>
 
 #include "../core/rc_csv.h"
+#include "../core/rc_alloc.h"
 #include "../core/rc_io.h"
 #include "../core/rc_num.h"
 #include "../core/rc_signal.h"
 #include "../mesh/rc_vtu.h"
-#include "../solve/rc_thermal.h"
+#include "../thermal/rc_thermal.h"
 #include "rc_cli.h"
 #include "rc_json.h"
 #include "rc_series.h"
@@ -343,7 +344,7 @@ static rc_status write_steady_vtu(const rc_thermal *th, const rc_thermal_books *
                                   rc_error *err) {
   rc_status status = RC_OK;
   size_t nf = th->nfacet;
-  double *d = calloc(9 * (nf ? nf : 1), sizeof *d);
+  double *d = rc_calloc(9 * (nf ? nf : 1), sizeof *d);
   RC_CHECK_ALLOC(d, 72 * nf);
   for (size_t f = 0; f < nf; f++) {
     d[f] = b->temperature[f];
@@ -369,7 +370,7 @@ static rc_status write_steady_vtu(const rc_thermal *th, const rc_thermal_books *
   };
   RC_TRY(rc_vtu_write(th->mesh, path, fields, 9, err));
 cleanup:
-  free(d);
+  rc_free(d);
   return status;
 }
 
@@ -420,7 +421,7 @@ int rc_cmd_solve_thermal(int argc, char **argv) {
   RC_TRY(rc_cli_mesherr_check(&me, scene, err));
   RC_TRY(rc_model_create(&model, scene, &c.mo, err));
   RC_TRY(rc_thermal_create(&th, model, &c.to, err));
-  T = calloc(th->nfacet ? th->nfacet : 1, sizeof *T);
+  T = rc_calloc(th->nfacet ? th->nfacet : 1, sizeof *T);
   RC_CHECK_ALLOC(T, th->nfacet * sizeof *T);
   rc_thermal_steady_report rep;
   RC_TRY(rc_thermal_steady(th, T, 0, &rep, err));
@@ -456,7 +457,7 @@ cleanup:
     remove_file(vtu);
   }
   rc_thermal_books_free(&books);
-  free(T);
+  rc_free(T);
   rc_thermal_destroy(&th);
   rc_model_destroy(&model);
   rc_scene_destroy(&scene);
@@ -513,7 +514,7 @@ static rc_status output_times(double t0, double duration, double dt, double **ti
   }
   size_t cnt = (size_t)k + 1;
   int extra = (double)(cnt - 1) * dt < duration * (1.0 - 1e-12);
-  double *t = malloc((cnt + 1) * sizeof *t);
+  double *t = rc_malloc((cnt + 1) * sizeof *t);
   RC_CHECK_ALLOC(t, (cnt + 1) * sizeof *t);
   for (size_t i = 0; i < cnt; i++) {
     t[i] = t0 + (double)i * dt;
@@ -788,7 +789,7 @@ int rc_cmd_transient(int argc, char **argv) {
   RC_TRY(rc_model_create(&model, scene, &c.mo, err));
   RC_TRY(rc_thermal_create(&th, model, &c.to, err));
   size_t nf = th->nfacet;
-  T = calloc(nf ? nf : 1, sizeof *T);
+  T = rc_calloc(nf ? nf : 1, sizeof *T);
   RC_CHECK_ALLOC(T, nf * sizeof *T);
   rc_thermal_set_time(th, t0);
   if (init_steady) {
@@ -817,8 +818,8 @@ cleanup:
     rc_series_remove(&s);
   }
   rc_series_free(&s);
-  free(T);
-  free(times);
+  rc_free(T);
+  rc_free(times);
   rc_thermal_destroy(&th);
   rc_model_destroy(&model);
   rc_scene_destroy(&scene);

@@ -6,7 +6,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "../solve/rc_model.h"
+#include "../model/rc_model.h"
 #include "rc_cli.h"
 #include "rc_json.h"
 

@@ -9,9 +9,9 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "../radiosity/rc_spd.h"
+#include "../spd/rc_spd.h"
 #include "../scene/rc_scene.h"
-#include "../thermal/rc_sundials.h"
+#include "../sundials/rc_sundials.h"
 #include "../trace/rc_embree.h"
 #include "rc_cli.h"
 #include "rc_config.h"

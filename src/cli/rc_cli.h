@@ -15,7 +15,7 @@
 #include "../core/rc_error.h"
 #include "../pointlike/rc_pointlike.h"
 #include "../scene/rc_scene.h"
-#include "../solve/rc_mesherr.h"
+#include "../mesherr/rc_mesherr.h"
 
 typedef enum rc_cli_kind {
   RC_CLI_FLAG,   /* int, set to 1 when present */

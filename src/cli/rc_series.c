@@ -2,6 +2,7 @@
  * rc_series.c -- the output series of `recoil transient` (see rc_series.h).
  */
 #include "rc_series.h"
+#include "../core/rc_alloc.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -21,12 +22,12 @@ rc_status rc_series_init(rc_series *s, rc_thermal *th, const rc_scene *scene, in
   s->ncol = 1 + 6 + (force_only ? 0 : 3) + 2 + scene->nparts;
   s->cap = cap;
   size_t nf = th->nfacet ? th->nfacet : 1;
-  s->rows = malloc((cap ? cap : 1) * s->ncol * sizeof *s->rows);
-  s->state = malloc(nf * sizeof *s->state);
+  s->rows = rc_malloc((cap ? cap : 1) * s->ncol * sizeof *s->rows);
+  s->state = rc_malloc(nf * sizeof *s->state);
   RC_CHECK_ALLOC(s->rows && s->state ? s->rows : NULL, (cap * s->ncol + nf) * sizeof(double));
   if (vtu_prefix) {
     s->vtu_prefix = vtu_prefix;
-    s->vtu_times = malloc((cap ? cap : 1) * sizeof *s->vtu_times);
+    s->vtu_times = rc_malloc((cap ? cap : 1) * sizeof *s->vtu_times);
     RC_CHECK_ALLOC(s->vtu_times, cap * sizeof *s->vtu_times);
   }
 cleanup:
@@ -193,8 +194,8 @@ void rc_series_remove(rc_series *s) {
 
 void rc_series_free(rc_series *s) {
   rc_thermal_books_free(&s->last);
-  free(s->rows);
-  free(s->state);
-  free(s->vtu_times);
+  rc_free(s->rows);
+  rc_free(s->state);
+  rc_free(s->vtu_times);
   memset(s, 0, sizeof *s);
 }

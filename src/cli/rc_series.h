@@ -21,7 +21,7 @@
 
 #include <stdio.h>
 
-#include "../solve/rc_thermal.h"
+#include "../thermal/rc_thermal.h"
 
 typedef struct rc_series {
   rc_thermal *th;

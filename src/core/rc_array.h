@@ -9,6 +9,7 @@
 #define RC_ARRAY_H
 
 #include <stdlib.h>
+#include "rc_alloc.h"
 
 static inline size_t rc_array_capacity(size_t n) {
   size_t c = 1;
@@ -26,7 +27,7 @@ static inline int rc_array_reserve(void **arr, size_t have, size_t want, size_t 
     return 1;
   }
   size_t cap = rc_array_capacity(want);
-  void *q = realloc(*arr, cap * size);
+  void *q = rc_realloc(*arr, cap * size);
   if (q == NULL) {
     return 0;
   }

@@ -6,6 +6,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "rc_io.h"
+#include "rc_alloc.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -115,7 +116,7 @@ static void slot_release(const char *path) {
 
 static char *dup_str(const char *s) {
   size_t n = strlen(s) + 1;
-  char *d = malloc(n);
+  char *d = rc_malloc(n);
   if (d) {
     memcpy(d, s, n);
   }
@@ -123,8 +124,8 @@ static char *dup_str(const char *s) {
 }
 
 static void outfile_reset(rc_outfile *f) {
-  free(f->path);
-  free(f->tmp_path);
+  rc_free(f->path);
+  rc_free(f->tmp_path);
   f->fp = NULL;
   f->path = NULL;
   f->tmp_path = NULL;
@@ -179,7 +180,7 @@ rc_status rc_outfile_open(rc_outfile *f, const char *path, rc_error *err) {
   pthread_once(&handlers_once, install_handlers);
   size_t n = strlen(path) + 32;
   f->path = dup_str(path);
-  f->tmp_path = malloc(n);
+  f->tmp_path = rc_malloc(n);
   RC_CHECK_ALLOC(f->path, strlen(path) + 1);
   RC_CHECK_ALLOC(f->tmp_path, n);
   for (int attempt = 0; fd < 0; attempt++) {
@@ -300,14 +301,14 @@ rc_status rc_read_file_max(char **data, size_t *size, const char *path, size_t m
     RC_FAIL(RC_ERR_INPUT, path, 0, "cannot open: %s", strerror(errno));
   }
   size_t cap = st.st_size > 0 ? (size_t)st.st_size + 1 : 4096, n = 0;
-  buf = malloc(cap);
+  buf = rc_malloc(cap);
   RC_CHECK_ALLOC(buf, cap);
   for (;;) {
     if (n > max) {
       RC_FAIL(RC_ERR_LIMIT, path, 0, "file too large: more than the limit of %zu MiB", max >> 20);
     }
     if (n + 1 >= cap) {
-      char *b = realloc(buf, cap * 2);
+      char *b = rc_realloc(buf, cap * 2);
       RC_CHECK_ALLOC(b, cap * 2);
       buf = b;
       cap *= 2;
@@ -331,6 +332,6 @@ cleanup:
   if (fp) {
     fclose(fp);
   }
-  free(buf);
+  rc_free(buf);
   return status;
 }

@@ -11,9 +11,7 @@
 
 #include <math.h>
 
-#ifndef RC_PI
-#define RC_PI 3.14159265358979323846
-#endif
+#include "rc_const.h"
 
 typedef struct rc_vec3 {
   double x, y, z;

@@ -8,6 +8,7 @@
  * and the tracer's bookkeeping, not the summation order.
  */
 #include "rc_force.h"
+#include "../core/rc_alloc.h"
 #include "../core/rc_ksum.h"
 
 #include <math.h>
@@ -21,10 +22,10 @@ static void cross(const double *a, const double *b, double *out) {
 }
 
 void rc_force_result_free(rc_force_result *res) {
-  free(res->parts);
-  free(res->irradiation);
-  free(res->absorbed_flux);
-  free(res->face_force);
+  rc_free(res->parts);
+  rc_free(res->irradiation);
+  rc_free(res->absorbed_flux);
+  rc_free(res->face_force);
   memset(res, 0, sizeof *res);
 }
 
@@ -42,16 +43,16 @@ rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trac
             m->nfacet);
   }
   out->npart = npart;
-  out->parts = calloc(npart ? npart : 1, sizeof *out->parts);
-  dep = calloc(nface ? nface : 1, sizeof *dep);
-  pf = calloc((npart ? npart : 1) * 8, sizeof *pf);
+  out->parts = rc_calloc(npart ? npart : 1, sizeof *out->parts);
+  dep = rc_calloc(nface ? nface : 1, sizeof *dep);
+  pf = rc_calloc((npart ? npart : 1) * 8, sizeof *pf);
   RC_CHECK_ALLOC(out->parts && dep && pf ? dep : NULL, nface * 8 + npart * 200);
   /* Eq. 17 face by face (when the channel keeps per-entry momenta): the
    * recoil of the face's own emission plus the momentum delivered to it;
    * summed over the faces of a part it gives F_q */
   double *ff = NULL;
   if (per_face && ch->fmom) {
-    ff = out->face_force = calloc(3 * (nface ? nface : 1), sizeof(double));
+    ff = out->face_force = rc_calloc(3 * (nface ? nface : 1), sizeof(double));
     RC_CHECK_ALLOC(ff, 24 * nface);
   }
   rc_ksum em = {0, 0}, esc = {0, 0}, gross = {0, 0}, gross_m = {0, 0};
@@ -110,8 +111,8 @@ rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trac
   /* Eq. 14: absorbed */
   rc_ksum ab = {0, 0};
   if (per_face) {
-    out->irradiation = calloc(nface ? nface : 1, sizeof(double));
-    out->absorbed_flux = calloc(nface ? nface : 1, sizeof(double));
+    out->irradiation = rc_calloc(nface ? nface : 1, sizeof(double));
+    out->absorbed_flux = rc_calloc(nface ? nface : 1, sizeof(double));
     RC_CHECK_ALLOC(out->irradiation && out->absorbed_flux ? dep : NULL, 16 * nface);
   }
   for (size_t k = 0; k < nface; k++) {
@@ -174,8 +175,8 @@ rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trac
   out->closure_momentum = rc_ksum_value(&gross) > 0 ? sqrt(df) / rc_ksum_value(&gross) : 0.0;
   out->closure_torque = rc_ksum_value(&gross_m) > 0 ? sqrt(dm) / rc_ksum_value(&gross_m) : 0.0;
 cleanup:
-  free(dep);
-  free(pf);
+  rc_free(dep);
+  rc_free(pf);
   if (status != RC_OK) {
     rc_force_result_free(out);
   }
@@ -196,11 +197,11 @@ rc_status rc_force_errors(rc_force_result *res, const rc_mesh *m, const rc_trace
   if (ch->besc == NULL || r->groups < 2) {
     return RC_OK; /* no batch groups (a reweighted channel): nothing to propagate */
   }
-  g = calloc(6 * (n ? n : 1), sizeof *g);
-  psi = calloc(6 * (n ? n : 1), sizeof *psi);
-  sF = calloc(6 * (nnz ? nnz : 1), sizeof *sF);
-  se = calloc(18 * (n ? n : 1), sizeof *se);
-  st = calloc(18 * (n ? n : 1), sizeof *st);
+  g = rc_calloc(6 * (n ? n : 1), sizeof *g);
+  psi = rc_calloc(6 * (n ? n : 1), sizeof *psi);
+  sF = rc_calloc(6 * (nnz ? nnz : 1), sizeof *sF);
+  se = rc_calloc(18 * (n ? n : 1), sizeof *se);
+  st = rc_calloc(18 * (n ? n : 1), sizeof *st);
   RC_CHECK_ALLOC(g && psi && sF && se && st ? g : NULL, (48 * n + 48 * nnz) * sizeof(double));
   for (int k = 0; k < 6; k++) {
     double u[3] = {0, 0, 0}, uxc[3];
@@ -258,10 +259,10 @@ rc_status rc_force_errors(rc_force_result *res, const rc_mesh *m, const rc_trace
     res->err_propagated = 1;
   }
 cleanup:
-  free(g);
-  free(psi);
-  free(sF);
-  free(se);
-  free(st);
+  rc_free(g);
+  rc_free(psi);
+  rc_free(sF);
+  rc_free(se);
+  rc_free(st);
   return status;
 }

@@ -25,11 +25,10 @@
 #ifndef RC_FORCE_H
 #define RC_FORCE_H
 
+#include "../core/rc_const.h"
 #include "../mesh/rc_mesh.h"
 #include "../radiosity/rc_radiosity.h"
 #include "../trace/rc_trace.h"
-
-#define RC_SPEED_OF_LIGHT 299792458.0 /* m/s, exact */
 
 typedef struct rc_force_part {
   double area;      /* active area, m^2 */

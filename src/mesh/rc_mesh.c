@@ -4,6 +4,7 @@
  * computed when it is added, so the derived arrays never go stale.
  */
 #include "rc_mesh.h"
+#include "../core/rc_alloc.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -13,7 +14,7 @@
 rc_status rc_mesh_create(rc_mesh **out, size_t max_facets, rc_error *err) {
   rc_status status = RC_OK;
   *out = NULL;
-  rc_mesh *m = calloc(1, sizeof *m);
+  rc_mesh *m = rc_calloc(1, sizeof *m);
   RC_CHECK_ALLOC(m, sizeof *m);
   m->max_facets = max_facets ? max_facets : RC_MESH_DEFAULT_MAX_FACETS;
   m->cur_sides = RC_SIDE_BOTH;
@@ -27,23 +28,23 @@ void rc_mesh_destroy(rc_mesh **mesh) {
     return;
   }
   rc_mesh *m = *mesh;
-  free(m->vert);
-  free(m->tri);
-  free(m->part);
-  free(m->mat_front);
-  free(m->mat_back);
-  free(m->sides);
-  free(m->normal);
-  free(m->area);
-  free(m->centroid);
-  free(m->part_first);
-  free(m);
+  rc_free(m->vert);
+  rc_free(m->tri);
+  rc_free(m->part);
+  rc_free(m->mat_front);
+  rc_free(m->mat_back);
+  rc_free(m->sides);
+  rc_free(m->normal);
+  rc_free(m->area);
+  rc_free(m->centroid);
+  rc_free(m->part_first);
+  rc_free(m);
   *mesh = NULL;
 }
 
 /* Grow *p to hold n elements of `size` bytes; NULL-safe realloc wrapper. */
 static int grow(void **p, size_t n, size_t size) {
-  void *q = realloc(*p, n * size);
+  void *q = rc_realloc(*p, n * size);
   if (q == NULL) {
     return 0;
   }
@@ -161,7 +162,7 @@ cleanup:
 
 rc_status rc_mesh_begin_part(rc_mesh *m, rc_error *err) {
   rc_status status = RC_OK;
-  size_t *p = realloc(m->part_first, (m->npart + 2) * sizeof *p);
+  size_t *p = rc_realloc(m->part_first, (m->npart + 2) * sizeof *p);
   RC_CHECK_ALLOC(p, (m->npart + 2) * sizeof *p);
   m->part_first = p;
   p[m->npart] = m->nfacet;

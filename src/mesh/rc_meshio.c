@@ -27,6 +27,7 @@
  * leaves no file behind.
  */
 #include "rc_meshio.h"
+#include "../core/rc_alloc.h"
 
 #include <float.h>
 #include <limits.h>
@@ -212,7 +213,7 @@ static uint64_t weld_hash(const double *p) {
  * (every vertex of an STL mesh is in the table). */
 static rc_status weld_rehash(weld_table *w, const rc_mesh *m, size_t new_cap, rc_error *err) {
   rc_status status = RC_OK;
-  uint32_t *s = malloc(new_cap * sizeof *s);
+  uint32_t *s = rc_malloc(new_cap * sizeof *s);
   RC_CHECK_ALLOC(s, new_cap * sizeof *s);
   memset(s, 0xff, new_cap * sizeof *s);
   for (size_t v = 0; v < m->nvert; v++) {
@@ -222,7 +223,7 @@ static rc_status weld_rehash(weld_table *w, const rc_mesh *m, size_t new_cap, rc
     }
     s[i] = (uint32_t)v;
   }
-  free(w->slot);
+  rc_free(w->slot);
   w->slot = s;
   w->cap = new_cap;
   w->count = m->nvert;
@@ -378,7 +379,7 @@ static rc_status read_obj(rc_mesh *m, const char *data, size_t size, const char 
       } else {
         if (ntok >= poly_cap) {
           size_t cap = poly_cap ? 2 * poly_cap : 16;
-          uint32_t *q = realloc(poly, cap * sizeof *q);
+          uint32_t *q = rc_realloc(poly, cap * sizeof *q);
           RC_CHECK_ALLOC(q, cap * sizeof *q);
           poly = q;
           poly_cap = cap;
@@ -411,7 +412,7 @@ static rc_status read_obj(rc_mesh *m, const char *data, size_t size, const char 
             line);
   }
 cleanup:
-  free(poly);
+  rc_free(poly);
   return status;
 }
 
@@ -466,7 +467,7 @@ static rc_status read_stl_binary(rc_mesh *m, const char *data, size_t size, cons
     RC_TRY(rc_mesh_add_facet(m, idx[0], idx[1], idx[2], err));
   }
 cleanup:
-  free(w.slot);
+  rc_free(w.slot);
   return status;
 }
 
@@ -641,7 +642,7 @@ static rc_status read_stl_ascii(rc_mesh *m, const char *data, size_t size, const
     RC_FAIL(RC_ERR_INPUT, path, 0, "no facets in mesh file (ASCII STL without facets)");
   }
 cleanup:
-  free(w.slot);
+  rc_free(w.slot);
   return status;
 }
 
@@ -724,7 +725,7 @@ rc_status rc_meshio_read(rc_mesh **out, const char *path, rc_meshio_format forma
   m = NULL;
 cleanup:
   rc_mesh_destroy(&m);
-  free(data);
+  rc_free(data);
   return status;
 }
 

@@ -17,6 +17,7 @@
  * record array (3 x count entries) is the only allocation.
  */
 #include "rc_quality.h"
+#include "../core/rc_alloc.h"
 
 #include <stdlib.h>
 
@@ -112,7 +113,7 @@ rc_status rc_quality_check(rc_quality_report *out, const rc_mesh *m, size_t firs
     }
   }
 
-  edges = malloc(3 * count * sizeof *edges);
+  edges = rc_malloc(3 * count * sizeof *edges);
   RC_CHECK_ALLOC(edges, 3 * count * sizeof *edges);
   size_t ne = 0;
   for (size_t f = first; f < first + count; f++) {
@@ -145,7 +146,7 @@ rc_status rc_quality_check(rc_quality_report *out, const rc_mesh *m, size_t firs
   }
 
 cleanup:
-  free(edges);
+  rc_free(edges);
   if (status != RC_OK) {
     rc_quality_report zero = {0};
     r = zero;

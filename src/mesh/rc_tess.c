@@ -49,6 +49,7 @@
  * length on the paraboloid, uniform in polar angle on the sphere.
  */
 #include "rc_tess.h"
+#include "../core/rc_alloc.h"
 
 #include <float.h>
 #include <limits.h>
@@ -487,7 +488,7 @@ static rc_status add_local(rc_mesh *m, const rc_primitive *p, rc_vec3 local, rc_
 static rc_status tess_profile(rc_mesh *m, const rc_primitive *p, const profile *pf, rc_error *err) {
   rc_status status = RC_OK;
   size_t S = (size_t)pf->nloop;
-  double *ux = malloc(2 * S * sizeof *ux);
+  double *ux = rc_malloc(2 * S * sizeof *ux);
   RC_CHECK_ALLOC(ux, 2 * S * sizeof *ux);
   double *uy = ux + S;
   loop_fill(pf, S, ux, uy);
@@ -531,7 +532,7 @@ static rc_status tess_profile(rc_mesh *m, const rc_primitive *p, const profile *
     }
   }
 cleanup:
-  free(ux);
+  rc_free(ux);
   return status;
 }
 
@@ -820,7 +821,7 @@ static rc_status tess_polygon(rc_mesh *m, const rc_primitive *p, rc_error *err) 
   size_t *next = NULL, *prv = NULL;
   size_t np = p->npoints;
   double D = poly_diameter(p), tol = RC_TESS_POLYGON_REL_TOL * D;
-  keep = malloc((np ? np : 1) * sizeof *keep);
+  keep = rc_malloc((np ? np : 1) * sizeof *keep);
   RC_CHECK_ALLOC(keep, np * sizeof *keep);
   size_t n = poly_clean(p, tol, keep);
   if (n < 3 || D == 0.0) {
@@ -894,7 +895,7 @@ static rc_status tess_polygon(rc_mesh *m, const rc_primitive *p, rc_error *err) 
     e3 = rc_v3_scale(e3, -1.0);
   }
   rc_vec3 e2 = rc_v3_cross(e3, e1); /* (e1, e2) anticlockwise seen from the front */
-  xy = malloc(2 * n * sizeof *xy);
+  xy = rc_malloc(2 * n * sizeof *xy);
   RC_CHECK_ALLOC(xy, 2 * n * sizeof *xy);
   for (size_t i = 0; i < n; i++) {
     rc_vec3 d = rc_v3_sub(poly_pt(p, keep[i]), c);
@@ -924,7 +925,7 @@ static rc_status tess_polygon(rc_mesh *m, const rc_primitive *p, rc_error *err) 
     }
   }
   /* ear clipping on a circular doubly linked list */
-  next = malloc(2 * n * sizeof *next);
+  next = rc_malloc(2 * n * sizeof *next);
   RC_CHECK_ALLOC(next, 2 * n * sizeof *next);
   prv = next + n;
   for (size_t i = 0; i < n; i++) {
@@ -971,9 +972,9 @@ static rc_status tess_polygon(rc_mesh *m, const rc_primitive *p, rc_error *err) 
   RC_TRY(rc_mesh_add_facet(m, base + (uint32_t)prv[cur], base + (uint32_t)cur,
                            base + (uint32_t)next[cur], err));
 cleanup:
-  free(keep);
-  free(xy);
-  free(next);
+  rc_free(keep);
+  rc_free(xy);
+  rc_free(next);
   return status;
 }
 

@@ -7,6 +7,7 @@
  * row of the per-block momentum sums, added in block order at the end.
  */
 #include "rc_plfast.h"
+#include "../core/rc_alloc.h"
 
 #include <math.h>
 #include <pthread.h>
@@ -359,8 +360,8 @@ rc_status rc_plfast_run(rc_pl_context *c, const rc_mesh *m, const rc_embree *bvh
   fast_ctx f;
   memset(&f, 0, sizeof f);
   int nw = rc_pl_nworkers(c);
-  worker_arg *args = calloc((size_t)nw, sizeof *args);
-  pthread_t *tid = calloc((size_t)nw, sizeof *tid);
+  worker_arg *args = rc_calloc((size_t)nw, sizeof *args);
+  pthread_t *tid = rc_calloc((size_t)nw, sizeof *tid);
   RC_CHECK_ALLOC(args && tid ? args : NULL, (size_t)nw * (sizeof *args + sizeof *tid));
   f.c = c;
   f.m = m;
@@ -369,16 +370,16 @@ rc_status rc_plfast_run(rc_pl_context *c, const rc_mesh *m, const rc_embree *bvh
   rc_pl_q7(f.l7, f.w7);
   size_t nu = 6 * s->nentry * s->nmat;
   if (s->U) {
-    f.Ublk = calloc(f.nblock * nu + 1, sizeof(double));
+    f.Ublk = rc_calloc(f.nblock * nu + 1, sizeof(double));
     RC_CHECK_ALLOC(f.Ublk, f.nblock * nu * sizeof(double));
   }
   for (int w = 0; w < nw; w++) {
     args[w].f = &f;
     args[w].w = w;
-    args[w].acc = malloc(8 * (s->nentry ? s->nentry : 1) * sizeof(double));
-    args[w].sub = malloc(MAX_SUB * sizeof *args[w].sub);
-    args[w].rp = malloc(sizeof *args[w].rp);
-    args[w].I = malloc(7 * MAX_SUB * sizeof(double));
+    args[w].acc = rc_malloc(8 * (s->nentry ? s->nentry : 1) * sizeof(double));
+    args[w].sub = rc_malloc(MAX_SUB * sizeof *args[w].sub);
+    args[w].rp = rc_malloc(sizeof *args[w].rp);
+    args[w].I = rc_malloc(7 * MAX_SUB * sizeof(double));
     RC_CHECK_ALLOC(args[w].acc && args[w].sub && args[w].rp && args[w].I ? args : NULL,
                    sizeof(rule_pts) + 8 * s->nentry * sizeof(double));
   }
@@ -416,14 +417,14 @@ rc_status rc_plfast_run(rc_pl_context *c, const rc_mesh *m, const rc_embree *bvh
 cleanup:
   if (args) {
     for (int w = 0; w < nw; w++) {
-      free(args[w].acc);
-      free(args[w].sub);
-      free(args[w].rp);
-      free(args[w].I);
+      rc_free(args[w].acc);
+      rc_free(args[w].sub);
+      rc_free(args[w].rp);
+      rc_free(args[w].I);
     }
   }
-  free(args);
-  free(tid);
-  free(f.Ublk);
+  rc_free(args);
+  rc_free(tid);
+  rc_free(f.Ublk);
   return status;
 }

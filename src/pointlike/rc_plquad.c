@@ -9,6 +9,7 @@
  * the children's Q7; splitting a cell reuses the children's Q7.
  */
 #include "rc_plquad.h"
+#include "../core/rc_alloc.h"
 
 #include <float.h>
 #include <math.h>
@@ -282,7 +283,7 @@ rc_status rc_pl_context_create(rc_pl_context **out, const rc_mesh *m, const rc_e
   rc_status status = RC_OK;
   rc_pl_context *c = NULL;
   *out = NULL;
-  c = calloc(1, sizeof *c);
+  c = rc_calloc(1, sizeof *c);
   RC_CHECK_ALLOC(c, sizeof *c);
   c->mesh = m;
   c->bvh = bvh;
@@ -326,11 +327,11 @@ rc_status rc_pl_context_create(rc_pl_context **out, const rc_mesh *m, const rc_e
   if (c->nwork > 256) {
     c->nwork = 256;
   }
-  c->ws = calloc((size_t)c->nwork, sizeof *c->ws);
+  c->ws = rc_calloc((size_t)c->nwork, sizeof *c->ws);
   RC_CHECK_ALLOC(c->ws, (size_t)c->nwork * sizeof *c->ws);
   for (int w = 0; w < c->nwork; w++) {
-    c->ws[w].heap = malloc(o->max_cells * sizeof(cell));
-    c->ws[w].fifo = malloc(o->max_cells * sizeof(tri));
+    c->ws[w].heap = rc_malloc(o->max_cells * sizeof(cell));
+    c->ws[w].fifo = rc_malloc(o->max_cells * sizeof(tri));
     RC_CHECK_ALLOC(c->ws[w].heap && c->ws[w].fifo ? c : NULL,
                    o->max_cells * (sizeof(cell) + sizeof(tri)));
   }
@@ -348,12 +349,12 @@ void rc_pl_context_destroy(rc_pl_context **ctx) {
   rc_pl_context *c = *ctx;
   if (c->ws) {
     for (int w = 0; w < c->nwork; w++) {
-      free(c->ws[w].heap);
-      free(c->ws[w].fifo);
+      rc_free(c->ws[w].heap);
+      rc_free(c->ws[w].fifo);
     }
   }
-  free(c->ws);
-  free(c);
+  rc_free(c->ws);
+  rc_free(c);
   *ctx = NULL;
 }
 

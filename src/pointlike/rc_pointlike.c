@@ -9,6 +9,7 @@
  * work arrays are allocated once per call.
  */
 #include "rc_pointlike.h"
+#include "../core/rc_alloc.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -49,7 +50,7 @@ static int entry_cmp(const void *a, const void *b) {
 /* Entries in document order: refs[nsrc + ngen]. */
 static entry_ref *entry_order(const rc_scene *s) {
   size_t n = s->npl_sources + s->npl_generators;
-  entry_ref *r = malloc((n ? n : 1) * sizeof *r);
+  entry_ref *r = rc_malloc((n ? n : 1) * sizeof *r);
   if (r == NULL) {
     return NULL;
   }
@@ -77,7 +78,7 @@ static rc_status push(rc_pl_emitter **em, size_t *n, size_t *cap, rc_pl_emitter 
   rc_status status = RC_OK;
   if (*n == *cap) {
     size_t c = *cap ? 2 * *cap : 16;
-    rc_pl_emitter *a = realloc(*em, c * sizeof *a);
+    rc_pl_emitter *a = rc_realloc(*em, c * sizeof *a);
     RC_CHECK_ALLOC(a, c * sizeof *a);
     *em = a;
     *cap = c;
@@ -210,8 +211,8 @@ rc_status rc_pointlike_expand(const rc_scene *s, const rc_mesh *m, rc_pl_emitter
   *nem = n;
   a = NULL;
 cleanup:
-  free(a);
-  free(ord);
+  rc_free(a);
+  rc_free(ord);
   return status;
 }
 
@@ -223,20 +224,20 @@ void rc_pointlike_destroy(rc_pointlike_result **res) {
   }
   rc_pointlike_result *r = *res;
   for (size_t k = 0; k < r->nentry; k++) {
-    free(r->entry[k].illuminated);
-    free(r->entry[k].coef_d);
-    free(r->entry[k].coef_s);
-    free(r->entry[k].coef_mat);
+    rc_free(r->entry[k].illuminated);
+    rc_free(r->entry[k].coef_d);
+    rc_free(r->entry[k].coef_s);
+    rc_free(r->entry[k].coef_mat);
   }
-  free(r->entry);
-  free(r->emitters);
-  free(r->part_force);
-  free(r->part_incident);
-  free(r->part_absorbed);
-  free(r->face_incident);
-  free(r->face_absorbed);
+  rc_free(r->entry);
+  rc_free(r->emitters);
+  rc_free(r->part_force);
+  rc_free(r->part_incident);
+  rc_free(r->part_absorbed);
+  rc_free(r->face_incident);
+  rc_free(r->face_absorbed);
   rc_mesh_destroy(&r->mesh);
-  free(r);
+  rc_free(r);
   *res = NULL;
 }
 
@@ -578,20 +579,20 @@ static void fast_progress_cb(void *vp, double fraction) {
 
 static void fast_free(fast_all *fa, size_t nentry) {
   for (size_t e = 0; fa->w && e < nentry; e++) {
-    free(fa->w[e].E);
-    free(fa->w[e].En);
-    free(fa->w[e].M);
-    free(fa->w[e].Mn);
-    free(fa->w[e].absorbed_face);
+    rc_free(fa->w[e].E);
+    rc_free(fa->w[e].En);
+    rc_free(fa->w[e].M);
+    rc_free(fa->w[e].Mn);
+    rc_free(fa->w[e].absorbed_face);
   }
-  free(fa->w);
-  free(fa->emitted);
-  free(fa->incident);
-  free(fa->site);
-  free(fa->refl);
-  free(fa->En);
-  free(fa->Mn);
-  free(fa->U);
+  rc_free(fa->w);
+  rc_free(fa->emitted);
+  rc_free(fa->incident);
+  rc_free(fa->site);
+  rc_free(fa->refl);
+  rc_free(fa->En);
+  rc_free(fa->Mn);
+  rc_free(fa->U);
 }
 
 /* The farfield path: step 0 entry by entry, then every reflection step of
@@ -605,25 +606,25 @@ static rc_status run_fast(rc_pl_context *ctx, const rc_embree *bvh, const rc_sce
   int coef = opt->reflections == 1;
   fast_all fa;
   memset(&fa, 0, sizeof fa);
-  fa.w = calloc(ne, sizeof *fa.w);
-  fa.emitted = calloc(ne, sizeof(double));
-  fa.incident = calloc(ne, sizeof(double));
-  fa.En = calloc(ne, sizeof(double *));
-  fa.Mn = calloc(ne, sizeof(double *));
-  fa.U = calloc(6 * ne * (nmat ? nmat : 1), sizeof(double));
-  fa.site = malloc((nface + 1) * sizeof *fa.site);
-  fa.refl = malloc((nface * ne + 1) * sizeof *fa.refl);
+  fa.w = rc_calloc(ne, sizeof *fa.w);
+  fa.emitted = rc_calloc(ne, sizeof(double));
+  fa.incident = rc_calloc(ne, sizeof(double));
+  fa.En = rc_calloc(ne, sizeof(double *));
+  fa.Mn = rc_calloc(ne, sizeof(double *));
+  fa.U = rc_calloc(6 * ne * (nmat ? nmat : 1), sizeof(double));
+  fa.site = rc_malloc((nface + 1) * sizeof *fa.site);
+  fa.refl = rc_malloc((nface * ne + 1) * sizeof *fa.refl);
   RC_CHECK_ALLOC(fa.w && fa.emitted && fa.incident && fa.En && fa.Mn && fa.U && fa.site && fa.refl
                      ? fa.w
                      : NULL,
                  nface * ne * sizeof *fa.refl);
   for (size_t e = 0; e < ne; e++) {
     work *w = &fa.w[e];
-    w->E = calloc(nface + 1, sizeof(double));
-    w->En = calloc(nface + 1, sizeof(double));
-    w->absorbed_face = calloc(nface + 1, sizeof(double));
-    w->M = calloc(3 * nface + 1, sizeof(double));
-    w->Mn = calloc(3 * nface + 1, sizeof(double));
+    w->E = rc_calloc(nface + 1, sizeof(double));
+    w->En = rc_calloc(nface + 1, sizeof(double));
+    w->absorbed_face = rc_calloc(nface + 1, sizeof(double));
+    w->M = rc_calloc(3 * nface + 1, sizeof(double));
+    w->Mn = rc_calloc(3 * nface + 1, sizeof(double));
     w->tE = shared->tE;
     w->tM = shared->tM;
     RC_CHECK_ALLOC(w->E && w->En && w->absorbed_face && w->M && w->Mn ? w : NULL,
@@ -710,7 +711,7 @@ rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *s,
             "the scene has no pointlike sources: add a <pointlike> section with <source> or "
             "<sources> elements");
   }
-  r = calloc(1, sizeof *r);
+  r = rc_calloc(1, sizeof *r);
   RC_CHECK_ALLOC(r, sizeof *r);
   RC_TRY(rc_tess_scene(&r->mesh, s, &o.tess, err));
   const rc_mesh *m = r->mesh;
@@ -719,10 +720,10 @@ rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *s,
   r->nmat = nmat;
   r->reflections = o.reflections;
   r->has_coefficients = o.reflections == 1;
-  first = malloc((nentry + 1) * sizeof *first);
+  first = rc_malloc((nentry + 1) * sizeof *first);
   RC_CHECK_ALLOC(first, (nentry + 1) * sizeof *first);
   RC_TRY(rc_pointlike_expand(s, m, &r->emitters, &r->nemitter, first, err));
-  r->entry = calloc(nentry, sizeof *r->entry);
+  r->entry = rc_calloc(nentry, sizeof *r->entry);
   RC_CHECK_ALLOC(r->entry, nentry * sizeof *r->entry);
   r->nentry = nentry;
   entry_ref *ord = entry_order(s);
@@ -747,33 +748,33 @@ rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *s,
     }
     en->first = first[k];
     en->count = first[k + 1] - first[k];
-    en->illuminated = calloc(np ? np : 1, sizeof(double));
-    en->coef_d = calloc(3 * (nmat ? nmat : 1), sizeof(double));
-    en->coef_s = calloc(3 * (nmat ? nmat : 1), sizeof(double));
-    en->coef_mat = calloc(nmat ? nmat : 1, 1);
+    en->illuminated = rc_calloc(np ? np : 1, sizeof(double));
+    en->coef_d = rc_calloc(3 * (nmat ? nmat : 1), sizeof(double));
+    en->coef_s = rc_calloc(3 * (nmat ? nmat : 1), sizeof(double));
+    en->coef_mat = rc_calloc(nmat ? nmat : 1, 1);
     if (!en->illuminated || !en->coef_d || !en->coef_s || !en->coef_mat) {
-      free(ord);
+      rc_free(ord);
       RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for the results of %zu entries", nentry);
     }
   }
-  free(ord);
-  r->part_force = calloc(3 * (np ? np : 1), sizeof(double));
-  r->part_incident = calloc(np ? np : 1, sizeof(double));
-  r->part_absorbed = calloc(np ? np : 1, sizeof(double));
-  r->face_incident = calloc(2 * nf + 1, sizeof(double));
-  r->face_absorbed = calloc(2 * nf + 1, sizeof(double));
+  rc_free(ord);
+  r->part_force = rc_calloc(3 * (np ? np : 1), sizeof(double));
+  r->part_incident = rc_calloc(np ? np : 1, sizeof(double));
+  r->part_absorbed = rc_calloc(np ? np : 1, sizeof(double));
+  r->face_incident = rc_calloc(2 * nf + 1, sizeof(double));
+  r->face_absorbed = rc_calloc(2 * nf + 1, sizeof(double));
   RC_CHECK_ALLOC(r->part_force && r->part_incident && r->part_absorbed && r->face_incident &&
                          r->face_absorbed
                      ? r
                      : NULL,
                  (3 * np + 2 * np + 4 * nf) * sizeof(double));
-  w.E = calloc(2 * nf + 1, sizeof(double));
-  w.En = calloc(2 * nf + 1, sizeof(double));
-  w.tE = calloc(2 * nf + 1, sizeof(double));
-  w.absorbed_face = calloc(2 * nf + 1, sizeof(double));
-  w.M = calloc(6 * nf + 1, sizeof(double));
-  w.Mn = calloc(6 * nf + 1, sizeof(double));
-  w.tM = calloc(6 * nf + 1, sizeof(double));
+  w.E = rc_calloc(2 * nf + 1, sizeof(double));
+  w.En = rc_calloc(2 * nf + 1, sizeof(double));
+  w.tE = rc_calloc(2 * nf + 1, sizeof(double));
+  w.absorbed_face = rc_calloc(2 * nf + 1, sizeof(double));
+  w.M = rc_calloc(6 * nf + 1, sizeof(double));
+  w.Mn = rc_calloc(6 * nf + 1, sizeof(double));
+  w.tM = rc_calloc(6 * nf + 1, sizeof(double));
   RC_CHECK_ALLOC(w.E && w.En && w.tE && w.absorbed_face && w.M && w.Mn && w.tM ? r : NULL,
                  26 * nf * sizeof(double));
   if (nf > 0) {
@@ -803,14 +804,14 @@ rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *s,
   *out = r;
   r = NULL;
 cleanup:
-  free(w.E);
-  free(w.En);
-  free(w.tE);
-  free(w.absorbed_face);
-  free(w.M);
-  free(w.Mn);
-  free(w.tM);
-  free(first);
+  rc_free(w.E);
+  rc_free(w.En);
+  rc_free(w.tE);
+  rc_free(w.absorbed_face);
+  rc_free(w.M);
+  rc_free(w.Mn);
+  rc_free(w.tM);
+  rc_free(first);
   rc_pl_context_destroy(&ctx);
   rc_embree_destroy(&bvh);
   rc_pointlike_destroy(&r);

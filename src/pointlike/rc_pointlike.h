@@ -70,6 +70,7 @@
 #include <stdint.h>
 
 #include "../mesh/rc_mesh.h"
+#include "../core/rc_alloc.h"
 #include "../mesh/rc_tess.h"
 #include "../scene/rc_scene.h"
 #include "rc_plquad.h"
@@ -145,7 +146,7 @@ typedef struct rc_pointlike_result {
 /*
  * Expand the scene's <pointlike> entries into primary emitters on mesh m
  * (the scene's tessellation, rc_tess_scene).  *em (owned by the caller,
- * free()) receives *nem emitters; first (nentry + 1 offsets, caller-provided
+ * rc_free()) receives *nem emitters; first (nentry + 1 offsets, caller-provided
  * array of scene->npl_sources + scene->npl_generators + 1) the emitters of
  * each entry in document order (entries ordered by line).  Failure:
  * RC_ERR_INPUT at the generator's line for rings on a part whose first

@@ -16,6 +16,7 @@
  * for the right-hand sides grow to the largest nrhs seen and are reused.
  */
 #include "rc_radiosity.h"
+#include "../core/rc_alloc.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -49,9 +50,9 @@ rc_status rc_face_optics_create(rc_face_optics *out, const rc_mesh *m, const dou
   rc_status status = RC_OK;
   size_t nface = 2 * m->nfacet;
   memset(out, 0, sizeof *out);
-  out->diffuse = malloc(nface * sizeof(double));
-  out->specular = malloc(nface * sizeof(double));
-  out->emissivity = malloc(nface * sizeof(double));
+  out->diffuse = rc_malloc(nface * sizeof(double));
+  out->specular = rc_malloc(nface * sizeof(double));
+  out->emissivity = rc_malloc(nface * sizeof(double));
   RC_CHECK_ALLOC(out->diffuse && out->specular && out->emissivity ? out : NULL,
                  3 * nface * sizeof(double));
   for (size_t f = 0; f < m->nfacet; f++) {
@@ -76,9 +77,9 @@ cleanup:
 }
 
 void rc_face_optics_free(rc_face_optics *o) {
-  free(o->diffuse);
-  free(o->specular);
-  free(o->emissivity);
+  rc_free(o->diffuse);
+  rc_free(o->specular);
+  rc_free(o->emissivity);
   memset(o, 0, sizeof *o);
 }
 
@@ -123,9 +124,9 @@ static rc_status build_pattern(rc_radiosity *rad, rc_error *err) {
   size_t n = rad->nunk;
   int64_t *pr = NULL, *pc = NULL, *src = NULL, *tmp = NULL, *cnt = NULL, *cr = NULL, *cs = NULL;
   rc_radiosity_pattern *p = &rad->pat;
-  p->map = malloc((ch->nnz ? ch->nnz : 1) * sizeof *p->map);
-  p->dpos = malloc((n ? n : 1) * sizeof *p->dpos);
-  p->colptr = calloc(n + 1, sizeof *p->colptr);
+  p->map = rc_malloc((ch->nnz ? ch->nnz : 1) * sizeof *p->map);
+  p->dpos = rc_malloc((n ? n : 1) * sizeof *p->dpos);
+  p->colptr = rc_calloc(n + 1, sizeof *p->colptr);
   p->own = 1;
   RC_CHECK_ALLOC(p->map && p->dpos && p->colptr ? p : NULL, ch->nnz * 8 + n * 16);
   for (size_t k = 0; k < ch->nnz; k++) {
@@ -137,11 +138,11 @@ static rc_status build_pattern(rc_radiosity *rad, rc_error *err) {
     cap += ch->row[i + 1] - ch->row[i];
   }
   size_t c1 = cap ? cap : 1;
-  pr = malloc(c1 * sizeof *pr);   /* row of pair */
-  pc = malloc(c1 * sizeof *pc);   /* column */
-  src = malloc(c1 * sizeof *src); /* channel entry, or -1 - u for u's diagonal */
-  tmp = malloc(c1 * sizeof *tmp);
-  cnt = calloc(n + 1, sizeof *cnt);
+  pr = rc_malloc(c1 * sizeof *pr);   /* row of pair */
+  pc = rc_malloc(c1 * sizeof *pc);   /* column */
+  src = rc_malloc(c1 * sizeof *src); /* channel entry, or -1 - u for u's diagonal */
+  tmp = rc_malloc(c1 * sizeof *tmp);
+  cnt = rc_calloc(n + 1, sizeof *cnt);
   RC_CHECK_ALLOC(pr && pc && src && tmp && cnt ? pr : NULL, c1 * 32 + n * 8);
   size_t np = 0;
   for (size_t u = 0; u < n; u++) {
@@ -176,8 +177,8 @@ static rc_status build_pattern(rc_radiosity *rad, rc_error *err) {
   for (size_t u = 0; u < n; u++) {
     cnt[u + 1] += cnt[u];
   }
-  cr = malloc(c1 * sizeof *cr);
-  cs = malloc(c1 * sizeof *cs);
+  cr = rc_malloc(c1 * sizeof *cr);
+  cs = rc_malloc(c1 * sizeof *cs);
   RC_CHECK_ALLOC(cr && cs ? cr : NULL, c1 * 16);
   for (size_t b = 0; b < np; b++) {
     int64_t a = tmp[b];
@@ -204,19 +205,19 @@ static rc_status build_pattern(rc_radiosity *rad, rc_error *err) {
     p->colptr[c + 1] = (int64_t)nz;
     begin = end;
   }
-  p->row = malloc((nz ? nz : 1) * sizeof *p->row);
+  p->row = rc_malloc((nz ? nz : 1) * sizeof *p->row);
   RC_CHECK_ALLOC(p->row, nz * sizeof *p->row);
   for (size_t z = 0; z < nz; z++) {
     p->row[z] = cr[tmp[z]];
   }
 cleanup:
-  free(pr);
-  free(pc);
-  free(src);
-  free(tmp);
-  free(cnt);
-  free(cr);
-  free(cs);
+  rc_free(pr);
+  rc_free(pc);
+  rc_free(src);
+  rc_free(tmp);
+  rc_free(cnt);
+  rc_free(cr);
+  rc_free(cs);
   return status;
 }
 
@@ -255,18 +256,18 @@ rc_status rc_radiosity_create_like(rc_radiosity **out, const rc_mesh *m, const r
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "radiosity: trace result has %zu facets, mesh %zu", r->nfacet,
             m->nfacet);
   }
-  rad = calloc(1, sizeof *rad);
+  rad = rc_calloc(1, sizeof *rad);
   RC_CHECK_ALLOC(rad, sizeof *rad);
   rad->mesh = m;
   rad->ch = ch;
   size_t nface = r->nface;
   rad->nface = nface;
-  rad->unk = malloc(nface * sizeof *rad->unk);
-  rad->face = malloc(nface * sizeof *rad->face);
-  rad->known = calloc(nface, 1);
-  rad->area = malloc(nface * sizeof *rad->area);
-  rad->rd = malloc(nface * sizeof *rad->rd);
-  rad->w = malloc(nface * sizeof *rad->w);
+  rad->unk = rc_malloc(nface * sizeof *rad->unk);
+  rad->face = rc_malloc(nface * sizeof *rad->face);
+  rad->known = rc_calloc(nface, 1);
+  rad->area = rc_malloc(nface * sizeof *rad->area);
+  rad->rd = rc_malloc(nface * sizeof *rad->rd);
+  rad->w = rc_malloc(nface * sizeof *rad->w);
   RC_CHECK_ALLOC(rad->unk && rad->face && rad->known && rad->area && rad->rd && rad->w ? rad : NULL,
                  nface * 49);
   for (size_t i = 0; i < nface; i++) {
@@ -291,7 +292,7 @@ rc_status rc_radiosity_create_like(rc_radiosity **out, const rc_mesh *m, const r
     RC_TRY(build_pattern(rad, err));
   }
   size_t nz = (size_t)rad->pat.colptr[n];
-  vals = malloc((nz ? nz : 1) * sizeof *vals);
+  vals = rc_malloc((nz ? nz : 1) * sizeof *vals);
   RC_CHECK_ALLOC(vals, nz * sizeof *vals);
   fill_values(rad, vals);
   rc_spd_matrix a = {n, rad->pat.colptr, rad->pat.row, vals};
@@ -301,7 +302,7 @@ rc_status rc_radiosity_create_like(rc_radiosity **out, const rc_mesh *m, const r
   *out = rad;
   rad = NULL;
 cleanup:
-  free(vals);
+  rc_free(vals);
   rc_radiosity_destroy(&rad);
   return status;
 }
@@ -312,7 +313,7 @@ rc_status rc_radiosity_solve(rc_radiosity *rad, double *J, const double *E, size
   size_t n = rad->nunk, nface = rad->nface;
   const rc_trace_channel *ch = rad->ch;
   if (nrhs > rad->cap_rhs) {
-    double *b = realloc(rad->b, (n ? n : 1) * nrhs * sizeof *b);
+    double *b = rc_realloc(rad->b, (n ? n : 1) * nrhs * sizeof *b);
     RC_CHECK_ALLOC(b, n * nrhs * sizeof *b);
     rad->b = b;
     rad->cap_rhs = nrhs;
@@ -382,18 +383,18 @@ void rc_radiosity_destroy(rc_radiosity **rad) {
   rc_radiosity *r = *rad;
   rc_spd_destroy(&r->spd);
   if (r->pat.own) {
-    free(r->pat.colptr);
-    free(r->pat.row);
-    free(r->pat.map);
-    free(r->pat.dpos);
+    rc_free(r->pat.colptr);
+    rc_free(r->pat.row);
+    rc_free(r->pat.map);
+    rc_free(r->pat.dpos);
   }
-  free(r->unk);
-  free(r->face);
-  free(r->known);
-  free(r->area);
-  free(r->rd);
-  free(r->w);
-  free(r->b);
-  free(r);
+  rc_free(r->unk);
+  rc_free(r->face);
+  rc_free(r->known);
+  rc_free(r->area);
+  rc_free(r->rd);
+  rc_free(r->w);
+  rc_free(r->b);
+  rc_free(r);
   *rad = NULL;
 }

@@ -28,7 +28,7 @@
 
 #include "../mesh/rc_mesh.h"
 #include "../trace/rc_trace.h"
-#include "rc_spd.h"
+#include "../spd/rc_spd.h"
 
 typedef struct rc_radiosity rc_radiosity;
 

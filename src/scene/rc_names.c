@@ -3,6 +3,7 @@
  * load factor at most 1/2.
  */
 #include "rc_names.h"
+#include "../core/rc_alloc.h"
 
 #include <stdint.h>
 #include <stdlib.h>
@@ -42,11 +43,11 @@ static void insert(const char **keys, size_t *vals, size_t cap, const char *name
 int rc_names_put(rc_names *t, const char *name, size_t index) {
   if (2 * (t->n + 1) > t->cap) {
     size_t cap = t->cap ? 2 * t->cap : 64;
-    const char **keys = calloc(cap, sizeof *keys);
-    size_t *vals = calloc(cap, sizeof *vals);
+    const char **keys = rc_calloc(cap, sizeof *keys);
+    size_t *vals = rc_calloc(cap, sizeof *vals);
     if (keys == NULL || vals == NULL) {
-      free(keys);
-      free(vals);
+      rc_free(keys);
+      rc_free(vals);
       return 0;
     }
     for (size_t i = 0; i < t->cap; i++) {
@@ -54,8 +55,8 @@ int rc_names_put(rc_names *t, const char *name, size_t index) {
         insert(keys, vals, cap, t->keys[i], t->vals[i]);
       }
     }
-    free(t->keys);
-    free(t->vals);
+    rc_free(t->keys);
+    rc_free(t->vals);
     t->keys = keys;
     t->vals = vals;
     t->cap = cap;
@@ -68,7 +69,7 @@ int rc_names_put(rc_names *t, const char *name, size_t index) {
 }
 
 void rc_names_free(rc_names *t) {
-  free(t->keys);
-  free(t->vals);
+  rc_free(t->keys);
+  rc_free(t->vals);
   memset(t, 0, sizeof *t);
 }

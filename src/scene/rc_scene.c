@@ -18,6 +18,7 @@
  * restored around each parse.
  */
 #include "rc_scene.h"
+#include "../core/rc_alloc.h"
 #include "../core/rc_num.h"
 
 #include <errno.h>
@@ -167,7 +168,7 @@ static rc_status get_numbers(reader *r, const xmlNode *node, const char *attr, d
     out[i] = v[i];
   }
 cleanup:
-  free(text);
+  rc_free(text);
   return status;
 }
 
@@ -206,7 +207,7 @@ static rc_status get_counts(reader *r, const xmlNode *node, const char *attr, in
     out[i] = out[n - 1]; /* "n" alone means the same count in every direction */
   }
 cleanup:
-  free(text);
+  rc_free(text);
   return status;
 }
 
@@ -315,8 +316,8 @@ static rc_status add_material(reader *r, const xmlNode *node) {
                                                                                            : NULL,
       64);
 cleanup:
-  free(m.name);
-  free(m.file);
+  rc_free(m.name);
+  rc_free(m.file);
   return status;
 }
 
@@ -350,8 +351,8 @@ cleanup:
   if (doc) {
     xmlFreeDoc(doc);
   }
-  free(rel);
-  free(path);
+  rc_free(rel);
+  rc_free(path);
   return status;
 }
 
@@ -378,7 +379,7 @@ static int caps_value(const xmlNode *node) {
         : strcmp(c, "bottom") == 0 ? RC_CAPS_BOTTOM
                                    : RC_CAPS_NONE;
   }
-  free(c);
+  rc_free(c);
   return v;
 }
 
@@ -423,13 +424,13 @@ static rc_status read_primitive(reader *r, rc_part *part, const xmlNode *node, r
     size_t n = 0;
     RC_CHECK_ALLOC(text, 1);
     size_t cap = strlen(text) / 2 + 3;
-    pts = malloc(cap * sizeof *pts);
+    pts = rc_malloc(cap * sizeof *pts);
     if (pts == NULL) {
-      free(text);
+      rc_free(text);
       RC_CHECK_ALLOC(pts, cap * sizeof *pts);
     }
     status = parse_numbers(r, node, "points", text, pts, cap, &n);
-    free(text);
+    rc_free(text);
     p.points = pts;
     if (status != RC_OK) {
       goto cleanup;
@@ -492,7 +493,7 @@ static rc_status read_primitive(reader *r, rc_part *part, const xmlNode *node, r
     RC_CHECK_ALLOC(rel, 1);
     p.mesh_file = rc_xml_path_beside(r->scene->file, rel);
     if (p.mesh_file == NULL) {
-      free(rel);
+      rc_free(rel);
       RC_CHECK_ALLOC(p.mesh_file, 1);
     }
     struct stat st;
@@ -500,11 +501,11 @@ static rc_status read_primitive(reader *r, rc_part *part, const xmlNode *node, r
     if (missing || dir) {
       rc_error_set(err, RC_ERR_INPUT, r->file, p.line, "mesh file '%s' %s (%s)", rel,
                    missing ? "not found" : "is a directory", p.mesh_file);
-      free(rel);
+      rc_free(rel);
       status = RC_ERR_INPUT;
       goto cleanup;
     }
-    free(rel);
+    rc_free(rel);
     RC_TRY(get_double(r, node, "scale", &p.scale, POSITIVE, 0));
     break;
   }
@@ -516,8 +517,8 @@ static rc_status read_primitive(reader *r, rc_part *part, const xmlNode *node, r
   }
   memset(&p, 0, sizeof p);
 cleanup:
-  free(p.points);
-  free(p.mesh_file);
+  rc_free(p.points);
+  rc_free(p.mesh_file);
   return status;
 }
 
@@ -534,7 +535,7 @@ static rc_status read_power(reader *r, rc_part *part, const xmlNode *node) {
   }
   if (nt > 0) {
     /* Eq. 19b: W(t) = sum_k W_k 2^(-t / T_k) */
-    part->terms = calloc(nt, sizeof *part->terms);
+    part->terms = rc_calloc(nt, sizeof *part->terms);
     RC_CHECK_ALLOC(part->terms, nt * sizeof *part->terms);
     for (const xmlNode *c = node->children; c; c = c->next) {
       if (rc_xml_is(c, "term")) {
@@ -552,7 +553,7 @@ static rc_status read_power(reader *r, rc_part *part, const xmlNode *node) {
   if (n == 0) {
     goto cleanup;
   }
-  part->schedule = calloc(n, sizeof *part->schedule);
+  part->schedule = rc_calloc(n, sizeof *part->schedule);
   RC_CHECK_ALLOC(part->schedule, n * sizeof *part->schedule);
   for (const xmlNode *c = node->children; c; c = c->next) {
     if (!rc_xml_is(c, "point")) {
@@ -665,7 +666,7 @@ static rc_status read_blanket(reader *r, rc_part *part, const xmlNode *node) {
     RC_FAIL(RC_ERR_INPUT, r->file, line, "<blanket> conductance and areal-capacity must be finite");
   }
 cleanup:
-  free(inner);
+  rc_free(inner);
   return status;
 }
 
@@ -739,17 +740,17 @@ static rc_status read_part(reader *r, const xmlNode *node, pending_refs *refs) {
   s->parts[s->nparts++] = part;
   memset(&part, 0, sizeof part);
 cleanup:
-  free(mat);
-  free(back);
-  free(sides);
-  free(part.name);
+  rc_free(mat);
+  rc_free(back);
+  rc_free(sides);
+  rc_free(part.name);
   for (size_t i = 0; i < part.nprims; i++) {
-    free(part.prims[i].points);
-    free(part.prims[i].mesh_file);
+    rc_free(part.prims[i].points);
+    rc_free(part.prims[i].mesh_file);
   }
-  free(part.prims);
-  free(part.schedule);
-  free(part.terms);
+  rc_free(part.prims);
+  rc_free(part.schedule);
+  rc_free(part.terms);
   return status;
 }
 
@@ -831,7 +832,7 @@ static rc_status part_ref(reader *r, const xmlNode *node, const char *attr, size
             rc_xml_name(node), attr, name);
   }
 cleanup:
-  free(name);
+  rc_free(name);
   return status;
 }
 
@@ -863,7 +864,7 @@ static rc_pl_type pl_type(const xmlNode *node) {
   } else if (t && strcmp(t, "cylindrical") == 0) {
     v = RC_PL_CYLINDRICAL;
   }
-  free(t);
+  rc_free(t);
   return v;
 }
 
@@ -928,7 +929,7 @@ static rc_status read_pl_source(reader *r, const xmlNode *node) {
           : NULL,
       64);
 cleanup:
-  free(src.name);
+  rc_free(src.name);
   return status;
 }
 
@@ -953,7 +954,7 @@ static rc_status read_pl_generator(reader *r, const xmlNode *node) {
   }
   char *at = rc_xml_attr_dup(node, "at");
   g.at_centroids = at != NULL;
-  free(at);
+  rc_free(at);
   RC_TRY(get_counts(r, node, "rings", &g.rings, 1, 1, 1));
   RC_TRY(get_counts(r, node, "per-ring", &g.per_ring, 1, 1, 1));
   if (!g.at_centroids && g.rings == 0 && g.type != RC_PL_CYLINDRICAL) {
@@ -969,7 +970,7 @@ static rc_status read_pl_generator(reader *r, const xmlNode *node) {
   }
   g.name = NULL;
 cleanup:
-  free(g.name);
+  rc_free(g.name);
   return status;
 }
 
@@ -986,7 +987,7 @@ rc_status rc_scene_read_memory(rc_scene **out, const char *path, const char *tex
   reader r;
   memset(&r, 0, sizeof r);
   *out = NULL;
-  s = calloc(1, sizeof *s);
+  s = rc_calloc(1, sizeof *s);
   RC_CHECK_ALLOC(s, sizeof *s);
   s->file = rc_xml_strdup(path);
   RC_CHECK_ALLOC(s->file, strlen(path) + 1);
@@ -1072,11 +1073,11 @@ rc_status rc_scene_read_memory(rc_scene **out, const char *path, const char *tex
   s = NULL;
 cleanup:
   for (size_t i = 0; i < refs.n; i++) {
-    free(refs.material[i]);
-    free(refs.back[i]);
+    rc_free(refs.material[i]);
+    rc_free(refs.back[i]);
   }
-  free(refs.material);
-  free(refs.back);
+  rc_free(refs.material);
+  rc_free(refs.back);
   if (doc) {
     xmlFreeDoc(doc);
   }
@@ -1093,31 +1094,31 @@ void rc_scene_destroy(rc_scene **scene) {
   }
   rc_scene *s = *scene;
   for (size_t i = 0; i < s->nmaterials; i++) {
-    free(s->materials[i].name);
-    free(s->materials[i].file);
+    rc_free(s->materials[i].name);
+    rc_free(s->materials[i].file);
   }
-  free(s->materials);
+  rc_free(s->materials);
   for (size_t i = 0; i < s->nparts; i++) {
     for (size_t k = 0; k < s->parts[i].nprims; k++) {
-      free(s->parts[i].prims[k].points);
-      free(s->parts[i].prims[k].mesh_file);
+      rc_free(s->parts[i].prims[k].points);
+      rc_free(s->parts[i].prims[k].mesh_file);
     }
-    free(s->parts[i].prims);
-    free(s->parts[i].name);
-    free(s->parts[i].schedule);
-    free(s->parts[i].terms);
+    rc_free(s->parts[i].prims);
+    rc_free(s->parts[i].name);
+    rc_free(s->parts[i].schedule);
+    rc_free(s->parts[i].terms);
   }
-  free(s->parts);
-  free(s->conductors);
+  rc_free(s->parts);
+  rc_free(s->conductors);
   for (size_t i = 0; i < s->npl_sources; i++) {
-    free(s->pl_sources[i].name);
+    rc_free(s->pl_sources[i].name);
   }
-  free(s->pl_sources);
+  rc_free(s->pl_sources);
   for (size_t i = 0; i < s->npl_generators; i++) {
-    free(s->pl_generators[i].name);
+    rc_free(s->pl_generators[i].name);
   }
-  free(s->pl_generators);
-  free(s->file);
-  free(s);
+  rc_free(s->pl_generators);
+  rc_free(s->file);
+  rc_free(s);
   *scene = NULL;
 }

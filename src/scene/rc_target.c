@@ -6,6 +6,7 @@
  * temperature).  Nothing is clamped: an unphysical value is an error.
  */
 #include "rc_target.h"
+#include "../core/rc_alloc.h"
 #include "../core/rc_num.h"
 
 #include <errno.h>
@@ -229,7 +230,7 @@ rc_status rc_target_assign_list(rc_scene *scene, const char *const *assignments,
   rc_status status = RC_OK;
   unsigned char *touched = NULL;
   if (scene->nmaterials > 0) {
-    touched = calloc(scene->nmaterials, 1);
+    touched = rc_calloc(scene->nmaterials, 1);
     RC_CHECK_ALLOC(touched, scene->nmaterials);
   }
   for (size_t k = 0; k < n; k++) {
@@ -259,6 +260,6 @@ rc_status rc_target_assign_list(rc_scene *scene, const char *const *assignments,
     }
   }
 cleanup:
-  free(touched);
+  rc_free(touched);
   return status;
 }

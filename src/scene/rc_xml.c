@@ -13,6 +13,7 @@
  * (RC_ERR_INTERNAL) rather than checked with a truncated table.
  */
 #include "rc_xml.h"
+#include "../core/rc_alloc.h"
 
 #include <libxml/SAX2.h>
 #include <libxml/parser.h>
@@ -37,7 +38,7 @@
 
 char *rc_xml_strdup(const char *s) {
   size_t n = strlen(s) + 1;
-  char *d = malloc(n);
+  char *d = rc_malloc(n);
   if (d) {
     memcpy(d, s, n);
   }
@@ -89,7 +90,7 @@ char *rc_xml_path_beside(const char *of, const char *rel) {
   const char *slash = strrchr(of, '/');
   size_t dn = rel[0] == '/' || slash == NULL ? 0 : (size_t)(slash - of) + 1;
   size_t rn = strlen(rel) + 1;
-  char *p = malloc(dn + rn);
+  char *p = rc_malloc(dn + rn);
   if (p) {
     memcpy(p, of, dn);
     memcpy(p + dn, rel, rn);
@@ -267,7 +268,7 @@ rc_status rc_xml_read(xmlDoc **doc, const char *path, const char *mem, size_t me
     RC_TRY(rc_xml_parse(doc, path, text, size, err));
   }
 cleanup:
-  free(text);
+  rc_free(text);
   return status;
 }
 
@@ -433,7 +434,7 @@ rc_status rc_xml_schema_create(rc_xml_schema **out, const char *rng, const char 
   rc_xml_schema *t = NULL;
   xmlRelaxNGParserCtxt *pctxt = NULL;
   *out = NULL;
-  t = calloc(1, sizeof *t);
+  t = rc_calloc(1, sizeof *t);
   RC_CHECK_ALLOC(t, sizeof *t);
   t->what = what;
   char url[64];
@@ -448,7 +449,7 @@ rc_status rc_xml_schema_create(rc_xml_schema **out, const char *rng, const char 
     RC_FAIL(RC_ERR_INTERNAL, NULL, 0, "embedded %s schema has no root element", what);
   }
   int count = count_elems(grammar);
-  t->elems = calloc((size_t)count + 1, sizeof *t->elems);
+  t->elems = rc_calloc((size_t)count + 1, sizeof *t->elems);
   RC_CHECK_ALLOC(t->elems, ((size_t)count + 1) * sizeof *t->elems);
   collect_elems(t, grammar, grammar);
   if (t->overflow) {
@@ -481,11 +482,11 @@ void rc_xml_schema_destroy(rc_xml_schema **schema) {
   if (t->rng) {
     xmlRelaxNGFree(t->rng);
   }
-  free(t->elems);
+  rc_free(t->elems);
   if (t->rng_doc) {
     xmlFreeDoc(t->rng_doc);
   }
-  free(t);
+  rc_free(t);
   *schema = NULL;
 }
 

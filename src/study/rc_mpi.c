@@ -5,6 +5,7 @@
  * and rc_mpi_finalize, and every MPI call is guarded by it.
  */
 #include "rc_mpi.h"
+#include "../core/rc_alloc.h"
 
 #include <limits.h>
 #include <stdio.h>
@@ -124,8 +125,8 @@ rc_status rc_mpi_allgather_rows(const rc_mpi *m, double *rows, size_t nrow, size
       RC_FAIL(RC_ERR_LIMIT, NULL, 0, "%zu x %zu doubles are too many for one MPI message", nrow,
               width);
     }
-    cnt = malloc((size_t)m->size * sizeof *cnt);
-    dsp = malloc((size_t)m->size * sizeof *dsp);
+    cnt = rc_malloc((size_t)m->size * sizeof *cnt);
+    dsp = rc_malloc((size_t)m->size * sizeof *dsp);
     RC_CHECK_ALLOC(cnt && dsp ? cnt : NULL, 8 * (size_t)m->size);
     for (int r = 0; r < m->size; r++) {
       uint64_t lo, hi;
@@ -136,8 +137,8 @@ rc_status rc_mpi_allgather_rows(const rc_mpi *m, double *rows, size_t nrow, size
     MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, rows, cnt, dsp, MPI_DOUBLE, MPI_COMM_WORLD);
   }
 cleanup:
-  free(cnt);
-  free(dsp);
+  rc_free(cnt);
+  rc_free(dsp);
 #else
   (void)m;
   (void)rows;
@@ -201,8 +202,8 @@ rc_status rc_mpi_gather(const rc_mpi *m, const rc_study_problem *p, const rc_stu
   rc_study_block tmp;
   memset(&tmp, 0, sizeof tmp);
   size_t per[3] = {1, mine->vrows * mine->nparam, mine->rows * mine->noutput};
-  cnt = calloc((size_t)size * 3, sizeof *cnt);
-  dsp = calloc((size_t)size * 3, sizeof *dsp);
+  cnt = rc_calloc((size_t)size * 3, sizeof *cnt);
+  dsp = rc_calloc((size_t)size * 3, sizeof *dsp);
   if (cnt == NULL || dsp == NULL) {
     status = rc_error_set(err, RC_ERR_NOMEM, NULL, 0, "out of memory gathering the study");
   }
@@ -250,8 +251,8 @@ rc_status rc_mpi_gather(const rc_mpi *m, const rc_study_problem *p, const rc_stu
     }
   }
   rc_study_block_free(&tmp);
-  free(cnt);
-  free(dsp);
+  rc_free(cnt);
+  rc_free(dsp);
   return status;
 #else
   return rc_error_set(err, RC_ERR_INTERNAL, NULL, 0, "MPI gather without MPI");

@@ -15,6 +15,7 @@
  * full relative precision, instead of Phi(x) = 1 - small.
  */
 #include "rc_sample.h"
+#include "../core/rc_alloc.h"
 
 #include <float.h>
 #include <math.h>
@@ -319,15 +320,15 @@ rc_status rc_sampler_create(rc_sampler **out, const rc_dist *dists, size_t n, co
   if (n == 0 || dists == NULL) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "a sampler needs at least one distribution (got %zu)", n);
   }
-  s = calloc(1, sizeof *s);
+  s = rc_calloc(1, sizeof *s);
   RC_CHECK_ALLOC(s, sizeof *s);
   s->n = n;
   s->seed = seed;
-  s->dists = malloc(n * sizeof *s->dists);
+  s->dists = rc_malloc(n * sizeof *s->dists);
   RC_CHECK_ALLOC(s->dists, n * sizeof *s->dists);
   memcpy(s->dists, dists, n * sizeof *s->dists);
   if (corr) {
-    s->chol = calloc(n * n, sizeof *s->chol);
+    s->chol = rc_calloc(n * n, sizeof *s->chol);
     RC_CHECK_ALLOC(s->chol, n * n * sizeof *s->chol);
     double *L = s->chol;
     /* Cholesky-Banachiewicz: L_jj = sqrt(C_jj - sum_k L_jk^2),
@@ -405,8 +406,8 @@ void rc_sampler_destroy(rc_sampler **sp) {
   if (sp == NULL || *sp == NULL) {
     return;
   }
-  free((*sp)->dists);
-  free((*sp)->chol);
-  free(*sp);
+  rc_free((*sp)->dists);
+  rc_free((*sp)->chol);
+  rc_free(*sp);
   *sp = NULL;
 }

@@ -18,7 +18,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "../scene/rc_study_file.h"
+#include "../study/rc_study_file.h"
 
 /* u in (0, 1) for the counter; exactly reproducible. */
 double rc_sample_uniform(uint64_t seed, uint32_t stream, uint64_t sample, uint32_t attempt,

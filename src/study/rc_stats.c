@@ -9,6 +9,7 @@
  * spread (accelerations ~1e-9 with spreads ~1e-10).
  */
 #include "rc_stats.h"
+#include "../core/rc_alloc.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -64,7 +65,7 @@ rc_status rc_summary_compute(rc_summary *out, const double *x, size_t n, rc_erro
       RC_FAIL(RC_ERR_INPUT, NULL, 0, "value %zu of %zu is not finite (%g)", i, n, x[i]);
     }
   }
-  s = malloc(n * sizeof *s);
+  s = rc_malloc(n * sizeof *s);
   RC_CHECK_ALLOC(s, n * sizeof *s);
   memcpy(s, x, n * sizeof *s);
   qsort(s, n, sizeof *s, cmp_double);
@@ -94,7 +95,7 @@ rc_status rc_summary_compute(rc_summary *out, const double *x, size_t n, rc_erro
     out->q_error[k] = 0.5 * (quantile7(s, n, p + e) - quantile7(s, n, p - e));
   }
 cleanup:
-  free(s);
+  rc_free(s);
   return status;
 }
 

@@ -13,6 +13,7 @@
  * part before its failure) is finished, after their results were stored.
  */
 #include "rc_study.h"
+#include "../core/rc_alloc.h"
 
 #include <dlfcn.h>
 #include <errno.h>
@@ -117,10 +118,10 @@ rc_status rc_study_block_init(rc_study_block *b, const rc_study_problem *p, uint
   b->rows = p->sobol ? b->nparam + 2 : 1;
   b->vrows = p->sobol ? 2 : 1;
   size_t n = (size_t)(hi - lo), m = n > 0 ? n : 1;
-  b->attempt = calloc(m, sizeof *b->attempt);
-  b->values = calloc(m * b->vrows * b->nparam, sizeof *b->values);
-  b->outputs = calloc(m * b->rows * (b->noutput > 0 ? b->noutput : 1), sizeof *b->outputs);
-  b->done = calloc(m, 1);
+  b->attempt = rc_calloc(m, sizeof *b->attempt);
+  b->values = rc_calloc(m * b->vrows * b->nparam, sizeof *b->values);
+  b->outputs = rc_calloc(m * b->rows * (b->noutput > 0 ? b->noutput : 1), sizeof *b->outputs);
+  b->done = rc_calloc(m, 1);
   RC_CHECK_ALLOC(b->attempt && b->values && b->outputs && b->done ? b : NULL,
                  m * (b->vrows * b->nparam + b->rows * b->noutput) * sizeof(double));
 cleanup:
@@ -131,10 +132,10 @@ cleanup:
 }
 
 void rc_study_block_free(rc_study_block *b) {
-  free(b->attempt);
-  free(b->values);
-  free(b->outputs);
-  free(b->done);
+  rc_free(b->attempt);
+  rc_free(b->values);
+  rc_free(b->outputs);
+  rc_free(b->done);
   memset(b, 0, sizeof *b);
 }
 
@@ -395,8 +396,8 @@ static rc_status pool_run(uint64_t n, int nthreads, uint64_t chunk, pool_item_fn
     RC_FAIL(RC_ERR_LIBRARY, NULL, 0, "pthread_cond_init failed");
   }
   cv_ok = 1;
-  tid = calloc((size_t)nthreads, sizeof *tid);
-  args = calloc((size_t)nthreads, sizeof *args);
+  tid = rc_calloc((size_t)nthreads, sizeof *tid);
+  args = rc_calloc((size_t)nthreads, sizeof *args);
   RC_CHECK_ALLOC(tid && args ? tid : NULL, (size_t)nthreads * (sizeof *tid + sizeof *args));
   for (int t = 0; t < nthreads; t++) {
     args[t].pl = &pl;
@@ -474,8 +475,8 @@ cleanup:
   if (mu_ok) {
     pthread_mutex_destroy(&pl.mu);
   }
-  free(tid);
-  free(args);
+  rc_free(tid);
+  rc_free(args);
   return status;
 }
 
@@ -688,7 +689,7 @@ rc_status rc_study_block_load(rc_study_block *b, const rc_study_problem *p,
   }
   b->nresumed = b->ndone;
 cleanup:
-  free(data);
+  rc_free(data);
   return status;
 }
 
@@ -844,10 +845,10 @@ rc_status rc_study_block_run(rc_study_block *b, const rc_study_problem *p,
   size_t n = (size_t)(b->hi - b->lo), d = b->nparam, npend = 0;
   int T = opt->threads > 0 ? opt->threads : rc_study_default_threads(1);
   double t0 = now_s();
-  c.pending = malloc((n > 0 ? n : 1) * sizeof *c.pending);
-  c.partner = malloc((d > 0 ? d : 1) * sizeof *c.partner);
-  c.work = malloc((size_t)T * 3 * (d > 0 ? d : 1) * sizeof *c.work);
-  c.snapshot = malloc(n > 0 ? n : 1);
+  c.pending = rc_malloc((n > 0 ? n : 1) * sizeof *c.pending);
+  c.partner = rc_malloc((d > 0 ? d : 1) * sizeof *c.partner);
+  c.work = rc_malloc((size_t)T * 3 * (d > 0 ? d : 1) * sizeof *c.work);
+  c.snapshot = rc_malloc(n > 0 ? n : 1);
   RC_CHECK_ALLOC(c.pending && c.partner && c.work && c.snapshot ? c.work : NULL,
                  n * 9 + (size_t)T * 24 * d);
   for (size_t k = 0; k < n; k++) {
@@ -871,7 +872,7 @@ rc_status rc_study_block_run(rc_study_block *b, const rc_study_problem *p,
   /* 1. draw and check every pending group (no evaluation) */
   RC_TRY(pool_run(npend, T, chunk * 16, draw_item, NULL, &c, NULL, NULL, NULL, 0.0, err));
   /* 2. evaluate */
-  c.ev = calloc((size_t)T, sizeof *c.ev);
+  c.ev = rc_calloc((size_t)T, sizeof *c.ev);
   RC_CHECK_ALLOC(c.ev, (size_t)T * sizeof *c.ev);
   for (int t = 0; t < T; t++) {
     RC_TRY(rc_study_eval_create(&c.ev[t], p->setup, err));
@@ -894,11 +895,11 @@ cleanup:
       rc_study_eval_destroy(&c.ev[t]);
     }
   }
-  free(c.ev);
-  free(c.pending);
-  free(c.partner);
-  free(c.work);
-  free(c.snapshot);
+  rc_free(c.ev);
+  rc_free(c.pending);
+  rc_free(c.partner);
+  rc_free(c.work);
+  rc_free(c.snapshot);
   return status;
 }
 
@@ -908,7 +909,7 @@ rc_status rc_study_summarize(const rc_study_block *b, const rc_study_problem *p,
                              rc_error *err) {
   rc_status status = RC_OK;
   size_t n = (size_t)(b->hi - b->lo);
-  double *x = malloc((n > 0 ? n : 1) * sizeof *x);
+  double *x = rc_malloc((n > 0 ? n : 1) * sizeof *x);
   RC_CHECK_ALLOC(x, n * sizeof *x);
   for (size_t o = 0; o < b->noutput; o++) {
     rc_study_column(b, 0, o, x);
@@ -919,7 +920,7 @@ rc_status rc_study_summarize(const rc_study_block *b, const rc_study_problem *p,
     }
   }
 cleanup:
-  free(x);
+  rc_free(x);
   return status;
 }
 
@@ -934,9 +935,9 @@ rc_status rc_study_sobol(const rc_study_block *b, double *S1, double *ST, double
   if (n < 2) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "Sobol' indices need at least 2 samples, got %zu", n);
   }
-  fA = malloc(n * sizeof *fA);
-  fB = malloc(n * sizeof *fB);
-  fAB = malloc(n * d * sizeof *fAB);
+  fA = rc_malloc(n * sizeof *fA);
+  fB = rc_malloc(n * sizeof *fB);
+  fAB = rc_malloc(n * d * sizeof *fAB);
   RC_CHECK_ALLOC(fA && fB && fAB ? fA : NULL, n * (d + 2) * sizeof(double));
   for (size_t o = 0; o < b->noutput; o++) {
     rc_study_column(b, 0, o, fA);
@@ -959,9 +960,9 @@ rc_status rc_study_sobol(const rc_study_block *b, double *S1, double *ST, double
                             d, err));
   }
 cleanup:
-  free(fA);
-  free(fB);
-  free(fAB);
+  rc_free(fA);
+  rc_free(fB);
+  rc_free(fAB);
   return status;
 }
 
@@ -1023,7 +1024,7 @@ rc_status rc_study_evaluate_rows(const rc_study_setup *setup, const double *rows
   if ((size_t)T > nrow) {
     T = nrow > 0 ? (int)nrow : 1;
   }
-  rc_study_eval **ev = calloc((size_t)T, sizeof *ev);
+  rc_study_eval **ev = rc_calloc((size_t)T, sizeof *ev);
   RC_CHECK_ALLOC(ev, (size_t)T * sizeof *ev);
   for (int t = 0; t < T; t++) {
     RC_TRY(rc_study_eval_create(&ev[t], setup, err));
@@ -1036,7 +1037,7 @@ cleanup:
       rc_study_eval_destroy(&ev[t]);
     }
   }
-  free(ev);
+  rc_free(ev);
   return status;
 }
 
@@ -1075,10 +1076,10 @@ rc_status rc_study_tornado(const rc_study_problem *p, int threads, double q_lo, 
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "tornado quantiles %g and %g: need 0 < low < high < 1", q_lo,
             q_hi);
   }
-  rows = malloc(nrow * d * sizeof *rows);
-  out = malloc(nrow * (no > 0 ? no : 1) * sizeof *out);
-  partner = malloc(d * sizeof *partner);
-  ev = calloc((size_t)T, sizeof *ev);
+  rows = rc_malloc(nrow * d * sizeof *rows);
+  out = rc_malloc(nrow * (no > 0 ? no : 1) * sizeof *out);
+  partner = rc_malloc(d * sizeof *partner);
+  ev = rc_calloc((size_t)T, sizeof *ev);
   RC_CHECK_ALLOC(rows && out && partner && ev ? rows : NULL, nrow * (d + no) * sizeof(double));
   find_partners(p, partner);
   for (size_t i = 0; i < d; i++) {
@@ -1120,9 +1121,9 @@ cleanup:
       rc_study_eval_destroy(&ev[t]);
     }
   }
-  free(ev);
-  free(rows);
-  free(out);
-  free(partner);
+  rc_free(ev);
+  rc_free(rows);
+  rc_free(out);
+  rc_free(partner);
   return status;
 }

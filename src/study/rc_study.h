@@ -55,7 +55,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "../scene/rc_study_file.h"
+#include "../study/rc_study_file.h"
 #include "../scene/rc_target.h"
 #include "rc_sample.h"
 #include "rc_stats.h"

@@ -42,6 +42,7 @@
  * rc_force_compute (emission) or the thermal books.
  */
 #include "rc_study_eval.h"
+#include "../core/rc_alloc.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -205,7 +206,7 @@ static rc_status parse_output(out_def *o, const rc_study_setup *s, const char *t
             text);
   }
   size_t n = strlen(text) + 1;
-  o->name = malloc(n);
+  o->name = rc_malloc(n);
   RC_CHECK_ALLOC(o->name, n);
   memcpy(o->name, text, n);
 cleanup:
@@ -232,19 +233,19 @@ void rc_study_setup_destroy(rc_study_setup **sp) {
   }
   rc_study_setup *s = *sp;
   for (size_t k = 0; k < s->noutput && s->out; k++) {
-    free(s->out[k].name);
+    rc_free(s->out[k].name);
   }
-  free(s->out);
-  free(s->targets);
+  rc_free(s->out);
+  rc_free(s->targets);
   rc_model_destroy(&s->model);
-  free(s->traced_mat);
-  free(s->T0);
-  free(s->sur_center);
-  free(s->sur_step);
-  free(s->sur_f0);
-  free(s->sur_g);
-  free(s->sur_c);
-  free(s);
+  rc_free(s->traced_mat);
+  rc_free(s->T0);
+  rc_free(s->sur_center);
+  rc_free(s->sur_step);
+  rc_free(s->sur_f0);
+  rc_free(s->sur_g);
+  rc_free(s->sur_c);
+  rc_free(s);
   *sp = NULL;
 }
 
@@ -262,7 +263,7 @@ rc_status rc_study_setup_create(rc_study_setup **out, const rc_scene *scene, rc_
   if (mode != RC_STUDY_PAPER && scene == NULL) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "a study in emission or thermal mode needs a scene");
   }
-  s = calloc(1, sizeof *s);
+  s = rc_calloc(1, sizeof *s);
   RC_CHECK_ALLOC(s, sizeof *s);
   s->mode = mode;
   s->scene = mode == RC_STUDY_PAPER ? NULL : scene;
@@ -277,7 +278,7 @@ rc_status rc_study_setup_create(rc_study_setup **out, const rc_scene *scene, rc_
     rc_thermal_options_default(&s->topt);
   }
   s->ntarget = ntarget;
-  s->targets = malloc((ntarget ? ntarget : 1) * sizeof *s->targets);
+  s->targets = rc_malloc((ntarget ? ntarget : 1) * sizeof *s->targets);
   RC_CHECK_ALLOC(s->targets, (ntarget ? ntarget : 1) * sizeof *s->targets);
   if (ntarget) {
     memcpy(s->targets, targets, ntarget * sizeof *targets);
@@ -325,7 +326,7 @@ rc_status rc_study_setup_create(rc_study_setup **out, const rc_scene *scene, rc_
   static const char *const defaults[3] = {"acceleration_x_m_s2", "acceleration_y_m_s2",
                                           "acceleration_z_m_s2"};
   size_t nout = noutput ? noutput : 3;
-  s->out = calloc(nout, sizeof *s->out);
+  s->out = rc_calloc(nout, sizeof *s->out);
   RC_CHECK_ALLOC(s->out, nout * sizeof *s->out);
   for (size_t k = 0; k < nout; k++) {
     const char *text = noutput ? outputs[k] : defaults[k];
@@ -341,7 +342,7 @@ rc_status rc_study_setup_create(rc_study_setup **out, const rc_scene *scene, rc_
   }
   /* the traced copy: specular targets at their trace values */
   s->traced = *scene;
-  s->traced_mat = malloc((scene->nmaterials ? scene->nmaterials : 1) * sizeof *s->traced_mat);
+  s->traced_mat = rc_malloc((scene->nmaterials ? scene->nmaterials : 1) * sizeof *s->traced_mat);
   RC_CHECK_ALLOC(s->traced_mat, scene->nmaterials * sizeof *s->traced_mat);
   memcpy(s->traced_mat, scene->materials, scene->nmaterials * sizeof *s->traced_mat);
   s->traced.materials = s->traced_mat;
@@ -391,7 +392,7 @@ rc_status rc_study_setup_create(rc_study_setup **out, const rc_scene *scene, rc_
     /* the nominal steady state: the start of every sample's Newton iteration */
     RC_TRY(rc_model_derive(&nominal, s->model, scene, NULL, NULL, err));
     RC_TRY(rc_thermal_create(&th, nominal, &s->topt, err));
-    s->T0 = malloc((th->nfacet ? th->nfacet : 1) * sizeof *s->T0);
+    s->T0 = rc_malloc((th->nfacet ? th->nfacet : 1) * sizeof *s->T0);
     RC_CHECK_ALLOC(s->T0, th->nfacet * sizeof *s->T0);
     RC_TRY(rc_thermal_steady(th, s->T0, 0, NULL, err));
   }
@@ -413,15 +414,15 @@ void rc_study_eval_destroy(rc_study_eval **evp) {
   rc_study_eval *ev = *evp;
   rc_thermal_destroy(&ev->th);
   rc_model_destroy(&ev->model);
-  free(ev->sc.parts);
-  free(ev->sc.materials);
-  free(ev->power);
-  free(ev->E);
-  free(ev->J);
-  free(ev->dep);
-  free(ev->T);
-  free(ev->res);
-  free(ev);
+  rc_free(ev->sc.parts);
+  rc_free(ev->sc.materials);
+  rc_free(ev->power);
+  rc_free(ev->E);
+  rc_free(ev->J);
+  rc_free(ev->dep);
+  rc_free(ev->T);
+  rc_free(ev->res);
+  rc_free(ev);
   *evp = NULL;
 }
 
@@ -429,11 +430,11 @@ rc_status rc_study_eval_create(rc_study_eval **out, const rc_study_setup *s, rc_
   rc_status status = RC_OK;
   rc_study_eval *ev = NULL;
   *out = NULL;
-  ev = calloc(1, sizeof *ev);
+  ev = rc_calloc(1, sizeof *ev);
   RC_CHECK_ALLOC(ev, sizeof *ev);
   ev->s = s;
   size_t np = s->scene ? s->scene->nparts : 0;
-  ev->res = malloc((8 + 2 * np) * sizeof *ev->res);
+  ev->res = rc_malloc((8 + 2 * np) * sizeof *ev->res);
   RC_CHECK_ALLOC(ev->res, (8 + 2 * np) * sizeof *ev->res);
   if (s->mode == RC_STUDY_PAPER) {
     *out = ev;
@@ -443,13 +444,13 @@ rc_status rc_study_eval_create(rc_study_eval **out, const rc_study_setup *s, rc_
   size_t nm = sc0->nmaterials;
   size_t nface = s->model->trace->nface, nfacet = s->model->mesh->nfacet;
   ev->sc = *sc0;
-  ev->sc.parts = malloc((np ? np : 1) * sizeof *ev->sc.parts);
-  ev->sc.materials = malloc((nm ? nm : 1) * sizeof *ev->sc.materials);
-  ev->power = malloc((np ? np : 1) * sizeof *ev->power);
-  ev->E = malloc((nface ? nface : 1) * sizeof *ev->E);
-  ev->J = malloc((nface ? nface : 1) * sizeof *ev->J);
-  ev->dep = malloc((nface ? nface : 1) * sizeof *ev->dep);
-  ev->T = malloc((nfacet ? nfacet : 1) * sizeof *ev->T);
+  ev->sc.parts = rc_malloc((np ? np : 1) * sizeof *ev->sc.parts);
+  ev->sc.materials = rc_malloc((nm ? nm : 1) * sizeof *ev->sc.materials);
+  ev->power = rc_malloc((np ? np : 1) * sizeof *ev->power);
+  ev->E = rc_malloc((nface ? nface : 1) * sizeof *ev->E);
+  ev->J = rc_malloc((nface ? nface : 1) * sizeof *ev->J);
+  ev->dep = rc_malloc((nface ? nface : 1) * sizeof *ev->dep);
+  ev->T = rc_malloc((nfacet ? nfacet : 1) * sizeof *ev->T);
   RC_CHECK_ALLOC(ev->sc.parts && ev->sc.materials && ev->power && ev->E && ev->J && ev->dep && ev->T
                      ? ev
                      : NULL,
@@ -735,12 +736,12 @@ rc_status rc_study_surrogate_design(rc_study_setup *s, int order, const double *
     RC_FAIL(RC_ERR_INPUT, NULL, 0,
             "paper mode needs no surrogate: its formulas are evaluated directly");
   }
-  free(s->sur_center);
-  free(s->sur_step);
+  rc_free(s->sur_center);
+  rc_free(s->sur_step);
   s->sur_order = 0;
-  s->sur_center = malloc(n * sizeof(double));
-  s->sur_step = malloc(n * sizeof(double));
-  x = malloc(n * sizeof *x);
+  s->sur_center = rc_malloc(n * sizeof(double));
+  s->sur_step = rc_malloc(n * sizeof(double));
+  x = rc_malloc(n * sizeof *x);
   RC_CHECK_ALLOC(s->sur_center && s->sur_step && x ? x : NULL, 24 * n);
   memcpy(s->sur_center, center, n * sizeof(double));
   memcpy(s->sur_step, step, n * sizeof(double));
@@ -784,7 +785,7 @@ rc_status rc_study_surrogate_design(rc_study_setup *s, int order, const double *
     }
   }
   size_t np = design_size(n, order);
-  pts = malloc(np * n * sizeof *pts);
+  pts = rc_malloc(np * n * sizeof *pts);
   RC_CHECK_ALLOC(pts, np * n * sizeof *pts);
   for (size_t r = 0; r < np; r++) {
     design_point(pts + r * n, r, n, s->sur_center, s->sur_step);
@@ -794,8 +795,8 @@ rc_status rc_study_surrogate_design(rc_study_setup *s, int order, const double *
   pts = NULL;
 cleanup:
   rc_study_eval_destroy(&ev);
-  free(x);
-  free(pts);
+  rc_free(x);
+  rc_free(pts);
   return status;
 }
 
@@ -808,12 +809,12 @@ rc_status rc_study_surrogate_fit(rc_study_setup *s, int order, const double *y, 
             "surrogate fit without its design (%zu points, want %zu for order %d)", npoints,
             design_size(n, order), order);
   }
-  free(s->sur_f0);
-  free(s->sur_g);
-  free(s->sur_c);
-  s->sur_f0 = malloc(no * sizeof(double));
-  s->sur_g = calloc(n * no, sizeof(double));
-  s->sur_c = calloc(n * n * no, sizeof(double));
+  rc_free(s->sur_f0);
+  rc_free(s->sur_g);
+  rc_free(s->sur_c);
+  s->sur_f0 = rc_malloc(no * sizeof(double));
+  s->sur_g = rc_calloc(n * no, sizeof(double));
+  s->sur_c = rc_calloc(n * n * no, sizeof(double));
   RC_CHECK_ALLOC(s->sur_f0 && s->sur_g && s->sur_c ? s->sur_f0 : NULL, (n * n + n + 1) * no * 8);
   memcpy(s->sur_f0, y, no * sizeof(double));
   /* (S1) centre value, gradient and Hessian by central differences */
@@ -866,7 +867,7 @@ rc_status rc_study_setup_surrogate(rc_study_setup *s, int order, const double *c
   double *pts = NULL, *y = NULL;
   size_t np = 0, no = s->noutput, n = s->ntarget;
   RC_TRY(rc_study_surrogate_design(s, order, center, step, &pts, &np, err));
-  y = malloc(np * no * sizeof *y);
+  y = rc_malloc(np * no * sizeof *y);
   RC_CHECK_ALLOC(y, np * no * sizeof *y);
   RC_TRY(rc_study_eval_create(&ev, s, err));
   for (size_t r = 0; r < np; r++) {
@@ -875,8 +876,8 @@ rc_status rc_study_setup_surrogate(rc_study_setup *s, int order, const double *c
   RC_TRY(rc_study_surrogate_fit(s, order, y, np, err));
 cleanup:
   rc_study_eval_destroy(&ev);
-  free(pts);
-  free(y);
+  rc_free(pts);
+  rc_free(y);
   return status;
 }
 

@@ -37,8 +37,8 @@
 #include <stddef.h>
 
 #include "../scene/rc_target.h"
-#include "../solve/rc_model.h"
-#include "../solve/rc_thermal.h"
+#include "../model/rc_model.h"
+#include "../thermal/rc_thermal.h"
 
 typedef enum rc_study_mode {
   RC_STUDY_EMISSION = 0,

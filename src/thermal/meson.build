@@ -1,2 +1,7 @@
-# src/thermal: conduction network and the SUNDIALS (KINSOL, CVODE) layer
-recoil_sources += files('rc_conduct.c', 'rc_sundials.c')
+# src/thermal: thermal mode (temperatures, steady and transient, blankets).
+rc_thermal_lib = static_library('rc_thermal',
+  files('rc_thermal.c', 'rc_thermal_breaks.c', 'rc_thermal_steady.c', 'rc_thermal_blanket.c'),
+  include_directories : recoil_inc,
+  dependencies : [rc_model_dep, rc_conduct_dep, rc_sundials_dep])
+rc_thermal_dep = declare_dependency(link_with : rc_thermal_lib,
+  dependencies : [rc_model_dep, rc_conduct_dep, rc_sundials_dep])

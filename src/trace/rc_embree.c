@@ -7,6 +7,7 @@
  * several threads); rc_embree_check turns it into an rc_error.
  */
 #include "rc_embree.h"
+#include "../core/rc_alloc.h"
 
 #include <embree3/rtcore.h>
 #include <math.h>
@@ -164,7 +165,7 @@ rc_status rc_embree_create(rc_embree **out, const rc_mesh *m, int threads, rc_er
               m->vert[i]);
     }
   }
-  e = calloc(1, sizeof *e);
+  e = rc_calloc(1, sizeof *e);
   RC_CHECK_ALLOC(e, sizeof *e);
   pthread_mutex_init(&e->lock, NULL);
   /* Runs of consecutive facets with the same part: one geometry each, or a
@@ -175,15 +176,15 @@ rc_status rc_embree_create(rc_embree **out, const rc_mesh *m, int threads, rc_er
   }
   if (nrun > RC_EMBREE_MAX_GEOMETRIES) {
     nrun = 1;
-    e->facet_part = malloc(m->nfacet * sizeof *e->facet_part);
+    e->facet_part = rc_malloc(m->nfacet * sizeof *e->facet_part);
     RC_CHECK_ALLOC(e->facet_part, m->nfacet * sizeof *e->facet_part);
     memcpy(e->facet_part, m->part, m->nfacet * sizeof *e->facet_part);
   }
-  e->first = malloc(nrun * sizeof *e->first);
-  e->part = malloc(nrun * sizeof *e->part);
+  e->first = rc_malloc(nrun * sizeof *e->first);
+  e->part = rc_malloc(nrun * sizeof *e->part);
   RC_CHECK_ALLOC(e->first, nrun * sizeof *e->first);
   RC_CHECK_ALLOC(e->part, nrun * sizeof *e->part);
-  vmap = malloc(m->nvert * sizeof *vmap);
+  vmap = rc_malloc(m->nvert * sizeof *vmap);
   RC_CHECK_ALLOC(vmap, m->nvert * sizeof *vmap);
   memset(vmap, 0xff, m->nvert * sizeof *vmap);
   char config[64];
@@ -208,7 +209,7 @@ rc_status rc_embree_create(rc_embree **out, const rc_mesh *m, int threads, rc_er
       start = f;
     }
   }
-  vlist = malloc(3 * longest * sizeof *vlist);
+  vlist = rc_malloc(3 * longest * sizeof *vlist);
   RC_CHECK_ALLOC(vlist, 3 * longest * sizeof *vlist);
   start = 0;
   for (size_t f = 1; f <= m->nfacet; f++) {
@@ -249,8 +250,8 @@ rc_status rc_embree_create(rc_embree **out, const rc_mesh *m, int threads, rc_er
   *out = e;
   e = NULL;
 cleanup:
-  free(vmap);
-  free(vlist);
+  rc_free(vmap);
+  rc_free(vlist);
   rc_embree_destroy(&e);
   return status;
 }
@@ -266,11 +267,11 @@ void rc_embree_destroy(rc_embree **pe) {
   if (e->device) {
     rtcReleaseDevice(e->device);
   }
-  free(e->first);
-  free(e->part);
-  free(e->facet_part);
+  rc_free(e->first);
+  rc_free(e->part);
+  rc_free(e->facet_part);
   pthread_mutex_destroy(&e->lock);
-  free(e);
+  rc_free(e);
   *pe = NULL;
 }
 

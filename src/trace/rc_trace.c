@@ -25,6 +25,7 @@
  * emitted as CSR rows.
  */
 #include "rc_trace.h"
+#include "../core/rc_alloc.h"
 
 #include <math.h>
 #include <pthread.h>
@@ -60,7 +61,7 @@ int rc_trace__push(rc_gbuf *b, const void *src, size_t bytes) {
     while (cap < b->n + bytes) {
       cap *= 2;
     }
-    char *p = realloc(b->p, cap);
+    char *p = rc_realloc(b->p, cap);
     if (p == NULL) {
       return 0;
     }
@@ -77,10 +78,10 @@ int rc_trace__push(rc_gbuf *b, const void *src, size_t bytes) {
 void *rc_trace__take(rc_gbuf *b) {
   void *p = b->p;
   if (b->n == 0) {
-    free(b->p);
+    rc_free(b->p);
     p = NULL;
   } else if (b->n < b->cap) {
-    void *q = realloc(b->p, b->n);
+    void *q = rc_realloc(b->p, b->n);
     p = q ? q : b->p;
   }
   b->p = NULL;
@@ -89,22 +90,22 @@ void *rc_trace__take(rc_gbuf *b) {
 }
 
 void rc_trace__gfree(rc_gbuf *b) {
-  free(b->p);
+  rc_free(b->p);
   b->p = NULL;
   b->n = b->cap = 0;
 }
 
 int rc_trace__channel_alloc(rc_trace_channel *c, size_t nface) {
   memset(c, 0, sizeof *c);
-  c->row = calloc(nface + 1, sizeof *c->row);
-  c->prow = calloc(nface + 1, sizeof *c->prow);
-  c->escape = calloc(nface ? nface : 1, sizeof *c->escape);
-  c->escape_var = calloc(nface ? nface : 1, sizeof *c->escape_var);
-  c->emom = calloc(3 * (nface ? nface : 1), sizeof *c->emom);
-  c->emom_var = calloc(3 * (nface ? nface : 1), sizeof *c->emom_var);
-  c->etorque = calloc(3 * (nface ? nface : 1), sizeof *c->etorque);
-  c->rmom = calloc(3 * (nface ? nface : 1), sizeof *c->rmom);
-  c->rtorque = calloc(3 * (nface ? nface : 1), sizeof *c->rtorque);
+  c->row = rc_calloc(nface + 1, sizeof *c->row);
+  c->prow = rc_calloc(nface + 1, sizeof *c->prow);
+  c->escape = rc_calloc(nface ? nface : 1, sizeof *c->escape);
+  c->escape_var = rc_calloc(nface ? nface : 1, sizeof *c->escape_var);
+  c->emom = rc_calloc(3 * (nface ? nface : 1), sizeof *c->emom);
+  c->emom_var = rc_calloc(3 * (nface ? nface : 1), sizeof *c->emom_var);
+  c->etorque = rc_calloc(3 * (nface ? nface : 1), sizeof *c->etorque);
+  c->rmom = rc_calloc(3 * (nface ? nface : 1), sizeof *c->rmom);
+  c->rtorque = rc_calloc(3 * (nface ? nface : 1), sizeof *c->rtorque);
   if (!c->row || !c->prow || !c->escape || !c->escape_var || !c->emom || !c->emom_var ||
       !c->etorque || !c->rmom || !c->rtorque) {
     rc_trace__channel_free(c);
@@ -115,37 +116,37 @@ int rc_trace__channel_alloc(rc_trace_channel *c, size_t nface) {
 
 int rc_trace__channel_alloc_groups(rc_trace_channel *c, size_t nface, int groups) {
   size_t g = (size_t)groups, n = nface ? nface : 1;
-  c->besc = calloc(g * n, sizeof *c->besc);
-  c->bemom = calloc(3 * g * n, sizeof *c->bemom);
-  c->betor = calloc(3 * g * n, sizeof *c->betor);
+  c->besc = rc_calloc(g * n, sizeof *c->besc);
+  c->bemom = rc_calloc(3 * g * n, sizeof *c->bemom);
+  c->betor = rc_calloc(3 * g * n, sizeof *c->betor);
   return c->besc && c->bemom && c->betor;
 }
 
 void rc_trace__channel_free(rc_trace_channel *c) {
-  free(c->row);
-  free(c->col);
-  free(c->val);
-  free(c->fmom);
-  free(c->escape);
-  free(c->escape_var);
-  free(c->emom);
-  free(c->emom_var);
-  free(c->etorque);
-  free(c->rmom);
-  free(c->rtorque);
-  free(c->prow);
-  free(c->pcol);
-  free(c->pval);
-  free(c->pvar);
-  free(c->pmom);
-  free(c->ptorque);
-  free(c->bval);
-  free(c->besc);
-  free(c->bemom);
-  free(c->betor);
-  free(c->sym_scale);
-  free(c->sym_fit);
-  free(c->sym_w);
+  rc_free(c->row);
+  rc_free(c->col);
+  rc_free(c->val);
+  rc_free(c->fmom);
+  rc_free(c->escape);
+  rc_free(c->escape_var);
+  rc_free(c->emom);
+  rc_free(c->emom_var);
+  rc_free(c->etorque);
+  rc_free(c->rmom);
+  rc_free(c->rtorque);
+  rc_free(c->prow);
+  rc_free(c->pcol);
+  rc_free(c->pval);
+  rc_free(c->pvar);
+  rc_free(c->pmom);
+  rc_free(c->ptorque);
+  rc_free(c->bval);
+  rc_free(c->besc);
+  rc_free(c->bemom);
+  rc_free(c->betor);
+  rc_free(c->sym_scale);
+  rc_free(c->sym_fit);
+  rc_free(c->sym_w);
   memset(c, 0, sizeof *c);
 }
 
@@ -156,12 +157,12 @@ void rc_trace_channel_free(rc_trace_channel *c) {
 }
 
 static void paths_free(rc_trace_paths *p) {
-  free(p->face_first);
-  free(p->event_first);
-  free(p->events);
-  free(p->end);
-  free(p->dir);
-  free(p->moment);
+  rc_free(p->face_first);
+  rc_free(p->event_first);
+  rc_free(p->events);
+  rc_free(p->end);
+  rc_free(p->dir);
+  rc_free(p->moment);
   memset(p, 0, sizeof *p);
 }
 
@@ -174,8 +175,8 @@ void rc_trace_destroy(rc_trace_result **pr) {
     rc_trace__channel_free(&r->chan[c]);
   }
   paths_free(&r->paths);
-  free(r->active);
-  free(r);
+  rc_free(r->active);
+  rc_free(r);
   *pr = NULL;
 }
 
@@ -346,12 +347,12 @@ typedef struct acc {
 } acc;
 
 static void acc_free(acc *a) {
-  free(a->slot);
-  free(a->key);
-  free(a->val);
-  free(a->mom);
-  free(a->bv);
-  free(a->pos);
+  rc_free(a->slot);
+  rc_free(a->key);
+  rc_free(a->val);
+  rc_free(a->mom);
+  rc_free(a->bv);
+  rc_free(a->pos);
   memset(a, 0, sizeof *a);
 }
 
@@ -367,12 +368,12 @@ static int acc_init(acc *a, size_t expect, int ng) {
   a->cap = cap;
   a->shift = 32 - lg;
   a->ncap = cap / 2;
-  a->slot = malloc(cap * sizeof *a->slot);
-  a->key = malloc(a->ncap * sizeof *a->key);
-  a->val = malloc(a->ncap * sizeof *a->val);
-  a->mom = malloc(3 * a->ncap * sizeof *a->mom);
-  a->bv = malloc((size_t)ng * a->ncap * sizeof *a->bv);
-  a->pos = malloc(a->ncap * sizeof *a->pos);
+  a->slot = rc_malloc(cap * sizeof *a->slot);
+  a->key = rc_malloc(a->ncap * sizeof *a->key);
+  a->val = rc_malloc(a->ncap * sizeof *a->val);
+  a->mom = rc_malloc(3 * a->ncap * sizeof *a->mom);
+  a->bv = rc_malloc((size_t)ng * a->ncap * sizeof *a->bv);
+  a->pos = rc_malloc(a->ncap * sizeof *a->pos);
   if (!a->slot || !a->key || !a->val || !a->mom || !a->bv || !a->pos) {
     acc_free(a);
     return 0;
@@ -388,33 +389,33 @@ static inline uint32_t acc_hash(const acc *a, uint32_t key) {
 /* Double the table (rehash). */
 static int acc_grow(acc *a) {
   size_t cap = 2 * a->cap;
-  uint32_t *slot = malloc(cap * sizeof *slot);
-  uint32_t *key = realloc(a->key, cap / 2 * sizeof *key);
+  uint32_t *slot = rc_malloc(cap * sizeof *slot);
+  uint32_t *key = rc_realloc(a->key, cap / 2 * sizeof *key);
   if (key) {
     a->key = key;
   }
-  double *val = realloc(a->val, cap / 2 * sizeof *val);
+  double *val = rc_realloc(a->val, cap / 2 * sizeof *val);
   if (val) {
     a->val = val;
   }
-  double *mom = realloc(a->mom, 3 * (cap / 2) * sizeof *mom);
+  double *mom = rc_realloc(a->mom, 3 * (cap / 2) * sizeof *mom);
   if (mom) {
     a->mom = mom;
   }
-  double *bv = realloc(a->bv, (size_t)a->ng * (cap / 2) * sizeof *bv);
+  double *bv = rc_realloc(a->bv, (size_t)a->ng * (cap / 2) * sizeof *bv);
   if (bv) {
     a->bv = bv;
   }
-  uint32_t *pos = realloc(a->pos, cap / 2 * sizeof *pos);
+  uint32_t *pos = rc_realloc(a->pos, cap / 2 * sizeof *pos);
   if (pos) {
     a->pos = pos;
   }
   if (!slot || !key || !val || !mom || !bv || !pos) {
-    free(slot);
+    rc_free(slot);
     return 0;
   }
   memset(slot, 0xff, cap * sizeof *slot);
-  free(a->slot);
+  rc_free(a->slot);
   a->slot = slot;
   a->cap = cap;
   a->shift--;
@@ -488,11 +489,11 @@ typedef struct pacc {
 } pacc;
 
 static void pacc_free(pacc *p) {
-  free(p->w);
-  free(p->mom);
-  free(p->tor);
-  free(p->hit);
-  free(p->touched);
+  rc_free(p->w);
+  rc_free(p->mom);
+  rc_free(p->tor);
+  rc_free(p->hit);
+  rc_free(p->touched);
   memset(p, 0, sizeof *p);
 }
 
@@ -500,11 +501,11 @@ static int pacc_init(pacc *p, size_t npart, size_t nbatch) {
   memset(p, 0, sizeof *p);
   p->npart = npart;
   p->nbatch = nbatch;
-  p->w = calloc(npart * nbatch, sizeof *p->w);
-  p->mom = calloc(3 * npart, sizeof *p->mom);
-  p->tor = calloc(3 * npart, sizeof *p->tor);
-  p->hit = calloc(npart, 1);
-  p->touched = malloc(npart * sizeof *p->touched);
+  p->w = rc_calloc(npart * nbatch, sizeof *p->w);
+  p->mom = rc_calloc(3 * npart, sizeof *p->mom);
+  p->tor = rc_calloc(3 * npart, sizeof *p->tor);
+  p->hit = rc_calloc(npart, 1);
+  p->touched = rc_malloc(npart * sizeof *p->touched);
   if (!p->w || !p->mom || !p->tor || !p->hit || !p->touched) {
     pacc_free(p);
     return 0;
@@ -615,7 +616,7 @@ static void block_out_free(block_out *b) {
   rc_trace__gfree(&b->end);
   rc_trace__gfree(&b->dir);
   rc_trace__gfree(&b->moment);
-  free(b);
+  rc_free(b);
 }
 
 /* Empty every buffer of a block output, keeping its storage. */
@@ -758,14 +759,14 @@ static void worker_free(worker *w) {
     acc_free(&w->tab[c]);
     pacc_free(&w->part[c]);
   }
-  free(w->esc);
-  free(w->emom);
-  free(w->etor);
-  free(w->sk);
-  free(w->si);
-  free(w->tk);
-  free(w->ti);
-  free(w->ev);
+  rc_free(w->esc);
+  rc_free(w->emom);
+  rc_free(w->etor);
+  rc_free(w->sk);
+  rc_free(w->si);
+  rc_free(w->tk);
+  rc_free(w->ti);
+  rc_free(w->ev);
 }
 
 static int worker_init(worker *w, round_ctx *x) {
@@ -778,10 +779,10 @@ static int worker_init(worker *w, round_ctx *x) {
       return 0;
     }
   }
-  w->esc = calloc(2 * (size_t)x->nb, sizeof *w->esc);
-  w->emom = calloc(6 * (size_t)x->nb, sizeof *w->emom);
-  w->etor = calloc(6 * (size_t)x->nb, sizeof *w->etor);
-  w->ev = malloc(RC_TRACE_WAVE * ((size_t)x->opt->max_bounces + 1) * sizeof *w->ev);
+  w->esc = rc_calloc(2 * (size_t)x->nb, sizeof *w->esc);
+  w->emom = rc_calloc(6 * (size_t)x->nb, sizeof *w->emom);
+  w->etor = rc_calloc(6 * (size_t)x->nb, sizeof *w->etor);
+  w->ev = rc_malloc(RC_TRACE_WAVE * ((size_t)x->opt->max_bounces + 1) * sizeof *w->ev);
   return w->esc && w->emom && w->etor && w->ev;
 }
 
@@ -794,19 +795,19 @@ static int worker_scratch(worker *w, size_t n) {
   while (cap < n) {
     cap *= 2;
   }
-  uint32_t *a = realloc(w->sk, cap * sizeof *a);
+  uint32_t *a = rc_realloc(w->sk, cap * sizeof *a);
   if (a) {
     w->sk = a;
   }
-  uint32_t *b = realloc(w->si, cap * sizeof *b);
+  uint32_t *b = rc_realloc(w->si, cap * sizeof *b);
   if (b) {
     w->si = b;
   }
-  uint32_t *c = realloc(w->tk, cap * sizeof *c);
+  uint32_t *c = rc_realloc(w->tk, cap * sizeof *c);
   if (c) {
     w->tk = c;
   }
-  uint32_t *d = realloc(w->ti, cap * sizeof *d);
+  uint32_t *d = rc_realloc(w->ti, cap * sizeof *d);
   if (d) {
     w->ti = d;
   }
@@ -1227,7 +1228,7 @@ static void *worker_main(void *arg) {
     }
     pthread_mutex_unlock(&x->lock);
     if (o == NULL) {
-      o = calloc(1, sizeof *o);
+      o = rc_calloc(1, sizeof *o);
     }
     if (o == NULL) {
       round_fail(x, RC_ERR_NOMEM, "out of memory for a block of ray-tracing results");
@@ -1290,7 +1291,7 @@ static rc_status run_round(rc_trace_result **out, const rc_mesh *m, const rc_emb
   memset(&x, 0, sizeof x);
   pthread_t *tid = NULL;
   int nthread = thread_count(o), started = 0;
-  rc_trace_result *r = calloc(1, sizeof *r);
+  rc_trace_result *r = rc_calloc(1, sizeof *r);
   RC_CHECK_ALLOC(r, sizeof *r);
   *out = NULL;
   r->nfacet = m->nfacet;
@@ -1301,7 +1302,7 @@ static rc_status run_round(rc_trace_result **out, const rc_mesh *m, const rc_emb
   r->batches = nb;
   r->groups = group_count(o);
   r->rays = (size_t)nb * rays_per_batch(o);
-  r->active = malloc(r->nface);
+  r->active = rc_malloc(r->nface);
   RC_CHECK_ALLOC(r->active, r->nface);
   memcpy(r->active, active, r->nface);
   for (int c = 0; c < nchan; c++) {
@@ -1311,7 +1312,7 @@ static rc_status run_round(rc_trace_result **out, const rc_mesh *m, const rc_emb
     }
   }
   if (o->record_paths && nchan > 1) {
-    r->paths.face_first = calloc(r->nface + 1, sizeof *r->paths.face_first);
+    r->paths.face_first = rc_calloc(r->nface + 1, sizeof *r->paths.face_first);
     RC_CHECK_ALLOC(r->paths.face_first, (r->nface + 1) * sizeof(size_t));
   }
   x.m = m;
@@ -1337,7 +1338,7 @@ static rc_status run_round(rc_trace_result **out, const rc_mesh *m, const rc_emb
   per = per < cap ? per : cap;
   per = per ? per : 1;
   x.nblock = 0;
-  x.block_face = malloc((r->nface + 1) * sizeof *x.block_face);
+  x.block_face = rc_malloc((r->nface + 1) * sizeof *x.block_face);
   RC_CHECK_ALLOC(x.block_face, (r->nface + 1) * sizeof *x.block_face);
   x.block_face[0] = 0;
   size_t inblock = 0;
@@ -1348,16 +1349,16 @@ static rc_status run_round(rc_trace_result **out, const rc_mesh *m, const rc_emb
       inblock = 0;
     }
   }
-  x.done = calloc(x.nblock ? x.nblock : 1, 1);
-  x.out = calloc(x.nblock ? x.nblock : 1, sizeof *x.out);
+  x.done = rc_calloc(x.nblock ? x.nblock : 1, 1);
+  x.out = rc_calloc(x.nblock ? x.nblock : 1, sizeof *x.out);
   RC_CHECK_ALLOC(x.done, x.nblock);
   RC_CHECK_ALLOC(x.out, x.nblock * sizeof *x.out);
-  x.spare = calloc(x.nblock ? x.nblock : 1, sizeof *x.spare);
+  x.spare = rc_calloc(x.nblock ? x.nblock : 1, sizeof *x.spare);
   RC_CHECK_ALLOC(x.spare, x.nblock * sizeof *x.spare);
   atomic_init(&x.next_block, 0);
   atomic_init(&x.abort, 0);
   atomic_init(&x.rays_traced, 0);
-  tid = malloc((size_t)nthread * sizeof *tid);
+  tid = rc_malloc((size_t)nthread * sizeof *tid);
   RC_CHECK_ALLOC(tid, (size_t)nthread * sizeof *tid);
   for (started = 0; started < nthread; started++) {
     if (pthread_create(&tid[started], NULL, worker_main, &x) != 0) {
@@ -1397,7 +1398,7 @@ static rc_status run_round(rc_trace_result **out, const rc_mesh *m, const rc_emb
     rc_trace_paths *p = &r->paths;
     p->npath = x.end.n;
     p->nevent = x.events.n / sizeof(uint32_t);
-    p->event_first = malloc((p->npath + 1) * sizeof *p->event_first);
+    p->event_first = rc_malloc((p->npath + 1) * sizeof *p->event_first);
     RC_CHECK_ALLOC(p->event_first, (p->npath + 1) * sizeof *p->event_first);
     const uint32_t *len = (const uint32_t *)x.plen_ev.p;
     p->event_first[0] = 0;
@@ -1439,11 +1440,11 @@ cleanup:
   rc_trace__gfree(&x.dir);
   rc_trace__gfree(&x.moment);
   rc_trace__gfree(&x.plen_ev);
-  free(x.out);
-  free(x.spare);
-  free(x.done);
-  free(x.block_face);
-  free(tid);
+  rc_free(x.out);
+  rc_free(x.spare);
+  rc_free(x.done);
+  rc_free(x.block_face);
+  rc_free(tid);
   if (x.res) {
     pthread_mutex_destroy(&x.lock);
   }
@@ -1463,16 +1464,16 @@ static int merge_channel(rc_trace_channel *c, const rc_trace_channel *a, const r
     return 0;
   }
   size_t nnz = a->nnz + b->nnz, pnnz = a->pnnz + b->pnnz;
-  c->col = malloc((nnz ? nnz : 1) * sizeof *c->col);
-  c->val = malloc((nnz ? nnz : 1) * sizeof *c->val);
+  c->col = rc_malloc((nnz ? nnz : 1) * sizeof *c->col);
+  c->val = rc_malloc((nnz ? nnz : 1) * sizeof *c->val);
   int fm = a->fmom != NULL && b->fmom != NULL;
-  c->fmom = fm ? malloc(3 * (nnz ? nnz : 1) * sizeof *c->fmom) : NULL;
-  c->bval = malloc(ng * (nnz ? nnz : 1) * sizeof *c->bval);
-  c->pcol = malloc((pnnz ? pnnz : 1) * sizeof *c->pcol);
-  c->pval = malloc((pnnz ? pnnz : 1) * sizeof *c->pval);
-  c->pvar = malloc((pnnz ? pnnz : 1) * sizeof *c->pvar);
-  c->pmom = malloc(3 * (pnnz ? pnnz : 1) * sizeof *c->pmom);
-  c->ptorque = malloc(3 * (pnnz ? pnnz : 1) * sizeof *c->ptorque);
+  c->fmom = fm ? rc_malloc(3 * (nnz ? nnz : 1) * sizeof *c->fmom) : NULL;
+  c->bval = rc_malloc(ng * (nnz ? nnz : 1) * sizeof *c->bval);
+  c->pcol = rc_malloc((pnnz ? pnnz : 1) * sizeof *c->pcol);
+  c->pval = rc_malloc((pnnz ? pnnz : 1) * sizeof *c->pval);
+  c->pvar = rc_malloc((pnnz ? pnnz : 1) * sizeof *c->pvar);
+  c->pmom = rc_malloc(3 * (pnnz ? pnnz : 1) * sizeof *c->pmom);
+  c->ptorque = rc_malloc(3 * (pnnz ? pnnz : 1) * sizeof *c->ptorque);
   if (!c->col || !c->val || (fm && !c->fmom) || !c->bval || !c->pcol || !c->pval || !c->pvar ||
       !c->pmom || !c->ptorque) {
     rc_trace__channel_free(c);
@@ -1555,12 +1556,12 @@ static int merge_paths(rc_trace_paths *c, const rc_trace_paths *a, const rc_trac
   memset(c, 0, sizeof *c);
   c->npath = a->npath + b->npath;
   c->nevent = a->nevent + b->nevent;
-  c->face_first = malloc((nface + 1) * sizeof *c->face_first);
-  c->event_first = malloc((c->npath + 1) * sizeof *c->event_first);
-  c->events = malloc((c->nevent ? c->nevent : 1) * sizeof *c->events);
-  c->end = malloc(c->npath ? c->npath : 1);
-  c->dir = malloc(3 * (c->npath ? c->npath : 1) * sizeof *c->dir);
-  c->moment = malloc(3 * (c->npath ? c->npath : 1) * sizeof *c->moment);
+  c->face_first = rc_malloc((nface + 1) * sizeof *c->face_first);
+  c->event_first = rc_malloc((c->npath + 1) * sizeof *c->event_first);
+  c->events = rc_malloc((c->nevent ? c->nevent : 1) * sizeof *c->events);
+  c->end = rc_malloc(c->npath ? c->npath : 1);
+  c->dir = rc_malloc(3 * (c->npath ? c->npath : 1) * sizeof *c->dir);
+  c->moment = rc_malloc(3 * (c->npath ? c->npath : 1) * sizeof *c->moment);
   if (!c->face_first || !c->event_first || !c->events || !c->end || !c->dir || !c->moment) {
     paths_free(c);
     return 0;
@@ -1704,7 +1705,7 @@ rc_status rc_trace_compute(rc_trace_result **out, const rc_mesh *m, const double
     }
   }
   size_t nface = 2 * m->nfacet, nactive = 0;
-  active = malloc(nface);
+  active = rc_malloc(nface);
   RC_CHECK_ALLOC(active, nface);
   for (size_t i = 0; i < nface; i++) {
     active[i] = (uint8_t)rc_trace__face_active(m, i);
@@ -1712,7 +1713,7 @@ rc_status rc_trace_compute(rc_trace_result **out, const rc_mesh *m, const double
   }
   int nchan = 1;
   if (o.specular && specular) {
-    refl = calloc(m->nfacet, 1);
+    refl = rc_calloc(m->nfacet, 1);
     RC_CHECK_ALLOC(refl, m->nfacet);
     for (size_t f = 0; f < m->nfacet; f++) {
       refl[f] = (uint8_t)((specular[m->mat_front[f]] > 0.0 ? 1 : 0) |
@@ -1764,8 +1765,8 @@ cleanup:
   rc_trace_destroy(&r);
   rc_trace_destroy(&more);
   rc_embree_destroy(&bvh);
-  free(active);
-  free(refl);
+  rc_free(active);
+  rc_free(refl);
   return status;
 }
 

@@ -23,6 +23,7 @@
 #include <sys/stat.h>
 
 #include "../core/rc_io.h"
+#include "../core/rc_alloc.h"
 #include "rc_qmc.h"
 #include "rc_trace.h"
 #include "rc_trace_impl.h"
@@ -426,7 +427,7 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
             "truncated or corrupt saved factors: %lld bytes, the header implies %.0Lf",
             (long long)st.st_size, expect);
   }
-  r = calloc(1, sizeof *r);
+  r = rc_calloc(1, sizeof *r);
   RC_CHECK_ALLOC(r, sizeof *r);
   r->nfacet = (size_t)nfacet;
   r->nface = (size_t)nface;
@@ -442,7 +443,7 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
   r->max_rel_error = stats[0];
   r->build_seconds = stats[1];
   r->trace_seconds = stats[2];
-  r->active = malloc(r->nface);
+  r->active = rc_malloc(r->nface);
   RC_CHECK_ALLOC(r->active, r->nface);
   get(&rd, r->active, r->nface);
   for (size_t i = 0; i < r->nface; i++) {
@@ -459,13 +460,13 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
     ch->nnz = (size_t)nnz[c];
     ch->pnnz = (size_t)pnnz[c];
     size_t a = ch->nnz ? ch->nnz : 1, b = ch->pnnz ? ch->pnnz : 1;
-    ch->col = malloc(a * sizeof *ch->col);
-    ch->val = malloc(a * sizeof *ch->val);
-    ch->pcol = malloc(b * sizeof *ch->pcol);
-    ch->pval = malloc(b * sizeof *ch->pval);
-    ch->pvar = malloc(b * sizeof *ch->pvar);
-    ch->pmom = malloc(3 * b * sizeof *ch->pmom);
-    ch->ptorque = malloc(3 * b * sizeof *ch->ptorque);
+    ch->col = rc_malloc(a * sizeof *ch->col);
+    ch->val = rc_malloc(a * sizeof *ch->val);
+    ch->pcol = rc_malloc(b * sizeof *ch->pcol);
+    ch->pval = rc_malloc(b * sizeof *ch->pval);
+    ch->pvar = rc_malloc(b * sizeof *ch->pvar);
+    ch->pmom = rc_malloc(3 * b * sizeof *ch->pmom);
+    ch->ptorque = rc_malloc(3 * b * sizeof *ch->ptorque);
     if (!ch->col || !ch->val || !ch->pcol || !ch->pval || !ch->pvar || !ch->pmom || !ch->ptorque) {
       RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu factors", ch->nnz);
     }
@@ -487,7 +488,7 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
     get(&rd, ch->ptorque, 3 * ch->pnnz * sizeof(double));
     if (groups > 0) {
       size_t g = groups;
-      ch->bval = malloc(g * a * sizeof *ch->bval);
+      ch->bval = rc_malloc(g * a * sizeof *ch->bval);
       if (!ch->bval || !rc_trace__channel_alloc_groups(ch, r->nface, (int)g)) {
         RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu batch-group factors", ch->nnz);
       }
@@ -501,12 +502,12 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
     rc_trace_paths *p = &r->paths;
     p->npath = (size_t)npath;
     p->nevent = (size_t)nevent;
-    p->face_first = malloc((r->nface + 1) * sizeof *p->face_first);
-    p->event_first = malloc((p->npath + 1) * sizeof *p->event_first);
-    p->events = malloc((p->nevent ? p->nevent : 1) * sizeof *p->events);
-    p->end = malloc(p->npath ? p->npath : 1);
-    p->dir = malloc(3 * (p->npath ? p->npath : 1) * sizeof *p->dir);
-    p->moment = malloc(3 * (p->npath ? p->npath : 1) * sizeof *p->moment);
+    p->face_first = rc_malloc((r->nface + 1) * sizeof *p->face_first);
+    p->event_first = rc_malloc((p->npath + 1) * sizeof *p->event_first);
+    p->events = rc_malloc((p->nevent ? p->nevent : 1) * sizeof *p->events);
+    p->end = rc_malloc(p->npath ? p->npath : 1);
+    p->dir = rc_malloc(3 * (p->npath ? p->npath : 1) * sizeof *p->dir);
+    p->moment = rc_malloc(3 * (p->npath ? p->npath : 1) * sizeof *p->moment);
     if (!p->face_first || !p->event_first || !p->events || !p->end || !p->dir || !p->moment) {
       RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu paths", p->npath);
     }

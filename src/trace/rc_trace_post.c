@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "rc_trace.h"
+#include "../core/rc_alloc.h"
 #include "rc_trace_impl.h"
 
 /* Variance of the mean of B batch means from raw sum S (N rays) and M2. */
@@ -74,16 +75,16 @@ void rc_trace_parts_destroy(rc_trace_parts **pp) {
     return;
   }
   rc_trace_parts *p = *pp;
-  free(p->area);
-  free(p->F);
-  free(p->F_err);
-  free(p->escape);
-  free(p->escape_err);
-  free(p->emom);
-  free(p->emom_err);
-  free(p->mom);
-  free(p->torque);
-  free(p);
+  rc_free(p->area);
+  rc_free(p->F);
+  rc_free(p->F_err);
+  rc_free(p->escape);
+  rc_free(p->escape_err);
+  rc_free(p->emom);
+  rc_free(p->emom_err);
+  rc_free(p->mom);
+  rc_free(p->torque);
+  rc_free(p);
   *pp = NULL;
 }
 
@@ -105,19 +106,19 @@ rc_status rc_trace__aggregate(rc_trace_parts **out, const rc_trace_result *r, co
   const rc_trace_channel *ch = rc_trace_channel_get(r, which);
   size_t np = r->npart;
   double n = (double)r->rays, inv = raw ? 1.0 / n : 1.0;
-  p = calloc(1, sizeof *p);
+  p = rc_calloc(1, sizeof *p);
   RC_CHECK_ALLOC(p, sizeof *p);
   p->npart = np;
   size_t n1 = np ? np : 1, n2 = n1 * n1;
-  p->area = calloc(n1, sizeof *p->area);
-  p->F = calloc(n2, sizeof *p->F);
-  p->F_err = calloc(n2, sizeof *p->F_err);
-  p->escape = calloc(n1, sizeof *p->escape);
-  p->escape_err = calloc(n1, sizeof *p->escape_err);
-  p->emom = calloc(3 * n1, sizeof *p->emom);
-  p->emom_err = calloc(3 * n1, sizeof *p->emom_err);
-  p->mom = calloc(3 * n2, sizeof *p->mom);
-  p->torque = calloc(3 * n2, sizeof *p->torque);
+  p->area = rc_calloc(n1, sizeof *p->area);
+  p->F = rc_calloc(n2, sizeof *p->F);
+  p->F_err = rc_calloc(n2, sizeof *p->F_err);
+  p->escape = rc_calloc(n1, sizeof *p->escape);
+  p->escape_err = rc_calloc(n1, sizeof *p->escape_err);
+  p->emom = rc_calloc(3 * n1, sizeof *p->emom);
+  p->emom_err = rc_calloc(3 * n1, sizeof *p->emom_err);
+  p->mom = rc_calloc(3 * n2, sizeof *p->mom);
+  p->torque = rc_calloc(3 * n2, sizeof *p->torque);
   if (!p->area || !p->F || !p->F_err || !p->escape || !p->escape_err || !p->emom || !p->emom_err ||
       !p->mom || !p->torque) {
     RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory aggregating %zu parts", np);
@@ -251,7 +252,7 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
       }
     }
   }
-  w = calloc(nface ? nface : 1, sizeof *w);
+  w = rc_calloc(nface ? nface : 1, sizeof *w);
   RC_CHECK_ALLOC(w, nface * sizeof *w);
   for (size_t j = 0; j < nface; j++) {
     w[j] = face_weight(m, specular, spec, j);
@@ -266,7 +267,7 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
    * F_ij does; tsrc holds the index of that F_ij, so that its value is read
    * without a search (peak memory near 20 bytes per entry of the result,
    * above its own size) */
-  trow = calloc(nface + 1, sizeof *trow);
+  trow = rc_calloc(nface + 1, sizeof *trow);
   RC_CHECK_ALLOC(trow, (nface + 1) * sizeof *trow);
   for (size_t i = 0; i < nface; i++) {
     for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
@@ -280,9 +281,9 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
     trow[j + 1] += trow[j];
   }
   size_t tn = trow[nface];
-  tcol = malloc((tn ? tn : 1) * sizeof *tcol);
-  tsrc = malloc((tn ? tn : 1) * sizeof *tsrc);
-  fill = malloc((nface ? nface : 1) * sizeof *fill);
+  tcol = rc_malloc((tn ? tn : 1) * sizeof *tcol);
+  tsrc = rc_malloc((tn ? tn : 1) * sizeof *tsrc);
+  fill = rc_malloc((nface ? nface : 1) * sizeof *fill);
   RC_CHECK_ALLOC(tcol, (tn ? tn : 1) * sizeof *tcol);
   RC_CHECK_ALLOC(tsrc, (tn ? tn : 1) * sizeof *tsrc);
   RC_CHECK_ALLOC(fill, nface * sizeof *fill);
@@ -298,22 +299,22 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
   }
   /* new rows: union of row i of F and row i of T */
   size_t cap = ch->nnz + tn;
-  nrow = calloc(nface + 1, sizeof *nrow);
-  ncol = malloc((cap ? cap : 1) * sizeof *ncol);
-  nval = malloc((cap ? cap : 1) * sizeof *nval);
+  nrow = rc_calloc(nface + 1, sizeof *nrow);
+  ncol = rc_malloc((cap ? cap : 1) * sizeof *ncol);
+  nval = rc_malloc((cap ? cap : 1) * sizeof *nval);
   RC_CHECK_ALLOC(nrow, (nface + 1) * sizeof *nrow);
   RC_CHECK_ALLOC(ncol, (cap ? cap : 1) * sizeof *ncol);
   RC_CHECK_ALLOC(nval, (cap ? cap : 1) * sizeof *nval);
   if (ch->fmom) {
     /* momenta stay as traced: an entry created by the transpose gets 0 */
-    nfm = calloc(3 * (cap ? cap : 1), sizeof *nfm);
+    nfm = rc_calloc(3 * (cap ? cap : 1), sizeof *nfm);
     RC_CHECK_ALLOC(nfm, 3 * (cap ? cap : 1) * sizeof *nfm);
   }
   size_t ng = (size_t)r->groups;
   if (ch->bval) {
     /* so do the batch-group estimates (the traced values, for the error
      * propagation of rc_trace_linear_var) */
-    nbv = calloc(ng * (cap ? cap : 1), sizeof *nbv);
+    nbv = rc_calloc(ng * (cap ? cap : 1), sizeof *nbv);
     RC_CHECK_ALLOC(nbv, ng * (cap ? cap : 1) * sizeof *nbv);
   }
   size_t nn = 0;
@@ -370,12 +371,12 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
       rp.closure_before = c > rp.closure_before ? c : rp.closure_before;
     }
   }
-  free(tcol);
+  rc_free(tcol);
   tcol = NULL;
-  free(tsrc);
+  rc_free(tsrc);
   tsrc = NULL;
   /* which stored entries are symmetric, once (the sweeps below read it) */
-  symflag = malloc(nn ? nn : 1);
+  symflag = rc_malloc(nn ? nn : 1);
   RC_CHECK_ALLOC(symflag, nn ? nn : 1);
   for (size_t i = 0; i < nface; i++) {
     for (size_t e = nrow[i]; e < nrow[i + 1]; e++) {
@@ -387,7 +388,7 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
    * row and column i), so visiting rows i in order meets the entries of
    * column j in the order of row j's symmetric entries: a cursor per row.
    * A mismatch (never expected) falls back to the search. */
-  partner = malloc((nn ? nn : 1) * sizeof *partner);
+  partner = rc_malloc((nn ? nn : 1) * sizeof *partner);
   RC_CHECK_ALLOC(partner, (nn ? nn : 1) * sizeof *partner);
   memcpy(fill, nrow, nface * sizeof *fill);
   for (size_t i = 0; i < nface; i++) {
@@ -410,9 +411,9 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
   /* closure, step 1: symmetric iterative proportional fitting of the
    * symmetric block towards the traced row sums, F'_ij = s_i F_ij s_j for
    * qualifying (i, j), so that G stays symmetric */
-  rowsum = malloc((nface ? nface : 1) * sizeof *rowsum);
-  scale = malloc((nface ? nface : 1) * sizeof *scale);
-  target = malloc((nface ? nface : 1) * sizeof *target);
+  rowsum = rc_malloc((nface ? nface : 1) * sizeof *rowsum);
+  scale = rc_malloc((nface ? nface : 1) * sizeof *scale);
+  target = rc_malloc((nface ? nface : 1) * sizeof *target);
   RC_CHECK_ALLOC(rowsum, nface * sizeof *rowsum);
   RC_CHECK_ALLOC(scale, nface * sizeof *scale);
   RC_CHECK_ALLOC(target, nface * sizeof *target);
@@ -472,7 +473,7 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
   }
   rp.iterations = it;
   rp.target_defect = defect;
-  sfit = malloc(nface ? nface : 1);
+  sfit = rc_malloc(nface ? nface : 1);
   RC_CHECK_ALLOC(sfit, nface ? nface : 1);
   for (size_t i = 0; i < nface; i++) {
     sfit[i] = target[i] > 0.0;
@@ -549,25 +550,25 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
     double c = fabs(s + ch->escape[i] - 1.0);
     rp.closure_after = c > rp.closure_after ? c : rp.closure_after;
   }
-  free(partner);
+  rc_free(partner);
   partner = NULL;
   /* face-to-part rows from the new face rows (momenta/variances kept for
    * the parts already present, zero for new ones) */
-  pacc = calloc(np ? np : 1, sizeof *pacc);
-  hit = calloc(np ? np : 1, 1);
-  touched = malloc((np ? np : 1) * sizeof *touched);
-  nprow = calloc(nface + 1, sizeof *nprow);
+  pacc = rc_calloc(np ? np : 1, sizeof *pacc);
+  hit = rc_calloc(np ? np : 1, 1);
+  touched = rc_malloc((np ? np : 1) * sizeof *touched);
+  nprow = rc_calloc(nface + 1, sizeof *nprow);
   RC_CHECK_ALLOC(pacc, np * sizeof *pacc);
   RC_CHECK_ALLOC(hit, np);
   RC_CHECK_ALLOC(touched, np * sizeof *touched);
   RC_CHECK_ALLOC(nprow, (nface + 1) * sizeof *nprow);
   size_t pcap = ch->pnnz + nn;
   pcap = pcap ? pcap : 1;
-  npcol = malloc(pcap * sizeof *npcol);
-  npval = malloc(pcap * sizeof *npval);
-  npvar = malloc(pcap * sizeof *npvar);
-  npmom = malloc(3 * pcap * sizeof *npmom);
-  nptor = malloc(3 * pcap * sizeof *nptor);
+  npcol = rc_malloc(pcap * sizeof *npcol);
+  npval = rc_malloc(pcap * sizeof *npval);
+  npvar = rc_malloc(pcap * sizeof *npvar);
+  npmom = rc_malloc(3 * pcap * sizeof *npmom);
+  nptor = rc_malloc(3 * pcap * sizeof *nptor);
   RC_CHECK_ALLOC(npcol, pcap * sizeof *npcol);
   RC_CHECK_ALLOC(npval, pcap * sizeof *npval);
   RC_CHECK_ALLOC(npvar, pcap * sizeof *npvar);
@@ -622,14 +623,14 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
     nprow[i + 1] = pn;
   }
   /* install */
-  free(ch->row);
-  free(ch->col);
-  free(ch->val);
-  free(ch->fmom);
-  free(ch->bval);
-  free(ch->sym_scale);
-  free(ch->sym_fit);
-  free(ch->sym_w);
+  rc_free(ch->row);
+  rc_free(ch->col);
+  rc_free(ch->val);
+  rc_free(ch->fmom);
+  rc_free(ch->bval);
+  rc_free(ch->sym_scale);
+  rc_free(ch->sym_fit);
+  rc_free(ch->sym_w);
   ch->sym_w = w;
   w = NULL;
   ch->row = nrow;
@@ -647,12 +648,12 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
   nbv = NULL;
   scale = NULL;
   sfit = NULL;
-  free(ch->prow);
-  free(ch->pcol);
-  free(ch->pval);
-  free(ch->pvar);
-  free(ch->pmom);
-  free(ch->ptorque);
+  rc_free(ch->prow);
+  rc_free(ch->pcol);
+  rc_free(ch->pval);
+  rc_free(ch->pvar);
+  rc_free(ch->pmom);
+  rc_free(ch->ptorque);
   ch->prow = nprow;
   ch->pcol = npcol;
   ch->pval = npval;
@@ -670,31 +671,31 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
     *rep = rp;
   }
 cleanup:
-  free(symflag);
-  free(sfit);
-  free(nbv);
-  free(w);
-  free(rowsum);
-  free(scale);
-  free(target);
-  free(pacc);
-  free(hit);
-  free(touched);
-  free(trow);
-  free(tcol);
-  free(tsrc);
-  free(partner);
-  free(fill);
-  free(nrow);
-  free(ncol);
-  free(nval);
-  free(nfm);
-  free(nprow);
-  free(npcol);
-  free(npval);
-  free(npvar);
-  free(npmom);
-  free(nptor);
+  rc_free(symflag);
+  rc_free(sfit);
+  rc_free(nbv);
+  rc_free(w);
+  rc_free(rowsum);
+  rc_free(scale);
+  rc_free(target);
+  rc_free(pacc);
+  rc_free(hit);
+  rc_free(touched);
+  rc_free(trow);
+  rc_free(tcol);
+  rc_free(tsrc);
+  rc_free(partner);
+  rc_free(fill);
+  rc_free(nrow);
+  rc_free(ncol);
+  rc_free(nval);
+  rc_free(nfm);
+  rc_free(nprow);
+  rc_free(npcol);
+  rc_free(npval);
+  rc_free(npvar);
+  rc_free(npmom);
+  rc_free(nptor);
   return status;
 }
 
@@ -741,15 +742,15 @@ rc_status rc_trace_reweight(rc_trace_channel *out, const rc_trace_result *r, con
   if (!rc_trace__channel_alloc(out, nface)) {
     RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for a reweighted channel of %zu faces", nface);
   }
-  free(out->prow);
+  rc_free(out->prow);
   out->prow = NULL;
   /* per row: the deposits summed per receiving face in a dense
    * accumulator (acc, in the order the contributions come, as the ray
    * counts of the direct row first, then the paths in order), the faces
    * met listed in keys: the direct row's (ascending) first, then the new
    * ones from the paths, sorted and merged in */
-  acc = malloc((nface ? nface : 1) * sizeof *acc);
-  seen = calloc(nface ? nface : 1, 1);
+  acc = rc_malloc((nface ? nface : 1) * sizeof *acc);
+  seen = rc_calloc(nface ? nface : 1, 1);
   size_t kcap = 0, total = 0;
   for (size_t i = 0; i < nface; i++) {
     size_t need = (d->row[i + 1] - d->row[i]) +
@@ -757,11 +758,11 @@ rc_status rc_trace_reweight(rc_trace_channel *out, const rc_trace_result *r, con
     kcap = need > kcap ? need : kcap;
     total += need;
   }
-  keys = malloc(2 * (kcap ? kcap : 1) * sizeof *keys);
+  keys = rc_malloc(2 * (kcap ? kcap : 1) * sizeof *keys);
   RC_CHECK_ALLOC(acc && seen && keys ? acc : NULL, nface * 9 + 8 * kcap);
   /* the result has at most `total` entries: reserve them once */
-  out->col = malloc((total ? total : 1) * sizeof *out->col);
-  out->val = malloc((total ? total : 1) * sizeof *out->val);
+  out->col = rc_malloc((total ? total : 1) * sizeof *out->col);
+  out->val = rc_malloc((total ? total : 1) * sizeof *out->val);
   if (out->col == NULL || out->val == NULL) {
     RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory reweighting paths (%zu entries)", total);
   }
@@ -846,15 +847,15 @@ rc_status rc_trace_reweight(rc_trace_channel *out, const rc_trace_result *r, con
   }
   out->nnz = out->row[nface];
   if (nnz < total) { /* give back the reserve (keep it if the system will not) */
-    uint32_t *c2 = realloc(out->col, (nnz ? nnz : 1) * sizeof *c2);
+    uint32_t *c2 = rc_realloc(out->col, (nnz ? nnz : 1) * sizeof *c2);
     out->col = c2 ? c2 : out->col;
-    double *v2 = realloc(out->val, (nnz ? nnz : 1) * sizeof *v2);
+    double *v2 = rc_realloc(out->val, (nnz ? nnz : 1) * sizeof *v2);
     out->val = v2 ? v2 : out->val;
   }
 cleanup:
-  free(acc);
-  free(seen);
-  free(keys);
+  rc_free(acc);
+  rc_free(seen);
+  rc_free(keys);
   if (status != RC_OK) {
     rc_trace__channel_free(out);
   }

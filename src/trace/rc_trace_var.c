@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "rc_trace.h"
+#include "../core/rc_alloc.h"
 #include "rc_trace_impl.h"
 
 /* Workspace of one call. */
@@ -37,16 +38,16 @@ typedef struct vws {
 } vws;
 
 static void vws_free(vws *v) {
-  free(v->sym);
-  free(v->partner);
-  free(v->rsum);
-  free(v->sig);
-  free(v->c);
-  free(v->y);
-  free(v->res);
-  free(v->p);
-  free(v->q);
-  free(v->dinv);
+  rc_free(v->sym);
+  rc_free(v->partner);
+  rc_free(v->rsum);
+  rc_free(v->sig);
+  rc_free(v->c);
+  rc_free(v->y);
+  rc_free(v->res);
+  rc_free(v->p);
+  rc_free(v->q);
+  rc_free(v->dinv);
 }
 
 /* (S y)_i on the fitted rows, Eq. 10m: S = diag(A_i R_i / w_i) + A_i F'_ij / w_j. */
@@ -203,12 +204,12 @@ static rc_status vws_init(vws *v, int *ok, const rc_trace_result *r, const rc_me
   }
   v->symd = ch->sym_scale != NULL;
   v->w = ch->sym_w;
-  v->sig = malloc((nnz ? nnz : 1) * sizeof *v->sig);
+  v->sig = rc_malloc((nnz ? nnz : 1) * sizeof *v->sig);
   RC_CHECK_ALLOC(v->sig, nnz * sizeof *v->sig);
   if (v->symd) {
-    v->sym = malloc(nnz ? nnz : 1);
-    v->partner = malloc((nnz ? nnz : 1) * sizeof *v->partner);
-    v->rsum = calloc(n ? n : 1, sizeof *v->rsum);
+    v->sym = rc_malloc(nnz ? nnz : 1);
+    v->partner = rc_malloc((nnz ? nnz : 1) * sizeof *v->partner);
+    v->rsum = rc_calloc(n ? n : 1, sizeof *v->rsum);
     RC_CHECK_ALLOC(v->sym, nnz);
     RC_CHECK_ALLOC(v->partner, nnz * sizeof *v->partner);
     RC_CHECK_ALLOC(v->rsum, n * sizeof *v->rsum);
@@ -225,7 +226,7 @@ static rc_status vws_init(vws *v, int *ok, const rc_trace_result *r, const rc_me
     }
     double **vec[6] = {&v->c, &v->y, &v->res, &v->p, &v->q, &v->dinv};
     for (int k = 0; k < 6; k++) {
-      *vec[k] = calloc(n ? n : 1, sizeof(double));
+      *vec[k] = rc_calloc(n ? n : 1, sizeof(double));
       RC_CHECK_ALLOC(*vec[k], n * sizeof(double));
     }
     for (size_t i = 0; i < n; i++) {
@@ -339,9 +340,9 @@ static rc_status parts_var_fast(vws *v, const rc_trace_parts *p, double *var, rc
   const rc_trace_channel *ch = v->ch;
   const rc_mesh *m = v->m;
   size_t np = p->npart, ng = v->ng;
-  double *X = calloc(2 * np * ng, sizeof *X), *Y = X ? X + np * ng : NULL;
-  uint32_t *touched = malloc((np ? np : 1) * sizeof *touched);
-  uint8_t *hit = calloc(np ? np : 1, 1);
+  double *X = rc_calloc(2 * np * ng, sizeof *X), *Y = X ? X + np * ng : NULL;
+  uint32_t *touched = rc_malloc((np ? np : 1) * sizeof *touched);
+  uint8_t *hit = rc_calloc(np ? np : 1, 1);
   RC_CHECK_ALLOC(X && touched && hit ? X : NULL, 2 * np * ng * sizeof *X + np * 5);
   double *Fv = var, *Ev = var + np * np, *ev = Ev + np;
   for (size_t k = 0; k < r->nface; k++) {
@@ -399,9 +400,9 @@ static rc_status parts_var_fast(vws *v, const rc_trace_parts *p, double *var, rc
     }
   }
 cleanup:
-  free(X);
-  free(touched);
-  free(hit);
+  rc_free(X);
+  rc_free(touched);
+  rc_free(hit);
   return status;
 }
 
@@ -426,7 +427,7 @@ rc_status rc_trace_parts_errors(rc_trace_parts *p, const rc_trace_result *r, con
   size_t nval = np * np + 4 * np;
   p->errors_bound = fitted && nval > RC_TRACE_PART_FIT_MAX;
   if (!fitted || p->errors_bound) {
-    double *var = calloc(np * np + 4 * np + 1, sizeof *var);
+    double *var = rc_calloc(np * np + 4 * np + 1, sizeof *var);
     RC_CHECK_ALLOC(var, (np * np + 4 * np) * sizeof *var);
     status = parts_var_fast(&v, p, var, err);
     for (size_t a = 0; status == RC_OK && a < np; a++) {
@@ -441,12 +442,12 @@ rc_status rc_trace_parts_errors(rc_trace_parts *p, const rc_trace_result *r, con
         p->emom_err[3 * a + (size_t)d] = sqrt(var[np * np + np + 3 * a + (size_t)d]);
       }
     }
-    free(var);
+    rc_free(var);
     goto cleanup;
   }
-  sF = calloc(ch->nnz ? ch->nnz : 1, sizeof *sF);
-  sE = calloc(n ? n : 1, sizeof *sE);
-  se = calloc(3 * (n ? n : 1), sizeof *se);
+  sF = rc_calloc(ch->nnz ? ch->nnz : 1, sizeof *sF);
+  sE = rc_calloc(n ? n : 1, sizeof *sE);
+  se = rc_calloc(3 * (n ? n : 1), sizeof *se);
   RC_CHECK_ALLOC(sF, ch->nnz * sizeof *sF);
   RC_CHECK_ALLOC(sE, n * sizeof *sE);
   RC_CHECK_ALLOC(se, 3 * n * sizeof *se);
@@ -483,9 +484,9 @@ rc_status rc_trace_parts_errors(rc_trace_parts *p, const rc_trace_result *r, con
     }
   }
 cleanup:
-  free(sF);
-  free(sE);
-  free(se);
+  rc_free(sF);
+  rc_free(sE);
+  rc_free(se);
   vws_free(&v);
   return status;
 }

@@ -18,7 +18,7 @@
 
 #include "fuzz_common.h"
 #include "scene/rc_scene.h"
-#include "scene/rc_study_file.h"
+#include "study/rc_study_file.h"
 #include "scene/rc_target.h"
 #include "study/rc_sample.h"
 

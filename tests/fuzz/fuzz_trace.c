@@ -19,7 +19,7 @@
 #include <string.h>
 
 #include "fuzz_common.h"
-#include "solve/rc_model.h"
+#include "model/rc_model.h"
 
 /* Offset of the input hash in the header: magic 8, version 4, byte order 4,
  * nfacet 8, npart 8 (rc_trace_io.c). */

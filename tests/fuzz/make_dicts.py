@@ -47,7 +47,7 @@ src = os.path.join(HERE, "..", "..", "src", "scene")
 write("scene", os.path.join(src, "scene.rng"),
       ["lib.xml", "tet.obj", "tri.stl", "rtg-cover.obj", "data/corrupt.obj",
        "../materials/spacecraft.xml"])
-write("study", os.path.join(src, "study.rng"),
+write("study", os.path.join(HERE, "..", "..", "src", "study", "study.rng"),
       ["material:", "part:", "paper:", "/diffuse", "/specular", "/power", "/temperature",
        "black", "shiny", "white", "emitter", "mirror", "tank", "kd1", "ks1", "kd5", "ks5",
        "W_top", "W_bottom", "acceleration_z_m_s2", "temperature_K:", "18446744073709551615"])

@@ -4,6 +4,7 @@ pointlike_tests = {
   'pointlike_quadrature' : files('test_pl_quadrature.c'),
   'pointlike_sources' : files('test_pl_sources.c'),
   'pointlike_fast' : files('test_pl_fast.c'),
+  'paper' : files('test_paper.c'),
 }
 foreach name, src : pointlike_tests
   exe = executable('test_' + name, src, dependencies : recoil_dep,

@@ -36,8 +36,8 @@
 #include "force/rc_force.h"
 #include "rc_test.h"
 #include "scene/rc_target.h"
-#include "solve/rc_model.h"
-#include "solve/rc_thermal.h"
+#include "model/rc_model.h"
+#include "thermal/rc_thermal.h"
 #include "study/rc_study_eval.h"
 
 #define C_LIGHT 299792458.0

@@ -14,7 +14,7 @@
 #include <unistd.h>
 
 #include "rc_test.h"
-#include "scene/rc_study_file.h"
+#include "study/rc_study_file.h"
 
 static char dir[256];
 

@@ -16,7 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "solve/rc_thermal.h"
+#include "thermal/rc_thermal.h"
 
 static char tmpdir[256];
 

@@ -29,7 +29,7 @@
 
 #include "rc_test.h"
 #include "model_fixture.h"
-#include "solve/rc_thermal.h"
+#include "thermal/rc_thermal.h"
 
 #define SIG 5.670374419e-8 /* W/(m^2 K^4), CODATA 2018, written here independently */
 

@@ -27,8 +27,8 @@
 #include "core/rc_signal.h"
 #include "rc_test.h"
 #include "model_fixture.h"
-#include "solve/rc_thermal.h"
-#include "thermal/rc_sundials.h"
+#include "thermal/rc_thermal.h"
+#include "sundials/rc_sundials.h"
 
 #define SIG 5.670374419e-8 /* W/(m^2 K^4), CODATA 2018, written here independently */
 

@@ -22,8 +22,8 @@
 
 #include "mesh/rc_mesh.h"
 #include "rc_test.h"
-#include "thermal/rc_conduct.h"
-#include "thermal/rc_sundials.h"
+#include "conduct/rc_conduct.h"
+#include "sundials/rc_sundials.h"
 
 #define SIGMA 5.670374419e-8 /* W/(m^2 K^4), CODATA 2018 */
 

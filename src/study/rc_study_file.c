@@ -20,6 +20,7 @@
  * (rc_xml.h); pass 4 is this file's.
  */
 #include "rc_study_file.h"
+#include "../core/rc_alloc.h"
 #include "../core/rc_num.h"
 
 #include <errno.h>
@@ -28,7 +29,7 @@
 #include <string.h>
 
 #include "../core/rc_io.h"
-#include "rc_xml.h"
+#include "../scene/rc_xml.h"
 
 extern const char rc_study_schema_rng[];
 
@@ -233,8 +234,8 @@ static rc_status check_correlations(const rc_study_file *s, rc_error *err) {
   if (s->ncorr == 0) {
     goto cleanup;
   }
-  c = calloc(n * n, sizeof *c);
-  l = calloc(n * n, sizeof *l);
+  c = rc_calloc(n * n, sizeof *c);
+  l = rc_calloc(n * n, sizeof *l);
   RC_CHECK_ALLOC(c, n * n * sizeof *c);
   RC_CHECK_ALLOC(l, n * n * sizeof *l);
   for (size_t i = 0; i < n; i++) {
@@ -261,8 +262,8 @@ static rc_status check_correlations(const rc_study_file *s, rc_error *err) {
     }
   }
 cleanup:
-  free(c);
-  free(l);
+  rc_free(c);
+  rc_free(l);
   return status;
 }
 
@@ -270,7 +271,7 @@ cleanup:
  * allocation failure (unchanged). */
 static void *grow(void *arr, size_t *n, size_t size) {
   void **a = arr;
-  char *q = realloc(*a, (*n + 1) * size);
+  char *q = rc_realloc(*a, (*n + 1) * size);
   if (q == NULL) {
     return NULL;
   }
@@ -420,7 +421,7 @@ rc_status rc_study_file_read(rc_study_file **out, const char *path, rc_error *er
   const rc_xml_schema *schema = NULL;
   *out = NULL;
   RC_TRY(rc_read_file(&text, &size, path, err));
-  s = calloc(1, sizeof *s);
+  s = rc_calloc(1, sizeof *s);
   RC_CHECK_ALLOC(s, sizeof *s);
   s->file = rc_xml_strdup(path);
   RC_CHECK_ALLOC(s->file, strlen(path) + 1);
@@ -438,7 +439,7 @@ cleanup:
   if (doc) {
     xmlFreeDoc(doc);
   }
-  free(text);
+  rc_free(text);
   return status;
 }
 
@@ -448,18 +449,18 @@ void rc_study_file_destroy(rc_study_file **sp) {
   }
   rc_study_file *s = *sp;
   for (size_t i = 0; i < s->nparam; i++) {
-    free(s->params[i].target);
-    free(s->params[i].name);
+    rc_free(s->params[i].target);
+    rc_free(s->params[i].name);
   }
   for (size_t i = 0; i < s->noutput; i++) {
-    free(s->outputs[i].name);
+    rc_free(s->outputs[i].name);
   }
-  free(s->params);
-  free(s->corr);
-  free(s->outputs);
-  free(s->file);
-  free(s->scene);
-  free(s->mode);
-  free(s);
+  rc_free(s->params);
+  rc_free(s->corr);
+  rc_free(s->outputs);
+  rc_free(s->file);
+  rc_free(s->scene);
+  rc_free(s->mode);
+  rc_free(s);
   *sp = NULL;
 }

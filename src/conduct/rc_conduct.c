@@ -13,6 +13,7 @@
  * allocated once.
  */
 #include "rc_conduct.h"
+#include "../core/rc_alloc.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -66,7 +67,7 @@ typedef struct pairbuf {
 static int pairbuf_push(pairbuf *b, size_t f, size_t g, double G) {
   if (b->n == b->cap) {
     size_t cap = b->cap ? 2 * b->cap : 1024;
-    gpair *q = realloc(b->p, cap * sizeof *q);
+    gpair *q = rc_realloc(b->p, cap * sizeof *q);
     if (q == NULL) {
       return 0;
     }
@@ -209,15 +210,15 @@ typedef struct workspace {
 } workspace;
 
 static void workspace_free(workspace *w) {
-  free(w->vp);
-  free(w->facets);
-  free(w->pos);
-  free(w->keys);
-  free(w->parent);
-  free(w->edges);
-  free(w->sides);
-  free(w->kappa);
-  free(w->gfac);
+  rc_free(w->vp);
+  rc_free(w->facets);
+  rc_free(w->pos);
+  rc_free(w->keys);
+  rc_free(w->parent);
+  rc_free(w->edges);
+  rc_free(w->sides);
+  rc_free(w->kappa);
+  rc_free(w->gfac);
 }
 
 /* (T2)/(T1) branch distance for a junction branch. */
@@ -262,7 +263,7 @@ static int edge_group(const workspace *w, size_t m, const rc_conduct_options *op
   /* star-mesh transform (T3) */
   double gsum = 0.0;
   double gb[64];
-  double *g = m <= 64 ? gb : malloc(m * sizeof *g);
+  double *g = m <= 64 ? gb : rc_malloc(m * sizeof *g);
   if (g == NULL) {
     return 0;
   }
@@ -284,7 +285,7 @@ static int edge_group(const workspace *w, size_t m, const rc_conduct_options *op
     }
   }
   if (g != gb) {
-    free(g);
+    rc_free(g);
   }
   return ok;
 }
@@ -399,15 +400,15 @@ static rc_status part_network(const rc_mesh *m, size_t p, const double *kappa,
     }
     if (t - s > w->group_cap) {
       size_t cap = 2 * (t - s);
-      side *ns = realloc(w->sides, cap * sizeof *ns);
+      side *ns = rc_realloc(w->sides, cap * sizeof *ns);
       if (ns != NULL) {
         w->sides = ns;
       }
-      double *nk = realloc(w->kappa, cap * sizeof *nk);
+      double *nk = rc_realloc(w->kappa, cap * sizeof *nk);
       if (nk != NULL) {
         w->kappa = nk;
       }
-      size_t *ng = realloc(w->gfac, cap * sizeof *ng);
+      size_t *ng = rc_realloc(w->gfac, cap * sizeof *ng);
       if (ng != NULL) {
         w->gfac = ng;
       }
@@ -459,12 +460,12 @@ static rc_status merge_cocircular(const rc_mesh *m, pairbuf *links, const pairbu
   if (cocirc->n == 0) {
     goto cleanup;
   }
-  parent = malloc(n * sizeof *parent);
-  size = malloc(n * sizeof *size);
-  first = calloc(n + 1, sizeof *first);
-  member = malloc(n * sizeof *member);
-  fill = calloc(n, sizeof *fill);
-  cw = malloc(n * sizeof *cw);
+  parent = rc_malloc(n * sizeof *parent);
+  size = rc_malloc(n * sizeof *size);
+  first = rc_calloc(n + 1, sizeof *first);
+  member = rc_malloc(n * sizeof *member);
+  fill = rc_calloc(n, sizeof *fill);
+  cw = rc_malloc(n * sizeof *cw);
   RC_CHECK_ALLOC(parent && size && first && member && fill && cw ? parent : NULL,
                  n * (5 * sizeof(size_t) + sizeof(double)));
   for (size_t f = 0; f < n; f++) {
@@ -533,17 +534,17 @@ static rc_status merge_cocircular(const rc_mesh *m, pairbuf *links, const pairbu
       }
     }
   }
-  free(links->p);
+  rc_free(links->p);
   *links = out;
   out.p = NULL;
 cleanup:
-  free(parent);
-  free(size);
-  free(first);
-  free(member);
-  free(fill);
-  free(cw);
-  free(out.p);
+  rc_free(parent);
+  rc_free(size);
+  rc_free(first);
+  rc_free(member);
+  rc_free(fill);
+  rc_free(cw);
+  rc_free(out.p);
   return status;
 }
 
@@ -750,16 +751,16 @@ static rc_status coupling_pairs(const rc_mesh *m, const rc_conduct_coupling *cp,
   size_t ma = m->part_first[pa + 1] - m->part_first[pa];
   size_t mb = m->part_first[pb + 1] - m->part_first[pb];
   size_t mx = ma > mb ? ma : mb;
-  ia = malloc((ma ? ma : 1) * sizeof *ia);
-  ib = malloc((mb ? mb : 1) * sizeof *ib);
-  nna = malloc((ma ? ma : 1) * sizeof *nna);
-  nnb = malloc((mb ? mb : 1) * sizeof *nnb);
-  da = malloc((ma ? ma : 1) * sizeof *da);
-  db = malloc((mb ? mb : 1) * sizeof *db);
-  pp = malloc((ma + mb ? ma + mb : 1) * sizeof *pp);
-  t.idx = malloc((mx ? mx : 1) * sizeof *t.idx);
-  t.axis = malloc(mx ? mx : 1);
-  t.box = malloc((mx ? mx : 1) * 6 * sizeof *t.box);
+  ia = rc_malloc((ma ? ma : 1) * sizeof *ia);
+  ib = rc_malloc((mb ? mb : 1) * sizeof *ib);
+  nna = rc_malloc((ma ? ma : 1) * sizeof *nna);
+  nnb = rc_malloc((mb ? mb : 1) * sizeof *nnb);
+  da = rc_malloc((ma ? ma : 1) * sizeof *da);
+  db = rc_malloc((mb ? mb : 1) * sizeof *db);
+  pp = rc_malloc((ma + mb ? ma + mb : 1) * sizeof *pp);
+  t.idx = rc_malloc((mx ? mx : 1) * sizeof *t.idx);
+  t.axis = rc_malloc(mx ? mx : 1);
+  t.box = rc_malloc((mx ? mx : 1) * 6 * sizeof *t.box);
   int ok = ia && ib && nna && nnb && da && db && pp && t.idx && t.axis && t.box;
   RC_CHECK_ALLOC(ok ? ia : NULL, (ma + mb) * (3 * sizeof(size_t) + sizeof(double)));
   size_t na = part_facets(m, pa, ia), nb = part_facets(m, pb, ib);
@@ -812,16 +813,16 @@ static rc_status coupling_pairs(const rc_mesh *m, const rc_conduct_coupling *cp,
   }
   st->coupling_pairs += nu;
 cleanup:
-  free(t.idx);
-  free(t.axis);
-  free(t.box);
-  free(ia);
-  free(ib);
-  free(nna);
-  free(nnb);
-  free(da);
-  free(db);
-  free(pp);
+  rc_free(t.idx);
+  rc_free(t.axis);
+  rc_free(t.box);
+  rc_free(ia);
+  rc_free(ib);
+  rc_free(nna);
+  rc_free(nnb);
+  rc_free(da);
+  rc_free(db);
+  rc_free(pp);
   return status;
 }
 
@@ -846,7 +847,7 @@ static rc_status assemble(rc_conduct_matrix *g, const pairbuf *pb, rc_error *err
   size_t n = g->n;
   centry *e = NULL;
   size_t *fill = NULL;
-  g->rowptr = calloc(n + 1, sizeof *g->rowptr);
+  g->rowptr = rc_calloc(n + 1, sizeof *g->rowptr);
   RC_CHECK_ALLOC(g->rowptr, (n + 1) * sizeof *g->rowptr);
   for (size_t i = 0; i < pb->n; i++) {
     g->rowptr[pb->p[i].f + 1]++;
@@ -856,8 +857,8 @@ static rc_status assemble(rc_conduct_matrix *g, const pairbuf *pb, rc_error *err
     g->rowptr[r + 1] += g->rowptr[r];
   }
   size_t ne = (size_t)g->rowptr[n];
-  e = malloc((ne ? ne : 1) * sizeof *e);
-  fill = calloc(n ? n : 1, sizeof *fill);
+  e = rc_malloc((ne ? ne : 1) * sizeof *e);
+  fill = rc_calloc(n ? n : 1, sizeof *fill);
   RC_CHECK_ALLOC(e != NULL && fill != NULL ? e : NULL, ne * sizeof *e + n * sizeof *fill);
   for (size_t i = 0; i < pb->n; i++) {
     size_t f = pb->p[i].f, h = pb->p[i].g;
@@ -887,8 +888,8 @@ static rc_status assemble(rc_conduct_matrix *g, const pairbuf *pb, rc_error *err
     }
   }
   g->rowptr[n] = (int64_t)w;
-  g->col = malloc((w ? w : 1) * sizeof *g->col);
-  g->val = malloc((w ? w : 1) * sizeof *g->val);
+  g->col = rc_malloc((w ? w : 1) * sizeof *g->col);
+  g->val = rc_malloc((w ? w : 1) * sizeof *g->val);
   RC_CHECK_ALLOC(g->col != NULL && g->val != NULL ? g->col : NULL,
                  w * (sizeof *g->col + sizeof *g->val));
   for (size_t i = 0; i < w; i++) {
@@ -896,8 +897,8 @@ static rc_status assemble(rc_conduct_matrix *g, const pairbuf *pb, rc_error *err
     g->val[i] = e[i].val;
   }
 cleanup:
-  free(e);
-  free(fill);
+  rc_free(e);
+  rc_free(fill);
   return status;
 }
 
@@ -944,10 +945,10 @@ rc_status rc_conduct_build(rc_conduct_matrix **out, const rc_mesh *mesh, const d
             "rc_conduct_build: the mesh's part list is not closed (rc_mesh_end_parts)");
   }
   size_t n = mesh->nfacet;
-  g = calloc(1, sizeof *g);
+  g = rc_calloc(1, sizeof *g);
   RC_CHECK_ALLOC(g, sizeof *g);
   g->n = n;
-  kappa = malloc((n ? n : 1) * sizeof *kappa);
+  kappa = rc_malloc((n ? n : 1) * sizeof *kappa);
   RC_CHECK_ALLOC(kappa, n * sizeof *kappa);
   for (size_t f = 0; f < n; f++) {
     RC_TRY(check_facet_value(mesh, part_names, f, thickness[f], "thickness", "m", err));
@@ -960,16 +961,16 @@ rc_status rc_conduct_build(rc_conduct_matrix **out, const rc_mesh *mesh, const d
     maxpart = np > maxpart ? np : maxpart;
   }
   if (maxpart > 0) {
-    w.facets = malloc(maxpart * sizeof *w.facets);
-    w.pos = malloc(3 * maxpart * sizeof *w.pos);
-    w.keys = malloc(3 * maxpart * sizeof *w.keys);
-    w.parent = malloc(3 * maxpart * sizeof *w.parent);
-    w.edges = malloc(3 * maxpart * sizeof *w.edges);
-    w.vp = malloc(3 * maxpart * sizeof *w.vp);
+    w.facets = rc_malloc(maxpart * sizeof *w.facets);
+    w.pos = rc_malloc(3 * maxpart * sizeof *w.pos);
+    w.keys = rc_malloc(3 * maxpart * sizeof *w.keys);
+    w.parent = rc_malloc(3 * maxpart * sizeof *w.parent);
+    w.edges = rc_malloc(3 * maxpart * sizeof *w.edges);
+    w.vp = rc_malloc(3 * maxpart * sizeof *w.vp);
     w.group_cap = 8;
-    w.sides = malloc(w.group_cap * sizeof *w.sides);
-    w.kappa = malloc(w.group_cap * sizeof *w.kappa);
-    w.gfac = malloc(w.group_cap * sizeof *w.gfac);
+    w.sides = rc_malloc(w.group_cap * sizeof *w.sides);
+    w.kappa = rc_malloc(w.group_cap * sizeof *w.kappa);
+    w.gfac = rc_malloc(w.group_cap * sizeof *w.gfac);
     int ok =
         w.facets && w.pos && w.keys && w.parent && w.edges && w.vp && w.sides && w.kappa && w.gfac;
     RC_CHECK_ALLOC(ok ? w.facets : NULL,
@@ -980,7 +981,7 @@ rc_status rc_conduct_build(rc_conduct_matrix **out, const rc_mesh *mesh, const d
   }
   RC_TRY(merge_cocircular(mesh, &pb, &cocirc, opt, &g->stats, err));
   if (ncoupling > 0) {
-    longest = malloc((n ? n : 1) * sizeof *longest);
+    longest = rc_malloc((n ? n : 1) * sizeof *longest);
     RC_CHECK_ALLOC(longest, n * sizeof *longest);
     for (size_t f = 0; f < n; f++) {
       longest[f] = longest_edge(mesh, f);
@@ -995,10 +996,10 @@ rc_status rc_conduct_build(rc_conduct_matrix **out, const rc_mesh *mesh, const d
 cleanup:
   rc_conduct_destroy(&g);
   workspace_free(&w);
-  free(kappa);
-  free(longest);
-  free(pb.p);
-  free(cocirc.p);
+  rc_free(kappa);
+  rc_free(longest);
+  rc_free(pb.p);
+  rc_free(cocirc.p);
   return status;
 }
 
@@ -1006,10 +1007,10 @@ void rc_conduct_destroy(rc_conduct_matrix **g) {
   if (g == NULL || *g == NULL) {
     return;
   }
-  free((*g)->rowptr);
-  free((*g)->col);
-  free((*g)->val);
-  free(*g);
+  rc_free((*g)->rowptr);
+  rc_free((*g)->col);
+  rc_free((*g)->val);
+  rc_free(*g);
   *g = NULL;
 }
 
@@ -1058,7 +1059,7 @@ static rc_status check_unknowns(const rc_conduct_matrix *g, const int64_t *unkno
     }
     goto cleanup;
   }
-  seen = calloc(nunknown ? nunknown : 1, 1);
+  seen = rc_calloc(nunknown ? nunknown : 1, 1);
   RC_CHECK_ALLOC(seen, nunknown);
   for (size_t f = 0; f < g->n; f++) {
     int64_t u = unknown[f];
@@ -1072,7 +1073,7 @@ static rc_status check_unknowns(const rc_conduct_matrix *g, const int64_t *unkno
     }
   }
 cleanup:
-  free(seen);
+  rc_free(seen);
   return status;
 }
 
@@ -1088,7 +1089,7 @@ rc_status rc_conduct_pattern(const rc_conduct_matrix *g, const int64_t *unknown,
   *rowptr = NULL;
   *col = NULL;
   RC_TRY(check_unknowns(g, unknown, nunknown, err));
-  rp = calloc(nunknown + 1, sizeof *rp);
+  rp = rc_calloc(nunknown + 1, sizeof *rp);
   RC_CHECK_ALLOC(rp, (nunknown + 1) * sizeof *rp);
   for (size_t f = 0; f < g->n; f++) {
     int64_t i = unknown ? unknown[f] : (int64_t)f;
@@ -1103,7 +1104,7 @@ rc_status rc_conduct_pattern(const rc_conduct_matrix *g, const int64_t *unknown,
   for (size_t i = 0; i < nunknown; i++) {
     rp[i + 1] += rp[i];
   }
-  cl = malloc(((size_t)rp[nunknown] ? (size_t)rp[nunknown] : 1) * sizeof *cl);
+  cl = rc_malloc(((size_t)rp[nunknown] ? (size_t)rp[nunknown] : 1) * sizeof *cl);
   RC_CHECK_ALLOC(cl, (size_t)rp[nunknown] * sizeof *cl);
   for (size_t f = 0; f < g->n; f++) {
     int64_t i = unknown ? unknown[f] : (int64_t)f;
@@ -1125,8 +1126,8 @@ rc_status rc_conduct_pattern(const rc_conduct_matrix *g, const int64_t *unknown,
   rp = NULL;
   cl = NULL;
 cleanup:
-  free(rp);
-  free(cl);
+  rc_free(rp);
+  rc_free(cl);
   return status;
 }
 

@@ -11,6 +11,7 @@
  * the shell, never what the pointers of the shell share with the base.
  */
 #include "rc_model.h"
+#include "../core/rc_alloc.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -30,7 +31,7 @@ rc_status rc_model_create(rc_model **out, const rc_scene *scene, const rc_model_
   rc_status status = RC_OK;
   rc_model *md = NULL;
   *out = NULL;
-  md = calloc(1, sizeof *md);
+  md = rc_calloc(1, sizeof *md);
   RC_CHECK_ALLOC(md, sizeof *md);
   md->scene = scene;
   if (opt) {
@@ -51,9 +52,9 @@ rc_status rc_model_create(rc_model **out, const rc_scene *scene, const rc_model_
             "no face of the scene radiates (every facet is degenerate or has no active side)");
   }
   md->nmat = scene->nmaterials;
-  md->diffuse = malloc(md->nmat * sizeof(double));
-  md->specular = malloc(md->nmat * sizeof(double));
-  md->phong = malloc(md->nmat * sizeof(double));
+  md->diffuse = rc_malloc(md->nmat * sizeof(double));
+  md->specular = rc_malloc(md->nmat * sizeof(double));
+  md->phong = rc_malloc(md->nmat * sizeof(double));
   RC_CHECK_ALLOC(md->diffuse && md->specular && md->phong ? md : NULL, 24 * md->nmat);
   for (size_t k = 0; k < md->nmat; k++) {
     md->diffuse[k] = scene->materials[k].diffuse;
@@ -83,10 +84,10 @@ rc_status rc_model_create(rc_model **out, const rc_scene *scene, const rc_model_
     size_t nface = md->trace->nface, nnz = d->nnz ? d->nnz : 1;
     rc_trace_channel *t = &md->traced_direct;
     t->nnz = d->nnz;
-    t->row = malloc((nface + 1) * sizeof *t->row);
-    t->col = malloc(nnz * sizeof *t->col);
-    t->val = malloc(nnz * sizeof *t->val);
-    t->escape = malloc((nface ? nface : 1) * sizeof *t->escape);
+    t->row = rc_malloc((nface + 1) * sizeof *t->row);
+    t->col = rc_malloc(nnz * sizeof *t->col);
+    t->val = rc_malloc(nnz * sizeof *t->val);
+    t->escape = rc_malloc((nface ? nface : 1) * sizeof *t->escape);
     RC_CHECK_ALLOC(t->row && t->col && t->val && t->escape ? t : NULL, 12 * nnz + 16 * nface);
     memcpy(t->row, d->row, (nface + 1) * sizeof *t->row);
     memcpy(t->col, d->col, d->nnz * sizeof *t->col);
@@ -139,7 +140,7 @@ static rc_status reweighted_channel(rc_trace_channel *out, const rc_model *md, c
     sh.chan[0].nnz = root->traced_direct.nnz;
   }
   RC_TRY(rc_trace_reweight(&ch, &sh, root->mesh, spec, root->nmat, err));
-  ch.prow = calloc(tr->nface + 1, sizeof *ch.prow);
+  ch.prow = rc_calloc(tr->nface + 1, sizeof *ch.prow);
   RC_CHECK_ALLOC(ch.prow, (tr->nface + 1) * sizeof *ch.prow);
   if (root->opt.symmetrize) {
     /* the shell's chan[1] is ch (owned here): symmetrize reallocates ch's
@@ -172,7 +173,7 @@ rc_status rc_model_derive(rc_model **out, const rc_model *base, const rc_scene *
             "derived model: the scene has %zu materials and %zu parts, the traced one %zu and %zu",
             scene->nmaterials, scene->nparts, root->nmat, root->scene->nparts);
   }
-  md = calloc(1, sizeof *md);
+  md = rc_calloc(1, sizeof *md);
   RC_CHECK_ALLOC(md, sizeof *md);
   md->base = root;
   md->scene = scene;
@@ -181,9 +182,9 @@ rc_status rc_model_derive(rc_model **out, const rc_model *base, const rc_scene *
   md->opt.save = NULL;
   md->mesh = root->mesh;
   md->nmat = root->nmat;
-  md->diffuse = malloc(md->nmat * sizeof(double));
-  md->specular = malloc(md->nmat * sizeof(double));
-  md->phong = malloc(md->nmat * sizeof(double));
+  md->diffuse = rc_malloc(md->nmat * sizeof(double));
+  md->specular = rc_malloc(md->nmat * sizeof(double));
+  md->phong = rc_malloc(md->nmat * sizeof(double));
   RC_CHECK_ALLOC(md->diffuse && md->specular && md->phong ? md : NULL, 24 * md->nmat);
   int changed = 0;
   for (size_t k = 0; k < md->nmat; k++) {
@@ -215,7 +216,7 @@ rc_status rc_model_derive(rc_model **out, const rc_model *base, const rc_scene *
       }
     }
   }
-  md->trace = malloc(sizeof *md->trace);
+  md->trace = rc_malloc(sizeof *md->trace);
   RC_CHECK_ALLOC(md->trace, sizeof *md->trace);
   *md->trace = *root->trace;
   md->sym[0] = root->sym[0];
@@ -259,7 +260,7 @@ void rc_model_part_area(const rc_model *md, double *area) {
 rc_status rc_model_emission(const rc_model *md, const double *power, double *E, rc_error *err) {
   rc_status status = RC_OK;
   size_t npart = md->scene->nparts;
-  double *area = malloc((npart ? npart : 1) * sizeof *area);
+  double *area = rc_malloc((npart ? npart : 1) * sizeof *area);
   RC_CHECK_ALLOC(area, npart * sizeof *area);
   rc_model_part_area(md, area);
   for (size_t p = 0; p < npart; p++) {
@@ -275,7 +276,7 @@ rc_status rc_model_emission(const rc_model *md, const double *power, double *E, 
     E[i] = md->trace->active[i] && power[p] > 0 ? power[p] / area[p] : 0.0;
   }
 cleanup:
-  free(area);
+  rc_free(area);
   return status;
 }
 
@@ -289,7 +290,7 @@ static rc_status net_force(double *F, const rc_model *md, const rc_trace_channel
   memset(&optics, 0, sizeof optics);
   rc_radiosity *rad = NULL;
   size_t nface = md->trace->nface;
-  double *J = malloc(nface * nrhs * sizeof *J);
+  double *J = rc_malloc(nface * nrhs * sizeof *J);
   RC_CHECK_ALLOC(J, nface * nrhs * sizeof *J);
   RC_TRY(rc_face_optics_create(&optics, md->mesh, diffuse, specular, md->nmat, err));
   RC_TRY(rc_radiosity_create_channel(&rad, md->mesh, md->trace, ch, &optics, &md->opt.spd, err));
@@ -307,7 +308,7 @@ static rc_status net_force(double *F, const rc_model *md, const rc_trace_channel
 cleanup:
   rc_radiosity_destroy(&rad);
   rc_face_optics_free(&optics);
-  free(J);
+  rc_free(J);
   return status;
 }
 
@@ -316,7 +317,7 @@ cleanup:
 static rc_status net_force_ks(double *F, rc_model *md, size_t mat, double ks, const double *E,
                               size_t nrhs, int retrace, rc_error *err) {
   rc_status status = RC_OK;
-  double *spec = malloc(md->nmat * sizeof *spec);
+  double *spec = rc_malloc(md->nmat * sizeof *spec);
   rc_trace_channel ch;
   memset(&ch, 0, sizeof ch);
   rc_trace_result *tr = NULL;
@@ -340,7 +341,7 @@ static rc_status net_force_ks(double *F, rc_model *md, size_t mat, double ks, co
 cleanup:
   rc_trace_channel_free(&ch);
   rc_trace_destroy(&tr);
-  free(spec);
+  rc_free(spec);
   return status;
 }
 
@@ -354,9 +355,9 @@ rc_status rc_model_coefficients(rc_model *md, size_t mat, double h, const double
   }
   const rc_trace_channel *ch = rc_trace_channel_get(md->trace, RC_TRACE_SPECULAR);
   double kd = md->diffuse[mat], ks = md->specular[mat];
-  dif = malloc(md->nmat * sizeof *dif);
-  Fa = malloc(3 * nrhs * sizeof *Fa);
-  Fb = malloc(3 * nrhs * sizeof *Fb);
+  dif = rc_malloc(md->nmat * sizeof *dif);
+  Fa = rc_malloc(3 * nrhs * sizeof *Fa);
+  Fb = rc_malloc(3 * nrhs * sizeof *Fb);
   RC_CHECK_ALLOC(dif && Fa && Fb ? dif : NULL, md->nmat * 8 + 48 * nrhs);
   RC_TRY(net_force(value, md, ch, md->diffuse, md->specular, E, nrhs, err));
   /* d/dk_d: the same channel, only the radiosity changes */
@@ -401,9 +402,9 @@ rc_status rc_model_coefficients(rc_model *md, size_t mat, double h, const double
              reweight ? "recorded specular paths reweighted" : "retraced with the same seed");
   }
 cleanup:
-  free(dif);
-  free(Fa);
-  free(Fb);
+  rc_free(dif);
+  rc_free(Fa);
+  rc_free(Fb);
   return status;
 }
 
@@ -419,15 +420,15 @@ void rc_model_destroy(rc_model **model) {
     if (md->trace && md->own_specular) {
       rc_trace_channel_free(&md->trace->chan[1]);
     }
-    free(md->trace); /* the shell; its other pointers are the base's */
+    rc_free(md->trace); /* the shell; its other pointers are the base's */
   } else {
     rc_trace_destroy(&md->trace);
     rc_mesh_destroy(&md->mesh);
     rc_trace_channel_free(&md->traced_direct);
   }
-  free(md->diffuse);
-  free(md->specular);
-  free(md->phong);
-  free(md);
+  rc_free(md->diffuse);
+  rc_free(md->specular);
+  rc_free(md->phong);
+  rc_free(md);
   *model = NULL;
 }

@@ -12,6 +12,7 @@
  * compensation, so that closures measure the model, not the summation.
  */
 #include "rc_thermal_blanket.h"
+#include "../core/rc_alloc.h"
 
 #include <errno.h>
 #include <math.h>
@@ -48,8 +49,8 @@ void rc_thermal_options_default(rc_thermal_options *opt) {
 
 void rc_thermal_books_free(rc_thermal_books *b) {
   rc_force_result_free(&b->ir);
-  free(b->parts);
-  free(b->temperature);
+  rc_free(b->parts);
+  rc_free(b->temperature);
   memset(b, 0, sizeof *b);
 }
 
@@ -143,8 +144,8 @@ static rc_status check_heat_paths(const rc_thermal *th, rc_error *err) {
   size_t n = th->nfacet;
   size_t *parent = NULL;
   unsigned char *anchored = NULL;
-  parent = malloc((n ? n : 1) * sizeof *parent);
-  anchored = calloc(n ? n : 1, 1);
+  parent = rc_malloc((n ? n : 1) * sizeof *parent);
+  anchored = rc_calloc(n ? n : 1, 1);
   RC_CHECK_ALLOC(parent && anchored ? parent : NULL, n * (sizeof *parent + 1));
   for (size_t f = 0; f < n; f++) {
     parent[f] = f;
@@ -208,8 +209,8 @@ static rc_status check_heat_paths(const rc_thermal *th, rc_error *err) {
             emis > 0.0 ? esc / emis : 0.0, RC_THERMAL_MIN_ESCAPE);
   }
 cleanup:
-  free(parent);
-  free(anchored);
+  rc_free(parent);
+  rc_free(anchored);
   return status;
 }
 
@@ -320,9 +321,9 @@ static rc_status sun_trace(rc_thermal *th, rc_ksum *pf, rc_ksum *fesc, rc_ksum *
   size_t npt = (size_t)msub * (size_t)msub;
   double off = th->model->opt.trace.offset_epsilon * scene_size(m);
   RC_TRY(rc_embree_create(&bvh, m, th->model->opt.trace.threads, err));
-  rays = malloc(SUN_CHUNK * sizeof *rays);
-  info = malloc(SUN_CHUNK * sizeof *info);
-  bounce = malloc(SUN_CHUNK * sizeof *bounce);
+  rays = rc_malloc(SUN_CHUNK * sizeof *rays);
+  info = rc_malloc(SUN_CHUNK * sizeof *info);
+  bounce = rc_malloc(SUN_CHUNK * sizeof *bounce);
   RC_CHECK_ALLOC(rays && info && bounce ? rays : NULL, SUN_CHUNK * (sizeof *rays + sizeof *info));
   size_t f = 0;
   while (f < m->nfacet) {
@@ -450,9 +451,9 @@ static rc_status sun_trace(rc_thermal *th, rc_ksum *pf, rc_ksum *fesc, rc_ksum *
   }
 cleanup:
   rc_embree_destroy(&bvh);
-  free(rays);
-  free(info);
-  free(bounce);
+  rc_free(rays);
+  rc_free(info);
+  rc_free(bounce);
   return status;
 }
 
@@ -468,10 +469,10 @@ static rc_status constant_loads(rc_thermal *th, rc_error *err) {
   rc_ksum *pf = NULL, *inc = NULL;
   rc_force_result fr;
   memset(&fr, 0, sizeof fr);
-  pf = calloc(6 * (npart ? npart : 1), sizeof *pf);
-  inc = calloc(npart ? npart : 1, sizeof *inc);
-  E2 = calloc(2 * nface, sizeof *E2);
-  J2 = calloc(2 * nface, sizeof *J2);
+  pf = rc_calloc(6 * (npart ? npart : 1), sizeof *pf);
+  inc = rc_calloc(npart ? npart : 1, sizeof *inc);
+  E2 = rc_calloc(2 * nface, sizeof *E2);
+  J2 = rc_calloc(2 * nface, sizeof *J2);
   RC_CHECK_ALLOC(pf && inc && E2 && J2 ? E2 : NULL, 32 * nface + 64 * npart);
   rc_ksum fesc[3] = {{0, 0}, {0, 0}, {0, 0}}, esc = {0, 0};
   RC_TRY(sun_trace(th, pf, fesc, &esc, inc, err));
@@ -559,10 +560,10 @@ static rc_status constant_loads(rc_thermal *th, rc_error *err) {
   }
 cleanup:
   rc_force_result_free(&fr);
-  free(pf);
-  free(inc);
-  free(E2);
-  free(J2);
+  rc_free(pf);
+  rc_free(inc);
+  rc_free(E2);
+  rc_free(J2);
   return status;
 }
 
@@ -572,7 +573,7 @@ rc_status rc_thermal_create(rc_thermal **out, rc_model *model, const rc_thermal_
   rc_thermal *th = NULL;
   rc_conduct_coupling *cp = NULL;
   *out = NULL;
-  th = calloc(1, sizeof *th);
+  th = rc_calloc(1, sizeof *th);
   RC_CHECK_ALLOC(th, sizeof *th);
   if (opt) {
     th->opt = *opt;
@@ -601,34 +602,34 @@ rc_status rc_thermal_create(rc_thermal **out, rc_model *model, const rc_thermal_
   th->nface = nface;
   th->npart = npart;
   size_t nn = n ? n : 1, nf2 = nface ? nface : 1, np1 = npart ? npart : 1;
-  th->unknown = malloc(nn * sizeof *th->unknown);
-  th->facet_of = malloc(nn * sizeof *th->facet_of);
-  th->T = calloc(nn, sizeof *th->T);
-  th->emis = calloc(nf2, sizeof *th->emis);
-  th->beta = calloc(nf2, sizeof *th->beta);
-  th->a = calloc(nn, sizeof *th->a);
-  th->part_area = calloc(np1, sizeof *th->part_area);
-  th->thickness = calloc(nn, sizeof(double));
-  th->conductivity = calloc(nn, sizeof(double));
-  th->density = calloc(nn, sizeof(double));
-  th->specific_heat = calloc(nn, sizeof(double));
-  th->cap = calloc(nn, sizeof(double));
-  th->sol_abs = calloc(nf2, sizeof(double));
-  th->sink_abs = calloc(nf2, sizeof(double));
-  th->E_sun = calloc(nf2, sizeof(double));
-  th->E_sink = calloc(nf2, sizeof(double));
-  th->Qc = calloc(nn, sizeof(double));
-  th->P = calloc(nn, sizeof(double));
-  th->E = calloc(nf2, sizeof(double));
-  th->J = calloc(nf2, sizeof(double));
-  th->dep = calloc(nf2, sizeof(double));
-  th->q = calloc(nn, sizeof(double));
-  th->vs = calloc(nn, sizeof(double));
-  th->part_names = calloc(np1, sizeof *th->part_names);
-  th->solar.part_force = calloc(3 * np1, sizeof(double));
-  th->solar.part_torque = calloc(3 * np1, sizeof(double));
-  th->solar.part_incident = calloc(np1, sizeof(double));
-  th->solar.part_absorbed = calloc(np1, sizeof(double));
+  th->unknown = rc_malloc(nn * sizeof *th->unknown);
+  th->facet_of = rc_malloc(nn * sizeof *th->facet_of);
+  th->T = rc_calloc(nn, sizeof *th->T);
+  th->emis = rc_calloc(nf2, sizeof *th->emis);
+  th->beta = rc_calloc(nf2, sizeof *th->beta);
+  th->a = rc_calloc(nn, sizeof *th->a);
+  th->part_area = rc_calloc(np1, sizeof *th->part_area);
+  th->thickness = rc_calloc(nn, sizeof(double));
+  th->conductivity = rc_calloc(nn, sizeof(double));
+  th->density = rc_calloc(nn, sizeof(double));
+  th->specific_heat = rc_calloc(nn, sizeof(double));
+  th->cap = rc_calloc(nn, sizeof(double));
+  th->sol_abs = rc_calloc(nf2, sizeof(double));
+  th->sink_abs = rc_calloc(nf2, sizeof(double));
+  th->E_sun = rc_calloc(nf2, sizeof(double));
+  th->E_sink = rc_calloc(nf2, sizeof(double));
+  th->Qc = rc_calloc(nn, sizeof(double));
+  th->P = rc_calloc(nn, sizeof(double));
+  th->E = rc_calloc(nf2, sizeof(double));
+  th->J = rc_calloc(nf2, sizeof(double));
+  th->dep = rc_calloc(nf2, sizeof(double));
+  th->q = rc_calloc(nn, sizeof(double));
+  th->vs = rc_calloc(nn, sizeof(double));
+  th->part_names = rc_calloc(np1, sizeof *th->part_names);
+  th->solar.part_force = rc_calloc(3 * np1, sizeof(double));
+  th->solar.part_torque = rc_calloc(3 * np1, sizeof(double));
+  th->solar.part_incident = rc_calloc(np1, sizeof(double));
+  th->solar.part_absorbed = rc_calloc(np1, sizeof(double));
   int ok = th->unknown && th->facet_of && th->T && th->emis && th->beta && th->a && th->part_area &&
            th->thickness && th->conductivity && th->density && th->specific_heat && th->cap &&
            th->sol_abs && th->sink_abs && th->E_sun && th->E_sink && th->Qc && th->P && th->E &&
@@ -672,7 +673,7 @@ rc_status rc_thermal_create(rc_thermal **out, rc_model *model, const rc_thermal_
   RC_TRY(rc_thermal_blanket_setup(th, err));
   /* conduction network, <conductor>s as couplings (T4) */
   if (sc->nconductors > 0) {
-    cp = malloc(sc->nconductors * sizeof *cp);
+    cp = rc_malloc(sc->nconductors * sizeof *cp);
     RC_CHECK_ALLOC(cp, sc->nconductors * sizeof *cp);
     for (size_t i = 0; i < sc->nconductors; i++) {
       cp[i].part_a = sc->conductors[i].from;
@@ -702,7 +703,7 @@ rc_status rc_thermal_create(rc_thermal **out, rc_model *model, const rc_thermal_
   *out = th;
   th = NULL;
 cleanup:
-  free(cp);
+  rc_free(cp);
   rc_thermal_destroy(&th);
   return status;
 }
@@ -714,42 +715,42 @@ void rc_thermal_destroy(rc_thermal **thp) {
   rc_thermal *th = *thp;
   rc_sundials_steady_destroy(&th->steady);
   rc_sundials_steady_destroy(&th->ptc);
-  free(th->ptc_cap);
-  free(th->ptc_prev);
+  rc_free(th->ptc_cap);
+  rc_free(th->ptc_prev);
   rc_sundials_transient_destroy(&th->transient);
   rc_conduct_destroy(&th->G);
-  free(th->rowptr);
-  free(th->col);
-  free(th->unknown);
-  free(th->facet_of);
-  free(th->T);
-  free(th->emis);
-  free(th->beta);
-  free(th->a);
-  free(th->part_area);
-  free(th->thickness);
-  free(th->conductivity);
-  free(th->density);
-  free(th->specific_heat);
-  free(th->cap);
-  free(th->sol_abs);
-  free(th->sink_abs);
-  free(th->E_sun);
-  free(th->E_sink);
-  free(th->Qc);
-  free(th->P);
-  free(th->E);
-  free(th->J);
-  free(th->dep);
-  free(th->q);
-  free(th->vs);
-  free(th->part_names);
-  free(th->solar.part_force);
-  free(th->solar.part_torque);
-  free(th->solar.part_incident);
-  free(th->solar.part_absorbed);
+  rc_free(th->rowptr);
+  rc_free(th->col);
+  rc_free(th->unknown);
+  rc_free(th->facet_of);
+  rc_free(th->T);
+  rc_free(th->emis);
+  rc_free(th->beta);
+  rc_free(th->a);
+  rc_free(th->part_area);
+  rc_free(th->thickness);
+  rc_free(th->conductivity);
+  rc_free(th->density);
+  rc_free(th->specific_heat);
+  rc_free(th->cap);
+  rc_free(th->sol_abs);
+  rc_free(th->sink_abs);
+  rc_free(th->E_sun);
+  rc_free(th->E_sink);
+  rc_free(th->Qc);
+  rc_free(th->P);
+  rc_free(th->E);
+  rc_free(th->J);
+  rc_free(th->dep);
+  rc_free(th->q);
+  rc_free(th->vs);
+  rc_free(th->part_names);
+  rc_free(th->solar.part_force);
+  rc_free(th->solar.part_torque);
+  rc_free(th->solar.part_incident);
+  rc_free(th->solar.part_absorbed);
   rc_thermal_blanket_free(th);
-  free(th);
+  rc_free(th);
   *thp = NULL;
 }
 
@@ -981,7 +982,7 @@ rc_status rc_thermal_transient(rc_thermal *th, double *T, double t0, const doubl
     }
     goto cleanup;
   }
-  x = malloc(nu * sizeof *x);
+  x = rc_malloc(nu * sizeof *x);
   RC_CHECK_ALLOC(x, nu * sizeof *x);
   rc_thermal_gather(th, T, x);
   if (th->transient == NULL) {
@@ -1020,8 +1021,8 @@ rc_status rc_thermal_transient(rc_thermal *th, double *T, double t0, const doubl
   memcpy(T, th->T, th->nfacet * sizeof *T);
   rc_thermal_fill_degenerate(th, T);
 cleanup:
-  free(x);
-  free(breaks);
+  rc_free(x);
+  rc_free(breaks);
   return status;
 }
 
@@ -1063,9 +1064,9 @@ rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const 
   memset(out, 0, sizeof *out);
   out->npart = npart;
   out->worst_facet = SIZE_MAX;
-  out->parts = calloc(npart ? npart : 1, sizeof *out->parts);
-  out->temperature = malloc((n ? n : 1) * sizeof *out->temperature);
-  ps = calloc(NPS * (npart ? npart : 1), sizeof *ps);
+  out->parts = rc_calloc(npart ? npart : 1, sizeof *out->parts);
+  out->temperature = rc_malloc((n ? n : 1) * sizeof *out->temperature);
+  ps = rc_calloc(NPS * (npart ? npart : 1), sizeof *ps);
   RC_CHECK_ALLOC(out->parts && out->temperature && ps ? ps : NULL, npart * 200 + n * 8);
   memcpy(out->temperature, T, n * sizeof *T);
   /* the unknowns at T (the fixed facets keep theirs) */
@@ -1184,14 +1185,14 @@ rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const 
   out->closure_heat = out->total_power > 0.0 ? fabs(lhs - out->emitted) / out->total_power : 0.0;
   if (force_per_W) {
     size_t ne = 0;
-    col_of = malloc((npart ? npart : 1) * sizeof *col_of);
+    col_of = rc_malloc((npart ? npart : 1) * sizeof *col_of);
     RC_CHECK_ALLOC(col_of, npart * sizeof *col_of);
     for (size_t p = 0; p < npart; p++) {
       col_of[p] = out->parts[p].emitted > 0.0 ? ne++ : SIZE_MAX;
     }
     if (ne > 0) {
-      Ep = calloc(nface * ne, sizeof *Ep);
-      Jp = calloc(nface * ne, sizeof *Jp);
+      Ep = rc_calloc(nface * ne, sizeof *Ep);
+      Jp = rc_calloc(nface * ne, sizeof *Jp);
       RC_CHECK_ALLOC(Ep && Jp ? Ep : NULL, 16 * nface * ne);
       for (size_t k = 0; k < nface; k++) {
         size_t c = col_of[m->part[k / 2]];
@@ -1217,10 +1218,10 @@ rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const 
     }
   }
 cleanup:
-  free(ps);
-  free(Ep);
-  free(Jp);
-  free(col_of);
+  rc_free(ps);
+  rc_free(Ep);
+  rc_free(Jp);
+  rc_free(col_of);
   if (status != RC_OK) {
     rc_thermal_books_free(out);
   }
@@ -1301,7 +1302,7 @@ rc_status rc_thermal_load_state(const rc_thermal *th, double *T, const char *pat
     RC_FAIL(RC_ERR_INPUT, path, line, "the file has %zu facets, the scene %zu", f, th->nfacet);
   }
 cleanup:
-  free(data);
+  rc_free(data);
   return status;
 }
 

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "../core/rc_ksum.h"
+#include "../core/rc_alloc.h"
 #include "rc_thermal_impl.h"
 
 /* (H16) constants: areal capacity of the fictitious heat capacity, the first
@@ -60,8 +61,8 @@ static rc_status exchange_factors(rc_thermal *th, const double *apart, double *X
   rc_status status = RC_OK;
   const rc_mesh *m = th->mesh;
   size_t np = th->npart, nf = th->nface;
-  double *E = calloc(nf * RC_GUESS_BLOCK, sizeof *E);
-  double *J = calloc(nf * RC_GUESS_BLOCK, sizeof *J);
+  double *E = rc_calloc(nf * RC_GUESS_BLOCK, sizeof *E);
+  double *J = rc_calloc(nf * RC_GUESS_BLOCK, sizeof *J);
   size_t col[RC_GUESS_BLOCK];
   RC_CHECK_ALLOC(E && J ? E : NULL, 2 * nf * RC_GUESS_BLOCK * sizeof *E);
   for (size_t p0 = 0; p0 < np;) {
@@ -93,8 +94,8 @@ static rc_status exchange_factors(rc_thermal *th, const double *apart, double *X
     }
   }
 cleanup:
-  free(E);
-  free(J);
+  rc_free(E);
+  rc_free(J);
   return status;
 }
 
@@ -167,10 +168,10 @@ static rc_status part_balance(rc_thermal *th, double *x, rc_error *err) {
   rc_status status = RC_OK;
   const rc_mesh *m = th->mesh;
   size_t np = th->npart;
-  double *apart = calloc(np, sizeof *apart), *S = calloc(np, sizeof *S);
-  double *Tp = calloc(np, sizeof *Tp);
-  double *X = calloc(np * np, sizeof *X), *Gp = calloc(np * np, sizeof *Gp);
-  int *free_part = calloc(np, sizeof *free_part);
+  double *apart = rc_calloc(np, sizeof *apart), *S = rc_calloc(np, sizeof *S);
+  double *Tp = rc_calloc(np, sizeof *Tp);
+  double *X = rc_calloc(np * np, sizeof *X), *Gp = rc_calloc(np * np, sizeof *Gp);
+  int *free_part = rc_calloc(np, sizeof *free_part);
   RC_CHECK_ALLOC(apart && S && Tp && X && Gp && free_part ? apart : NULL,
                  np * (3 + 2 * np) * sizeof *X);
   for (size_t f = 0; f < th->nfacet; f++) {
@@ -200,12 +201,12 @@ static rc_status part_balance(rc_thermal *th, double *x, rc_error *err) {
     x[i] = T > 0.0 && isfinite(T) ? T : Tg;
   }
 cleanup:
-  free(apart);
-  free(S);
-  free(Tp);
-  free(X);
-  free(Gp);
-  free(free_part);
+  rc_free(apart);
+  rc_free(S);
+  rc_free(Tp);
+  rc_free(X);
+  rc_free(Gp);
+  rc_free(free_part);
   return status;
 }
 
@@ -380,8 +381,8 @@ static rc_status make_solvers(rc_thermal *th, int ptc, rc_error *err) {
     prob.residual = ptc_residual;
     prob.jvp = th->opt.exact_jvp ? ptc_jvp : NULL;
     prob.matrix = ptc_matrix;
-    th->ptc_cap = malloc(th->nu * sizeof *th->ptc_cap);
-    th->ptc_prev = malloc(th->nu * sizeof *th->ptc_prev);
+    th->ptc_cap = rc_malloc(th->nu * sizeof *th->ptc_cap);
+    th->ptc_prev = rc_malloc(th->nu * sizeof *th->ptc_prev);
     RC_CHECK_ALLOC(th->ptc_cap && th->ptc_prev ? th->ptc_cap : NULL,
                    2 * th->nu * sizeof *th->ptc_cap);
     RC_TRY(rc_sundials_steady_create(&th->ptc, &prob, &o, err));
@@ -478,7 +479,7 @@ cleanup:
 static rc_status continuation(rc_thermal *th, double *x, const double *x0, double *r,
                               rc_thermal_steady_report *rp, rc_error *err) {
   rc_status status = RC_OK;
-  double *xc = malloc(th->nu * sizeof *xc);
+  double *xc = rc_malloc(th->nu * sizeof *xc);
   RC_CHECK_ALLOC(xc, th->nu * sizeof *xc);
   RC_TRY(make_solvers(th, 1, err));
   memcpy(xc, x0, th->nu * sizeof *xc);
@@ -508,7 +509,7 @@ static rc_status continuation(rc_thermal *th, double *x, const double *x0, doubl
     delta *= 1e-3;
   }
 cleanup:
-  free(xc);
+  rc_free(xc);
   return status;
 }
 
@@ -556,9 +557,9 @@ rc_status rc_thermal_steady(rc_thermal *th, double *T, int use_T, rc_thermal_ste
       T[f] = th->T[f];
     }
   }
-  x = malloc((nu ? nu : 1) * sizeof *x);
-  r = malloc((nu ? nu : 1) * sizeof *r);
-  x0 = malloc((nu ? nu : 1) * sizeof *x0);
+  x = rc_malloc((nu ? nu : 1) * sizeof *x);
+  r = rc_malloc((nu ? nu : 1) * sizeof *r);
+  x0 = rc_malloc((nu ? nu : 1) * sizeof *x0);
   RC_CHECK_ALLOC(x && r && x0 ? x : NULL, 3 * nu * sizeof *x);
   if (use_T) {
     rc_thermal_gather(th, T, x);
@@ -599,9 +600,9 @@ cleanup:
   if (rep) {
     *rep = rp;
   }
-  free(x);
-  free(r);
-  free(x0);
+  rc_free(x);
+  rc_free(r);
+  rc_free(x0);
   return status;
 }
 

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "radiosity/rc_spd.h"
+#include "spd/rc_spd.h"
 #include "rc_test.h"
 
 typedef struct laplace {

@@ -15,6 +15,7 @@
 #include <stdlib.h>
 
 #include "rc_thermal.h"
+#include "../core/rc_alloc.h"
 
 static int cmp_double(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
@@ -52,7 +53,7 @@ rc_status rc_thermal_breakpoints(const rc_thermal *th, double t0, double t1, dou
   if (cnt == 0) {
     goto cleanup;
   }
-  b = malloc(cnt * sizeof *b);
+  b = rc_malloc(cnt * sizeof *b);
   RC_CHECK_ALLOC(b, cnt * sizeof *b);
   collect(th, t0, t1, b);
   qsort(b, cnt, sizeof *b, cmp_double);
@@ -66,6 +67,6 @@ rc_status rc_thermal_breakpoints(const rc_thermal *th, double t0, double t1, dou
   *n = m;
   b = NULL;
 cleanup:
-  free(b);
+  rc_free(b);
   return status;
 }

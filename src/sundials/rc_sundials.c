@@ -21,6 +21,7 @@
  * instead of printing it.
  */
 #include "rc_sundials.h"
+#include "../core/rc_alloc.h"
 
 #include <float.h>
 #include <limits.h>
@@ -55,9 +56,9 @@ typedef struct pattern {
 } pattern;
 
 static void pattern_free(pattern *p) {
-  free(p->rowptr);
-  free(p->col);
-  free(p->diag);
+  rc_free(p->rowptr);
+  rc_free(p->col);
+  rc_free(p->diag);
   memset(p, 0, sizeof *p);
 }
 
@@ -75,9 +76,9 @@ static rc_status pattern_copy(pattern *p, size_t n, const rc_sundials_pattern *s
   }
   p->n = n;
   p->nnz = (size_t)src->rowptr[n];
-  p->rowptr = malloc((n + 1) * sizeof *p->rowptr);
-  p->col = malloc(p->nnz * sizeof *p->col);
-  p->diag = malloc(n * sizeof *p->diag);
+  p->rowptr = rc_malloc((n + 1) * sizeof *p->rowptr);
+  p->col = rc_malloc(p->nnz * sizeof *p->col);
+  p->diag = rc_malloc(n * sizeof *p->diag);
   RC_CHECK_ALLOC(p->rowptr != NULL && p->col != NULL && p->diag != NULL ? p->rowptr : NULL,
                  (n + 1 + p->nnz) * sizeof(sunindextype) + n * sizeof(size_t));
   for (size_t i = 0; i < n; i++) {
@@ -168,7 +169,7 @@ static void sun_err_handler(int code, const char *module, const char *function, 
 /* Copy SUNDIALS' malloc'd flag name into buf. */
 static void flag_name(char *buf, size_t n, char *name) {
   snprintf(buf, n, "%s", name ? name : "UNKNOWN");
-  free(name);
+  rc_free(name);
 }
 
 /* KLU's status after a failed factorisation, as words. */
@@ -326,7 +327,7 @@ static rc_status setup_failed(rc_error *err, int flag, const char *what, flag_na
   char name[48];
   char *nm = fn(flag);
   snprintf(name, sizeof name, "%s", nm ? nm : "SUNLinSol flag");
-  free(nm);
+  rc_free(nm);
   rc_status st = strstr(name, "MEM_FAIL") ? RC_ERR_NOMEM : RC_ERR_LIBRARY;
   return rc_error_set(err, st, NULL, 0, "SUNDIALS %s failed with %s (%d)%s%s", what, name, flag,
                       cb->sunmsg[0] ? ": " : "", cb->sunmsg);
@@ -379,7 +380,7 @@ rc_status rc_sundials_steady_create(rc_sundials_steady **out,
             opt->ftol, opt->max_iterations, opt->max_linear_iterations, opt->krylov_dim,
             opt->setup_interval, opt->x_typical, opt->step_tolerance);
   }
-  s = calloc(1, sizeof *s);
+  s = rc_calloc(1, sizeof *s);
   RC_CHECK_ALLOC(s, sizeof *s);
   s->prob = *prob;
   s->opt = *opt;
@@ -388,8 +389,8 @@ rc_status rc_sundials_steady_create(rc_sundials_steady **out,
   if (prob->matrix != NULL) {
     RC_TRY(pattern_copy(&s->pat, n, &prob->pattern, err));
   }
-  s->last_x = malloc(n * sizeof *s->last_x);
-  s->last_r = malloc(n * sizeof *s->last_r);
+  s->last_x = rc_malloc(n * sizeof *s->last_x);
+  s->last_r = rc_malloc(n * sizeof *s->last_r);
   RC_CHECK_ALLOC(s->last_x != NULL && s->last_r != NULL ? s->last_x : NULL, 2 * n * sizeof(double));
   if (SUNContext_Create(NULL, &s->sun) != 0) {
     RC_FAIL(RC_ERR_LIBRARY, NULL, 0, "SUNContext_Create failed");
@@ -594,9 +595,9 @@ void rc_sundials_steady_destroy(rc_sundials_steady **sp) {
     SUNContext_Free(&s->sun);
   }
   pattern_free(&s->pat);
-  free(s->last_x);
-  free(s->last_r);
-  free(s);
+  rc_free(s->last_x);
+  rc_free(s->last_r);
+  rc_free(s);
   *sp = NULL;
 }
 
@@ -765,7 +766,7 @@ rc_status rc_sundials_transient_create(rc_sundials_transient **out,
             opt->rtol, opt->atol, opt->max_order, opt->max_steps, opt->krylov_dim,
             opt->initial_step, opt->max_step);
   }
-  tr = calloc(1, sizeof *tr);
+  tr = rc_calloc(1, sizeof *tr);
   RC_CHECK_ALLOC(tr, sizeof *tr);
   tr->prob = *prob;
   tr->opt = *opt;
@@ -774,7 +775,7 @@ rc_status rc_sundials_transient_create(rc_sundials_transient **out,
   if (prob->matrix != NULL) {
     RC_TRY(pattern_copy(&tr->pat, n, &prob->pattern, err));
     if (!direct) {
-      tr->saved_j = malloc(tr->pat.nnz * sizeof *tr->saved_j);
+      tr->saved_j = rc_malloc(tr->pat.nnz * sizeof *tr->saved_j);
       RC_CHECK_ALLOC(tr->saved_j, tr->pat.nnz * sizeof *tr->saved_j);
     }
   }
@@ -1084,7 +1085,7 @@ void rc_sundials_transient_destroy(rc_sundials_transient **tp) {
     SUNContext_Free(&tr->sun);
   }
   pattern_free(&tr->pat);
-  free(tr->saved_j);
-  free(tr);
+  rc_free(tr->saved_j);
+  rc_free(tr);
   *tp = NULL;
 }

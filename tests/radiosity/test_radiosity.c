@@ -14,7 +14,7 @@
 #include <unistd.h>
 
 #include "rc_test.h"
-#include "solve/rc_model.h"
+#include "model/rc_model.h"
 
 static const double SIGMA = 5.670374419e-8;
 

@@ -12,6 +12,7 @@
  * at the first PCG solve.
  */
 #include "rc_spd.h"
+#include "../core/rc_alloc.h"
 
 #include <cholmod.h>
 #include <math.h>
@@ -96,7 +97,7 @@ rc_status rc_spd_create_like(rc_spd **out, const rc_spd_matrix *a, const rc_spd 
   rc_status status = RC_OK;
   rc_spd *s = NULL;
   *out = NULL;
-  s = calloc(1, sizeof *s);
+  s = rc_calloc(1, sizeof *s);
   RC_CHECK_ALLOC(s, sizeof *s);
   if (opt) {
     s->opt = *opt;
@@ -105,10 +106,10 @@ rc_status rc_spd_create_like(rc_spd **out, const rc_spd_matrix *a, const rc_spd 
   }
   size_t n = a->n, nnz = (size_t)a->colptr[n];
   s->n = n;
-  s->colptr = malloc((n + 1) * sizeof *s->colptr);
-  s->row = malloc((nnz ? nnz : 1) * sizeof *s->row);
-  s->val = malloc((nnz ? nnz : 1) * sizeof *s->val);
-  s->diag = calloc(n ? n : 1, sizeof *s->diag);
+  s->colptr = rc_malloc((n + 1) * sizeof *s->colptr);
+  s->row = rc_malloc((nnz ? nnz : 1) * sizeof *s->row);
+  s->val = rc_malloc((nnz ? nnz : 1) * sizeof *s->val);
+  s->diag = rc_calloc(n ? n : 1, sizeof *s->diag);
   RC_CHECK_ALLOC(s->colptr && s->row && s->val && s->diag ? s : NULL, nnz * 16 + n * 16);
   memcpy(s->colptr, a->colptr, (n + 1) * sizeof *s->colptr);
   memcpy(s->row, a->row, nnz * sizeof *s->row);
@@ -265,7 +266,7 @@ static rc_status pcg_solve(rc_spd *s, double *x, const double *b, rc_error *err)
   rc_status status = RC_OK;
   size_t n = s->n;
   if (s->work == NULL) {
-    s->work = malloc(4 * n * sizeof *s->work);
+    s->work = rc_malloc(4 * n * sizeof *s->work);
     RC_CHECK_ALLOC(s->work, 4 * n * sizeof *s->work);
   }
   double *r = s->work, *z = r + n, *p = z + n, *q = p + n;
@@ -327,7 +328,7 @@ rc_status rc_spd_solve(rc_spd *s, double *x, const double *b, size_t nrhs, rc_er
   if (s->use_pcg) {
     double *tmp = NULL;
     if (x == b) {
-      tmp = malloc(n * sizeof *tmp);
+      tmp = rc_malloc(n * sizeof *tmp);
       RC_CHECK_ALLOC(tmp, n * sizeof *tmp);
     }
     for (size_t k = 0; k < nrhs && status == RC_OK; k++) {
@@ -339,7 +340,7 @@ rc_status rc_spd_solve(rc_spd *s, double *x, const double *b, size_t nrhs, rc_er
       }
       status = pcg_solve(s, xk, bk, err);
     }
-    free(tmp);
+    rc_free(tmp);
     goto cleanup;
   }
   bd = cholmod_l_allocate_dense(n, nrhs, n, CHOLMOD_REAL, &s->cm);
@@ -383,11 +384,11 @@ void rc_spd_destroy(rc_spd **spd) {
     }
     cholmod_l_finish(&s->cm);
   }
-  free(s->colptr);
-  free(s->row);
-  free(s->val);
-  free(s->diag);
-  free(s->work);
-  free(s);
+  rc_free(s->colptr);
+  rc_free(s->row);
+  rc_free(s->val);
+  rc_free(s->diag);
+  rc_free(s->work);
+  rc_free(s);
   *spd = NULL;
 }

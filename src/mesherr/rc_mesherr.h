@@ -30,8 +30,8 @@
 #include "../core/rc_error.h"
 #include "../scene/rc_scene.h"
 #include "../mesh/rc_tess.h"
-#include "rc_model.h"
-#include "rc_thermal.h"
+#include "../model/rc_model.h"
+#include "../thermal/rc_thermal.h"
 
 #define RC_MESHERR_FORMAL_ORDER 2.0   /* p of two levels (R2) */
 #define RC_MESHERR_RESOLVE_SIGMAS 2.0 /* a difference below this many sigma_12 is noise (R4) */

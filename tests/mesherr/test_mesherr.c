@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "rc_test.h"
-#include "solve/rc_mesherr.h"
+#include "mesherr/rc_mesherr.h"
 
 static void levels(double fstar, double C, double p, double h, double r, double *f) {
   for (int k = 0; k < 3; k++) {

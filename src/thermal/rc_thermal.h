@@ -149,11 +149,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "../thermal/rc_conduct.h"
-#include "../thermal/rc_sundials.h"
-#include "rc_model.h"
-
-#define RC_STEFAN_BOLTZMANN 5.670374419e-8 /* W/(m^2 K^4), CODATA 2018 (exact in SI 2019) */
+#include "../conduct/rc_conduct.h"
+#include "../core/rc_const.h"
+#include "../sundials/rc_sundials.h"
+#include "../model/rc_model.h"
 
 typedef struct rc_thermal_options {
   rc_conduct_options conduct;              /* conduction network (rc_conduct defaults) */

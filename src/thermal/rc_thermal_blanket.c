@@ -14,21 +14,22 @@
  * so their arithmetic is unchanged.
  */
 #include "rc_thermal_blanket.h"
+#include "../core/rc_alloc.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 void rc_thermal_blanket_free(rc_thermal *th) {
-  free(th->blanket_of);
-  free(th->bl_facet);
-  free(th->bl_face);
-  free(th->bl_eps);
-  free(th->bl_h);
-  free(th->bl_a);
-  free(th->bl_Qc);
-  free(th->bl_cap);
-  free(th->Tout);
+  rc_free(th->blanket_of);
+  rc_free(th->bl_facet);
+  rc_free(th->bl_face);
+  rc_free(th->bl_eps);
+  rc_free(th->bl_h);
+  rc_free(th->bl_a);
+  rc_free(th->bl_Qc);
+  rc_free(th->bl_cap);
+  rc_free(th->Tout);
 }
 
 /* Refusals of a blanket part p (FILE:LINE of its <blanket>). */
@@ -83,16 +84,16 @@ rc_status rc_thermal_blanket_setup(rc_thermal *th, rc_error *err) {
     goto cleanup;
   }
   size_t n = th->nfacet;
-  th->blanket_of = malloc(n * sizeof *th->blanket_of);
-  th->bl_facet = malloc(nb * sizeof *th->bl_facet);
-  th->bl_face = malloc(nb * sizeof *th->bl_face);
-  th->bl_eps = malloc(nb * sizeof(double));
-  th->bl_h = malloc(nb * sizeof(double));
-  th->bl_a = malloc(nb * sizeof(double));
-  th->bl_Qc = calloc(nb, sizeof(double));
-  th->bl_cap = malloc(nb * sizeof(double));
-  th->Tout = calloc(nb, sizeof(double));
-  size_t *fo = realloc(th->facet_of, (th->nuf + nb) * sizeof *fo);
+  th->blanket_of = rc_malloc(n * sizeof *th->blanket_of);
+  th->bl_facet = rc_malloc(nb * sizeof *th->bl_facet);
+  th->bl_face = rc_malloc(nb * sizeof *th->bl_face);
+  th->bl_eps = rc_malloc(nb * sizeof(double));
+  th->bl_h = rc_malloc(nb * sizeof(double));
+  th->bl_a = rc_malloc(nb * sizeof(double));
+  th->bl_Qc = rc_calloc(nb, sizeof(double));
+  th->bl_cap = rc_malloc(nb * sizeof(double));
+  th->Tout = rc_calloc(nb, sizeof(double));
+  size_t *fo = rc_realloc(th->facet_of, (th->nuf + nb) * sizeof *fo);
   if (fo) {
     th->facet_of = fo;
   }
@@ -135,8 +136,8 @@ rc_status rc_thermal_blanket_pattern(rc_thermal *th, rc_error *err) {
     goto cleanup;
   }
   size_t nu = th->nu, nuf = th->nuf;
-  rp = malloc((nu + 1) * sizeof *rp);
-  cl = malloc((th->nnz + 3 * th->nblanket) * sizeof *cl);
+  rp = rc_malloc((nu + 1) * sizeof *rp);
+  cl = rc_malloc((th->nnz + 3 * th->nblanket) * sizeof *cl);
   RC_CHECK_ALLOC(rp && cl ? rp : NULL, (nu + th->nnz + 3 * th->nblanket) * sizeof *rp);
   size_t w = 0;
   rp[0] = 0;
@@ -155,15 +156,15 @@ rc_status rc_thermal_blanket_pattern(rc_thermal *th, rc_error *err) {
     cl[w++] = (int64_t)(nuf + b);
     rp[nuf + b + 1] = (int64_t)w;
   }
-  free(th->rowptr);
-  free(th->col);
+  rc_free(th->rowptr);
+  rc_free(th->col);
   th->rowptr = rp;
   th->col = cl;
   th->nnz = w;
   rp = cl = NULL;
 cleanup:
-  free(rp);
-  free(cl);
+  rc_free(rp);
+  rc_free(cl);
   return status;
 }
 

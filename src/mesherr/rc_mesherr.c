@@ -3,6 +3,7 @@
  * (rc_mesherr.h; docs/theory.md, section 11, Eqs. R1-R5).
  */
 #include "rc_mesherr.h"
+#include "../core/rc_alloc.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -175,9 +176,9 @@ rc_status rc_mesherr_solve_emission(const rc_scene *scene, const rc_model_option
   RC_TRY(rc_model_radiosity(model, RC_TRACE_SPECULAR, err));
   int which = model->trace->nchannel > 1 ? RC_TRACE_SPECULAR : RC_TRACE_DIRECT;
   size_t np = scene->nparts, nface = model->trace->nface;
-  power = calloc(np ? np : 1, sizeof *power);
-  E = calloc(nface ? nface : 1, sizeof *E);
-  J = calloc(nface ? nface : 1, sizeof *J);
+  power = rc_calloc(np ? np : 1, sizeof *power);
+  E = rc_calloc(nface ? nface : 1, sizeof *E);
+  J = rc_calloc(nface ? nface : 1, sizeof *J);
   RC_CHECK_ALLOC(power && E && J ? power : NULL, 8 * (np + 2 * nface));
   for (size_t p = 0; p < np; p++) {
     power[p] = rc_part_power_at(&scene->parts[p], scene->epoch); /* Eq. 19, 19b */
@@ -196,9 +197,9 @@ rc_status rc_mesherr_solve_emission(const rc_scene *scene, const rc_model_option
   *nfacet = model->mesh->nfacet;
 cleanup:
   rc_force_result_free(&res);
-  free(power);
-  free(E);
-  free(J);
+  rc_free(power);
+  rc_free(E);
+  rc_free(J);
   rc_model_destroy(&model);
   return status;
 }
@@ -216,7 +217,7 @@ rc_status rc_mesherr_solve_thermal(const rc_scene *scene, const rc_model_options
   level_options(&mo, fine);
   RC_TRY(rc_model_create(&model, scene, &mo, err));
   RC_TRY(rc_thermal_create(&th, model, to, err));
-  T = calloc(th->nfacet ? th->nfacet : 1, sizeof *T);
+  T = rc_calloc(th->nfacet ? th->nfacet : 1, sizeof *T);
   RC_CHECK_ALLOC(T, th->nfacet * sizeof *T);
   RC_TRY(rc_thermal_steady(th, T, 0, NULL, err));
   RC_TRY(rc_thermal_books_compute(&books, th, T, 0, 0, err));
@@ -233,7 +234,7 @@ rc_status rc_mesherr_solve_thermal(const rc_scene *scene, const rc_model_options
   *nfacet = th->nfacet;
 cleanup:
   rc_thermal_books_free(&books);
-  free(T);
+  rc_free(T);
   rc_thermal_destroy(&th);
   rc_model_destroy(&model);
   return status;
@@ -253,10 +254,10 @@ rc_status rc_mesherr_options_check(const rc_mesherr_options *opt, rc_error *err)
 
 void rc_mesherr_result_free(rc_mesherr_result *res) {
   for (int k = 0; k < RC_MESHERR_MAX_LEVELS; k++) {
-    free(res->value[k]);
-    free(res->sigma[k]);
+    rc_free(res->value[k]);
+    rc_free(res->sigma[k]);
   }
-  free(res->est);
+  rc_free(res->est);
   memset(res, 0, sizeof *res);
 }
 
@@ -270,12 +271,12 @@ rc_status rc_mesherr_run(rc_mesherr_result *out, const rc_mesherr_options *opt, 
   out->ratio = opt->ratio;
   out->nq = nq;
   for (int k = 0; k < opt->levels; k++) {
-    out->value[k] = calloc(nq ? nq : 1, sizeof(double));
-    out->sigma[k] = calloc(nq ? nq : 1, sizeof(double));
+    out->value[k] = rc_calloc(nq ? nq : 1, sizeof(double));
+    out->sigma[k] = rc_calloc(nq ? nq : 1, sizeof(double));
     RC_CHECK_ALLOC(out->value[k] && out->sigma[k] ? out->value[k] : NULL, 16 * nq);
     out->scale[k] = pow(opt->ratio, k);
   }
-  out->est = calloc(nq ? nq : 1, sizeof *out->est);
+  out->est = rc_calloc(nq ? nq : 1, sizeof *out->est);
   RC_CHECK_ALLOC(out->est, nq * sizeof *out->est);
   memcpy(out->value[0], value1, nq * sizeof *value1);
   memcpy(out->sigma[0], sigma1, nq * sizeof *sigma1);
