@@ -21,54 +21,91 @@ static void cross(const double *a, const double *b, double *out) {
   out[2] = a[0] * b[1] - a[1] * b[0];
 }
 
+struct rc_force_workspace {
+  size_t nface, npart;
+  double *dep;          /* nface: deposits D_k, Eq. 13, W */
+  rc_ksum *pf;          /* 8 npart: per part force (3), moment about the origin (3),
+                           emitted, absorbed */
+  rc_force_part *parts; /* npart: the parts of rc_force_compute_ws's results */
+};
+
 void rc_force_result_free(rc_force_result *res) {
-  rc_free(res->parts);
+  if (!res->parts_borrowed) {
+    rc_free(res->parts);
+  }
   rc_free(res->irradiation);
   rc_free(res->absorbed_flux);
   rc_free(res->face_force);
   memset(res, 0, sizeof *res);
 }
 
-rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trace_result *r,
-                           int which, const rc_face_optics *optics, const double *E,
-                           const double *J, const double *com, int per_face, rc_error *err) {
+void rc_force_workspace_destroy(rc_force_workspace **wsp) {
+  if (wsp == NULL || *wsp == NULL) {
+    return;
+  }
+  rc_force_workspace *ws = *wsp;
+  rc_free(ws->dep);
+  rc_free(ws->pf);
+  rc_free(ws->parts);
+  rc_free(ws);
+  *wsp = NULL;
+}
+
+rc_status rc_force_workspace_create(rc_force_workspace **out, size_t nface, size_t npart,
+                                    rc_error *err) {
   rc_status status = RC_OK;
-  const rc_trace_channel *ch = rc_trace_channel_get(r, which);
-  size_t nface = r->nface, npart = r->npart;
-  double *dep = NULL;
-  rc_ksum *pf = NULL; /* per part: force (3), moment about the origin (3), emitted, absorbed */
-  memset(out, 0, sizeof *out);
-  if (r->nfacet != m->nfacet) {
-    RC_FAIL(RC_ERR_INPUT, NULL, 0, "force: trace result has %zu facets, mesh %zu", r->nfacet,
-            m->nfacet);
-  }
-  out->npart = npart;
-  out->parts = rc_calloc(npart ? npart : 1, sizeof *out->parts);
-  dep = rc_calloc(nface ? nface : 1, sizeof *dep);
-  pf = rc_calloc((npart ? npart : 1) * 8, sizeof *pf);
-  RC_CHECK_ALLOC(out->parts && dep && pf ? dep : NULL, nface * 8 + npart * 200);
-  /* Eq. 17 face by face (when the channel keeps per-entry momenta): the
-   * recoil of the face's own emission plus the momentum delivered to it;
-   * summed over the faces of a part it gives F_q */
-  double *ff = NULL;
-  if (per_face && ch->fmom) {
-    ff = out->face_force = rc_calloc(3 * (nface ? nface : 1), sizeof(double));
-    RC_CHECK_ALLOC(ff, 24 * nface);
-  }
-  rc_ksum em = {0, 0}, esc = {0, 0}, gross = {0, 0}, gross_m = {0, 0};
-  rc_ksum fnet[3] = {{0, 0}}, mnet[3] = {{0, 0}};
-  double var[3] = {0, 0, 0};
+  rc_force_workspace *ws = rc_calloc(1, sizeof *ws);
+  *out = NULL;
+  RC_CHECK_ALLOC(ws, sizeof *ws);
+  ws->nface = nface;
+  ws->npart = npart;
+  ws->dep = rc_calloc(nface ? nface : 1, sizeof *ws->dep);
+  ws->pf = rc_calloc((npart ? npart : 1) * 8, sizeof *ws->pf);
+  ws->parts = rc_calloc(npart ? npart : 1, sizeof *ws->parts);
+  RC_CHECK_ALLOC(ws->dep && ws->pf && ws->parts ? ws : NULL,
+                 (nface ? nface : 1) * sizeof *ws->dep +
+                     (npart ? npart : 1) * (8 * sizeof *ws->pf + sizeof *ws->parts));
+  *out = ws;
+  ws = NULL;
+cleanup:
+  rc_force_workspace_destroy(&ws);
+  return status;
+}
+
+/* The running sums of one computation (Neumaier, rc_ksum.h). */
+typedef struct force_sums {
+  rc_ksum em, esc, gross, gross_m, ab;
+  rc_ksum fnet[3], mnet[3];
+  double var[3];
+} force_sums;
+
+/* What one computation writes besides the sums: parts (npart, or NULL for
+ * the net books only) and the per-face arrays (NULL when not asked for). */
+typedef struct force_out {
+  rc_force_part *parts;
+  double *ff, *irr, *absf;
+} force_out;
+
+/* The pass over the emitting faces: deposits (Eq. 13), escape (Eqs.
+ * 15-16) and, with parts, the part books (Eq. 17) and Eq. 17 face by face. */
+static void books_faces(force_sums *s, rc_force_workspace *ws, const force_out *o, const rc_mesh *m,
+                        const rc_trace_result *r, const rc_trace_channel *ch, const double *E,
+                        const double *J) {
   const double c = RC_SPEED_OF_LIGHT;
-  for (size_t i = 0; i < nface; i++) {
+  double *dep = ws->dep, *ff = o->ff;
+  rc_ksum *pf = ws->pf;
+  for (size_t i = 0; i < r->nface; i++) {
     if (!r->active[i]) {
       continue;
     }
     double A = m->area[i / 2];
     double P = A * J[i]; /* W leaving face i diffusely */
     size_t q = m->part[i / 2];
-    rc_ksum_add(&em, A * E[i]);
-    rc_ksum_add(&pf[8 * q + 6], A * E[i]);
-    out->parts[q].area += A;
+    rc_ksum_add(&s->em, A * E[i]);
+    if (o->parts) {
+      rc_ksum_add(&pf[8 * q + 6], A * E[i]);
+      o->parts[q].area += A;
+    }
     if (P == 0.0) {
       continue;
     }
@@ -82,16 +119,21 @@ rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trac
       }
     }
     /* Eq. 15-16: escape */
-    rc_ksum_add(&esc, P * ch->escape[i]);
+    rc_ksum_add(&s->esc, P * ch->escape[i]);
     for (int d = 0; d < 3; d++) {
-      rc_ksum_add(&fnet[d], -P * ch->emom[3 * i + (size_t)d] / c);
-      rc_ksum_add(&mnet[d], -P * ch->etorque[3 * i + (size_t)d] / c);
-      var[d] += (P / c) * (P / c) * ch->emom_var[3 * i + (size_t)d];
+      rc_ksum_add(&s->fnet[d], -P * ch->emom[3 * i + (size_t)d] / c);
+      rc_ksum_add(&s->mnet[d], -P * ch->etorque[3 * i + (size_t)d] / c);
+      if (ch->emom_var) {
+        s->var[d] += (P / c) * (P / c) * ch->emom_var[3 * i + (size_t)d];
+      }
+    }
+    if (o->parts == NULL) {
+      continue;
     }
     /* Eq. 17: recoil of the emitting face (mean initial direction r_i) ... */
     const double *ri = ch->rmom + 3 * i, *ti = ch->rtorque + 3 * i;
-    rc_ksum_add(&gross, P * sqrt(ri[0] * ri[0] + ri[1] * ri[1] + ri[2] * ri[2]) / c);
-    rc_ksum_add(&gross_m, P * sqrt(ti[0] * ti[0] + ti[1] * ti[1] + ti[2] * ti[2]) / c);
+    rc_ksum_add(&s->gross, P * sqrt(ri[0] * ri[0] + ri[1] * ri[1] + ri[2] * ri[2]) / c);
+    rc_ksum_add(&s->gross_m, P * sqrt(ti[0] * ti[0] + ti[1] * ti[1] + ti[2] * ti[2]) / c);
     for (int d = 0; d < 3; d++) {
       rc_ksum_add(&pf[8 * q + (size_t)d], -P * ri[d] / c);
       rc_ksum_add(&pf[8 * q + 3 + (size_t)d], -P * ti[d] / c);
@@ -108,55 +150,64 @@ rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trac
       }
     }
   }
-  /* Eq. 14: absorbed */
-  rc_ksum ab = {0, 0};
-  if (per_face) {
-    out->irradiation = rc_calloc(nface ? nface : 1, sizeof(double));
-    out->absorbed_flux = rc_calloc(nface ? nface : 1, sizeof(double));
-    RC_CHECK_ALLOC(out->irradiation && out->absorbed_flux ? dep : NULL, 16 * nface);
-  }
-  for (size_t k = 0; k < nface; k++) {
+}
+
+/* Eq. 14: the absorbed power from the deposits. */
+static void books_absorbed(force_sums *s, rc_force_workspace *ws, const force_out *o,
+                           const rc_mesh *m, const rc_trace_result *r,
+                           const rc_face_optics *optics) {
+  const double *dep = ws->dep;
+  for (size_t k = 0; k < r->nface; k++) {
     if (dep[k] == 0.0) {
       continue;
     }
     double w = 1.0 - optics->specular[k];
     int reflects = r->active[k] && w > 0.0;
     double q = reflects ? optics->emissivity[k] / w * dep[k] : dep[k];
-    rc_ksum_add(&ab, q);
-    rc_ksum_add(&pf[8 * (size_t)m->part[k / 2] + 7], q);
-    if (per_face) {
+    rc_ksum_add(&s->ab, q);
+    if (o->parts) {
+      rc_ksum_add(&ws->pf[8 * (size_t)m->part[k / 2] + 7], q);
+    }
+    if (o->irr) {
       double A = m->area[k / 2];
-      out->irradiation[k] = w > 0.0 ? dep[k] / (w * A) : 0.0;
-      out->absorbed_flux[k] = q / A;
+      o->irr[k] = w > 0.0 ? dep[k] / (w * A) : 0.0;
+      o->absf[k] = q / A;
     }
   }
-  out->emitted = rc_ksum_value(&em);
-  out->absorbed = rc_ksum_value(&ab);
-  out->escaped = rc_ksum_value(&esc);
+}
+
+/* The totals, the part forces and torques about com (Eq. 18) and the
+ * closures. */
+static void books_finish(rc_force_result *out, const force_sums *s, const rc_force_workspace *ws,
+                         const force_out *o, const double *com) {
+  out->emitted = rc_ksum_value(&s->em);
+  out->absorbed = rc_ksum_value(&s->ab);
+  out->escaped = rc_ksum_value(&s->esc);
   double fp[3] = {0, 0, 0}, mp[3] = {0, 0, 0};
-  for (size_t p = 0; p < npart; p++) {
+  for (size_t p = 0; o->parts && p < ws->npart; p++) {
+    const rc_ksum *pf = ws->pf + 8 * p;
     double f[3], mo[3], lever[3];
     for (int d = 0; d < 3; d++) {
-      f[d] = rc_ksum_value(&pf[8 * p + (size_t)d]);
-      mo[d] = rc_ksum_value(&pf[8 * p + 3 + (size_t)d]);
-      out->parts[p].force[d] = f[d];
+      f[d] = rc_ksum_value(&pf[d]);
+      mo[d] = rc_ksum_value(&pf[3 + d]);
+      o->parts[p].force[d] = f[d];
       fp[d] += f[d];
       mp[d] += mo[d];
     }
     /* Eq. 18: tau_c = M_origin - x_c x F */
     cross(com, f, lever);
     for (int d = 0; d < 3; d++) {
-      out->parts[p].torque[d] = mo[d] - lever[d];
+      o->parts[p].torque[d] = mo[d] - lever[d];
     }
-    out->parts[p].emitted = rc_ksum_value(&pf[8 * p + 6]);
-    out->parts[p].absorbed = rc_ksum_value(&pf[8 * p + 7]);
+    o->parts[p].emitted = rc_ksum_value(&pf[6]);
+    o->parts[p].absorbed = rc_ksum_value(&pf[7]);
   }
   double fn[3], mn[3], lever[3], lp[3];
   for (int d = 0; d < 3; d++) {
-    fn[d] = rc_ksum_value(&fnet[d]);
-    mn[d] = rc_ksum_value(&mnet[d]);
+    fn[d] = rc_ksum_value(&s->fnet[d]);
+    mn[d] = rc_ksum_value(&s->mnet[d]);
     out->force[d] = fn[d];
-    out->force_err[d] = sqrt(var[d]);
+    out->force_err[d] = sqrt(s->var[d]);
     out->force_parts[d] = fp[d];
   }
   cross(com, fn, lever);
@@ -165,21 +216,104 @@ rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trac
     out->torque[d] = mn[d] - lever[d];
     out->torque_parts[d] = mp[d] - lp[d];
   }
+  out->closure_energy =
+      out->emitted > 0 ? fabs(out->emitted - out->absorbed - out->escaped) / out->emitted : 0.0;
+  if (o->parts == NULL) {
+    return; /* no part books: no momentum closures */
+  }
   double df = 0, dm = 0;
   for (int d = 0; d < 3; d++) {
     df += (fn[d] - fp[d]) * (fn[d] - fp[d]);
     dm += (out->torque[d] - out->torque_parts[d]) * (out->torque[d] - out->torque_parts[d]);
   }
-  out->closure_energy =
-      out->emitted > 0 ? fabs(out->emitted - out->absorbed - out->escaped) / out->emitted : 0.0;
-  out->closure_momentum = rc_ksum_value(&gross) > 0 ? sqrt(df) / rc_ksum_value(&gross) : 0.0;
-  out->closure_torque = rc_ksum_value(&gross_m) > 0 ? sqrt(dm) / rc_ksum_value(&gross_m) : 0.0;
+  out->closure_momentum = rc_ksum_value(&s->gross) > 0 ? sqrt(df) / rc_ksum_value(&s->gross) : 0.0;
+  out->closure_torque =
+      rc_ksum_value(&s->gross_m) > 0 ? sqrt(dm) / rc_ksum_value(&s->gross_m) : 0.0;
+}
+
+/* The three passes on a zeroed workspace. */
+static void books(rc_force_result *out, rc_force_workspace *ws, const force_out *o,
+                  const rc_mesh *m, const rc_trace_result *r, const rc_trace_channel *ch,
+                  const rc_face_optics *optics, const double *E, const double *J,
+                  const double *com) {
+  force_sums s;
+  memset(&s, 0, sizeof s);
+  books_faces(&s, ws, o, m, r, ch, E, J);
+  books_absorbed(&s, ws, o, m, r, optics);
+  books_finish(out, &s, ws, o, com);
+}
+
+static rc_status check_sizes(const rc_mesh *m, const rc_trace_result *r, rc_error *err) {
+  if (r->nfacet != m->nfacet) {
+    return rc_error_set(err, RC_ERR_INPUT, NULL, 0, "force: trace result has %zu facets, mesh %zu",
+                        r->nfacet, m->nfacet);
+  }
+  return RC_OK;
+}
+
+rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trace_result *r,
+                           int which, const rc_face_optics *optics, const double *E,
+                           const double *J, const double *com, int per_face, rc_error *err) {
+  rc_status status = RC_OK;
+  const rc_trace_channel *ch = rc_trace_channel_get(r, which);
+  size_t nface = r->nface, npart = r->npart;
+  rc_force_workspace *ws = NULL;
+  force_out o = {NULL, NULL, NULL, NULL};
+  memset(out, 0, sizeof *out);
+  RC_TRY(check_sizes(m, r, err));
+  RC_TRY(rc_force_workspace_create(&ws, nface, npart, err));
+  out->npart = npart;
+  out->parts = o.parts = rc_calloc(npart ? npart : 1, sizeof *out->parts);
+  RC_CHECK_ALLOC(out->parts, (npart ? npart : 1) * sizeof *out->parts);
+  if (per_face) {
+    /* Eq. 17 face by face (when the channel keeps per-entry momenta): the
+     * recoil of the face's own emission plus the momentum delivered to it;
+     * summed over the faces of a part it gives F_q */
+    if (ch->fmom) {
+      out->face_force = o.ff = rc_calloc(3 * (nface ? nface : 1), sizeof(double));
+      RC_CHECK_ALLOC(o.ff, 3 * (nface ? nface : 1) * sizeof(double));
+    }
+    out->irradiation = o.irr = rc_calloc(nface ? nface : 1, sizeof(double));
+    out->absorbed_flux = o.absf = rc_calloc(nface ? nface : 1, sizeof(double));
+    RC_CHECK_ALLOC(o.irr && o.absf ? o.irr : NULL, 2 * (nface ? nface : 1) * sizeof(double));
+  }
+  books(out, ws, &o, m, r, ch, optics, E, J, com);
 cleanup:
-  rc_free(dep);
-  rc_free(pf);
+  rc_force_workspace_destroy(&ws);
   if (status != RC_OK) {
     rc_force_result_free(out);
   }
+  return status;
+}
+
+rc_status rc_force_compute_ws(rc_force_workspace *ws, rc_force_result *out, const rc_mesh *m,
+                              const rc_trace_result *r, int which, const rc_face_optics *optics,
+                              const double *E, const double *J, const double *com, int parts,
+                              rc_error *err) {
+  rc_status status = RC_OK;
+  const rc_trace_channel *ch = rc_trace_channel_get(r, which);
+  force_out o = {NULL, NULL, NULL, NULL};
+  memset(out, 0, sizeof *out);
+  RC_TRY(check_sizes(m, r, err));
+  if (ws->nface != r->nface || ws->npart != r->npart) {
+    RC_FAIL(RC_ERR_INPUT, NULL, 0, "force: workspace for %zu faces and %zu parts, result %zu, %zu",
+            ws->nface, ws->npart, r->nface, r->npart);
+  }
+  if (parts && ch->prow == NULL) {
+    RC_FAIL(RC_ERR_INPUT, NULL, 0,
+            "force: the channel has no face-to-part momenta (a reweighted channel): no part "
+            "books");
+  }
+  memset(ws->dep, 0, ws->nface * sizeof *ws->dep);
+  if (parts) {
+    memset(ws->pf, 0, 8 * ws->npart * sizeof *ws->pf);
+    memset(ws->parts, 0, ws->npart * sizeof *ws->parts);
+    out->npart = ws->npart;
+    out->parts = o.parts = ws->parts;
+    out->parts_borrowed = 1;
+  }
+  books(out, ws, &o, m, r, ch, optics, E, J, com);
+cleanup:
   return status;
 }
 

@@ -56,6 +56,8 @@ typedef struct rc_force_result {
   double closure_energy;
   double closure_momentum;
   double closure_torque; /* like closure_momentum, relative to the gross moment flux */
+  int parts_borrowed;    /* 1: parts belongs to an rc_force_workspace (rc_force_compute_ws);
+                            rc_force_result_free leaves it */
   /* per face (2 nfacet), owned; NULL unless asked for */
   double *irradiation;   /* incident (arriving) flux W/m^2: D_k / (w_k A_k) */
   double *absorbed_flux; /* Q_k / A_k, W/m^2 */
@@ -77,6 +79,38 @@ rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trac
                            const double *J, const double *com, int per_face, rc_error *err);
 
 void rc_force_result_free(rc_force_result *res);
+
+/*
+ * The books without allocating, for callers that compute them many times on
+ * one model (the study evaluator, a sample at a time).  A workspace holds
+ * what one computation needs besides its result: the deposits D_k (nface),
+ * the per-part sums (8 npart) and the npart part records.  Created for one
+ * trace result's nface and npart; owned by the caller (destroy with
+ * rc_force_workspace_destroy, NULL-safe); not shared between threads.
+ */
+typedef struct rc_force_workspace rc_force_workspace;
+
+rc_status rc_force_workspace_create(rc_force_workspace **out, size_t nface, size_t npart,
+                                    rc_error *err);
+void rc_force_workspace_destroy(rc_force_workspace **ws);
+
+/*
+ * rc_force_compute with per_face = 0 on the workspace ws, with the same
+ * sums in the same order (bit-identical results).  parts = 1: the part
+ * books (Eq. 17) and the momentum and torque closures, as rc_force_compute;
+ * out->parts then points into ws (parts_borrowed = 1: valid until the next
+ * call on ws or its destruction).  parts = 0: the net books only (Eqs.
+ * 13-16, 18 and the energy closure): npart 0, parts NULL, force_parts,
+ * torque_parts and the momentum and torque closures 0; this needs no part
+ * rows, so it works on a reweighted channel too.  *out allocates nothing
+ * (rc_force_result_free on it is allowed and frees nothing).
+ * Failure: RC_ERR_INPUT (a workspace or mesh of other sizes, parts = 1 on a
+ * channel without part rows).
+ */
+rc_status rc_force_compute_ws(rc_force_workspace *ws, rc_force_result *out, const rc_mesh *m,
+                              const rc_trace_result *r, int which, const rc_face_optics *optics,
+                              const double *E, const double *J, const double *com, int parts,
+                              rc_error *err);
 
 /*
  * Standard errors from the ray noise of the net force and torque of a

@@ -14,7 +14,8 @@
  * the thermal model on it (thermal mode: per sample with the model, or
  * when a temperature target makes a free part fixed; else once, with its
  * powers, fixed temperatures and KINSOL object reset every sample), and the
- * workspaces of the emission books (E, J, deposits: nface each).  Nothing
+ * emission E and radiosity J (nface each) and the force books' workspace
+ * (rc_force_compute_ws: deposits and part sums, allocated once).  Nothing
  * is shared between evals but the setup, which they only read.
  *
  * Tracing.  Paths are recorded (record_paths) only when a specular target
@@ -50,7 +51,6 @@
 #include <string.h>
 
 #include "../pointlike/rc_paper.h"
-#include "../core/rc_ksum.h"
 
 /* ------------------------------------------------------------------ mode */
 
@@ -119,11 +119,12 @@ struct rc_study_eval {
   rc_scene sc; /* private scene: own parts and materials arrays */
   rc_model *model;
   rc_thermal *th;
-  double *power;       /* nparts */
-  double *E, *J, *dep; /* nface */
-  double *T;           /* nfacet */
-  double *res;         /* the sample's results: F (3), tau (3), the two closures, then per
-                          part T_mean and emitted (thermal), 8 + 2 nparts */
+  double *power;             /* nparts */
+  double *E, *J;             /* nface */
+  rc_force_workspace *books; /* the force books' workspace (rc_force_compute_ws) */
+  double *T;                 /* nfacet */
+  double *res;               /* the sample's results: F (3), tau (3), the two closures, then per
+                                part T_mean and emitted (thermal), 8 + 2 nparts */
 };
 
 static const char axis_name[3] = {'x', 'y', 'z'};
@@ -419,7 +420,7 @@ void rc_study_eval_destroy(rc_study_eval **evp) {
   rc_free(ev->power);
   rc_free(ev->E);
   rc_free(ev->J);
-  rc_free(ev->dep);
+  rc_force_workspace_destroy(&ev->books);
   rc_free(ev->T);
   rc_free(ev->res);
   rc_free(ev);
@@ -449,12 +450,11 @@ rc_status rc_study_eval_create(rc_study_eval **out, const rc_study_setup *s, rc_
   ev->power = rc_malloc((np ? np : 1) * sizeof *ev->power);
   ev->E = rc_malloc((nface ? nface : 1) * sizeof *ev->E);
   ev->J = rc_malloc((nface ? nface : 1) * sizeof *ev->J);
-  ev->dep = rc_malloc((nface ? nface : 1) * sizeof *ev->dep);
   ev->T = rc_malloc((nfacet ? nfacet : 1) * sizeof *ev->T);
-  RC_CHECK_ALLOC(ev->sc.parts && ev->sc.materials && ev->power && ev->E && ev->J && ev->dep && ev->T
-                     ? ev
-                     : NULL,
-                 np * sizeof(rc_part) + nm * sizeof(rc_material) + 24 * nface + 8 * nfacet);
+  RC_CHECK_ALLOC(ev->sc.parts && ev->sc.materials && ev->power && ev->E && ev->J && ev->T ? ev
+                                                                                          : NULL,
+                 np * sizeof(rc_part) + nm * sizeof(rc_material) + 16 * nface + 8 * nfacet);
+  RC_TRY(rc_force_workspace_create(&ev->books, nface, s->model->trace->npart, err));
   memcpy(ev->sc.parts, sc0->parts, np * sizeof *ev->sc.parts);
   memcpy(ev->sc.materials, sc0->materials, nm * sizeof *ev->sc.materials);
   if (!s->reflectance) {
@@ -506,7 +506,7 @@ static rc_status run_emission(rc_study_eval *ev, double *res, rc_error *err) {
   rc_model *md = ev->model;
   const rc_mesh *m = md->mesh;
   const rc_trace_result *tr = md->trace;
-  size_t np = ev->sc.nparts, nface = tr->nface;
+  size_t np = ev->sc.nparts;
   for (size_t p = 0; p < np; p++) {
     ev->power[p] = rc_part_power_at(&ev->sc.parts[p], ev->sc.epoch); /* Eq. 19, 19b */
   }
@@ -514,56 +514,15 @@ static rc_status run_emission(rc_study_eval *ev, double *res, rc_error *err) {
   int which = tr->nchannel > 1 ? RC_TRACE_SPECULAR : RC_TRACE_DIRECT;
   RC_TRY(rc_model_radiosity(md, which, err));
   RC_TRY(rc_radiosity_solve(md->rad[which], ev->J, ev->E, 1, err));
-  const rc_trace_channel *ch = rc_trace_channel_get(tr, which);
-  const double c = RC_SPEED_OF_LIGHT;
-  rc_ksum F[3] = {{0, 0}}, M[3] = {{0, 0}}, em = {0, 0}, esc = {0, 0}, ab = {0, 0};
-  memset(ev->dep, 0, nface * sizeof *ev->dep);
-  for (size_t i = 0; i < nface; i++) {
-    if (!tr->active[i]) {
-      continue;
-    }
-    double A = m->area[i / 2], P = A * ev->J[i]; /* W leaving face i diffusely */
-    rc_ksum_add(&em, A * ev->E[i]);
-    if (P == 0.0) {
-      continue;
-    }
-    for (size_t k = ch->row[i]; k < ch->row[i + 1]; k++) {
-      ev->dep[ch->col[k]] += P * ch->val[k]; /* Eq. 13 */
-    }
-    rc_ksum_add(&esc, P * ch->escape[i]); /* Eq. 15 */
-    for (int d = 0; d < 3; d++) {
-      rc_ksum_add(&F[d], -P * ch->emom[3 * i + (size_t)d] / c);    /* Eq. 16 */
-      rc_ksum_add(&M[d], -P * ch->etorque[3 * i + (size_t)d] / c); /* its moment about the origin */
-    }
-  }
-  for (size_t k = 0; k < nface; k++) {
-    if (ev->dep[k] == 0.0) {
-      continue;
-    }
-    /* Eq. 14: beta_k D_k, beta = eps / w on an active face with w > 0, else 1 */
-    double w = 1.0 - md->optics.specular[k];
-    rc_ksum_add(&ab,
-                tr->active[k] && w > 0.0 ? md->optics.emissivity[k] / w * ev->dep[k] : ev->dep[k]);
-  }
-  double f[3], mo[3];
-  for (int d = 0; d < 3; d++) {
-    f[d] = rc_ksum_value(&F[d]);
-    mo[d] = rc_ksum_value(&M[d]);
-  }
-  /* Eq. 18: tau = M - x_c x F */
-  rc_vec3 tau = rc_v3_sub(rc_v3_load(mo), rc_v3_cross(ev->sc.center_of_mass, rc_v3_load(f)));
-  memcpy(res, f, sizeof f);
-  rc_v3_store(res + 3, tau);
-  double e = rc_ksum_value(&em);
-  res[6] = e > 0 ? fabs(e - rc_ksum_value(&ab) - rc_ksum_value(&esc)) / e : 0.0;
-  res[7] = NAN;
-  if (s->need_momentum) {
-    rc_force_result fr;
-    RC_TRY(rc_force_compute(&fr, m, tr, which, &md->optics, ev->E, ev->J, &ev->sc.center_of_mass.x,
-                            0, err));
-    res[7] = fr.closure_momentum;
-    rc_force_result_free(&fr);
-  }
+  /* Eqs. 13-16, 18 by the force books (rc_force.h), on the eval's
+   * workspace; the part books (Eq. 17) only for closure_momentum */
+  rc_force_result fr;
+  RC_TRY(rc_force_compute_ws(ev->books, &fr, m, tr, which, &md->optics, ev->E, ev->J,
+                             &ev->sc.center_of_mass.x, s->need_momentum, err));
+  memcpy(res, fr.force, 3 * sizeof(double));
+  memcpy(res + 3, fr.torque, 3 * sizeof(double));
+  res[6] = fr.closure_energy;
+  res[7] = s->need_momentum ? fr.closure_momentum : (double)NAN;
 cleanup:
   return status;
 }
