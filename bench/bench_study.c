@@ -15,6 +15,9 @@
  *             1010 facets), four parameters: the reflector's diffuse and
  *             specular reflectance (the specular one reweights the recorded
  *             paths) and both powers; 64 rays per face.
+ * The problem is built by rc_study_problem_create, as `recoil study` builds
+ * it (a file's surrogate included: its design's exact solves are timed in
+ * the setup), without the closure outputs.
  * MPI: bench/bench_study_mpi.sh runs `recoil study` under mpirun -n 1 and 2.
  *
  * usage: bench_study [STUDY.xml ...] [--samples N] [--paper-samples N] [--rays R]
@@ -26,16 +29,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
+#include "core/rc_clock.h"
 #include "study/rc_study_file.h"
 #include "study/rc_study.h"
 
 static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+  return rc_clock_s();
 }
 
 static void die(rc_status st, const rc_error *err) {
@@ -114,58 +115,20 @@ static void bench_one(const char *path, const char *label, uint64_t samples, siz
     die(rc_scene_read(&scene, f->scene, &err), &err);
   }
   size_t d = f->nparam;
-  rc_target *targets = calloc(d, sizeof *targets);
-  rc_dist *dists = calloc(d, sizeof *dists);
-  double *tv = calloc(d, sizeof *tv), *corr = NULL;
-  const char **names = calloc(f->noutput + 1, sizeof *names);
-  long *lines = calloc(f->noutput + 1, sizeof *lines);
-  if (!targets || !dists || !tv || !names || !lines) {
-    fprintf(stderr, "bench_study: out of memory\n");
-    exit(1);
-  }
-  for (size_t i = 0; i < d; i++) {
-    die(rc_target_parse(&targets[i], scene, f->params[i].target, f->file, f->params[i].line, &err),
-        &err);
-    dists[i] = f->params[i].dist;
-    tv[i] = rc_dist_quantile(&dists[i], 0.5);
-  }
-  if (f->ncorr > 0) {
-    corr = calloc(d * d, sizeof *corr);
-    for (size_t i = 0; corr && i < d; i++) {
-      corr[i * d + i] = 1.0;
-    }
-    for (size_t k = 0; corr && k < f->ncorr; k++) {
-      corr[f->corr[k].a * d + f->corr[k].b] = corr[f->corr[k].b * d + f->corr[k].a] =
-          f->corr[k].rho;
-    }
-  }
-  for (size_t k = 0; k < f->noutput; k++) {
-    names[k] = f->outputs[k].name;
-    lines[k] = f->outputs[k].line;
-  }
-  uint64_t seed = f->seed;
-  rc_sampler *sampler = NULL;
-  die(rc_sampler_create(&sampler, dists, d, corr, seed, &err), &err);
-  rc_model_options mo;
-  rc_model_options_default(&mo);
-  mo.trace.rays = rays;
-  mo.trace.threads = threads;
+  /* the problem as `recoil study` builds it, without the closure outputs
+   * (the file's outputs only, as timed before) */
+  rc_study_problem_options po;
+  rc_study_problem_options_default(&po);
+  po.samples = samples;
+  po.seed = f->seed;
+  po.threads = threads;
+  po.closures = 0;
+  po.model.trace.rays = rays;
   double t0 = now();
-  rc_study_setup *setup = NULL;
-  die(rc_study_setup_create(&setup, scene, mode, targets, tv, d, names, lines, f->noutput, f->file,
-                            &mo, NULL, &err),
-      &err);
+  rc_study_problem *p = NULL;
+  die(rc_study_problem_create(&p, f, scene, &po, &err), &err);
   double tsetup = now() - t0;
-  rc_study_problem p;
-  memset(&p, 0, sizeof p);
-  p.file = f;
-  p.targets = targets;
-  p.scene = scene;
-  p.sampler = sampler;
-  p.setup = setup;
-  p.mode = mode;
-  p.nsample = samples;
-  p.seed = seed;
+  const rc_study_setup *setup = p->setup;
   rc_study_block b[2];
   double rate[2];
   int tcount[2] = {1, threads};
@@ -174,8 +137,8 @@ static void bench_one(const char *path, const char *label, uint64_t samples, siz
     rc_study_options_default(&opt);
     opt.threads = tcount[r];
     opt.checkpoint_interval = 0;
-    die(rc_study_block_init(&b[r], &p, 0, samples, &err), &err);
-    die(rc_study_block_run(&b[r], &p, &opt, &err), &err);
+    die(rc_study_block_init(&b[r], p, 0, samples, &err), &err);
+    die(rc_study_block_run(&b[r], p, &opt, &err), &err);
     rate[r] = (double)samples / b[r].seconds;
   }
   size_t nout = rc_study_setup_noutput(setup);
@@ -199,14 +162,7 @@ static void bench_one(const char *path, const char *label, uint64_t samples, siz
   }
   rc_study_block_free(&b[0]);
   rc_study_block_free(&b[1]);
-  rc_study_setup_destroy(&setup);
-  rc_sampler_destroy(&sampler);
-  free(targets);
-  free(dists);
-  free(tv);
-  free(corr);
-  free(names);
-  free(lines);
+  rc_study_problem_destroy(&p);
   rc_scene_destroy(&scene);
   rc_study_file_destroy(&f);
 }

@@ -43,6 +43,7 @@
 #include "../study/rc_study.h"
 #include "rc_cli.h"
 #include "rc_json.h"
+#include "rc_plot.h"
 
 extern char **environ;
 
@@ -71,16 +72,8 @@ typedef struct study_cli {
   rc_study_file *file;
   rc_scene *scene;
   rc_study_mode mode;
-  rc_target *targets;
-  rc_sampler *sampler;
-  rc_study_setup *setup;
-  rc_study_problem prob;
+  rc_study_problem *prob; /* owned: targets, sampler, setup, outputs (rc_study_problem.h) */
   rc_study_options sopt;
-  size_t nuser;                /* outputs reported (the setup may hold more: closures) */
-  size_t closure_e, closure_m; /* setup output indices of the closures, (size_t)-1 */
-  char **out_names;            /* nout names asked of the setup (owned) */
-  long *out_lines;
-  size_t nout;
   char *ckpt_path;   /* this process's checkpoint file (owned), NULL: none */
   char *resume_path; /* this process's file of --resume (owned), NULL: none */
   int ckpt_default;  /* 1: the default path (removed after success) */
@@ -108,17 +101,8 @@ static int has_option(int argc, char **argv, const char *name) {
   return 0;
 }
 
-static char *dup_str(const char *s) {
-  size_t n = strlen(s) + 1;
-  char *d = rc_malloc(n);
-  if (d) {
-    memcpy(d, s, n);
-  }
-  return d;
-}
-
 static const char *out_name(const study_cli *c, size_t o) {
-  return c->out_names[o];
+  return c->prob->output_names[o];
 }
 
 /* ------------------------------------------------------------ phase A */
@@ -265,27 +249,6 @@ cleanup:
 
 /* ------------------------------------------------------------ phase B */
 
-static rc_status hash_file(const char *path, uint64_t *h, rc_error *err) {
-  char *data = NULL;
-  size_t size = 0;
-  rc_status status = rc_read_file(&data, &size, path, err);
-  if (status == RC_OK) {
-    *h = rc_study_fnv1a(RC_STUDY_FNV_OFFSET, data, size);
-  }
-  rc_free(data);
-  return status;
-}
-
-static rc_status add_output(study_cli *c, const char *name, long line, rc_error *err) {
-  rc_status status = RC_OK;
-  c->out_names[c->nout] = dup_str(name);
-  RC_CHECK_ALLOC(c->out_names[c->nout], strlen(name) + 1);
-  c->out_lines[c->nout] = line;
-  c->nout++;
-cleanup:
-  return status;
-}
-
 /* *out = FILE, or FILE.rankR under MPI (this process's file). */
 static rc_status rank_path(const study_cli *c, const char *base, char **out, rc_error *err) {
   rc_status status = RC_OK;
@@ -340,171 +303,40 @@ cleanup:
   return status;
 }
 
-static rc_status phase_setup(study_cli *c, rc_error *err) {
+/* The scene (read with the scene options), then the study problem
+ * (rc_study_problem_create: targets, sampler, outputs, setup, surrogate,
+ * hashes). */
+static rc_status phase_problem(study_cli *c, rc_error *err) {
   rc_status status = RC_OK;
-  rc_study_file *f = c->file;
-  size_t d = f->nparam;
-  rc_dist *dists = NULL;
-  double *corr = NULL, *tv = NULL;
-  uint64_t scene_hash = 0;
+  rc_study_problem_options po;
   if (c->mode != RC_STUDY_PAPER) {
-    RC_TRY(rc_cli_read_scene(&c->scene, f->scene, &c->so, err));
-    RC_TRY(hash_file(f->scene, &scene_hash, err));
+    RC_TRY(rc_cli_read_scene(&c->scene, c->file->scene, &c->so, err));
   }
-  c->targets = rc_calloc(d, sizeof *c->targets);
-  dists = rc_calloc(d, sizeof *dists);
-  tv = rc_calloc(d, sizeof *tv);
-  RC_CHECK_ALLOC(c->targets && dists && tv ? tv : NULL, d * (sizeof *dists + 64));
-  for (size_t i = 0; i < d; i++) {
-    RC_TRY(rc_target_parse(&c->targets[i], c->scene, f->params[i].target, f->file,
-                           f->params[i].line, err));
-    dists[i] = f->params[i].dist;
-    tv[i] = rc_dist_quantile(&dists[i], 0.5);
-  }
-  if (f->ncorr > 0) {
-    corr = rc_calloc(d * d, sizeof *corr);
-    RC_CHECK_ALLOC(corr, d * d * sizeof *corr);
-    for (size_t i = 0; i < d; i++) {
-      corr[i * d + i] = 1.0;
-    }
-    for (size_t k = 0; k < f->ncorr; k++) {
-      corr[f->corr[k].a * d + f->corr[k].b] = f->corr[k].rho;
-      corr[f->corr[k].b * d + f->corr[k].a] = f->corr[k].rho;
-    }
-  }
-  RC_TRY(rc_sampler_create(&c->sampler, dists, d, corr, c->seed, err));
-  /* outputs: the file's (or the default three), then the closures */
-  size_t cap = f->noutput + 5;
-  c->out_names = rc_calloc(cap, sizeof *c->out_names);
-  c->out_lines = rc_calloc(cap, sizeof *c->out_lines);
-  RC_CHECK_ALLOC(c->out_names && c->out_lines ? c->out_lines : NULL, cap * 16);
-  if (f->noutput == 0) {
-    static const char *const def[3] = {"acceleration_x_m_s2", "acceleration_y_m_s2",
-                                       "acceleration_z_m_s2"};
-    for (int k = 0; k < 3; k++) {
-      RC_TRY(add_output(c, def[k], f->scene_line, err));
-    }
-  }
-  for (size_t k = 0; k < f->noutput; k++) {
-    RC_TRY(add_output(c, f->outputs[k].name, f->outputs[k].line, err));
-  }
-  c->nuser = c->nout;
-  c->closure_e = c->closure_m = (size_t)-1;
-  if (c->mode != RC_STUDY_PAPER) {
-    static const char *const books[2] = {"closure_energy", "closure_momentum"};
-    int specular = 0; /* a reweighted channel has no momentum closure (rc_study_eval.c) */
-    for (size_t i = 0; i < d; i++) {
-      specular |= c->targets[i].kind == RC_TARGET_SPECULAR;
-    }
-    for (int b = 0; b < 2 - specular; b++) {
-      size_t at = (size_t)-1;
-      for (size_t k = 0; k < c->nout; k++) {
-        if (strcmp(c->out_names[k], books[b]) == 0) {
-          at = k;
-        }
-      }
-      if (at == (size_t)-1) {
-        at = c->nout;
-        RC_TRY(add_output(c, books[b], f->scene_line, err));
-      }
-      *(b == 0 ? &c->closure_e : &c->closure_m) = at;
-    }
-  }
-  if (c->plot_output != NULL) {
-    size_t k = 0;
-    while (k < c->nuser && strcmp(c->out_names[k], c->plot_output) != 0) {
-      k++;
-    }
-    if (k == c->nuser) {
-      RC_FAIL(RC_ERR_USAGE, NULL, 0, "study: --plot-output '%s' is not an output of %s",
-              c->plot_output, f->file);
-    }
-  }
-  c->mo.trace.threads = c->threads;
-  RC_TRY(rc_study_setup_create(&c->setup, c->scene, c->mode, c->targets, tv, d,
-                               (const char *const *)c->out_names, c->out_lines, c->nout, f->file,
-                               &c->mo, &c->to, err));
-  if (f->surrogate) {
-    /* (S1)-(S2): the Taylor model about the distributions' means, steps of
-     * one standard deviation */
-    double *center = rc_malloc(d * sizeof *center), *step = rc_malloc(d * sizeof *step);
-    if (center == NULL || step == NULL) {
-      rc_free(center);
-      rc_free(step);
-      RC_CHECK_ALLOC(NULL, 16 * d);
-    }
-    for (size_t i = 0; i < d; i++) {
-      rc_dist_moments(&f->params[i].dist, &center[i], &step[i]);
-    }
-    /* the design's exact solves on the study's threads, then the fit */
-    double *pts = NULL, *y = NULL;
-    size_t np = 0;
-    status = rc_study_surrogate_design(c->setup, f->surrogate, center, step, &pts, &np, err);
-    if (status == RC_OK) {
-      y = rc_malloc((np * c->nout > 0 ? np * c->nout : 1) * sizeof *y);
-      status = y ? RC_OK : rc_error_set(err, RC_ERR_NOMEM, NULL, 0, "out of memory");
-    }
-    if (status == RC_OK) {
-      /* each MPI rank evaluates its block of the design rows, then all
-       * gather them (every row's result is deterministic: the same fit on
-       * every rank and for any process count) */
-      uint64_t lo, hi;
-      rc_mpi_block(np, c->mpi.rank, c->mpi.size, &lo, &hi);
-      int T = c->threads > 0 ? c->threads : rc_study_default_threads(c->mpi.local_size);
-      status = rc_study_evaluate_rows(c->setup, pts + lo * d, (size_t)(hi - lo), d, T, 1,
-                                      y + lo * c->nout, err);
-      status = rc_mpi_agree(&c->mpi, status, err);
-    }
-    if (status == RC_OK) {
-      status = rc_mpi_allgather_rows(&c->mpi, y, np, c->nout, err);
-    }
-    if (status == RC_OK) {
-      status = rc_study_surrogate_fit(c->setup, f->surrogate, y, np, err);
-    }
-    rc_free(pts);
-    rc_free(y);
-    rc_free(center);
-    rc_free(step);
-    if (status != RC_OK && err->file[0] == '\0') {
-      char msg[RC_ERROR_MSG_MAX];
-      snprintf(msg, sizeof msg, "%s", err->message);
-      rc_error_clear(err);
-      rc_error_set(err, status, f->file, f->scene_line, "surrogate: %s", msg);
-    }
-    RC_TRY(status);
-  }
-  /* what makes the outputs of a sample: hashed into checkpoints */
-  char opt_text[512];
-  snprintf(opt_text, sizeof opt_text,
-           "rays=%zu ray-seed=%llu max-bounces=%d cutoff=%.17g tolerance=%.17g no-specular=%d "
-           "max-facets=%zu max-newton=%zu heat-tolerance=%.17g load=%s",
-           c->mo.trace.rays, (unsigned long long)c->mo.trace.seed, c->mo.trace.max_bounces,
-           c->mo.trace.cutoff, c->mo.trace.tolerance, c->mo.no_specular, c->mo.tess.max_facets,
-           c->max_newton, c->heat_tol, c->mo.load ? c->mo.load : "");
-  uint64_t oh = rc_study_fnv1a(RC_STUDY_FNV_OFFSET, opt_text, strlen(opt_text));
-  oh = rc_study_fnv1a(oh, &c->so.max_edge, sizeof c->so.max_edge);
-  oh = rc_study_fnv1a(oh, &c->so.mesh_scale, sizeof c->so.mesh_scale);
-  for (size_t k = 0; k < c->so.set.n; k++) {
-    oh = rc_study_fnv1a(oh, c->so.set.items[k], strlen(c->so.set.items[k]) + 1);
-  }
-  for (size_t k = 0; k < c->nout; k++) {
-    oh = rc_study_fnv1a(oh, c->out_names[k], strlen(c->out_names[k]) + 1);
-  }
-  c->prob.file = f;
-  c->prob.targets = c->targets;
-  c->prob.scene = c->scene;
-  c->prob.sampler = c->sampler;
-  c->prob.setup = c->setup;
-  c->prob.mode = c->mode;
-  c->prob.nsample = c->samples;
-  c->prob.seed = c->seed;
-  c->prob.sobol = c->sobol;
-  c->prob.scene_hash = scene_hash;
-  c->prob.options_hash = oh;
+  rc_study_problem_options_default(&po);
+  po.samples = c->samples;
+  po.seed = c->seed;
+  po.sobol = c->sobol;
+  po.threads = c->threads;
+  po.plot_output = c->plot_output;
+  po.model = c->mo;
+  po.thermal = c->to;
+  po.max_edge = c->so.max_edge;
+  po.mesh_scale = c->so.mesh_scale;
+  po.set = (const char *const *)c->so.set.items;
+  po.nset = c->so.set.n;
+  po.mpi = &c->mpi;
+  RC_TRY(rc_study_problem_create(&c->prob, c->file, c->scene, &po, err));
+cleanup:
+  return status;
+}
+
+/* This process's block, its checkpoint files, the run's options, resume. */
+static rc_status phase_block(study_cli *c, rc_error *err) {
+  rc_status status = RC_OK;
   /* this process's block and checkpoint */
   uint64_t lo, hi;
   rc_mpi_block(c->samples, c->mpi.rank, c->mpi.size, &lo, &hi);
-  RC_TRY(rc_study_block_init(&c->mine, &c->prob, lo, hi, err));
+  RC_TRY(rc_study_block_init(&c->mine, c->prob, lo, hi, err));
   RC_TRY(checkpoint_path(c, err));
   rc_study_options_default(&c->sopt);
   c->sopt.threads = c->threads;
@@ -515,7 +347,7 @@ static rc_status phase_setup(study_cli *c, rc_error *err) {
   c->sopt.rank = c->mpi.rank;
   c->sopt.nranks = c->mpi.size;
   if (c->resume != NULL) {
-    status = rc_study_block_load(&c->mine, &c->prob, &c->sopt, c->resume_path, err);
+    status = rc_study_block_load(&c->mine, c->prob, &c->sopt, c->resume_path, err);
     if (status != RC_OK && c->mpi.size == 1 && access(c->resume_path, F_OK) != 0) {
       size_t n = strlen(c->resume_path) + 16;
       char *r0 = rc_malloc(n);
@@ -534,9 +366,6 @@ static rc_status phase_setup(study_cli *c, rc_error *err) {
     RC_TRY(status);
   }
 cleanup:
-  rc_free(dists);
-  rc_free(corr);
-  rc_free(tv);
   return status;
 }
 
@@ -545,12 +374,12 @@ cleanup:
 static rc_status phase_run(study_cli *c, rc_error *err) {
   rc_status status = RC_OK;
   c->sopt.threads = c->threads > 0 ? c->threads : rc_study_default_threads(c->mpi.local_size);
-  RC_TRY(rc_study_block_run(&c->mine, &c->prob, &c->sopt, err));
+  RC_TRY(rc_study_block_run(&c->mine, c->prob, &c->sopt, err));
   if (c->ckpt_path != NULL) {
     if (c->ckpt_default) {
       unlink(c->ckpt_path);
     } else {
-      RC_TRY(rc_study_block_save(&c->mine, &c->prob, &c->sopt, c->ckpt_path, err));
+      RC_TRY(rc_study_block_save(&c->mine, c->prob, &c->sopt, c->ckpt_path, err));
     }
   }
 cleanup:
@@ -565,7 +394,7 @@ cleanup:
 static rc_status surrogate_check(study_cli *c, rc_error *err) {
   rc_status status = RC_OK;
   const rc_study_block *b = &c->all;
-  size_t no = c->nout, d = b->nparam;
+  size_t no = c->prob->noutput, d = b->nparam;
   double *y = NULL, *xs = NULL, *ye = NULL;
   c->ncheck = (size_t)(c->file->check_samples < b->nsample ? c->file->check_samples : b->nsample);
   c->check_max = rc_calloc(no ? no : 1, sizeof(double));
@@ -582,7 +411,7 @@ static rc_status surrogate_check(study_cli *c, rc_error *err) {
   for (size_t k = 0; k < c->ncheck; k++) {
     memcpy(xs + k * d, b->values + k * b->vrows * d, d * sizeof *xs);
   }
-  RC_TRY(rc_study_evaluate_rows(c->setup, xs, c->ncheck, d, c->sopt.threads, 1, ye, err));
+  RC_TRY(rc_study_evaluate_rows(c->prob->setup, xs, c->ncheck, d, c->sopt.threads, 1, ye, err));
   for (size_t k = 0; k < c->ncheck; k++) {
     const double *ys = b->outputs + k * b->rows * no;
     memcpy(y, ye + k * no, no * sizeof *y);
@@ -640,340 +469,6 @@ static const char *mode_name(rc_study_mode m) {
   return m == RC_STUDY_EMISSION ? "emission" : m == RC_STUDY_THERMAL ? "thermal" : "paper";
 }
 
-/* A string for a gnuplot single-quoted literal ('' stands for '). */
-static void gp_quote(FILE *fp, const char *s) {
-  fputc('\'', fp);
-  for (; *s; s++) {
-    if (*s == '\'') {
-      fputc('\'', fp);
-    }
-    fputc(*s, fp);
-  }
-  fputc('\'', fp);
-}
-
-/* A label for gnuplot's enhanced text, to be written as a single-quoted
- * literal by gp_quote (no backquote or macro substitution happens there):
- * enhanced-text specials '\\' '_' '^' '{' '}' '@' '&' '~' get a backslash,
- * control characters (newline included) become spaces.  No user string
- * reaches a gnuplot script any other way. */
-static void gp_label(char *buf, size_t n, const char *s) {
-  size_t j = 0;
-  for (; *s && j + 3 < n; s++) {
-    unsigned char ch = (unsigned char)*s;
-    if (strchr("\\_^{}@&~", *s)) {
-      buf[j++] = '\\';
-    }
-    buf[j++] = (ch < 0x20 || ch == 0x7f) ? ' ' : *s;
-  }
-  buf[j] = '\0';
-}
-
-/* gp_quote of gp_label(s), followed by SUFFIX (a literal of ours, quoted too). */
-static void gp_text(FILE *fp, const char *s, const char *suffix) {
-  char lab[512];
-  gp_label(lab, sizeof lab, s);
-  if (suffix != NULL) {
-    size_t l = strlen(lab);
-    snprintf(lab + l, sizeof lab - l, "%s", suffix);
-  }
-  gp_quote(fp, lab);
-}
-
-typedef struct plot_dir {
-  char dir[512];
-  char files[6][600];
-  int nfiles;
-} plot_dir;
-
-static rc_status plot_dir_open(plot_dir *pd, rc_error *err) {
-  const char *tmp = getenv("TMPDIR");
-  if (tmp == NULL || tmp[0] == '\0') {
-    tmp = "/tmp";
-  }
-  snprintf(pd->dir, sizeof pd->dir, "%s/recoil-study-XXXXXX", tmp);
-  pd->nfiles = 0;
-  if (mkdtemp(pd->dir) == NULL) {
-    return rc_error_set(err, RC_ERR_IO, pd->dir, 0, "cannot create a temporary folder: %s",
-                        strerror(errno));
-  }
-  return RC_OK;
-}
-
-static FILE *plot_file(plot_dir *pd, const char *name, rc_error *err) {
-  if (pd->nfiles >= 6) {
-    rc_error_set(err, RC_ERR_INTERNAL, NULL, 0, "too many plot files");
-    return NULL;
-  }
-  char *p = pd->files[pd->nfiles], buf[sizeof pd->files[0]];
-  snprintf(buf, sizeof buf, "%s/%s", pd->dir, name);
-  memcpy(p, buf, sizeof buf);
-  FILE *fp = fopen(p, "w");
-  if (fp == NULL) {
-    rc_error_set(err, RC_ERR_IO, p, 0, "cannot write: %s", strerror(errno));
-    return NULL;
-  }
-  pd->nfiles++;
-  return fp;
-}
-
-static void plot_dir_close(plot_dir *pd) {
-  for (int i = 0; i < pd->nfiles; i++) {
-    unlink(pd->files[i]);
-  }
-  char p[600];
-  snprintf(p, sizeof p, "%s/gnuplot.err", pd->dir);
-  unlink(p);
-  rmdir(pd->dir);
-}
-
-/* Run `gnuplot SCRIPT` (PATH search); its stderr to DIR/gnuplot.err. */
-static rc_status run_gnuplot(plot_dir *pd, const char *script, const char *target, rc_error *err) {
-  char errpath[600];
-  snprintf(errpath, sizeof errpath, "%s/gnuplot.err", pd->dir);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 2, errpath, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  char *args[3] = {"gnuplot", (char *)script, NULL};
-  pid_t pid;
-  int rc = posix_spawnp(&pid, "gnuplot", &fa, NULL, args, environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) {
-    return rc_error_set(err, RC_ERR_IO, target, 0,
-                        "cannot run gnuplot (%s): install it (scripts/install-deps installs "
-                        "gnuplot-nox) or leave out the plot options",
-                        strerror(rc));
-  }
-  int ws = 0;
-  while (waitpid(pid, &ws, 0) < 0) {
-    if (errno != EINTR) {
-      return rc_error_set(err, RC_ERR_IO, target, 0, "waiting for gnuplot: %s", strerror(errno));
-    }
-  }
-  if (WIFEXITED(ws) && WEXITSTATUS(ws) == 127) {
-    return rc_error_set(err, RC_ERR_IO, target, 0,
-                        "gnuplot not found: install it (scripts/install-deps installs "
-                        "gnuplot-nox) or leave out the plot options");
-  }
-  if (!WIFEXITED(ws) || WEXITSTATUS(ws) != 0) {
-    char line[300] = "";
-    FILE *fp = fopen(errpath, "r");
-    if (fp) {
-      while (fgets(line, sizeof line, fp)) {
-        if (strstr(line, "rror") || strstr(line, "line")) {
-          break;
-        }
-      }
-      fclose(fp);
-    }
-    line[strcspn(line, "\n")] = '\0';
-    return rc_error_set(err, RC_ERR_IO, target, 0, "gnuplot failed (status %d): %s",
-                        WIFEXITED(ws) ? WEXITSTATUS(ws) : -1, line);
-  }
-  return RC_OK;
-}
-
-static void gp_terminal(FILE *fp, const char *tmp_target, int w, int h) {
-  fprintf(fp,
-          "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) { set terminal pngcairo size %d,%d "
-          "enhanced font 'sans,10' } else { set terminal png size %d,%d }\nset output ",
-          w, h, w, h);
-  gp_quote(fp, tmp_target);
-  fprintf(fp, "\n");
-}
-
-static rc_status plot_histogram(study_cli *c, const double *x, size_t n, const rc_summary *s,
-                                const char *name, const char *target, rc_error *err) {
-  rc_status status = RC_OK;
-  plot_dir pd;
-  size_t *counts = NULL;
-  FILE *fp = NULL;
-  RC_TRY(plot_dir_open(&pd, err));
-  if (!(s->max > s->min)) {
-    RC_FAIL(RC_ERR_INPUT, c->file->file, 0,
-            "output %s is constant (%.17g) over the samples: no histogram", name, s->min);
-  }
-  counts = rc_calloc(c->bins, sizeof *counts);
-  RC_CHECK_ALLOC(counts, c->bins * sizeof *counts);
-  rc_stats_histogram(counts, c->bins, s->min, s->max, x, n);
-  double w = (s->max - s->min) / (double)c->bins;
-  fp = plot_file(&pd, "hist.dat", err);
-  if (fp == NULL) {
-    RC_FAIL(err->status, NULL, 0, "%s", "");
-  }
-  for (size_t b = 0; b < c->bins; b++) {
-    fprintf(fp, "%.17g %.17g\n", s->min + ((double)b + 0.5) * w,
-            (double)counts[b] / ((double)n * w));
-  }
-  fclose(fp);
-  fp = plot_file(&pd, "hist.gp", err);
-  if (fp == NULL) {
-    RC_FAIL(err->status, NULL, 0, "%s", "");
-  }
-  char suffix[160];
-  snprintf(suffix, sizeof suffix, ": %zu samples, mean %.4g, std %.4g", n, s->mean, s->std);
-  gp_terminal(fp, c->of[OUT_HIST].tmp_path, 900, 600);
-  double lo = fmin(s->min, s->mean - 4 * s->std), hi = fmax(s->max, s->mean + 4 * s->std);
-  fprintf(fp,
-          "mu = %.17g\nsg = %.17g\nf(x) = exp(-0.5 * ((x - mu) / sg)**2) / (sg * sqrt(2 * pi))\n"
-          "set title ",
-          s->mean, s->std);
-  gp_text(fp, name, suffix);
-  fprintf(fp, "\nset xlabel ");
-  gp_text(fp, name, NULL);
-  fprintf(fp,
-          "\nset ylabel 'probability density'\nset xrange [%.17g:%.17g]\nset samples 400\n"
-          "set style fill solid 0.5 border -1\nset boxwidth %.17g absolute\nset key top right\n"
-          "set format x '%%.3g'\nplot ",
-          lo, hi, w);
-  gp_quote(fp, pd.files[0]);
-  fprintf(fp,
-          " using 1:2 with boxes lc rgb '#4060a0' title 'samples', \\\n"
-          "  f(x) with lines lw 2 lc rgb '#c03020' title 'normal of the same mean and sigma'\n");
-  fclose(fp);
-  fp = NULL;
-  RC_TRY(run_gnuplot(&pd, pd.files[1], target, err));
-cleanup:
-  if (fp) {
-    fclose(fp);
-  }
-  rc_free(counts);
-  plot_dir_close(&pd);
-  return status;
-}
-
-static rc_status plot_convergence(study_cli *c, const double *x, size_t n, const char *name,
-                                  const char *target, rc_error *err) {
-  rc_status status = RC_OK;
-  plot_dir pd;
-  FILE *fp = NULL;
-  size_t np = STUDY_CONVERGENCE_POINTS;
-  size_t *cnt = rc_malloc(np * sizeof *cnt);
-  double *mean = rc_malloc(np * sizeof *mean), *sd = rc_malloc(np * sizeof *sd),
-         *me = rc_malloc(np * sizeof *me);
-  RC_TRY(plot_dir_open(&pd, err));
-  RC_CHECK_ALLOC(cnt && mean && sd && me ? mean : NULL, np * 32);
-  size_t m = rc_study_convergence(x, n, np, cnt, mean, sd, me);
-  fp = plot_file(&pd, "conv.dat", err);
-  if (fp == NULL) {
-    RC_FAIL(err->status, NULL, 0, "%s", "");
-  }
-  for (size_t j = 0; j < m; j++) {
-    fprintf(fp, "%zu %.17g %.17g %.17g\n", cnt[j], mean[j], sd[j], me[j]);
-  }
-  fclose(fp);
-  fp = plot_file(&pd, "conv.gp", err);
-  if (fp == NULL) {
-    RC_FAIL(err->status, NULL, 0, "%s", "");
-  }
-  gp_terminal(fp, c->of[OUT_CONV].tmp_path, 900, 800);
-  fprintf(fp, "set multiplot layout 2,1 title ");
-  gp_text(fp, name, ": convergence with the sample count");
-  fprintf(fp, "\nset logscale x\nset format y '%%.4g'\nset key top right\n"
-              "set ylabel 'running mean'\nplot ");
-  gp_quote(fp, pd.files[0]);
-  fprintf(fp, " using 1:($2 - 2 * $4):($2 + 2 * $4) with filledcurves "
-              "fs solid 0.3 lc rgb '#80a0d0' title 'mean +- 2 mean errors', \\\n"
-              "  '' using 1:2 with lines lw 2 lc rgb '#203070' title 'mean'\n"
-              "set xlabel 'samples'\nset ylabel 'running standard deviation'\nplot ");
-  gp_quote(fp, pd.files[0]);
-  fprintf(fp, " using 1:3 with lines lw 2 lc rgb '#c03020' title 'std'\nunset multiplot\n");
-  fclose(fp);
-  fp = NULL;
-  RC_TRY(run_gnuplot(&pd, pd.files[1], target, err));
-cleanup:
-  if (fp) {
-    fclose(fp);
-  }
-  rc_free(cnt);
-  rc_free(mean);
-  rc_free(sd);
-  rc_free(me);
-  plot_dir_close(&pd);
-  return status;
-}
-
-typedef struct tornado_res {
-  double *base, *xlo, *xhi, *flo, *fhi;
-} tornado_res;
-
-static rc_status plot_tornado(study_cli *c, const tornado_res *t, size_t o, const char *target,
-                              rc_error *err) {
-  rc_status status = RC_OK;
-  plot_dir pd;
-  FILE *fp = NULL;
-  size_t d = c->file->nparam, no = c->nout;
-  size_t *order = rc_malloc(d * sizeof *order);
-  RC_TRY(plot_dir_open(&pd, err));
-  RC_CHECK_ALLOC(order, d * sizeof *order);
-  /* ascending swing, so that the largest bar is on top */
-  for (size_t i = 0; i < d; i++) {
-    order[i] = i;
-  }
-  for (size_t i = 1; i < d; i++) {
-    for (size_t j = i; j > 0; j--) {
-      size_t a = order[j - 1], b = order[j];
-      double sa = fabs(t->fhi[a * no + o] - t->flo[a * no + o]);
-      double sb = fabs(t->fhi[b * no + o] - t->flo[b * no + o]);
-      if (sa > sb) {
-        order[j - 1] = b;
-        order[j] = a;
-      }
-    }
-  }
-  fp = plot_file(&pd, "tornado.dat", err);
-  if (fp == NULL) {
-    RC_FAIL(err->status, NULL, 0, "%s", "");
-  }
-  for (size_t r = 0; r < d; r++) {
-    size_t i = order[r];
-    fprintf(fp, "%zu %.17g %.17g\n", r, t->flo[i * no + o] - t->base[o],
-            t->fhi[i * no + o] - t->base[o]);
-  }
-  fclose(fp);
-  fp = plot_file(&pd, "tornado.gp", err);
-  if (fp == NULL) {
-    RC_FAIL(err->status, NULL, 0, "%s", "");
-  }
-  char suffix[200];
-  gp_terminal(fp, c->of[OUT_TORNADO].tmp_path, 900, 150 + 50 * (int)d);
-  snprintf(suffix, sizeof suffix,
-           ": one at a time, each parameter at its %g and %g quantiles, the others at their "
-           "medians",
-           STUDY_TORNADO_LOW, STUDY_TORNADO_HIGH);
-  fprintf(fp, "set title ");
-  gp_text(fp, out_name(c, o), suffix);
-  fprintf(fp, "\nset xlabel 'change of ' . ");
-  snprintf(suffix, sizeof suffix, " from %.6g (all at their medians)", t->base[o]);
-  gp_text(fp, out_name(c, o), suffix);
-  /* the parameter names as tic labels, each a quoted literal of the script */
-  fprintf(fp, "\nset ytics scale 0 (");
-  for (size_t r = 0; r < d; r++) {
-    gp_text(fp, c->file->params[order[r]].name, NULL);
-    fprintf(fp, " %zu%s", r, r + 1 < d ? ", " : "");
-  }
-  fprintf(fp,
-          ")\nset yrange [-0.7:%zu - 0.3]\nset format x '%%.3g'\n"
-          "set style fill solid 0.7 border -1\nset key bottom right\nset xzeroaxis\nplot ",
-          d);
-  gp_quote(fp, pd.files[0]);
-  fprintf(fp, " using ($2 / 2):1:(abs($2) / 2):(0.35) with boxxyerror "
-              "lc rgb '#4060a0' title 'low quantile', \\\n"
-              "  '' using ($3 / 2):1:(abs($3) / 2):(0.35) with boxxyerror lc rgb '#c03020' "
-              "title 'high quantile'\n");
-  fclose(fp);
-  fp = NULL;
-  RC_TRY(run_gnuplot(&pd, pd.files[1], target, err));
-cleanup:
-  if (fp) {
-    fclose(fp);
-  }
-  rc_free(order);
-  plot_dir_close(&pd);
-  return status;
-}
-
 static void write_csv(study_cli *c, FILE *fp) {
   const rc_study_block *b = &c->all;
   size_t d = b->nparam;
@@ -982,7 +477,7 @@ static void write_csv(study_cli *c, FILE *fp) {
     fputc(',', fp);
     rc_csv_field(fp, c->file->params[i].name); /* RFC 4180 quoting */
   }
-  for (size_t o = 0; o < c->nuser; o++) {
+  for (size_t o = 0; o < c->prob->nuser; o++) {
     fputc(',', fp);
     rc_csv_field(fp, out_name(c, o));
   }
@@ -994,7 +489,7 @@ static void write_csv(study_cli *c, FILE *fp) {
       fprintf(fp, ",%.17g", v[i]);
     }
     const double *y = b->outputs + k * b->rows * b->noutput;
-    for (size_t o = 0; o < c->nuser; o++) {
+    for (size_t o = 0; o < c->prob->nuser; o++) {
       fprintf(fp, ",%.17g", y[o]);
     }
     fprintf(fp, "\n");
@@ -1043,288 +538,359 @@ static double column_max(const rc_study_block *b, size_t o) {
   return m;
 }
 
-static rc_status phase_report(study_cli *c, rc_error *err) {
+/* What the report prints, computed once (rank 0). */
+typedef struct study_report {
+  size_t d, no, nu, n;         /* parameters, setup outputs, reported outputs, samples */
+  size_t po;                   /* the plotted output */
+  rc_summary *sum;             /* no */
+  double *x;                   /* n: the plotted output's samples */
+  double *S1, *ST, *S1e, *STe; /* no d each (--sobol) */
+  int *constant;               /* no (--sobol) */
+  int want_tornado;
+  double *base, *xlo, *xhi, *flo, *fhi; /* rc_study_tornado's */
+  double rate, emax, mmax;              /* samples/s, largest closures */
+} study_report;
+
+static void report_free(study_report *r) {
+  rc_free(r->sum);
+  rc_free(r->x);
+  rc_free(r->S1);
+  rc_free(r->ST);
+  rc_free(r->S1e);
+  rc_free(r->STe);
+  rc_free(r->constant);
+  rc_free(r->base);
+  rc_free(r->xlo);
+  rc_free(r->xhi);
+  rc_free(r->flo);
+  rc_free(r->fhi);
+}
+
+/* Statistics in index order, the surrogate check, Sobol' indices, tornado. */
+static rc_status report_compute(study_cli *c, study_report *r, rc_error *err) {
   rc_status status = RC_OK;
   const rc_study_block *b = &c->all;
-  size_t d = b->nparam, no = c->nout, nu = c->nuser, n = (size_t)b->nsample;
-  rc_summary *sum = NULL;
-  double *S1 = NULL, *ST = NULL, *S1e = NULL, *STe = NULL, *x = NULL;
-  int *constant = NULL;
-  tornado_res t = {0};
-  int want_tornado = c->sobol || c->out_path[OUT_TORNADO] != NULL;
-  sum = rc_calloc(no, sizeof *sum);
-  x = rc_malloc(n * sizeof *x);
-  RC_CHECK_ALLOC(sum && x ? x : NULL, no * sizeof *sum + n * 8);
-  RC_TRY(rc_study_summarize(b, &c->prob, sum, err));
+  size_t d = r->d = b->nparam, no = r->no = c->prob->noutput, nu = r->nu = c->prob->nuser;
+  size_t n = r->n = (size_t)b->nsample;
+  r->want_tornado = c->sobol || c->out_path[OUT_TORNADO] != NULL;
+  r->sum = rc_calloc(no, sizeof *r->sum);
+  r->x = rc_malloc(n * sizeof *r->x);
+  RC_CHECK_ALLOC(r->sum && r->x ? r->x : NULL, no * sizeof *r->sum + n * sizeof *r->x);
+  RC_TRY(rc_study_summarize(b, c->prob, r->sum, err));
   if (c->file->surrogate) {
     RC_TRY(surrogate_check(c, err));
   }
   if (c->sobol) {
-    S1 = rc_malloc(no * d * sizeof *S1);
-    ST = rc_malloc(no * d * sizeof *ST);
-    S1e = rc_malloc(no * d * sizeof *S1e);
-    STe = rc_malloc(no * d * sizeof *STe);
-    constant = rc_calloc(no, sizeof *constant);
-    RC_CHECK_ALLOC(S1 && ST && S1e && STe && constant ? S1 : NULL, no * d * 32 + no * 4);
-    RC_TRY(rc_study_sobol(b, S1, ST, S1e, STe, constant, err));
+    r->S1 = rc_malloc(no * d * sizeof *r->S1);
+    r->ST = rc_malloc(no * d * sizeof *r->ST);
+    r->S1e = rc_malloc(no * d * sizeof *r->S1e);
+    r->STe = rc_malloc(no * d * sizeof *r->STe);
+    r->constant = rc_calloc(no, sizeof *r->constant);
+    RC_CHECK_ALLOC(r->S1 && r->ST && r->S1e && r->STe && r->constant ? r->S1 : NULL,
+                   no * d * 4 * sizeof(double) + no * sizeof(int));
+    RC_TRY(rc_study_sobol(b, r->S1, r->ST, r->S1e, r->STe, r->constant, err));
   }
-  if (want_tornado) {
-    t.base = rc_malloc(no * sizeof(double));
-    t.xlo = rc_malloc(d * sizeof(double));
-    t.xhi = rc_malloc(d * sizeof(double));
-    t.flo = rc_malloc(d * no * sizeof(double));
-    t.fhi = rc_malloc(d * no * sizeof(double));
-    RC_CHECK_ALLOC(t.base && t.xlo && t.xhi && t.flo && t.fhi ? t.base : NULL, d * no * 32);
-    RC_TRY(rc_study_tornado(&c->prob, c->sopt.threads, STUDY_TORNADO_LOW, STUDY_TORNADO_HIGH,
-                            t.base, t.xlo, t.xhi, t.flo, t.fhi, err));
+  if (r->want_tornado) {
+    r->base = rc_malloc(no * sizeof(double));
+    r->xlo = rc_malloc(d * sizeof(double));
+    r->xhi = rc_malloc(d * sizeof(double));
+    r->flo = rc_malloc(d * no * sizeof(double));
+    r->fhi = rc_malloc(d * no * sizeof(double));
+    RC_CHECK_ALLOC(r->base && r->xlo && r->xhi && r->flo && r->fhi ? r->base : NULL,
+                   (no + 2 * d + 2 * d * no) * sizeof(double));
+    RC_TRY(rc_study_tornado(c->prob, c->sopt.threads, STUDY_TORNADO_LOW, STUDY_TORNADO_HIGH,
+                            r->base, r->xlo, r->xhi, r->flo, r->fhi, err));
   }
   /* the plotted output */
-  size_t po = 0;
+  r->po = 0;
   for (size_t o = 0; o < nu; o++) {
     if (c->plot_output ? strcmp(out_name(c, o), c->plot_output) == 0
                        : strcmp(out_name(c, o), "acceleration_z_m_s2") == 0) {
-      po = o;
+      r->po = o;
       break;
     }
   }
-  rc_study_column(b, 0, po, x);
+  rc_study_column(b, 0, r->po, r->x);
+  r->rate = c->run_seconds > 0 ? (double)c->computed / c->run_seconds : 0.0;
+  r->emax =
+      c->prob->closure_energy != (size_t)-1 ? column_max(b, c->prob->closure_energy) : (double)NAN;
+  r->mmax = c->prob->closure_momentum != (size_t)-1 ? column_max(b, c->prob->closure_momentum)
+                                                    : (double)NAN;
+cleanup:
+  return status;
+}
+
+/* The CSV and the plots into their temporaries, then all renamed. */
+static rc_status report_files(study_cli *c, const study_report *r, rc_error *err) {
+  rc_status status = RC_OK;
+  size_t po = r->po;
   if (c->of[OUT_CSV].fp != NULL) {
     write_csv(c, c->of[OUT_CSV].fp);
   }
   if (c->of[OUT_HIST].fp != NULL) {
-    RC_TRY(plot_histogram(c, x, n, &sum[po], out_name(c, po), c->out_path[OUT_HIST], err));
+    RC_TRY(rc_plot_histogram(c->of[OUT_HIST].tmp_path, c->out_path[OUT_HIST], c->file->file, r->x,
+                             r->n, &r->sum[po], c->bins, out_name(c, po), err));
   }
   if (c->of[OUT_CONV].fp != NULL) {
-    RC_TRY(plot_convergence(c, x, n, out_name(c, po), c->out_path[OUT_CONV], err));
+    RC_TRY(rc_plot_convergence(c->of[OUT_CONV].tmp_path, c->out_path[OUT_CONV], r->x, r->n,
+                               STUDY_CONVERGENCE_POINTS, out_name(c, po), err));
   }
   if (c->of[OUT_TORNADO].fp != NULL) {
-    RC_TRY(plot_tornado(c, &t, po, c->out_path[OUT_TORNADO], err));
+    const char **names = rc_malloc((r->d ? r->d : 1) * sizeof *names);
+    RC_CHECK_ALLOC(names, (r->d ? r->d : 1) * sizeof *names);
+    for (size_t i = 0; i < r->d; i++) {
+      names[i] = c->file->params[i].name;
+    }
+    rc_plot_tornado t = {r->base,           r->flo, r->fhi, r->d, r->no, names, STUDY_TORNADO_LOW,
+                         STUDY_TORNADO_HIGH};
+    status = rc_plot_tornado_draw(c->of[OUT_TORNADO].tmp_path, c->out_path[OUT_TORNADO], &t, po,
+                                  out_name(c, po), err);
+    rc_free(names);
+    RC_TRY(status);
   }
   for (int k = 0; k < OUT_COUNT; k++) {
     if (c->of[k].fp != NULL) {
       RC_TRY(rc_outfile_commit(&c->of[k], err));
     }
   }
-  double rate = c->run_seconds > 0 ? (double)c->computed / c->run_seconds : 0.0;
-  double emax = c->closure_e != (size_t)-1 ? column_max(b, c->closure_e) : (double)NAN;
-  double mmax = c->closure_m != (size_t)-1 ? column_max(b, c->closure_m) : (double)NAN;
-  if (c->json) {
-    rc_json j;
-    rc_json_init(&j, stdout);
-    rc_json_object_begin(&j);
-    rc_json_kv_integer(&j, "samples", (long long)n);
-    if (c->seed <= (uint64_t)LLONG_MAX) {
-      rc_json_kv_integer(&j, "seed", (long long)c->seed);
-    } else {
-      rc_json_kv_number(&j, "seed", (double)c->seed); /* beyond the writer's integers */
-    }
-    rc_json_kv_string(&j, "mode", mode_name(c->mode));
-    rc_json_kv_string(&j, "study", c->file->file);
-    rc_json_kv_integer(&j, "evaluations", (long long)(n * b->rows));
-    long long rejected = 0;
-    for (size_t k = 0; k < n; k++) {
-      rejected += b->attempt[k];
-    }
-    rc_json_kv_integer(&j, "rejected_draws", rejected);
-    rc_json_kv_integer(&j, "resumed", (long long)b->nresumed);
-    rc_json_kv_integer(&j, "processes", c->mpi.size);
-    rc_json_kv_integer(&j, "threads", c->sopt.threads);
-    rc_json_kv_number(&j, "setup_seconds", c->setup_seconds);
-    rc_json_kv_number(&j, "seconds", c->run_seconds);
-    rc_json_kv_number(&j, "rate_samples_per_s", rate);
-    if (c->file->surrogate) {
-      rc_json_key(&j, "surrogate");
-      rc_json_object_begin(&j);
-      rc_json_kv_string(&j, "order", c->file->surrogate == 1 ? "linear" : "quadratic");
-      rc_json_kv_integer(&j, "design_evaluations",
-                         (long long)rc_study_setup_surrogate_evaluations(c->setup));
-      rc_json_kv_integer(&j, "check_samples", (long long)c->ncheck);
-      rc_json_key(&j, "max_abs_error");
-      rc_json_object_begin(&j);
-      for (size_t o = 0; o < nu; o++) {
-        rc_json_kv_number(&j, out_name(c, o), c->ncheck ? c->check_max[o] : (double)NAN);
-      }
-      rc_json_object_end(&j);
-      rc_json_key(&j, "rms_error");
-      rc_json_object_begin(&j);
-      for (size_t o = 0; o < nu; o++) {
-        rc_json_kv_number(&j, out_name(c, o), c->ncheck ? c->check_rms[o] : (double)NAN);
-      }
-      rc_json_object_end(&j);
-      rc_json_object_end(&j);
-    }
-    rc_json_key(&j, "parameters");
-    rc_json_array_begin(&j);
-    for (size_t i = 0; i < d; i++) {
-      const rc_study_param *pp = &c->file->params[i];
-      rc_json_object_begin(&j);
-      rc_json_kv_string(&j, "name", pp->name);
-      rc_json_kv_string(&j, "target", pp->target);
-      rc_json_kv_string(&j, "distribution", dist_kind_name(pp->dist.kind));
-      rc_json_object_end(&j);
-    }
-    rc_json_array_end(&j);
-    rc_json_key(&j, "outputs");
-    rc_json_object_begin(&j);
+cleanup:
+  return status;
+}
+
+/* JSON: the Sobol' indices and the tornado. */
+static void report_json_sensitivity(const study_cli *c, const study_report *r, rc_json *j) {
+  size_t d = r->d, no = r->no, nu = r->nu;
+  if (c->sobol) {
+    rc_json_key(j, "sobol");
+    rc_json_object_begin(j);
     for (size_t o = 0; o < nu; o++) {
-      rc_json_key(&j, out_name(c, o));
-      json_summary(&j, &sum[o]);
-    }
-    rc_json_object_end(&j);
-    if (c->mode != RC_STUDY_PAPER) {
-      rc_json_key(&j, "closure_max");
-      rc_json_object_begin(&j);
-      rc_json_kv_number(&j, "energy", emax);
-      rc_json_kv_number(&j, "momentum", mmax);
-      rc_json_object_end(&j);
-    }
-    if (c->sobol) {
-      rc_json_key(&j, "sobol");
-      rc_json_object_begin(&j);
-      for (size_t o = 0; o < nu; o++) {
-        rc_json_key(&j, out_name(c, o));
-        rc_json_object_begin(&j);
-        for (size_t i = 0; i < d; i++) {
-          rc_json_key(&j, c->file->params[i].name);
-          rc_json_object_begin(&j);
-          rc_json_kv_number(&j, "first", S1[o * d + i]);
-          rc_json_kv_number(&j, "first_error", S1e[o * d + i]);
-          rc_json_kv_number(&j, "total", ST[o * d + i]);
-          rc_json_kv_number(&j, "total_error", STe[o * d + i]);
-          rc_json_object_end(&j);
-        }
-        rc_json_object_end(&j);
+      rc_json_key(j, out_name(c, o));
+      rc_json_object_begin(j);
+      for (size_t i = 0; i < d; i++) {
+        rc_json_key(j, c->file->params[i].name);
+        rc_json_object_begin(j);
+        rc_json_kv_number(j, "first", r->S1[o * d + i]);
+        rc_json_kv_number(j, "first_error", r->S1e[o * d + i]);
+        rc_json_kv_number(j, "total", r->ST[o * d + i]);
+        rc_json_kv_number(j, "total_error", r->STe[o * d + i]);
+        rc_json_object_end(j);
       }
-      rc_json_object_end(&j);
+      rc_json_object_end(j);
     }
-    if (want_tornado) {
-      rc_json_key(&j, "tornado");
-      rc_json_object_begin(&j);
-      rc_json_kv_number(&j, "low_quantile", STUDY_TORNADO_LOW);
-      rc_json_kv_number(&j, "high_quantile", STUDY_TORNADO_HIGH);
-      rc_json_key(&j, "outputs");
-      rc_json_object_begin(&j);
-      for (size_t o = 0; o < nu; o++) {
-        rc_json_key(&j, out_name(c, o));
-        rc_json_object_begin(&j);
-        rc_json_kv_number(&j, "baseline", t.base[o]);
-        rc_json_key(&j, "parameters");
-        rc_json_object_begin(&j);
-        for (size_t i = 0; i < d; i++) {
-          rc_json_key(&j, c->file->params[i].name);
-          rc_json_object_begin(&j);
-          rc_json_kv_number(&j, "low_value", t.xlo[i]);
-          rc_json_kv_number(&j, "high_value", t.xhi[i]);
-          rc_json_kv_number(&j, "output_low", t.flo[i * no + o]);
-          rc_json_kv_number(&j, "output_high", t.fhi[i * no + o]);
-          rc_json_kv_number(&j, "swing", fabs(t.fhi[i * no + o] - t.flo[i * no + o]));
-          rc_json_object_end(&j);
-        }
-        rc_json_object_end(&j);
-        rc_json_object_end(&j);
+    rc_json_object_end(j);
+  }
+  if (r->want_tornado) {
+    rc_json_key(j, "tornado");
+    rc_json_object_begin(j);
+    rc_json_kv_number(j, "low_quantile", STUDY_TORNADO_LOW);
+    rc_json_kv_number(j, "high_quantile", STUDY_TORNADO_HIGH);
+    rc_json_key(j, "outputs");
+    rc_json_object_begin(j);
+    for (size_t o = 0; o < nu; o++) {
+      rc_json_key(j, out_name(c, o));
+      rc_json_object_begin(j);
+      rc_json_kv_number(j, "baseline", r->base[o]);
+      rc_json_key(j, "parameters");
+      rc_json_object_begin(j);
+      for (size_t i = 0; i < d; i++) {
+        rc_json_key(j, c->file->params[i].name);
+        rc_json_object_begin(j);
+        rc_json_kv_number(j, "low_value", r->xlo[i]);
+        rc_json_kv_number(j, "high_value", r->xhi[i]);
+        rc_json_kv_number(j, "output_low", r->flo[i * no + o]);
+        rc_json_kv_number(j, "output_high", r->fhi[i * no + o]);
+        rc_json_kv_number(j, "swing", fabs(r->fhi[i * no + o] - r->flo[i * no + o]));
+        rc_json_object_end(j);
       }
-      rc_json_object_end(&j);
-      rc_json_object_end(&j);
+      rc_json_object_end(j);
+      rc_json_object_end(j);
     }
-    rc_json_object_end(&j);
-    rc_json_end(&j);
+    rc_json_object_end(j);
+    rc_json_object_end(j);
+  }
+}
+
+/* The summary as JSON on stdout. */
+static void report_json(const study_cli *c, const study_report *r) {
+  const rc_study_block *b = &c->all;
+  size_t d = r->d, nu = r->nu, n = r->n;
+  double emax = r->emax, mmax = r->mmax, rate = r->rate;
+  rc_json j;
+  rc_json_init(&j, stdout);
+  rc_json_object_begin(&j);
+  rc_json_kv_integer(&j, "samples", (long long)n);
+  if (c->seed <= (uint64_t)LLONG_MAX) {
+    rc_json_kv_integer(&j, "seed", (long long)c->seed);
   } else {
-    printf("study %s: %s mode, %llu samples (seed %llu), %zu parameters, %zu evaluations\n",
-           c->file->file, mode_name(c->mode), (unsigned long long)n, (unsigned long long)c->seed, d,
-           n * b->rows);
-    const rc_model *model = rc_study_setup_model(c->setup);
-    if (model != NULL) {
-      printf("model: %zu facets, %zu rays per face (ray seed %llu), set up in %.3g s\n",
-             model->mesh->nfacet, model->trace->rays, (unsigned long long)c->mo.trace.seed,
-             c->setup_seconds);
-    }
-    printf("run: %d thread%s x %d process%s, %.3g s, %.4g samples/s", c->sopt.threads,
-           c->sopt.threads == 1 ? "" : "s", c->mpi.size, c->mpi.size == 1 ? "" : "es",
-           c->run_seconds, rate);
-    if (b->nresumed > 0) {
-      printf(" (%llu samples resumed from the checkpoint)", (unsigned long long)b->nresumed);
-    }
-    if (c->file->surrogate) {
-      printf("\nsurrogate: %s Taylor model (docs/theory.md S1) from %zu exact solves; checked "
-             "against %zu exact samples:\n",
-             c->file->surrogate == 1 ? "linear" : "quadratic",
-             rc_study_setup_surrogate_evaluations(c->setup), c->ncheck);
-      for (size_t o = 0; o < nu && c->ncheck; o++) {
-        printf("  %-28s max |error| %.3e, RMS %.3e (%.2g std of the output)\n", out_name(c, o),
-               c->check_max[o], c->check_rms[o],
-               sum[o].std > 0 ? c->check_max[o] / sum[o].std : (double)NAN);
-      }
-    }
-    printf("\n\nparameters:\n");
-    for (size_t i = 0; i < d; i++) {
-      char desc[200];
-      describe_dist(desc, sizeof desc, &c->file->params[i].dist);
-      const rc_study_param *pp = &c->file->params[i];
-      printf("  %-24s %-40s %s\n", pp->name, strcmp(pp->name, pp->target) ? pp->target : "", desc);
-    }
+    rc_json_kv_number(&j, "seed", (double)c->seed); /* beyond the writer's integers */
+  }
+  rc_json_kv_string(&j, "mode", mode_name(c->mode));
+  rc_json_kv_string(&j, "study", c->file->file);
+  rc_json_kv_integer(&j, "evaluations", (long long)(n * b->rows));
+  long long rejected = 0;
+  for (size_t k = 0; k < n; k++) {
+    rejected += b->attempt[k];
+  }
+  rc_json_kv_integer(&j, "rejected_draws", rejected);
+  rc_json_kv_integer(&j, "resumed", (long long)b->nresumed);
+  rc_json_kv_integer(&j, "processes", c->mpi.size);
+  rc_json_kv_integer(&j, "threads", c->sopt.threads);
+  rc_json_kv_number(&j, "setup_seconds", c->setup_seconds);
+  rc_json_kv_number(&j, "seconds", c->run_seconds);
+  rc_json_kv_number(&j, "rate_samples_per_s", rate);
+  if (c->file->surrogate) {
+    rc_json_key(&j, "surrogate");
+    rc_json_object_begin(&j);
+    rc_json_kv_string(&j, "order", c->file->surrogate == 1 ? "linear" : "quadratic");
+    rc_json_kv_integer(&j, "design_evaluations",
+                       (long long)rc_study_setup_surrogate_evaluations(c->prob->setup));
+    rc_json_kv_integer(&j, "check_samples", (long long)c->ncheck);
+    rc_json_key(&j, "max_abs_error");
+    rc_json_object_begin(&j);
     for (size_t o = 0; o < nu; o++) {
-      const rc_summary *s = &sum[o];
-      printf("\n%s (n = %zu)\n", out_name(c, o), s->n);
-      printf("  mean             % .9e +- %.3e (mean error)\n", s->mean, s->mean_error);
-      printf("  std              % .9e +- %.3e\n", s->std, s->std_error);
-      printf("  2-sigma interval [% .6e, % .6e]\n", s->mean - 2 * s->std, s->mean + 2 * s->std);
-      for (int q = 0; q < RC_STATS_NQ; q++) {
-        printf("  quantile %-7g % .9e +- %.3e\n", rc_stats_qlevels[q], s->q[q], s->q_error[q]);
-      }
-      printf("  min, max         % .9e, % .9e\n", s->min, s->max);
+      rc_json_kv_number(&j, out_name(c, o), c->ncheck ? c->check_max[o] : (double)NAN);
     }
-    if (c->mode != RC_STUDY_PAPER) {
-      char mm[96] = "n/a (a specular parameter: reweighted paths carry no part momenta)";
-      if (!isnan(mmax)) {
-        snprintf(mm, sizeof mm, "%.3e", mmax);
-      }
-      printf("\nbooks: largest closure over the %zu evaluations: energy %.3e, momentum %s\n",
-             n * b->rows, emax, mm);
+    rc_json_object_end(&j);
+    rc_json_key(&j, "rms_error");
+    rc_json_object_begin(&j);
+    for (size_t o = 0; o < nu; o++) {
+      rc_json_kv_number(&j, out_name(c, o), c->ncheck ? c->check_rms[o] : (double)NAN);
     }
-    if (c->sobol) {
-      for (size_t o = 0; o < nu; o++) {
-        printf("\nSobol' indices of %s (Saltelli's scheme, N = %zu):\n", out_name(c, o), n);
-        if (constant[o]) {
-          printf("  (constant output: no indices)\n");
-          continue;
-        }
-        printf("  %-24s %-24s %s\n", "parameter", "first order S1", "total ST");
-        for (size_t i = 0; i < d; i++) {
-          char a[64], e[64];
-          snprintf(a, sizeof a, "%.4f +- %.4f", S1[o * d + i], S1e[o * d + i]);
-          snprintf(e, sizeof e, "%.4f +- %.4f", ST[o * d + i], STe[o * d + i]);
-          printf("  %-24s %-24s %s\n", c->file->params[i].name, a, e);
-        }
-      }
+    rc_json_object_end(&j);
+    rc_json_object_end(&j);
+  }
+  rc_json_key(&j, "parameters");
+  rc_json_array_begin(&j);
+  for (size_t i = 0; i < d; i++) {
+    const rc_study_param *pp = &c->file->params[i];
+    rc_json_object_begin(&j);
+    rc_json_kv_string(&j, "name", pp->name);
+    rc_json_kv_string(&j, "target", pp->target);
+    rc_json_kv_string(&j, "distribution", dist_kind_name(pp->dist.kind));
+    rc_json_object_end(&j);
+  }
+  rc_json_array_end(&j);
+  rc_json_key(&j, "outputs");
+  rc_json_object_begin(&j);
+  for (size_t o = 0; o < nu; o++) {
+    rc_json_key(&j, out_name(c, o));
+    json_summary(&j, &r->sum[o]);
+  }
+  rc_json_object_end(&j);
+  if (c->mode != RC_STUDY_PAPER) {
+    rc_json_key(&j, "closure_max");
+    rc_json_object_begin(&j);
+    rc_json_kv_number(&j, "energy", emax);
+    rc_json_kv_number(&j, "momentum", mmax);
+    rc_json_object_end(&j);
+  }
+  report_json_sensitivity(c, r, &j);
+  rc_json_object_end(&j);
+  rc_json_end(&j);
+}
+
+/* The summary as text on stdout. */
+static void report_text(const study_cli *c, const study_report *r) {
+  const rc_study_block *b = &c->all;
+  size_t d = r->d, no = r->no, nu = r->nu, n = r->n;
+  double emax = r->emax, mmax = r->mmax, rate = r->rate;
+  printf("study %s: %s mode, %llu samples (seed %llu), %zu parameters, %zu evaluations\n",
+         c->file->file, mode_name(c->mode), (unsigned long long)n, (unsigned long long)c->seed, d,
+         n * b->rows);
+  const rc_model *model = rc_study_setup_model(c->prob->setup);
+  if (model != NULL) {
+    printf("model: %zu facets, %zu rays per face (ray seed %llu), set up in %.3g s\n",
+           model->mesh->nfacet, model->trace->rays, (unsigned long long)c->mo.trace.seed,
+           c->setup_seconds);
+  }
+  printf("run: %d thread%s x %d process%s, %.3g s, %.4g samples/s", c->sopt.threads,
+         c->sopt.threads == 1 ? "" : "s", c->mpi.size, c->mpi.size == 1 ? "" : "es", c->run_seconds,
+         rate);
+  if (b->nresumed > 0) {
+    printf(" (%llu samples resumed from the checkpoint)", (unsigned long long)b->nresumed);
+  }
+  if (c->file->surrogate) {
+    printf("\nsurrogate: %s Taylor model (docs/theory.md S1) from %zu exact solves; checked "
+           "against %zu exact samples:\n",
+           c->file->surrogate == 1 ? "linear" : "quadratic",
+           rc_study_setup_surrogate_evaluations(c->prob->setup), c->ncheck);
+    for (size_t o = 0; o < nu && c->ncheck; o++) {
+      printf("  %-28s max |error| %.3e, RMS %.3e (%.2g std of the output)\n", out_name(c, o),
+             c->check_max[o], c->check_rms[o],
+             r->sum[o].std > 0 ? c->check_max[o] / r->sum[o].std : (double)NAN);
     }
-    if (want_tornado) {
-      for (size_t o = 0; o < nu; o++) {
-        printf("\ntornado of %s (each parameter at its %g and %g quantiles, the others at their "
-               "medians; baseline % .6e):\n",
-               out_name(c, o), STUDY_TORNADO_LOW, STUDY_TORNADO_HIGH, t.base[o]);
-        printf("  %-24s %14s %14s %15s %15s %12s\n", "parameter", "low value", "high value",
-               "output low", "output high", "swing");
-        for (size_t i = 0; i < d; i++) {
-          printf("  %-24s %14.6g %14.6g % 15.6e % 15.6e %12.4e\n", c->file->params[i].name,
-                 t.xlo[i], t.xhi[i], t.flo[i * no + o], t.fhi[i * no + o],
-                 fabs(t.fhi[i * no + o] - t.flo[i * no + o]));
-        }
+  }
+  printf("\n\nparameters:\n");
+  for (size_t i = 0; i < d; i++) {
+    char desc[200];
+    describe_dist(desc, sizeof desc, &c->file->params[i].dist);
+    const rc_study_param *pp = &c->file->params[i];
+    printf("  %-24s %-40s %s\n", pp->name, strcmp(pp->name, pp->target) ? pp->target : "", desc);
+  }
+  for (size_t o = 0; o < nu; o++) {
+    const rc_summary *s = &r->sum[o];
+    printf("\n%s (n = %zu)\n", out_name(c, o), s->n);
+    printf("  mean             % .9e +- %.3e (mean error)\n", s->mean, s->mean_error);
+    printf("  std              % .9e +- %.3e\n", s->std, s->std_error);
+    printf("  2-sigma interval [% .6e, % .6e]\n", s->mean - 2 * s->std, s->mean + 2 * s->std);
+    for (int q = 0; q < RC_STATS_NQ; q++) {
+      printf("  quantile %-7g % .9e +- %.3e\n", rc_stats_qlevels[q], s->q[q], s->q_error[q]);
+    }
+    printf("  min, max         % .9e, % .9e\n", s->min, s->max);
+  }
+  if (c->mode != RC_STUDY_PAPER) {
+    char mm[96] = "n/a (a specular parameter: reweighted paths carry no part momenta)";
+    if (!isnan(mmax)) {
+      snprintf(mm, sizeof mm, "%.3e", mmax);
+    }
+    printf("\nbooks: largest closure over the %zu evaluations: energy %.3e, momentum %s\n",
+           n * b->rows, emax, mm);
+  }
+  if (c->sobol) {
+    for (size_t o = 0; o < nu; o++) {
+      printf("\nSobol' indices of %s (Saltelli's scheme, N = %zu):\n", out_name(c, o), n);
+      if (r->constant[o]) {
+        printf("  (constant output: no indices)\n");
+        continue;
+      }
+      printf("  %-24s %-24s %s\n", "parameter", "first order S1", "total ST");
+      for (size_t i = 0; i < d; i++) {
+        char a[64], e[64];
+        snprintf(a, sizeof a, "%.4f +- %.4f", r->S1[o * d + i], r->S1e[o * d + i]);
+        snprintf(e, sizeof e, "%.4f +- %.4f", r->ST[o * d + i], r->STe[o * d + i]);
+        printf("  %-24s %-24s %s\n", c->file->params[i].name, a, e);
       }
     }
   }
+  if (r->want_tornado) {
+    for (size_t o = 0; o < nu; o++) {
+      printf("\ntornado of %s (each parameter at its %g and %g quantiles, the others at their "
+             "medians; baseline % .6e):\n",
+             out_name(c, o), STUDY_TORNADO_LOW, STUDY_TORNADO_HIGH, r->base[o]);
+      printf("  %-24s %14s %14s %15s %15s %12s\n", "parameter", "low value", "high value",
+             "output low", "output high", "swing");
+      for (size_t i = 0; i < d; i++) {
+        printf("  %-24s %14.6g %14.6g % 15.6e % 15.6e %12.4e\n", c->file->params[i].name, r->xlo[i],
+               r->xhi[i], r->flo[i * no + o], r->fhi[i * no + o],
+               fabs(r->fhi[i * no + o] - r->flo[i * no + o]));
+      }
+    }
+  }
+}
+
+static rc_status phase_report(study_cli *c, rc_error *err) {
+  rc_status status = RC_OK;
+  study_report r;
+  memset(&r, 0, sizeof r);
+  RC_TRY(report_compute(c, &r, err));
+  RC_TRY(report_files(c, &r, err));
+  if (c->json) {
+    report_json(c, &r);
+  } else {
+    report_text(c, &r);
+  }
 cleanup:
-  rc_free(sum);
-  rc_free(x);
-  rc_free(S1);
-  rc_free(ST);
-  rc_free(S1e);
-  rc_free(STe);
-  rc_free(constant);
-  rc_free(t.base);
-  rc_free(t.xlo);
-  rc_free(t.xhi);
-  rc_free(t.flo);
-  rc_free(t.fhi);
+  report_free(&r);
   return status;
 }
 
@@ -1372,7 +938,10 @@ int rc_cmd_study(int argc, char **argv) {
   }
   /* B: the model, the block, resume */
   double t0 = wall_s();
-  status = phase_setup(c, err);
+  status = phase_problem(c, err);
+  if (status == RC_OK) {
+    status = phase_block(c, err);
+  }
   status = rc_mpi_agree(&c->mpi, status, err);
   if (status != RC_OK) {
     goto cleanup;
@@ -1388,7 +957,7 @@ int rc_cmd_study(int argc, char **argv) {
     goto cleanup;
   }
   /* D: gather */
-  status = rc_mpi_gather(&c->mpi, &c->prob, &c->mine, &c->all, err);
+  status = rc_mpi_gather(&c->mpi, c->prob, &c->mine, &c->all, err);
   if (status != RC_OK) {
     goto cleanup;
   }
@@ -1409,16 +978,7 @@ cleanup:
   rc_free(c->check_max);
   rc_free(c->check_rms);
   rc_free(c->resume_path);
-  if (c->out_names) {
-    for (size_t k = 0; k < c->nout; k++) {
-      rc_free(c->out_names[k]);
-    }
-  }
-  rc_free(c->out_names);
-  rc_free(c->out_lines);
-  rc_study_setup_destroy(&c->setup);
-  rc_sampler_destroy(&c->sampler);
-  rc_free(c->targets);
+  rc_study_problem_destroy(&c->prob);
   rc_scene_destroy(&c->scene);
   rc_study_file_destroy(&c->file);
   /* rank 0 prints the error before MPI_Finalize: the other ranks leave

@@ -60,26 +60,14 @@
 #include "rc_sample.h"
 #include "rc_stats.h"
 #include "rc_study_eval.h"
+#include "rc_study_problem.h"
 
 /* FNV-1a 64 (Fowler, Noll, Vo): h = (h XOR byte) * 0x100000001b3 per byte,
  * from h = RC_STUDY_FNV_OFFSET.  For the hashes that checkpoints carry. */
 #define RC_STUDY_FNV_OFFSET 0xcbf29ce484222325ULL
 uint64_t rc_study_fnv1a(uint64_t h, const void *data, size_t n);
 
-/* What a block evaluates (all borrowed; they must outlive the block's use). */
-typedef struct rc_study_problem {
-  const rc_study_file *file;   /* parameters (lines), invalid policy, file name, hash */
-  const rc_target *targets;    /* file->nparam targets resolved against scene */
-  const rc_scene *scene;       /* the base scene for the checks; NULL in paper mode */
-  const rc_sampler *sampler;   /* file->nparam distributions, created with `seed` */
-  const rc_study_setup *setup; /* the evaluator's setup (outputs, model) */
-  rc_study_mode mode;          /* recorded in checkpoints */
-  uint64_t nsample;            /* N: file->samples or --samples, >= 1 */
-  uint64_t seed;               /* file->seed or --seed */
-  int sobol;                   /* 1: Saltelli's scheme (d + 2 rows per group) */
-  uint64_t scene_hash;         /* FNV-1a of the scene file's bytes (0: none) */
-  uint64_t options_hash;       /* of everything else that changes the outputs (rays, ...) */
-} rc_study_problem;
+/* What a block evaluates: rc_study_problem (rc_study_problem.h). */
 
 typedef struct rc_study_options {
   int threads;                /* worker threads; 0 = all online cores (default 0) */

@@ -1,0 +1,55 @@
+/*
+ * rc_plot.h -- the plots of `recoil study`, drawn by gnuplot.
+ *
+ * Each plot writes its data and script into a fresh temporary folder
+ * ($TMPDIR or /tmp, recoil-study-XXXXXX), runs `gnuplot SCRIPT` (PATH
+ * search, stdout to /dev/null, stderr kept for the message) and removes
+ * the folder; the PNG goes to tmp_target (the output file's temporary,
+ * renamed by the caller when every output is complete); `target` names the
+ * output in messages.
+ *
+ * Labels (issue 14): every user string (output and parameter names) reaches
+ * the script only as a gnuplot single-quoted literal ('' for '), with the
+ * enhanced-text specials \ _ ^ { } @ & ~ backslashed and control
+ * characters turned into spaces; no backquote or macro substitution
+ * happens in such literals (tests/hostile/plot_labels.py).
+ *
+ * Failure: RC_ERR_IO (temporary folder, gnuplot missing or failing, with
+ * its first error line), RC_ERR_INPUT (a constant output has no
+ * histogram), RC_ERR_NOMEM.
+ */
+#ifndef RC_PLOT_H
+#define RC_PLOT_H
+
+#include <stddef.h>
+
+#include "../core/rc_error.h"
+#include "../study/rc_stats.h"
+
+/* Histogram of x[0 .. n-1] in `bins` bins as a probability density, with
+ * the normal density of the same mean and sigma (s: x's summary; the
+ * message of a constant output names `study_file`). */
+rc_status rc_plot_histogram(const char *tmp_target, const char *target, const char *study_file,
+                            const double *x, size_t n, const rc_summary *s, size_t bins,
+                            const char *name, rc_error *err);
+
+/* Running mean +- 2 mean errors and running standard deviation of x
+ * (rc_study_convergence at up to `npoint` sample counts). */
+rc_status rc_plot_convergence(const char *tmp_target, const char *target, const double *x, size_t n,
+                              size_t npoint, const char *name, rc_error *err);
+
+/* One-at-a-time swings of output o (of noutput) over d parameters
+ * (rc_study_tornado's arrays: base[noutput], f_lo and f_hi [d noutput]),
+ * bars sorted by swing, the largest on top; q_lo, q_hi the quantile levels
+ * for the title. */
+typedef struct rc_plot_tornado {
+  const double *base, *f_lo, *f_hi;
+  size_t nparam, noutput;
+  const char *const *param_names; /* nparam */
+  double q_lo, q_hi;
+} rc_plot_tornado;
+
+rc_status rc_plot_tornado_draw(const char *tmp_target, const char *target, const rc_plot_tornado *t,
+                               size_t o, const char *name, rc_error *err);
+
+#endif /* RC_PLOT_H */
