@@ -32,10 +32,9 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
-#include "../core/rc_csv.h"
+#include "../core/rc_clock.h"
 #include "../core/rc_alloc.h"
 #include "../core/rc_io.h"
 #include "../study/rc_study_file.h"
@@ -388,114 +387,6 @@ cleanup:
 
 /* ------------------------------------------------------------ phase E */
 
-/* Surrogate check: the first ncheck = min(check-samples, N) samples (row A)
- * evaluated again exactly (rc_study_eval_run_exact, one eval on this
- * thread): per output the largest and the RMS |surrogate - exact|. */
-static rc_status surrogate_check(study_cli *c, rc_error *err) {
-  rc_status status = RC_OK;
-  const rc_study_block *b = &c->all;
-  size_t no = c->prob->noutput, d = b->nparam;
-  double *y = NULL, *xs = NULL, *ye = NULL;
-  c->ncheck = (size_t)(c->file->check_samples < b->nsample ? c->file->check_samples : b->nsample);
-  c->check_max = rc_calloc(no ? no : 1, sizeof(double));
-  c->check_rms = rc_calloc(no ? no : 1, sizeof(double));
-  y = rc_malloc((no ? no : 1) * sizeof *y);
-  RC_CHECK_ALLOC(c->check_max && c->check_rms && y ? y : NULL, 24 * no);
-  if (c->ncheck == 0) {
-    goto cleanup;
-  }
-  /* the check rows (row A of the first groups) evaluated exactly, in parallel */
-  xs = rc_malloc(c->ncheck * d * sizeof *xs);
-  ye = rc_malloc(c->ncheck * no * sizeof *ye);
-  RC_CHECK_ALLOC(xs && ye ? xs : NULL, c->ncheck * (d + no) * sizeof(double));
-  for (size_t k = 0; k < c->ncheck; k++) {
-    memcpy(xs + k * d, b->values + k * b->vrows * d, d * sizeof *xs);
-  }
-  RC_TRY(rc_study_evaluate_rows(c->prob->setup, xs, c->ncheck, d, c->sopt.threads, 1, ye, err));
-  for (size_t k = 0; k < c->ncheck; k++) {
-    const double *ys = b->outputs + k * b->rows * no;
-    memcpy(y, ye + k * no, no * sizeof *y);
-    for (size_t o = 0; o < no; o++) {
-      double e = fabs(ys[o] - y[o]);
-      c->check_max[o] = fmax(c->check_max[o], e);
-      c->check_rms[o] += e * e;
-    }
-  }
-  for (size_t o = 0; o < no; o++) {
-    c->check_rms[o] = sqrt(c->check_rms[o] / (double)c->ncheck);
-  }
-cleanup:
-  rc_free(xs);
-  rc_free(ye);
-  rc_free(y);
-  return status;
-}
-
-static void describe_dist(char *buf, size_t n, const rc_dist *d) {
-  char tr[96] = "";
-  switch (d->kind) {
-  case RC_DIST_NORMAL:
-  case RC_DIST_LOGNORMAL:
-    if (isfinite(d->min) || isfinite(d->max)) {
-      snprintf(tr, sizeof tr, ", truncated to [%g, %g]", d->min, d->max);
-    }
-    snprintf(buf, n, "%s(mean %g, sigma %g%s)", d->kind == RC_DIST_NORMAL ? "normal" : "lognormal",
-             d->mean, d->sigma, tr);
-    break;
-  case RC_DIST_UNIFORM:
-    snprintf(buf, n, "uniform[%g, %g]", d->min, d->max);
-    break;
-  case RC_DIST_TRIANGULAR:
-    snprintf(buf, n, "triangular(%g, %g, %g)", d->min, d->mode, d->max);
-    break;
-  }
-}
-
-static const char *dist_kind_name(rc_dist_kind k) {
-  switch (k) {
-  case RC_DIST_NORMAL:
-    return "normal";
-  case RC_DIST_UNIFORM:
-    return "uniform";
-  case RC_DIST_LOGNORMAL:
-    return "lognormal";
-  case RC_DIST_TRIANGULAR:
-    return "triangular";
-  }
-  return "?";
-}
-
-static const char *mode_name(rc_study_mode m) {
-  return m == RC_STUDY_EMISSION ? "emission" : m == RC_STUDY_THERMAL ? "thermal" : "paper";
-}
-
-static void write_csv(study_cli *c, FILE *fp) {
-  const rc_study_block *b = &c->all;
-  size_t d = b->nparam;
-  fprintf(fp, "sample");
-  for (size_t i = 0; i < d; i++) {
-    fputc(',', fp);
-    rc_csv_field(fp, c->file->params[i].name); /* RFC 4180 quoting */
-  }
-  for (size_t o = 0; o < c->prob->nuser; o++) {
-    fputc(',', fp);
-    rc_csv_field(fp, out_name(c, o));
-  }
-  fprintf(fp, "\n");
-  for (uint64_t k = 0; k < b->hi; k++) {
-    fprintf(fp, "%llu", (unsigned long long)k);
-    const double *v = b->values + k * b->vrows * d;
-    for (size_t i = 0; i < d; i++) {
-      fprintf(fp, ",%.17g", v[i]);
-    }
-    const double *y = b->outputs + k * b->rows * b->noutput;
-    for (size_t o = 0; o < c->prob->nuser; o++) {
-      fprintf(fp, ",%.17g", y[o]);
-    }
-    fprintf(fp, "\n");
-  }
-}
-
 static void json_summary(rc_json *j, const rc_summary *s) {
   rc_json_object_begin(j);
   rc_json_kv_number(j, "mean", s->mean);
@@ -526,16 +417,6 @@ static void json_summary(rc_json *j, const rc_summary *s) {
   rc_json_object_end(j);
   rc_json_kv_integer(j, "n", (long long)s->n);
   rc_json_object_end(j);
-}
-
-static double column_max(const rc_study_block *b, size_t o) {
-  double m = 0.0;
-  size_t n = (size_t)(b->hi - b->lo);
-  for (size_t k = 0; k < n * b->rows; k++) {
-    double v = b->outputs[k * b->noutput + o];
-    m = v > m ? v : m;
-  }
-  return m;
 }
 
 /* What the report prints, computed once (rank 0). */
@@ -578,7 +459,12 @@ static rc_status report_compute(study_cli *c, study_report *r, rc_error *err) {
   RC_CHECK_ALLOC(r->sum && r->x ? r->x : NULL, no * sizeof *r->sum + n * sizeof *r->x);
   RC_TRY(rc_study_summarize(b, c->prob, r->sum, err));
   if (c->file->surrogate) {
-    RC_TRY(surrogate_check(c, err));
+    c->check_max = rc_calloc(no ? no : 1, sizeof *c->check_max);
+    c->check_rms = rc_calloc(no ? no : 1, sizeof *c->check_rms);
+    RC_CHECK_ALLOC(c->check_max && c->check_rms ? c->check_rms : NULL,
+                   2 * (no ? no : 1) * sizeof(double));
+    RC_TRY(rc_study_surrogate_check(b, c->prob, c->sopt.threads, &c->ncheck, c->check_max,
+                                    c->check_rms, err));
   }
   if (c->sobol) {
     r->S1 = rc_malloc(no * d * sizeof *r->S1);
@@ -612,10 +498,11 @@ static rc_status report_compute(study_cli *c, study_report *r, rc_error *err) {
   }
   rc_study_column(b, 0, r->po, r->x);
   r->rate = c->run_seconds > 0 ? (double)c->computed / c->run_seconds : 0.0;
-  r->emax =
-      c->prob->closure_energy != (size_t)-1 ? column_max(b, c->prob->closure_energy) : (double)NAN;
-  r->mmax = c->prob->closure_momentum != (size_t)-1 ? column_max(b, c->prob->closure_momentum)
-                                                    : (double)NAN;
+  r->emax = c->prob->closure_energy != (size_t)-1 ? rc_study_column_max(b, c->prob->closure_energy)
+                                                  : (double)NAN;
+  r->mmax = c->prob->closure_momentum != (size_t)-1
+                ? rc_study_column_max(b, c->prob->closure_momentum)
+                : (double)NAN;
 cleanup:
   return status;
 }
@@ -625,7 +512,7 @@ static rc_status report_files(study_cli *c, const study_report *r, rc_error *err
   rc_status status = RC_OK;
   size_t po = r->po;
   if (c->of[OUT_CSV].fp != NULL) {
-    write_csv(c, c->of[OUT_CSV].fp);
+    rc_study_write_csv(c->of[OUT_CSV].fp, &c->all, c->prob);
   }
   if (c->of[OUT_HIST].fp != NULL) {
     RC_TRY(rc_plot_histogram(c->of[OUT_HIST].tmp_path, c->out_path[OUT_HIST], c->file->file, r->x,
@@ -724,7 +611,7 @@ static void report_json(const study_cli *c, const study_report *r) {
   } else {
     rc_json_kv_number(&j, "seed", (double)c->seed); /* beyond the writer's integers */
   }
-  rc_json_kv_string(&j, "mode", mode_name(c->mode));
+  rc_json_kv_string(&j, "mode", rc_study_mode_name(c->mode));
   rc_json_kv_string(&j, "study", c->file->file);
   rc_json_kv_integer(&j, "evaluations", (long long)(n * b->rows));
   long long rejected = 0;
@@ -766,7 +653,7 @@ static void report_json(const study_cli *c, const study_report *r) {
     rc_json_object_begin(&j);
     rc_json_kv_string(&j, "name", pp->name);
     rc_json_kv_string(&j, "target", pp->target);
-    rc_json_kv_string(&j, "distribution", dist_kind_name(pp->dist.kind));
+    rc_json_kv_string(&j, "distribution", rc_dist_kind_name(pp->dist.kind));
     rc_json_object_end(&j);
   }
   rc_json_array_end(&j);
@@ -795,8 +682,8 @@ static void report_text(const study_cli *c, const study_report *r) {
   size_t d = r->d, no = r->no, nu = r->nu, n = r->n;
   double emax = r->emax, mmax = r->mmax, rate = r->rate;
   printf("study %s: %s mode, %llu samples (seed %llu), %zu parameters, %zu evaluations\n",
-         c->file->file, mode_name(c->mode), (unsigned long long)n, (unsigned long long)c->seed, d,
-         n * b->rows);
+         c->file->file, rc_study_mode_name(c->mode), (unsigned long long)n,
+         (unsigned long long)c->seed, d, n * b->rows);
   const rc_model *model = rc_study_setup_model(c->prob->setup);
   if (model != NULL) {
     printf("model: %zu facets, %zu rays per face (ray seed %llu), set up in %.3g s\n",
@@ -823,7 +710,7 @@ static void report_text(const study_cli *c, const study_report *r) {
   printf("\n\nparameters:\n");
   for (size_t i = 0; i < d; i++) {
     char desc[200];
-    describe_dist(desc, sizeof desc, &c->file->params[i].dist);
+    rc_dist_describe(desc, sizeof desc, &c->file->params[i].dist);
     const rc_study_param *pp = &c->file->params[i];
     printf("  %-24s %-40s %s\n", pp->name, strcmp(pp->name, pp->target) ? pp->target : "", desc);
   }
@@ -896,12 +783,6 @@ cleanup:
 
 /* ------------------------------------------------------------ the command */
 
-static double wall_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 int rc_cmd_study(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
@@ -937,7 +818,7 @@ int rc_cmd_study(int argc, char **argv) {
     goto cleanup;
   }
   /* B: the model, the block, resume */
-  double t0 = wall_s();
+  double t0 = rc_clock_s();
   status = phase_problem(c, err);
   if (status == RC_OK) {
     status = phase_block(c, err);
@@ -946,10 +827,10 @@ int rc_cmd_study(int argc, char **argv) {
   if (status != RC_OK) {
     goto cleanup;
   }
-  c->setup_seconds = rc_mpi_max(&c->mpi, wall_s() - t0);
+  c->setup_seconds = rc_mpi_max(&c->mpi, rc_clock_s() - t0);
   /* C: the samples */
   rc_mpi_barrier(&c->mpi);
-  double t1 = wall_s();
+  double t1 = rc_clock_s();
   uint64_t before = c->mine.ndone;
   status = phase_run(c, err);
   status = rc_mpi_agree(&c->mpi, status, err);
@@ -961,7 +842,7 @@ int rc_cmd_study(int argc, char **argv) {
   if (status != RC_OK) {
     goto cleanup;
   }
-  c->run_seconds = rc_mpi_max(&c->mpi, wall_s() - t1);
+  c->run_seconds = rc_mpi_max(&c->mpi, rc_clock_s() - t1);
   c->computed = c->mpi.rank == 0 ? c->samples - c->all.nresumed : c->mine.ndone - before;
   /* E: rank 0 reports */
   if (c->mpi.rank == 0) {

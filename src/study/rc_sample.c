@@ -19,6 +19,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -410,4 +411,38 @@ void rc_sampler_destroy(rc_sampler **sp) {
   rc_free((*sp)->chol);
   rc_free(*sp);
   *sp = NULL;
+}
+
+void rc_dist_describe(char *buf, size_t n, const rc_dist *d) {
+  char tr[96] = "";
+  switch (d->kind) {
+  case RC_DIST_NORMAL:
+  case RC_DIST_LOGNORMAL:
+    if (isfinite(d->min) || isfinite(d->max)) {
+      snprintf(tr, sizeof tr, ", truncated to [%g, %g]", d->min, d->max);
+    }
+    snprintf(buf, n, "%s(mean %g, sigma %g%s)", d->kind == RC_DIST_NORMAL ? "normal" : "lognormal",
+             d->mean, d->sigma, tr);
+    break;
+  case RC_DIST_UNIFORM:
+    snprintf(buf, n, "uniform[%g, %g]", d->min, d->max);
+    break;
+  case RC_DIST_TRIANGULAR:
+    snprintf(buf, n, "triangular(%g, %g, %g)", d->min, d->mode, d->max);
+    break;
+  }
+}
+
+const char *rc_dist_kind_name(rc_dist_kind k) {
+  switch (k) {
+  case RC_DIST_NORMAL:
+    return "normal";
+  case RC_DIST_UNIFORM:
+    return "uniform";
+  case RC_DIST_LOGNORMAL:
+    return "lognormal";
+  case RC_DIST_TRIANGULAR:
+    return "triangular";
+  }
+  return "?";
 }

@@ -37,6 +37,13 @@ double rc_dist_cdf(const rc_dist *d, double x);
  * reports. */
 void rc_dist_moments(const rc_dist *d, double *mean, double *sd);
 
+/* The distribution's name as the study file writes it ("normal", ...). */
+const char *rc_dist_kind_name(rc_dist_kind k);
+
+/* A one-line description into buf (n bytes), e.g. "uniform[0, 1]",
+ * "normal(mean 0.6, sigma 0.1, truncated to [0, 1])". */
+void rc_dist_describe(char *buf, size_t n, const rc_dist *d);
+
 typedef struct rc_sampler rc_sampler;
 
 /*

@@ -53,6 +53,7 @@
 #define RC_STUDY_H
 
 #include <stddef.h>
+#include <stdio.h>
 #include <stdint.h>
 
 #include "../study/rc_study_file.h"
@@ -160,6 +161,27 @@ rc_status rc_study_summarize(const rc_study_block *b, const rc_study_problem *p,
  */
 rc_status rc_study_sobol(const rc_study_block *b, double *S1, double *ST, double *S1_err,
                          double *ST_err, int *constant, rc_error *err);
+
+/* The samples of a complete block [0, N) as CSV on fp: a header line
+ * "sample", the parameter names, the reported outputs' names (RFC 4180
+ * quoting), then per group its index, its A row's values and its nuser
+ * outputs (%.17g: the doubles exactly). */
+void rc_study_write_csv(FILE *fp, const rc_study_block *b, const rc_study_problem *p);
+
+/* The largest of 0 and output o over every row of a complete block (for
+ * the closures, which are >= 0). */
+double rc_study_column_max(const rc_study_block *b, size_t o);
+
+/*
+ * The surrogate's check (docs/theory.md S1): the A rows of the first
+ * *ncheck = min(check-samples, N) groups of a complete block b, evaluated
+ * again exactly (rc_study_evaluate_rows on `threads` threads); per output o
+ * of the setup, max_err[o] = max |surrogate - exact| and rms_err[o] their
+ * RMS (the caller's arrays, b->noutput each).  Failure: the evaluator's
+ * errors, RC_ERR_NOMEM.
+ */
+rc_status rc_study_surrogate_check(const rc_study_block *b, const rc_study_problem *p, int threads,
+                                   size_t *ncheck, double *max_err, double *rms_err, rc_error *err);
 
 /*
  * Evaluate nrow rows of parameter values (rows: nrow x d) into out

@@ -69,6 +69,10 @@ rc_status rc_study_mode_parse(rc_study_mode *out, const char *text, const char *
   return RC_OK;
 }
 
+const char *rc_study_mode_name(rc_study_mode m) {
+  return m == RC_STUDY_EMISSION ? "emission" : m == RC_STUDY_THERMAL ? "thermal" : "paper";
+}
+
 /* --------------------------------------------------------------- outputs */
 
 typedef enum out_kind {
@@ -250,6 +254,42 @@ void rc_study_setup_destroy(rc_study_setup **sp) {
   *sp = NULL;
 }
 
+/* The traced copy of the scene: specular targets at their trace values
+ * (its own materials array, every other pointer the scene's). */
+static rc_status make_traced(rc_study_setup *s, const rc_scene *scene, const rc_target *targets,
+                             const double *trace_value, size_t ntarget, rc_error *err) {
+  rc_status status = RC_OK;
+  s->traced = *scene;
+  s->traced_mat = rc_malloc((scene->nmaterials ? scene->nmaterials : 1) * sizeof *s->traced_mat);
+  RC_CHECK_ALLOC(s->traced_mat, scene->nmaterials * sizeof *s->traced_mat);
+  memcpy(s->traced_mat, scene->materials, scene->nmaterials * sizeof *s->traced_mat);
+  s->traced.materials = s->traced_mat;
+  for (size_t k = 0; k < ntarget; k++) {
+    const rc_target *t = &targets[k];
+    if (t->kind != RC_TARGET_SPECULAR) {
+      continue;
+    }
+    rc_material *m = &s->traced_mat[t->index];
+    const rc_material *m0 = &scene->materials[t->index];
+    double v = trace_value && trace_value[k] > 0 ? trace_value[k] : m0->specular;
+    if (!(v > 0.0) || !(v <= 1.0)) {
+      RC_FAIL(RC_ERR_INPUT, m0->file, m0->line,
+              "target 'material:%s/specular': the rays are traced once at one specular value, "
+              "which must be > 0 for the reflected paths to exist (trace value %g, scene value "
+              "%g): give the material a specular value > 0 or a distribution with median > 0",
+              m0->name, trace_value ? trace_value[k] : 0.0, m0->specular);
+    }
+    m->specular = v;
+    /* the traced diffuse value does not enter the rays; keep the copy physical */
+    if (m->diffuse + m->specular > 1.0) {
+      m->diffuse = 1.0 - m->specular;
+    }
+    m->emissivity = 1.0 - m->diffuse - m->specular;
+  }
+cleanup:
+  return status;
+}
+
 rc_status rc_study_setup_create(rc_study_setup **out, const rc_scene *scene, rc_study_mode mode,
                                 const rc_target *targets, const double *trace_value, size_t ntarget,
                                 const char *const *outputs, const long *output_lines,
@@ -341,34 +381,7 @@ rc_status rc_study_setup_create(rc_study_setup **out, const rc_scene *scene, rc_
     s = NULL;
     goto cleanup;
   }
-  /* the traced copy: specular targets at their trace values */
-  s->traced = *scene;
-  s->traced_mat = rc_malloc((scene->nmaterials ? scene->nmaterials : 1) * sizeof *s->traced_mat);
-  RC_CHECK_ALLOC(s->traced_mat, scene->nmaterials * sizeof *s->traced_mat);
-  memcpy(s->traced_mat, scene->materials, scene->nmaterials * sizeof *s->traced_mat);
-  s->traced.materials = s->traced_mat;
-  for (size_t k = 0; k < ntarget; k++) {
-    const rc_target *t = &targets[k];
-    if (t->kind != RC_TARGET_SPECULAR) {
-      continue;
-    }
-    rc_material *m = &s->traced_mat[t->index];
-    const rc_material *m0 = &scene->materials[t->index];
-    double v = trace_value && trace_value[k] > 0 ? trace_value[k] : m0->specular;
-    if (!(v > 0.0) || !(v <= 1.0)) {
-      RC_FAIL(RC_ERR_INPUT, m0->file, m0->line,
-              "target 'material:%s/specular': the rays are traced once at one specular value, "
-              "which must be > 0 for the reflected paths to exist (trace value %g, scene value "
-              "%g): give the material a specular value > 0 or a distribution with median > 0",
-              m0->name, trace_value ? trace_value[k] : 0.0, m0->specular);
-    }
-    m->specular = v;
-    /* the traced diffuse value does not enter the rays; keep the copy physical */
-    if (m->diffuse + m->specular > 1.0) {
-      m->diffuse = 1.0 - m->specular;
-    }
-    m->emissivity = 1.0 - m->diffuse - m->specular;
-  }
+  RC_TRY(make_traced(s, scene, targets, trace_value, ntarget, err));
   if (specular) {
     s->mopt.trace.record_paths = 1;
     if (s->mopt.no_specular || !s->mopt.trace.specular) {

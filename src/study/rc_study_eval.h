@@ -50,6 +50,9 @@ typedef enum rc_study_mode {
 rc_status rc_study_mode_parse(rc_study_mode *out, const char *text, const char *file, long line,
                               rc_error *err);
 
+/* The mode's name, as rc_study_mode_parse reads it. */
+const char *rc_study_mode_name(rc_study_mode m);
+
 typedef struct rc_study_setup rc_study_setup;
 typedef struct rc_study_eval rc_study_eval;
 
