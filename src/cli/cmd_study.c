@@ -8,16 +8,17 @@
  * prints the first failing process's message (on one process the agreement
  * is the status itself):
  *   A. options, the study file, the output files opened (rank 0);
- *   B. the scene, targets, sampler and evaluator setup (every process
- *      traces the same rays: same seed), the block of this process, resume;
+ *   B. the scene, then the study problem (rc_study_problem_create: targets,
+ *      sampler, evaluator setup, surrogate; every process traces the same
+ *      rays: same seed), the block of this process, resume;
  *   C. the samples of the block (rc_study_block_run) and the final
  *      checkpoint (or the removal of the default one);
  *   D. the gather of all blocks to rank 0 (rc_mpi_gather);
  *   E. rank 0: statistics in index order, Sobol' indices, tornado, then the
  *      output files (written to temporaries, renamed only when all are
  *      complete) and stdout.
- * Plots are drawn by gnuplot (data and script in a temporary folder; the
- * PNG written to the output's temporary path).  The study's sampling seed
+ * Plots are drawn by gnuplot (rc_plot.h: data and script in a temporary
+ * folder; the PNG written to the output's temporary path).  The study's sampling seed
  * is --seed; the rays' seed, --seed of the other commands, is --ray-seed
  * here.
  */

@@ -1,9 +1,13 @@
 /*
- * rc_study.c -- the study driver (rc_study.h): checks and redraws, the
- * worker pool, progress, checkpoints, and the statistics in index order.
+ * rc_study.c -- the study driver (rc_study.h): blocks, checks and redraws,
+ * the run on worker threads with progress and periodic checkpoints, the
+ * rows of a surrogate's design and of a tornado.  Checkpoint files are in
+ * rc_study_ckpt.c, the statistics in rc_study_summary.c.
  *
- * The worker pool runs items 0 .. n-1 (indices into the list of pending
- * groups, ascending) on T threads.  Invariants: `next` only grows and is
+ * The run's items 0 .. n-1 (indices into the list of pending groups,
+ * ascending) are claimed by T workers of rc_pool_run (src/core/rc_pool.h),
+ * whose periodic tick on the calling thread draws the progress bar and
+ * writes the checkpoints.  Invariants: `next` only grows and is
  * changed under the mutex; a failure at item i is recorded under the mutex
  * only if i is below the lowest failing item so far (`fail_item`), and no
  * chunk is claimed once `next` has passed `fail_item`, so every item below

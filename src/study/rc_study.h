@@ -33,7 +33,7 @@
  * complete block (rc_study_summarize, rc_study_sobol, ...) is bit-identical
  * for any number of threads, processes or resumes.
  *
- * Threads.  opt.threads workers, one rc_study_eval each, claim chunks of
+ * Threads.  opt.threads workers (rc_pool_run), one rc_study_eval each, claim chunks of
  * pending groups from a mutex-protected counter; a group's outputs are
  * written by the worker that claimed it, and its done flag is set under the
  * mutex afterwards.  The calling thread does not evaluate: it wakes every
