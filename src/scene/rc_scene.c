@@ -22,7 +22,6 @@
 #include "../core/rc_num.h"
 
 #include <errno.h>
-#include <libxml/xmlversion.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,7 +29,7 @@
 
 #include "../core/rc_array.h"
 #include "rc_names.h"
-#include "rc_xml.h"
+#include "../xml/rc_xml.h"
 
 extern const char rc_scene_schema_rng[];
 
@@ -39,7 +38,7 @@ const char *rc_scene_schema_text(void) {
 }
 
 const char *rc_scene_xml_version(void) {
-  return LIBXML_DOTTED_VERSION;
+  return rc_xml_version();
 }
 
 /* ------------------------------------------------------------------ */
@@ -74,8 +73,8 @@ typedef struct reader {
 
 /* Parse up to `max` finite numbers from the attribute text. Returns count in
  * *n. Any non-number or non-finite token is an error naming the attribute. */
-static rc_status parse_numbers(reader *r, const xmlNode *node, const char *attr, const char *text,
-                               double *out, size_t max, size_t *n) {
+static rc_status parse_numbers(reader *r, const rc_xml_node *node, const char *attr,
+                               const char *text, double *out, size_t max, size_t *n) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   const char *p = text;
@@ -135,7 +134,7 @@ static const char *constraint_text(int c) {
 /* Read `count` numbers (exactly) from attribute attr, each satisfying
  * constraint c. *present = 0 (values untouched) when the attribute is absent
  * and not required. */
-static rc_status get_numbers(reader *r, const xmlNode *node, const char *attr, double *out,
+static rc_status get_numbers(reader *r, const rc_xml_node *node, const char *attr, double *out,
                              size_t count, int c, int required, int *present) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
@@ -172,15 +171,15 @@ cleanup:
   return status;
 }
 
-static rc_status get_double(reader *r, const xmlNode *node, const char *attr, double *out, int c,
-                            int required) {
+static rc_status get_double(reader *r, const rc_xml_node *node, const char *attr, double *out,
+                            int c, int required) {
   return get_numbers(r, node, attr, out, 1, c, required, NULL);
 }
 
 /* Resolution counts: integers in [lo, RC_SCENE_MAX_COUNT]; 1 to `max` of them. */
 #define RC_SCENE_MAX_COUNT 100000000
-static rc_status get_counts(reader *r, const xmlNode *node, const char *attr, int *out, size_t min,
-                            size_t max, int lo) {
+static rc_status get_counts(reader *r, const rc_xml_node *node, const char *attr, int *out,
+                            size_t min, size_t max, int lo) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   char *text = rc_xml_attr_dup(node, attr);
@@ -212,7 +211,7 @@ cleanup:
 }
 
 /* rotate="ax ay az deg" then translate="x y z", composed as T * R. */
-static rc_status get_placement(reader *r, const xmlNode *node, rc_xform *x) {
+static rc_status get_placement(reader *r, const rc_xml_node *node, rc_xform *x) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   double rot[4] = {0, 0, 1, 0}, tr[3] = {0, 0, 0};
@@ -234,9 +233,9 @@ cleanup:
 /* materials                                                            */
 
 static rc_status read_document(reader *r, const char *path, const char *mem, size_t mem_size,
-                               const char *root_name, xmlDoc **doc_out);
+                               const char *root_name, rc_xml_doc **doc_out);
 
-static rc_status add_material(reader *r, const xmlNode *node) {
+static rc_status add_material(reader *r, const rc_xml_node *node) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   rc_scene *s = r->scene;
@@ -321,10 +320,10 @@ cleanup:
   return status;
 }
 
-static rc_status read_library(reader *r, const xmlNode *node) {
+static rc_status read_library(reader *r, const rc_xml_node *node) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
-  xmlDoc *doc = NULL;
+  rc_xml_doc *doc = NULL;
   char *rel = rc_xml_attr_dup(node, "file");
   char *path = NULL;
   const char *outer = r->file;
@@ -341,7 +340,7 @@ static rc_status read_library(reader *r, const xmlNode *node) {
   }
   RC_TRY(read_document(r, path, NULL, 0, "materials", &doc));
   r->file = path;
-  for (const xmlNode *n = xmlDocGetRootElement(doc)->children; n; n = n->next) {
+  for (const rc_xml_node *n = rc_xml_first(rc_xml_root(doc)); n; n = rc_xml_next(n)) {
     if (rc_xml_is(n, "material")) {
       RC_TRY(add_material(r, n));
     }
@@ -349,7 +348,7 @@ static rc_status read_library(reader *r, const xmlNode *node) {
 cleanup:
   r->file = outer;
   if (doc) {
-    xmlFreeDoc(doc);
+    rc_xml_doc_free(doc);
   }
   rc_free(rel);
   rc_free(path);
@@ -370,7 +369,7 @@ static const struct {
     {"paraboloid", RC_PRIM_PARABOLOID}, {"mesh", RC_PRIM_MESH},
 };
 
-static int caps_value(const xmlNode *node) {
+static int caps_value(const rc_xml_node *node) {
   char *c = rc_xml_attr_dup(node, "caps");
   int v = RC_CAPS_NONE;
   if (c) {
@@ -383,8 +382,8 @@ static int caps_value(const xmlNode *node) {
   return v;
 }
 
-static rc_status read_primitive(reader *r, rc_part *part, const xmlNode *node, rc_prim_kind kind,
-                                double part_max_edge) {
+static rc_status read_primitive(reader *r, rc_part *part, const rc_xml_node *node,
+                                rc_prim_kind kind, double part_max_edge) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   rc_primitive p;
@@ -523,13 +522,13 @@ cleanup:
 }
 
 /* <power half-life="s"><point time="s" power="W"/>...</power> */
-static rc_status read_power(reader *r, rc_part *part, const xmlNode *node) {
+static rc_status read_power(reader *r, rc_part *part, const rc_xml_node *node) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   part->power_line = rc_xml_line(node);
   RC_TRY(get_double(r, node, "half-life", &part->half_life, POSITIVE, 0));
   size_t n = 0, nt = 0;
-  for (const xmlNode *c = node->children; c; c = c->next) {
+  for (const rc_xml_node *c = rc_xml_first(node); c; c = rc_xml_next(c)) {
     n += rc_xml_is(c, "point");
     nt += rc_xml_is(c, "term");
   }
@@ -537,7 +536,7 @@ static rc_status read_power(reader *r, rc_part *part, const xmlNode *node) {
     /* Eq. 19b: W(t) = sum_k W_k 2^(-t / T_k) */
     part->terms = rc_calloc(nt, sizeof *part->terms);
     RC_CHECK_ALLOC(part->terms, nt * sizeof *part->terms);
-    for (const xmlNode *c = node->children; c; c = c->next) {
+    for (const rc_xml_node *c = rc_xml_first(node); c; c = rc_xml_next(c)) {
       if (rc_xml_is(c, "term")) {
         rc_power_term *tm = &part->terms[part->nterms++];
         RC_TRY(get_double(r, c, "power", &tm->power, ANY, 1));
@@ -555,7 +554,7 @@ static rc_status read_power(reader *r, rc_part *part, const xmlNode *node) {
   }
   part->schedule = rc_calloc(n, sizeof *part->schedule);
   RC_CHECK_ALLOC(part->schedule, n * sizeof *part->schedule);
-  for (const xmlNode *c = node->children; c; c = c->next) {
+  for (const rc_xml_node *c = rc_xml_first(node); c; c = rc_xml_next(c)) {
     if (!rc_xml_is(c, "point")) {
       continue;
     }
@@ -619,7 +618,7 @@ typedef struct pending_refs {
  * emissivity e (docs/theory.md 9.8, (H18)):
  *   eps* = 1 / ((N + 1) (2 / e - 1)).
  */
-static rc_status read_blanket(reader *r, rc_part *part, const xmlNode *node) {
+static rc_status read_blanket(reader *r, rc_part *part, const rc_xml_node *node) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   long line = rc_xml_line(node);
@@ -670,7 +669,7 @@ cleanup:
   return status;
 }
 
-static rc_status read_part(reader *r, const xmlNode *node, pending_refs *refs) {
+static rc_status read_part(reader *r, const rc_xml_node *node, pending_refs *refs) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   rc_scene *s = r->scene;
@@ -705,7 +704,7 @@ static rc_status read_part(reader *r, const xmlNode *node, pending_refs *refs) {
   RC_TRY(get_double(r, node, "max-edge", &max_edge, POSITIVE, 0));
   part.half_life = NAN;
   part.blanket_epsilon = part.blanket_layer_emissivity = NAN;
-  for (const xmlNode *n = node->children; n; n = n->next) {
+  for (const rc_xml_node *n = rc_xml_first(node); n; n = rc_xml_next(n)) {
     if (rc_xml_is(n, "power")) {
       RC_TRY(read_power(r, &part, n));
       continue;
@@ -714,7 +713,7 @@ static rc_status read_part(reader *r, const xmlNode *node, pending_refs *refs) {
       RC_TRY(read_blanket(r, &part, n));
       continue;
     }
-    if (n->type != XML_ELEMENT_NODE) {
+    if (!rc_xml_is(n, NULL)) {
       continue;
     }
     for (size_t k = 0; k < sizeof prim_names / sizeof prim_names[0]; k++) {
@@ -758,13 +757,13 @@ cleanup:
  * libxml2 validates in quadratic time): each of <spacecraft>,
  * <environment>, <mesh-size> and <pointlike> at most once, and at least one
  * <part>. */
-static rc_status check_scene_children(reader *r, const xmlNode *root) {
+static rc_status check_scene_children(reader *r, const rc_xml_node *root) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   static const char *const once[] = {"spacecraft", "environment", "mesh-size", "pointlike"};
   long first[4] = {0, 0, 0, 0};
   size_t nparts = 0;
-  for (const xmlNode *n = root->children; n; n = n->next) {
+  for (const rc_xml_node *n = rc_xml_first(root); n; n = rc_xml_next(n)) {
     nparts += rc_xml_is(n, "part");
     for (int k = 0; k < 4; k++) {
       if (!rc_xml_is(n, once[k])) {
@@ -786,10 +785,10 @@ cleanup:
 
 /* Parse `path`, check its names and schema, and require root `root_name`. */
 static rc_status read_document(reader *r, const char *path, const char *mem, size_t mem_size,
-                               const char *root_name, xmlDoc **doc_out) {
+                               const char *root_name, rc_xml_doc **doc_out) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
-  xmlDoc *doc = NULL;
+  rc_xml_doc *doc = NULL;
   *doc_out = NULL;
   RC_TRY(rc_xml_read(&doc, path, mem, mem_size, err));
   RC_TRY(rc_xml_check(r->schema, doc, root_name, path, err));
@@ -797,7 +796,7 @@ static rc_status read_document(reader *r, const char *path, const char *mem, siz
   doc = NULL;
 cleanup:
   if (doc) {
-    xmlFreeDoc(doc);
+    rc_xml_doc_free(doc);
   }
   return status;
 }
@@ -821,7 +820,7 @@ size_t rc_scene_find_material(const rc_scene *scene, const char *name) {
 }
 
 /* Index of the part named by attribute `attr`, or an error naming it. */
-static rc_status part_ref(reader *r, const xmlNode *node, const char *attr, size_t *out) {
+static rc_status part_ref(reader *r, const rc_xml_node *node, const char *attr, size_t *out) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   char *name = rc_xml_attr_dup(node, attr);
@@ -836,7 +835,7 @@ cleanup:
   return status;
 }
 
-static rc_status read_conductor(reader *r, const xmlNode *node) {
+static rc_status read_conductor(reader *r, const rc_xml_node *node) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   rc_scene *s = r->scene;
@@ -856,7 +855,7 @@ cleanup:
   return status;
 }
 
-static rc_pl_type pl_type(const xmlNode *node) {
+static rc_pl_type pl_type(const rc_xml_node *node) {
   char *t = rc_xml_attr_dup(node, "type");
   rc_pl_type v = RC_PL_ISOTROPIC;
   if (t && strcmp(t, "lambertian") == 0) {
@@ -868,7 +867,7 @@ static rc_pl_type pl_type(const xmlNode *node) {
   return v;
 }
 
-static rc_status read_pl_source(reader *r, const xmlNode *node) {
+static rc_status read_pl_source(reader *r, const rc_xml_node *node) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   rc_scene *s = r->scene;
@@ -911,7 +910,7 @@ static rc_status read_pl_source(reader *r, const xmlNode *node) {
               src.from.x, src.from.y, src.from.z);
     }
   }
-  if (xmlHasProp(node, (const xmlChar *)"part")) {
+  if (rc_xml_has_attr(node, "part")) {
     RC_TRY(part_ref(r, node, "part", &src.part));
   }
   size_t prev = rc_names_get(&r->src_index, src.name);
@@ -933,7 +932,7 @@ cleanup:
   return status;
 }
 
-static rc_status read_pl_generator(reader *r, const xmlNode *node) {
+static rc_status read_pl_generator(reader *r, const rc_xml_node *node) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   rc_scene *s = r->scene;
@@ -982,7 +981,7 @@ rc_status rc_scene_read_memory(rc_scene **out, const char *path, const char *tex
                                rc_error *err) {
   rc_status status = RC_OK;
   rc_scene *s = NULL;
-  xmlDoc *doc = NULL;
+  rc_xml_doc *doc = NULL;
   pending_refs refs = {NULL, NULL, 0};
   reader r;
   memset(&r, 0, sizeof r);
@@ -999,11 +998,11 @@ rc_status rc_scene_read_memory(rc_scene **out, const char *path, const char *tex
   r.err = err;
   RC_TRY(rc_xml_schema_shared(&r.schema, rc_scene_schema_rng, "scene", err));
   RC_TRY(read_document(&r, path, text, size, "scene", &doc));
-  const xmlNode *root = xmlDocGetRootElement(doc);
+  const rc_xml_node *root = rc_xml_root(doc);
   RC_TRY(check_scene_children(&r, root));
 
   /* Scene-wide settings first: parts depend on mesh-size. */
-  for (const xmlNode *n = root->children; n; n = n->next) {
+  for (const rc_xml_node *n = rc_xml_first(root); n; n = rc_xml_next(n)) {
     if (rc_xml_is(n, "mesh-size")) {
       RC_TRY(get_double(&r, n, "max-edge", &s->max_edge, POSITIVE, 1));
     } else if (rc_xml_is(n, "spacecraft")) {
@@ -1014,7 +1013,7 @@ rc_status rc_scene_read_memory(rc_scene **out, const char *path, const char *tex
       s->center_of_mass = rc_v3(c[0], c[1], c[2]);
     } else if (rc_xml_is(n, "environment")) {
       RC_TRY(get_double(&r, n, "sink-temperature", &s->sink_temperature, NONNEG, 0));
-      for (const xmlNode *c = n->children; c; c = c->next) {
+      for (const rc_xml_node *c = rc_xml_first(n); c; c = rc_xml_next(c)) {
         if (rc_xml_is(c, "sun")) {
           double d[3];
           RC_TRY(get_numbers(&r, c, "direction", d, 3, ANY, 1, NULL));
@@ -1030,14 +1029,14 @@ rc_status rc_scene_read_memory(rc_scene **out, const char *path, const char *tex
       }
     }
   }
-  for (const xmlNode *n = root->children; n; n = n->next) {
+  for (const rc_xml_node *n = rc_xml_first(root); n; n = rc_xml_next(n)) {
     if (rc_xml_is(n, "materials")) {
       RC_TRY(read_library(&r, n));
     } else if (rc_xml_is(n, "material")) {
       RC_TRY(add_material(&r, n));
     }
   }
-  for (const xmlNode *n = root->children; n; n = n->next) {
+  for (const rc_xml_node *n = rc_xml_first(root); n; n = rc_xml_next(n)) {
     if (rc_xml_is(n, "part")) {
       RC_TRY(read_part(&r, n, &refs));
     }
@@ -1055,12 +1054,12 @@ rc_status rc_scene_read_memory(rc_scene **out, const char *path, const char *tex
       *slots[k] = m;
     }
   }
-  for (const xmlNode *n = root->children; n; n = n->next) {
+  for (const rc_xml_node *n = rc_xml_first(root); n; n = rc_xml_next(n)) {
     if (rc_xml_is(n, "conductor")) {
       RC_TRY(read_conductor(&r, n));
     } else if (rc_xml_is(n, "pointlike")) {
       s->has_pointlike = 1;
-      for (const xmlNode *c = n->children; c; c = c->next) {
+      for (const rc_xml_node *c = rc_xml_first(n); c; c = rc_xml_next(c)) {
         if (rc_xml_is(c, "source")) {
           RC_TRY(read_pl_source(&r, c));
         } else if (rc_xml_is(c, "sources")) {
@@ -1079,7 +1078,7 @@ cleanup:
   rc_free(refs.material);
   rc_free(refs.back);
   if (doc) {
-    xmlFreeDoc(doc);
+    rc_xml_doc_free(doc);
   }
   rc_names_free(&r.part_index);
   rc_names_free(&r.mat_index);

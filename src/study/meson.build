@@ -9,6 +9,6 @@ rc_study_lib = static_library('rc_study',
   files('rc_study_file.c', 'rc_sample.c', 'rc_stats.c', 'rc_study_eval.c', 'rc_study.c',
         'rc_mpi.c') + [study_schema_c],
   include_directories : recoil_inc,
-  dependencies : [rc_thermal_dep, rc_pointlike_dep, xml_dep, mpi_dep])
+  dependencies : [rc_thermal_dep, rc_pointlike_dep, rc_xml_dep, mpi_dep])
 rc_study_dep = declare_dependency(link_with : rc_study_lib,
   dependencies : [rc_thermal_dep, rc_pointlike_dep])

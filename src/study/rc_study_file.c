@@ -29,7 +29,7 @@
 #include <string.h>
 
 #include "../core/rc_io.h"
-#include "../scene/rc_xml.h"
+#include "../xml/rc_xml.h"
 
 extern const char rc_study_schema_rng[];
 
@@ -42,7 +42,7 @@ static int is_space(char c) {
 
 /* One finite number, surrounding white space allowed. *present = 0 (and *v
  * untouched) when the attribute is absent. */
-static rc_status get_number(const xmlNode *n, const char *attr, double *v, int *present,
+static rc_status get_number(const rc_xml_node *n, const char *attr, double *v, int *present,
                             const char *file, rc_error *err) {
   rc_status status = RC_OK;
   const char *text = rc_xml_attr_text(n, attr);
@@ -58,17 +58,17 @@ static rc_status get_number(const xmlNode *n, const char *attr, double *v, int *
   }
   if (end == text || *end != '\0') {
     RC_FAIL(RC_ERR_INPUT, file, rc_xml_line(n), "%s=\"%s\" on <%s>: not a number", attr, text,
-            (const char *)n->name);
+            rc_xml_name(n));
   }
   if (!isfinite(x)) {
     RC_FAIL(RC_ERR_INPUT, file, rc_xml_line(n), "%s=\"%s\" on <%s>: not a finite number", attr,
-            text, (const char *)n->name);
+            text, rc_xml_name(n));
   }
   if (errno == ERANGE) {
     RC_FAIL(RC_ERR_INPUT, file, rc_xml_line(n),
             "%s=\"%s\" on <%s>: out of range (a nonzero magnitude must lie in "
             "[2.2250738585072014e-308, 1.7976931348623157e308])",
-            attr, text, (const char *)n->name);
+            attr, text, rc_xml_name(n));
   }
   *v = x;
 cleanup:
@@ -77,8 +77,8 @@ cleanup:
 
 /* A decimal integer in [lo, hi] (digits only, surrounding white space
  * allowed); *v untouched when absent. */
-static rc_status get_uint(const xmlNode *n, const char *attr, uint64_t lo, uint64_t hi, uint64_t *v,
-                          const char *file, rc_error *err) {
+static rc_status get_uint(const rc_xml_node *n, const char *attr, uint64_t lo, uint64_t hi,
+                          uint64_t *v, const char *file, rc_error *err) {
   rc_status status = RC_OK;
   const char *text = rc_xml_attr_text(n, attr);
   if (text == NULL) {
@@ -96,8 +96,8 @@ static rc_status get_uint(const xmlNode *n, const char *attr, uint64_t lo, uint6
   }
   if (end == NULL || *end != '\0' || errno == ERANGE || x < lo || x > hi) {
     RC_FAIL(RC_ERR_INPUT, file, rc_xml_line(n),
-            "%s=\"%s\" on <%s>: expected an integer in [%llu, %llu]", attr, text,
-            (const char *)n->name, (unsigned long long)lo, (unsigned long long)hi);
+            "%s=\"%s\" on <%s>: expected an integer in [%llu, %llu]", attr, text, rc_xml_name(n),
+            (unsigned long long)lo, (unsigned long long)hi);
   }
   *v = (uint64_t)x;
 cleanup:
@@ -126,7 +126,7 @@ static const int dist_use[4][5] = {
     {0, 0, 2, 2, 2}, /* triangular */
 };
 
-static rc_status read_dist(rc_dist *d, const xmlNode *n, const char *file, rc_error *err) {
+static rc_status read_dist(rc_dist *d, const rc_xml_node *n, const char *file, rc_error *err) {
   rc_status status = RC_OK;
   const char *kind = rc_xml_attr_text(n, "distribution");
   int k = 0;
@@ -280,7 +280,7 @@ static void *grow(void *arr, size_t *n, size_t size) {
   return q + (*n)++ * size;
 }
 
-static rc_status read_param(rc_study_file *s, const xmlNode *n, rc_error *err) {
+static rc_status read_param(rc_study_file *s, const rc_xml_node *n, rc_error *err) {
   rc_status status = RC_OK;
   rc_study_param *p = grow(&s->params, &s->nparam, sizeof *p);
   RC_CHECK_ALLOC(p, (s->nparam + 1) * sizeof *p);
@@ -311,7 +311,7 @@ cleanup:
   return status;
 }
 
-static rc_status read_corr(rc_study_file *s, const xmlNode *n, rc_error *err) {
+static rc_status read_corr(rc_study_file *s, const rc_xml_node *n, rc_error *err) {
   rc_status status = RC_OK;
   rc_study_corr *c = grow(&s->corr, &s->ncorr, sizeof *c);
   RC_CHECK_ALLOC(c, (s->ncorr + 1) * sizeof *c);
@@ -335,7 +335,7 @@ cleanup:
   return status;
 }
 
-static rc_status read_output(rc_study_file *s, const xmlNode *n, rc_error *err) {
+static rc_status read_output(rc_study_file *s, const rc_xml_node *n, rc_error *err) {
   rc_status status = RC_OK;
   rc_study_output *o = grow(&s->outputs, &s->noutput, sizeof *o);
   RC_CHECK_ALLOC(o, (s->noutput + 1) * sizeof *o);
@@ -356,7 +356,7 @@ cleanup:
   return status;
 }
 
-static rc_status read_study(rc_study_file *s, const xmlNode *root, rc_error *err) {
+static rc_status read_study(rc_study_file *s, const rc_xml_node *root, rc_error *err) {
   rc_status status = RC_OK;
   s->scene_line = rc_xml_line(root);
   s->mode = rc_xml_strdup(rc_xml_attr_text(root, "mode"));
@@ -386,12 +386,12 @@ static rc_status read_study(rc_study_file *s, const xmlNode *root, rc_error *err
             "surrogate=\"%s\" with mode=\"paper\": paper mode evaluates its formulas directly",
             sur);
   }
-  for (const xmlNode *n = root->children; n; n = n->next) {
+  for (const rc_xml_node *n = rc_xml_first(root); n; n = rc_xml_next(n)) {
     if (rc_xml_is(n, "parameter")) {
       RC_TRY(read_param(s, n, err));
     }
   }
-  for (const xmlNode *n = root->children; n; n = n->next) {
+  for (const rc_xml_node *n = rc_xml_first(root); n; n = rc_xml_next(n)) {
     if (rc_xml_is(n, "correlation")) {
       RC_TRY(read_corr(s, n, err));
     } else if (rc_xml_is(n, "output")) {
@@ -417,7 +417,7 @@ rc_status rc_study_file_read(rc_study_file **out, const char *path, rc_error *er
   rc_study_file *s = NULL;
   char *text = NULL;
   size_t size = 0;
-  xmlDoc *doc = NULL;
+  rc_xml_doc *doc = NULL;
   const rc_xml_schema *schema = NULL;
   *out = NULL;
   RC_TRY(rc_read_file(&text, &size, path, err));
@@ -431,13 +431,13 @@ rc_status rc_study_file_read(rc_study_file **out, const char *path, rc_error *er
   RC_TRY(rc_xml_parse(&doc, path, text, size, err));
   RC_TRY(rc_xml_schema_shared(&schema, rc_study_schema_rng, "study", err));
   RC_TRY(rc_xml_check(schema, doc, "study", path, err));
-  RC_TRY(read_study(s, xmlDocGetRootElement(doc), err));
+  RC_TRY(read_study(s, rc_xml_root(doc), err));
   *out = s;
   s = NULL;
 cleanup:
   rc_study_file_destroy(&s);
   if (doc) {
-    xmlFreeDoc(doc);
+    rc_xml_doc_free(doc);
   }
   rc_free(text);
   return status;

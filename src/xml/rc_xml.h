@@ -1,8 +1,16 @@
 /*
- * rc_xml.h -- the libxml2 plumbing of the XML readers of src/scene (scene
- * files, rc_scene.c; study files, rc_study_file.c).  INTERNAL to src/scene:
- * it includes libxml2, which no header outside src/scene may expose; include
- * it only from the readers' .c files.
+ * rc_xml.h -- the XML stage: the one module that uses libxml2 (rc_xml.c is
+ * the only file that includes it; scripts/check-fences refuses any other).
+ * The readers of scene files (src/scene/rc_scene.c) and study files
+ * (src/study/rc_study_file.c) see documents and nodes only as the opaque
+ * handles below, walked with the accessors (first child, next sibling,
+ * name, attributes, line), so neither stage needs libxml2's headers.
+ *
+ * Handles: an rc_xml_doc is owned by whoever rc_xml_parse / rc_xml_read
+ * gave it to (free with rc_xml_doc_free); an rc_xml_node is owned by its
+ * document and valid while the document lives.  The walk visits every child
+ * node, elements or not (text, comments): rc_xml_is(node, NULL) tells the
+ * elements.
  *
  * A reader goes through the same passes for every document, each reporting
  * the first problem as RC_ERR_INPUT with FILE:LINE:
@@ -41,10 +49,13 @@
 #ifndef RC_XML_H
 #define RC_XML_H
 
-#include <libxml/tree.h>
 #include <stddef.h>
 
 #include "../core/rc_error.h"
+
+/* A parsed document and one node of its tree (opaque; see above). */
+typedef struct rc_xml_doc rc_xml_doc;
+typedef struct rc_xml_node rc_xml_node;
 
 /* ------------------------------------------------------------------ */
 /* small helpers                                                        */
@@ -54,24 +65,42 @@
 char *rc_xml_strdup(const char *s);
 
 /* The line libxml2 gives `node` (see above); 0 for a NULL node. */
-long rc_xml_line(const xmlNode *node);
+long rc_xml_line(const rc_xml_node *node);
 
 /* The element's (or other node's) name, owned by the tree. */
-const char *rc_xml_name(const xmlNode *node);
+const char *rc_xml_name(const rc_xml_node *node);
 
 /* 1 when `node` is an element named `name` (any element when name is NULL),
  * 0 otherwise (text, comments, other names). */
-int rc_xml_is(const xmlNode *node, const char *name);
+int rc_xml_is(const rc_xml_node *node, const char *name);
+
+/* The root element of `doc`; NULL when it has none. */
+const rc_xml_node *rc_xml_root(rc_xml_doc *doc);
+
+/* The first child node of `node` (any kind), NULL when it has none. */
+const rc_xml_node *rc_xml_first(const rc_xml_node *node);
+
+/* The next sibling node of `node` (any kind), NULL after the last. */
+const rc_xml_node *rc_xml_next(const rc_xml_node *node);
+
+/* Free a document from rc_xml_parse / rc_xml_read (no-op for NULL). */
+void rc_xml_doc_free(rc_xml_doc *doc);
+
+/* The libxml2 version this module was built against, e.g. "2.9.14". */
+const char *rc_xml_version(void);
+
+/* 1 when element `node` has the attribute `name` (even empty), else 0. */
+int rc_xml_has_attr(const rc_xml_node *node, const char *name);
 
 /* Attribute `name` of element `node` as a malloc'd string (caller frees),
  * entity references resolved; NULL when the attribute is absent or the
  * allocation fails. */
-char *rc_xml_attr_dup(const xmlNode *node, const char *name);
+char *rc_xml_attr_dup(const rc_xml_node *node, const char *name);
 
 /* Attribute `name` of element `node` as its text node's content, owned by
  * the tree (valid while the document lives): "" for an empty value, NULL
  * when the attribute is absent. */
-const char *rc_xml_attr_text(const xmlNode *node, const char *name);
+const char *rc_xml_attr_text(const rc_xml_node *node, const char *name);
 
 /* The path of a file named `rel` in the document at path `of`: rel itself
  * when it is absolute or `of` has no folder, else of's folder (up to its
@@ -84,20 +113,20 @@ char *rc_xml_path_beside(const char *of, const char *rel);
 
 /* Parse the `size` bytes at `text` (need not be NUL-terminated) as the
  * document `path` (the name messages carry) into *doc (caller frees with
- * xmlFreeDoc).  Fails with RC_ERR_INPUT for an empty text (line 1, "empty
+ * rc_xml_doc_free).  Fails with RC_ERR_INPUT for an empty text (line 1, "empty
  * file: expected an XML document"), one over INT32_MAX bytes (line 0, "file
  * too large"), one with a NUL byte (line 1, "not a text file") and for
  * libxml2's first error (its message and line; line 1 and "not a well-formed
  * XML document" when libxml2 reports none); RC_ERR_NOMEM when the parser
  * cannot be allocated.  On failure *doc is NULL. */
-rc_status rc_xml_parse(xmlDoc **doc, const char *path, const char *text, size_t size,
+rc_status rc_xml_parse(rc_xml_doc **doc, const char *path, const char *text, size_t size,
                        rc_error *err);
 
 /* rc_xml_parse of the file `path` (read with rc_read_file, whose errors it
  * passes on: RC_ERR_INPUT naming a missing file or a directory, RC_ERR_IO
  * otherwise), or, when mem is not NULL, of the mem_size bytes at mem named
  * `path` (no file is read). */
-rc_status rc_xml_read(xmlDoc **doc, const char *path, const char *mem, size_t mem_size,
+rc_status rc_xml_read(rc_xml_doc **doc, const char *path, const char *mem, size_t mem_size,
                       rc_error *err);
 
 /* ------------------------------------------------------------------ */
@@ -138,7 +167,7 @@ rc_status rc_xml_schema_shared(const rc_xml_schema **out, const char *rng, const
  * RELAX NG (libxml2's first message at its line, else line 1 and "document
  * does not match the WHAT schema").  All RC_ERR_INPUT; RC_ERR_NOMEM when a
  * validation context cannot be allocated.  The document is not changed. */
-rc_status rc_xml_check(const rc_xml_schema *schema, xmlDoc *doc, const char *root_name,
+rc_status rc_xml_check(const rc_xml_schema *schema, rc_xml_doc *doc, const char *root_name,
                        const char *file, rc_error *err);
 
 #endif /* RC_XML_H */

@@ -49,7 +49,7 @@ char *rc_xml_strdup(const char *s) {
  * while parsing): libxml2 keeps only 16 bits of it, and xmlGetLineNo walks
  * the siblings of a node past line 65535 (quadratic on large scenes, and
  * wrong lines). */
-long rc_xml_line(const xmlNode *node) {
+static long node_line(const xmlNode *node) {
   if (node == NULL) {
     return 0;
   }
@@ -59,16 +59,67 @@ long rc_xml_line(const xmlNode *node) {
   return (long)xmlGetLineNo(node);
 }
 
-const char *rc_xml_name(const xmlNode *node) {
+static const char *node_name(const xmlNode *node) {
   return (const char *)node->name;
 }
 
-int rc_xml_is(const xmlNode *node, const char *name) {
-  return node->type == XML_ELEMENT_NODE && (name == NULL || strcmp(rc_xml_name(node), name) == 0);
+static int node_is(const xmlNode *node, const char *name) {
+  return node->type == XML_ELEMENT_NODE && (name == NULL || strcmp(node_name(node), name) == 0);
 }
 
-char *rc_xml_attr_dup(const xmlNode *node, const char *name) {
-  xmlChar *v = xmlGetProp(node, (const xmlChar *)name);
+/* The opaque handles of rc_xml.h are libxml2's own nodes and documents. */
+static const xmlNode *xnode(const rc_xml_node *node) {
+  return (const xmlNode *)(const void *)node;
+}
+
+static const rc_xml_node *rnode(const xmlNode *node) {
+  return (const rc_xml_node *)(const void *)node;
+}
+
+static xmlDoc *xdoc(rc_xml_doc *doc) {
+  return (xmlDoc *)(void *)doc;
+}
+
+long rc_xml_line(const rc_xml_node *node) {
+  return node_line(xnode(node));
+}
+
+const char *rc_xml_name(const rc_xml_node *node) {
+  return node_name(xnode(node));
+}
+
+int rc_xml_is(const rc_xml_node *node, const char *name) {
+  return node_is(xnode(node), name);
+}
+
+const rc_xml_node *rc_xml_first(const rc_xml_node *node) {
+  return rnode(xnode(node)->children);
+}
+
+const rc_xml_node *rc_xml_next(const rc_xml_node *node) {
+  return rnode(xnode(node)->next);
+}
+
+const rc_xml_node *rc_xml_root(rc_xml_doc *doc) {
+  return rnode(xmlDocGetRootElement(xdoc(doc)));
+}
+
+void rc_xml_doc_free(rc_xml_doc *doc) {
+  if (doc) {
+    xmlFreeDoc(xdoc(doc));
+  }
+}
+
+const char *rc_xml_version(void) {
+  return LIBXML_DOTTED_VERSION;
+}
+
+int rc_xml_has_attr(const rc_xml_node *node, const char *name) {
+  return xmlHasProp(xnode(node), (const xmlChar *)name) != NULL;
+}
+
+char *rc_xml_attr_dup(const rc_xml_node *node, const char *name) {
+  xmlChar *v = xmlGetProp(xnode(node), (const xmlChar *)name);
   if (v == NULL) {
     return NULL;
   }
@@ -77,8 +128,8 @@ char *rc_xml_attr_dup(const xmlNode *node, const char *name) {
   return s;
 }
 
-const char *rc_xml_attr_text(const xmlNode *node, const char *name) {
-  for (const xmlAttr *a = node->properties; a; a = a->next) {
+const char *rc_xml_attr_text(const rc_xml_node *node, const char *name) {
+  for (const xmlAttr *a = xnode(node)->properties; a; a = a->next) {
     if (strcmp((const char *)a->name, name) == 0) {
       return a->children && a->children->content ? (const char *)a->children->content : "";
     }
@@ -201,8 +252,9 @@ static const xmlNode *flatten_attrs(xmlNode *n) {
   return NULL;
 }
 
-rc_status rc_xml_parse(xmlDoc **doc, const char *path, const char *text, size_t size,
-                       rc_error *err) {
+/* rc_xml_parse on the libxml2 document. */
+static rc_status parse_doc(xmlDoc **doc, const char *path, const char *text, size_t size,
+                           rc_error *err) {
   rc_status status = RC_OK;
   xmlParserCtxt *ctxt = NULL;
   *doc = NULL;
@@ -234,7 +286,7 @@ rc_status rc_xml_parse(xmlDoc **doc, const char *path, const char *text, size_t 
     const xmlNode *bad = flatten_attrs((*doc)->children);
     if (bad != NULL) {
       ec.seen = 1;
-      rc_error_set(err, RC_ERR_INPUT, path, rc_xml_line(bad) > 0 ? rc_xml_line(bad) : 1,
+      rc_error_set(err, RC_ERR_INPUT, path, node_line(bad) > 0 ? node_line(bad) : 1,
                    "DTDs and entities are not accepted (an entity reference)");
     }
   }
@@ -255,7 +307,15 @@ cleanup:
   return status;
 }
 
-rc_status rc_xml_read(xmlDoc **doc, const char *path, const char *mem, size_t mem_size,
+rc_status rc_xml_parse(rc_xml_doc **doc, const char *path, const char *text, size_t size,
+                       rc_error *err) {
+  xmlDoc *d = NULL;
+  rc_status status = parse_doc(&d, path, text, size, err);
+  *doc = (rc_xml_doc *)(void *)d;
+  return status;
+}
+
+rc_status rc_xml_read(rc_xml_doc **doc, const char *path, const char *mem, size_t mem_size,
                       rc_error *err) {
   rc_status status = RC_OK;
   char *text = NULL;
@@ -310,7 +370,7 @@ static const char *schema_prop(const xmlNode *n, const char *name) {
 /* The <define name="name"> of the grammar, or NULL. */
 static const xmlNode *schema_define(const xmlNode *grammar, const char *name) {
   for (const xmlNode *n = grammar->children; n && name; n = n->next) {
-    const char *nm = rc_xml_is(n, "define") ? schema_prop(n, "name") : NULL;
+    const char *nm = node_is(n, "define") ? schema_prop(n, "name") : NULL;
     if (nm && strcmp(nm, name) == 0) {
       return n;
     }
@@ -328,10 +388,10 @@ static void collect_attrs(rc_xml_schema *t, xml_elem *e, const xmlNode *grammar,
     return;
   }
   for (const xmlNode *c = n->children; c; c = c->next) {
-    if (!rc_xml_is(c, NULL) || rc_xml_is(c, "element")) {
+    if (!node_is(c, NULL) || node_is(c, "element")) {
       continue;
     }
-    if (rc_xml_is(c, "attribute")) {
+    if (node_is(c, "attribute")) {
       const char *name = schema_prop(c, "name");
       if (name == NULL || e->nattrs >= XML_MAX_ATTRS) {
         t->overflow = 1; /* a name class, or too many attributes */
@@ -342,8 +402,8 @@ static void collect_attrs(rc_xml_schema *t, xml_elem *e, const xmlNode *grammar,
       a->required = !optional;
       a->nvalues = 0;
       for (const xmlNode *ch = c->children; ch; ch = ch->next) {
-        for (const xmlNode *v = rc_xml_is(ch, "choice") ? ch->children : NULL; v; v = v->next) {
-          if (rc_xml_is(v, "value") && v->children) {
+        for (const xmlNode *v = node_is(ch, "choice") ? ch->children : NULL; v; v = v->next) {
+          if (node_is(v, "value") && v->children) {
             if (a->nvalues >= XML_MAX_VALUES) {
               t->overflow = 1;
               break;
@@ -352,14 +412,14 @@ static void collect_attrs(rc_xml_schema *t, xml_elem *e, const xmlNode *grammar,
           }
         }
       }
-    } else if (rc_xml_is(c, "ref")) {
+    } else if (node_is(c, "ref")) {
       const xmlNode *d = schema_define(grammar, schema_prop(c, "name"));
       if (d) {
         collect_attrs(t, e, grammar, d, optional, depth + 1);
       }
     } else {
-      int opt = optional || rc_xml_is(c, "optional") || rc_xml_is(c, "zeroOrMore") ||
-                rc_xml_is(c, "choice");
+      int opt =
+          optional || node_is(c, "optional") || node_is(c, "zeroOrMore") || node_is(c, "choice");
       collect_attrs(t, e, grammar, c, opt, depth + 1);
     }
   }
@@ -369,8 +429,8 @@ static void collect_attrs(rc_xml_schema *t, xml_elem *e, const xmlNode *grammar,
 static int count_elems(const xmlNode *n) {
   int count = 0;
   for (const xmlNode *c = n->children; c; c = c->next) {
-    if (rc_xml_is(c, NULL)) {
-      count += rc_xml_is(c, "element") + count_elems(c);
+    if (node_is(c, NULL)) {
+      count += node_is(c, "element") + count_elems(c);
     }
   }
   return count;
@@ -379,11 +439,11 @@ static int count_elems(const xmlNode *n) {
 /* Enter every <element name=...> below n into the table. */
 static void collect_elems(rc_xml_schema *t, const xmlNode *grammar, const xmlNode *n) {
   for (const xmlNode *c = n->children; c; c = c->next) {
-    if (!rc_xml_is(c, NULL)) {
+    if (!node_is(c, NULL)) {
       continue;
     }
-    const char *name = rc_xml_is(c, "element") ? schema_prop(c, "name") : NULL;
-    if (rc_xml_is(c, "element") && name == NULL) {
+    const char *name = node_is(c, "element") ? schema_prop(c, "name") : NULL;
+    if (node_is(c, "element") && name == NULL) {
       t->overflow = 1; /* a name class: not supported by the table */
     }
     if (name) {
@@ -539,19 +599,19 @@ static rc_status check_attributes(const rc_xml_schema *t, const xmlNode *node, c
   rc_status status = RC_OK;
   xmlChar *v = NULL;
   for (const xmlNode *n = node; n; n = n->next) {
-    if (!rc_xml_is(n, NULL)) {
+    if (!node_is(n, NULL)) {
       continue;
     }
     const xml_elem *e = NULL;
     for (int i = 0; i < t->nelems; i++) {
-      if (strcmp(t->elems[i].name, rc_xml_name(n)) == 0) {
+      if (strcmp(t->elems[i].name, node_name(n)) == 0) {
         e = &t->elems[i];
       }
     }
     if (e == NULL) {
       const char *parent =
-          n->parent && rc_xml_is(n->parent, NULL) ? rc_xml_name(n->parent) : "the document";
-      RC_FAIL(RC_ERR_INPUT, file, rc_xml_line(n), "unknown element <%s> in <%s>", rc_xml_name(n),
+          n->parent && node_is(n->parent, NULL) ? node_name(n->parent) : "the document";
+      RC_FAIL(RC_ERR_INPUT, file, node_line(n), "unknown element <%s> in <%s>", node_name(n),
               parent);
     }
     char allowed[512];
@@ -568,7 +628,7 @@ static rc_status check_attributes(const rc_xml_schema *t, const xmlNode *node, c
           names[i] = e->attrs[i].name;
         }
         join_names(allowed, sizeof allowed, names, e->nattrs, ", ");
-        RC_FAIL(RC_ERR_INPUT, file, rc_xml_line(n), "unknown attribute '%s' on <%s> (allowed: %s)",
+        RC_FAIL(RC_ERR_INPUT, file, node_line(n), "unknown attribute '%s' on <%s> (allowed: %s)",
                 (const char *)a->name, e->name, e->nattrs ? allowed : "none");
       }
       if (sa->nvalues > 0) {
@@ -579,7 +639,7 @@ static rc_status check_attributes(const rc_xml_schema *t, const xmlNode *node, c
         }
         if (!ok) {
           join_names(allowed, sizeof allowed, sa->values, sa->nvalues, "|");
-          RC_FAIL(RC_ERR_INPUT, file, rc_xml_line(n), "%s=\"%s\" on <%s>: expected %s", sa->name,
+          RC_FAIL(RC_ERR_INPUT, file, node_line(n), "%s=\"%s\" on <%s>: expected %s", sa->name,
                   v ? (const char *)v : "", e->name, allowed);
         }
         xmlFree(v);
@@ -588,7 +648,7 @@ static rc_status check_attributes(const rc_xml_schema *t, const xmlNode *node, c
     }
     for (int i = 0; i < e->nattrs; i++) {
       if (e->attrs[i].required && !xmlHasProp(n, (const xmlChar *)e->attrs[i].name)) {
-        RC_FAIL(RC_ERR_INPUT, file, rc_xml_line(n), "<%s> needs the attribute '%s'", e->name,
+        RC_FAIL(RC_ERR_INPUT, file, node_line(n), "<%s> needs the attribute '%s'", e->name,
                 e->attrs[i].name);
       }
     }
@@ -624,13 +684,14 @@ cleanup:
   return status;
 }
 
-rc_status rc_xml_check(const rc_xml_schema *schema, xmlDoc *doc, const char *root_name,
+rc_status rc_xml_check(const rc_xml_schema *schema, rc_xml_doc *rdoc, const char *root_name,
                        const char *file, rc_error *err) {
   rc_status status = RC_OK;
+  xmlDoc *doc = xdoc(rdoc);
   const xmlNode *root = xmlDocGetRootElement(doc);
-  if (root == NULL || !rc_xml_is(root, root_name)) {
-    RC_FAIL(RC_ERR_INPUT, file, root ? rc_xml_line(root) : 1, "root element is <%s>, expected <%s>",
-            root ? rc_xml_name(root) : "", root_name);
+  if (root == NULL || !node_is(root, root_name)) {
+    RC_FAIL(RC_ERR_INPUT, file, root ? node_line(root) : 1, "root element is <%s>, expected <%s>",
+            root ? node_name(root) : "", root_name);
   }
   RC_TRY(check_attributes(schema, root, file, err));
   RC_TRY(validate_rng(schema, doc, file, err));
