@@ -67,6 +67,20 @@ conf.set_quoted('RC_VERSION', meson.project_version())
 
 python = find_program('python3')
 
+# The fences between the stages (docs/architecture.md): a third-party header
+# outside its stage, a raw malloc/free, an include of a later stage.  Checked
+# here, so that meson setup refuses a tree that breaks one, on every build
+# (the fences step below) and by the lint test `fences`.
+check_fences = files('scripts/check-fences')
+fences_run = run_command(python, check_fences, meson.project_source_root(), check : false)
+if fences_run.returncode() != 0
+  error('the source tree breaks a fence (scripts/check-fences):\n' + fences_run.stdout().strip()
+    + fences_run.stderr().strip())
+endif
+custom_target('fences', output : 'fences.stamp',
+  command : [python, check_fences, meson.project_source_root(), '--stamp', '@OUTPUT@'],
+  build_by_default : true, build_always_stale : true)
+
 recoil_sources = []
 recoil_inc = include_directories('src')
 subdir('src')

@@ -11,6 +11,7 @@ subdir('thermal')
 subdir('pointlike')
 subdir('study')
 subdir('hostile')
+subdir('lint')
 
 test('format', files('../scripts/check-format'), args : [meson.project_build_root()],
   suite : ['lint'], timeout : 600)
