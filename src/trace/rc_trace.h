@@ -393,7 +393,7 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
 
 /*
  * Variances of nout linear functionals of channel `which` (docs/theory.md,
- * Eqs. 10k-10n):
+ * Eqs. 10k-10m):
  *   Y_k = sum_e sF[k nnz + e] F_e + sum_i sE[k nface + i] E_i
  *       + sum_i,d (se[3 (k nface + i) + d] e_i,d + st[3 (k nface + i) + d] etorque_i,d),
  * F_e the channel's entries (after rc_trace_symmetrize if it was applied:

@@ -2,7 +2,7 @@
  * rc_trace_var.c -- standard errors of linear functionals of a channel's
  * exchange factors, escape fractions and escape moments, propagated through
  * the reciprocity mean and the closure fitting of rc_trace_symmetrize
- * (docs/theory.md, Eqs. 10k-10n; contract in rc_trace.h).
+ * (docs/theory.md, Eqs. 10k-10m; contract in rc_trace.h).
  *
  * Data.  Every face's rays fall into G independent batch groups; the channel
  * keeps each group's estimate of the traced values (bval, besc, bemom,

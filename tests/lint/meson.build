@@ -5,3 +5,9 @@ test('fences', python, args : [check_fences, meson.project_source_root()], suite
 test('fences-refuse', python,
   args : [files('fences_refuse.py'), check_fences, meson.project_source_root()],
   suite : ['lint'], timeout : 120)
+# equations: every label cited exists in docs/theory.md, every label there is
+# cited or listed as reference only.  --style-warn: the citations of the old
+# parenthesised style "(H15)" outside docs/ are warnings until
+# `tests/lint/equations.py . --fix-style` has rewritten them (docs/theory.md).
+test('equations', python, args : [files('equations.py'), meson.project_source_root(), '--style-warn'],
+  suite : ['lint'])

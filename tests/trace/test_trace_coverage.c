@@ -1,6 +1,6 @@
 /*
  * test_trace_coverage.c -- do the printed standard errors cover the truth?
- * (docs/theory.md, Eqs. 10h-10n, 18a-18c.)  Three cases with references
+ * (docs/theory.md, Eqs. 10h-10m, 18a-18c.)  Three cases with references
  * computed here, each traced with S independent seeds (20 by default; the
  * first argument sets S, validation/coverage runs 200):
  *   1. blocker: F from an emitting square to an emitting, opposed square
