@@ -27,6 +27,13 @@ static int rc_test_failed = 0;
     }                                                                                              \
   } while (0)
 
+/* A call that returns rc_status (RC_NODISCARD) must return RC_OK (0). */
+#define RC_CHECK_OK(call)                                                                          \
+  do {                                                                                             \
+    int st_ = (int)(call);                                                                         \
+    RC_CHECK(st_ == 0, "status %d", st_);                                                          \
+  } while (0)
+
 /* |got - want| <= tol_rel * |want| + tol_abs */
 #define RC_CHECK_CLOSE(got, want, tol_rel, tol_abs, what)                                          \
   do {                                                                                             \

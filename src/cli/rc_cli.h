@@ -55,15 +55,17 @@ typedef struct rc_cli_command {
  * entries). Positional arguments go to pos[] (at most maxpos; *npos their
  * count). `--help` sets *help = 1 and stops. Failure: RC_ERR_USAGE.
  */
-rc_status rc_cli_parse(int argc, char **argv, const rc_cli_option *opts, size_t nopts, char **pos,
-                       size_t maxpos, size_t *npos, int *help, rc_error *err);
+RC_NODISCARD rc_status rc_cli_parse(int argc, char **argv, const rc_cli_option *opts, size_t nopts,
+                                    char **pos, size_t maxpos, size_t *npos, int *help,
+                                    rc_error *err);
 
 /* A command of the form `recoil CMD [SCENE] [options]` (argv[0] = CMD):
  * parse with rc_cli_parse, print CMD's help on --help (then *help = 1), and
  * accept at most one positional argument, returned in *scene (NULL when
  * none: the built-in scene, rc_cli_read_scene).  Failure: RC_ERR_USAGE. */
-rc_status rc_cli_parse_scene(int argc, char **argv, const rc_cli_option *opts, size_t nopts,
-                             const char **scene, int *help, rc_error *err);
+RC_NODISCARD rc_status rc_cli_parse_scene(int argc, char **argv, const rc_cli_option *opts,
+                                          size_t nopts, const char **scene, int *help,
+                                          rc_error *err);
 
 /*
  * Scene options shared by every command that reads a scene: the same names
@@ -106,7 +108,8 @@ void rc_cli_scene_options_default(rc_cli_scene_options *so);
   }
 
 /* Parse --reflectors (RC_ERR_USAGE for an unknown mode). */
-rc_status rc_cli_parse_reflectors(const char *text, rc_pl_reflectors *mode, rc_error *err);
+RC_NODISCARD rc_status rc_cli_parse_reflectors(const char *text, rc_pl_reflectors *mode,
+                                               rc_error *err);
 
 /* Name of the built-in scene used when a command is given no SCENE. */
 #define RC_CLI_BUILTIN_SCENE "geometry/cassini.xml (built in)"
@@ -118,8 +121,8 @@ rc_status rc_cli_parse_reflectors(const char *text, rc_pl_reflectors *mode, rc_e
  * a malformed --set or an edge option <= 0; RC_ERR_INPUT for an unknown
  * target or an unphysical value.
  */
-rc_status rc_cli_read_scene(rc_scene **out, const char *path, const rc_cli_scene_options *so,
-                            rc_error *err);
+RC_NODISCARD rc_status rc_cli_read_scene(rc_scene **out, const char *path,
+                                         const rc_cli_scene_options *so, rc_error *err);
 
 /* Print the help text of a command and its options to stdout. */
 void rc_cli_print_help(const rc_cli_command *cmd, const rc_cli_option *opts, size_t nopts);
@@ -193,23 +196,26 @@ void rc_cli_mesherr_default(rc_cli_mesherr *m);
 /* Before any solve: the options (RC_ERR_USAGE) and, with scene (may be
  * NULL), a scene that can be coarsened (RC_ERR_INPUT, rc_mesherr_check_scene).
  * Nothing to check when --mesh-error is not given. */
-rc_status rc_cli_mesherr_check(const rc_cli_mesherr *m, const rc_scene *scene, rc_error *err);
+RC_NODISCARD rc_status rc_cli_mesherr_check(const rc_cli_mesherr *m, const rc_scene *scene,
+                                            rc_error *err);
 
 /* Solve the other levels (the scene at `path` read again with so, its mesh
  * scaled; mo and, in thermal mode, to as the fine solve's; to NULL:
  * emission mode) and estimate; level 1 is value, sigma (nq each), nfacet. */
-rc_status rc_cli_mesherr_run(rc_mesherr_result *out, const rc_cli_mesherr *m, const char *path,
-                             const rc_cli_scene_options *so, const rc_model_options *mo,
-                             const rc_thermal_options *to, size_t nq, const double *value,
-                             const double *sigma, size_t nfacet, rc_error *err);
+RC_NODISCARD rc_status rc_cli_mesherr_run(rc_mesherr_result *out, const rc_cli_mesherr *m,
+                                          const char *path, const rc_cli_scene_options *so,
+                                          const rc_model_options *mo, const rc_thermal_options *to,
+                                          size_t nq, const double *value, const double *sigma,
+                                          size_t nfacet, rc_error *err);
 
 /* rc_cli_mesherr_run in thermal mode, level 1 being the books b of the
  * fine steady state (force, acceleration unless force_only, temperatures). */
-rc_status rc_cli_mesherr_thermal(rc_mesherr_result *out, const rc_cli_mesherr *me, const char *path,
-                                 const rc_cli_scene_options *so, const rc_model_options *mo,
-                                 const rc_thermal_options *to, int force_only,
-                                 const rc_scene *scene, const rc_thermal_books *b, size_t nfacet,
-                                 rc_error *err);
+RC_NODISCARD rc_status rc_cli_mesherr_thermal(rc_mesherr_result *out, const rc_cli_mesherr *me,
+                                              const char *path, const rc_cli_scene_options *so,
+                                              const rc_model_options *mo,
+                                              const rc_thermal_options *to, int force_only,
+                                              const rc_scene *scene, const rc_thermal_books *b,
+                                              size_t nfacet, rc_error *err);
 
 /* Print the estimates: a text block, or the "mesh_error" member of a JSON
  * object; temperatures: the quantities include the part temperatures. */

@@ -41,12 +41,13 @@ typedef struct rc_series {
 } rc_series;
 
 /* An empty series of at most cap rows.  Failure: RC_ERR_NOMEM. */
-rc_status rc_series_init(rc_series *s, rc_thermal *th, const rc_scene *scene, int force_only,
-                         size_t cap, const char *vtu_prefix, rc_error *err);
+RC_NODISCARD rc_status rc_series_init(rc_series *s, rc_thermal *th, const rc_scene *scene,
+                                      int force_only, size_t cap, const char *vtu_prefix,
+                                      rc_error *err);
 
 /* rc_thermal_output_fn (ctx: the series): the books, the row and the frame of time t.
  * Failure: RC_ERR_IO (frame), the books' status, RC_ERR_INTERNAL beyond cap rows. */
-rc_status rc_series_output(void *ctx, double t, const double *T, rc_error *err);
+RC_NODISCARD rc_status rc_series_output(void *ctx, double t, const double *T, rc_error *err);
 
 /* Name of column c (the CSV header and the JSON "columns"), e.g. "temperature_K:box". */
 void rc_series_column_name(const rc_series *s, size_t c, char *buf, size_t n);
@@ -57,7 +58,8 @@ void rc_series_csv(FILE *fp, const rc_series *s);
 /* PREFIX.pvd (with --vtu-prefix), the CSV at csv and the state at save_state (each NULL:
  * none) for the rows done; nothing when no row is done.  Failure: RC_ERR_IO (what was
  * written before stays; rc_series_remove deletes it). */
-rc_status rc_series_write(rc_series *s, const char *csv, const char *save_state, rc_error *err);
+RC_NODISCARD rc_status rc_series_write(rc_series *s, const char *csv, const char *save_state,
+                                       rc_error *err);
 
 /* Delete every frame and file this series wrote (best effort). */
 void rc_series_remove(rc_series *s);

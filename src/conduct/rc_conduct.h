@@ -154,10 +154,11 @@ typedef struct rc_conduct_matrix {
  * coupled to itself or a coupled part without facets of positive area;
  * RC_ERR_NOMEM.
  */
-rc_status rc_conduct_build(rc_conduct_matrix **out, const rc_mesh *mesh, const double *thickness,
-                           const double *conductivity, const rc_conduct_coupling *couplings,
-                           size_t ncoupling, const char *const *part_names,
-                           const rc_conduct_options *opt, rc_error *err);
+RC_NODISCARD rc_status rc_conduct_build(rc_conduct_matrix **out, const rc_mesh *mesh,
+                                        const double *thickness, const double *conductivity,
+                                        const rc_conduct_coupling *couplings, size_t ncoupling,
+                                        const char *const *part_names,
+                                        const rc_conduct_options *opt, rc_error *err);
 
 /* Free and set *g to NULL (NULL-safe). */
 void rc_conduct_destroy(rc_conduct_matrix **g);
@@ -180,8 +181,9 @@ void rc_conduct_flow(const rc_conduct_matrix *g, const double *T, double *q);
  * *rowptr (nunknown + 1) and *col are malloc'd, owned by the caller.
  * Failure: RC_ERR_INPUT for an unknown map out of range, RC_ERR_NOMEM.
  */
-rc_status rc_conduct_pattern(const rc_conduct_matrix *g, const int64_t *unknown, size_t nunknown,
-                             int64_t **rowptr, int64_t **col, rc_error *err);
+RC_NODISCARD rc_status rc_conduct_pattern(const rc_conduct_matrix *g, const int64_t *unknown,
+                                          size_t nunknown, int64_t **rowptr, int64_t **col,
+                                          rc_error *err);
 
 /*
  * Add scale * L restricted to the unknowns to the CSR matrix (rowptr, col,
@@ -193,9 +195,10 @@ rc_status rc_conduct_pattern(const rc_conduct_matrix *g, const int64_t *unknown,
  * Failure: RC_ERR_INPUT when an entry is missing from the pattern (the
  * message gives it) or the map is out of range; val is then partly updated.
  */
-rc_status rc_conduct_add_laplacian(const rc_conduct_matrix *g, const int64_t *unknown,
-                                   size_t nunknown, double scale, const int64_t *rowptr,
-                                   const int64_t *col, double *val, rc_error *err);
+RC_NODISCARD rc_status rc_conduct_add_laplacian(const rc_conduct_matrix *g, const int64_t *unknown,
+                                                size_t nunknown, double scale,
+                                                const int64_t *rowptr, const int64_t *col,
+                                                double *val, rc_error *err);
 
 /*
  * Heat capacities (T5): cap[f] = density[f] specific_heat[f] thickness[f]
@@ -203,16 +206,18 @@ rc_status rc_conduct_add_laplacian(const rc_conduct_matrix *g, const int64_t *un
  * Failure: RC_ERR_INPUT for a negative or non-finite value, naming the facet
  * and its part; cap is then incomplete.
  */
-rc_status rc_conduct_capacitance(const rc_mesh *mesh, const double *thickness,
-                                 const double *density, const double *specific_heat,
-                                 const char *const *part_names, double *cap, rc_error *err);
+RC_NODISCARD rc_status rc_conduct_capacitance(const rc_mesh *mesh, const double *thickness,
+                                              const double *density, const double *specific_heat,
+                                              const char *const *part_names, double *cap,
+                                              rc_error *err);
 
 /*
  * Check that every unknown (free) facet has cap[f] > 0, which a transient
  * needs.  Failure: RC_ERR_INPUT "facet N of part P (mesh facet F) has zero
  * heat capacity ..." for the first that has not.
  */
-rc_status rc_conduct_check_transient(const rc_mesh *mesh, const double *cap, const int64_t *unknown,
-                                     const char *const *part_names, rc_error *err);
+RC_NODISCARD rc_status rc_conduct_check_transient(const rc_mesh *mesh, const double *cap,
+                                                  const int64_t *unknown,
+                                                  const char *const *part_names, rc_error *err);
 
 #endif /* RC_CONDUCT_H */

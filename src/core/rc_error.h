@@ -33,6 +33,15 @@ typedef enum rc_status {
   RC_STATUS_COUNT
 } rc_status;
 
+/* On every function returning rc_status (but rc_error_set, whose status is
+ * a convenience): ignoring the status is a compile error under -Werror.
+ * tests/lint/nodiscard.py checks the headers (--fix adds it). */
+#if defined(__GNUC__) || defined(__clang__)
+#define RC_NODISCARD __attribute__((warn_unused_result))
+#else
+#define RC_NODISCARD
+#endif
+
 #define RC_ERROR_FILE_MAX 1024
 #define RC_ERROR_MSG_MAX 1024
 

@@ -37,13 +37,13 @@ typedef struct rc_outfile {
  * exists and is not a regular file (symbolic link, directory, device,
  * FIFO, socket); RC_ERR_IO when the temporary cannot be created (e.g. the
  * folder does not exist) or RC_OUTFILE_MAX are already open. */
-rc_status rc_outfile_open(rc_outfile *f, const char *path, rc_error *err);
+RC_NODISCARD rc_status rc_outfile_open(rc_outfile *f, const char *path, rc_error *err);
 
 /* Flush, close and rename into place. On any failure (a write error, the
  * target replaced meanwhile by something that is not a regular file, the
  * rename) the temporary file is removed and RC_ERR_IO returned. The record
  * is reset either way. */
-rc_status rc_outfile_commit(rc_outfile *f, rc_error *err);
+RC_NODISCARD rc_status rc_outfile_commit(rc_outfile *f, rc_error *err);
 
 /* Close and remove the temporary file (no-op on a reset record). */
 void rc_outfile_abort(rc_outfile *f);
@@ -59,9 +59,10 @@ void rc_outfile_abort(rc_outfile *f);
  * such as /dev/zero, a FIFO: message names it); RC_ERR_LIMIT for a file
  * larger than max (checked before reading and while reading, so a growing
  * file is stopped at the limit); RC_ERR_IO otherwise. */
-rc_status rc_read_file_max(char **data, size_t *size, const char *path, size_t max, rc_error *err);
+RC_NODISCARD rc_status rc_read_file_max(char **data, size_t *size, const char *path, size_t max,
+                                        rc_error *err);
 
 /* rc_read_file_max with max = RC_IO_MAX_TEXT. */
-rc_status rc_read_file(char **data, size_t *size, const char *path, rc_error *err);
+RC_NODISCARD rc_status rc_read_file(char **data, size_t *size, const char *path, rc_error *err);
 
 #endif /* RC_IO_H */

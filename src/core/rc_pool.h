@@ -38,8 +38,9 @@ int rc_pool_threads(int threads);
  * NULL) receives how many threads ran.  Fails with RC_ERR_LIBRARY when not
  * one thread can be started (nothing has run then), RC_ERR_NOMEM; when at
  * least one ran, RC_OK: the workers that ran did all the work. */
-rc_status rc_pool_run(int *started, int nworkers, rc_pool_work work, void *ctx, double period_s,
-                      rc_pool_tick tick, void *tick_ctx, rc_error *err);
+RC_NODISCARD rc_status rc_pool_run(int *started, int nworkers, rc_pool_work work, void *ctx,
+                                   double period_s, rc_pool_tick tick, void *tick_ctx,
+                                   rc_error *err);
 
 /* Claim the next item from *next (items 0, 1, 2, ...): returns its index,
  * or `count` and above when none is left. */

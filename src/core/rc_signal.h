@@ -29,7 +29,7 @@ typedef struct rc_interrupt {
 
 /* Clear the recorded signal and install the recording handler for SIGINT
  * and SIGTERM.  Failure: RC_ERR_LIBRARY (sigaction), nothing installed. */
-rc_status rc_interrupt_install(rc_interrupt *h, rc_error *err);
+RC_NODISCARD rc_status rc_interrupt_install(rc_interrupt *h, rc_error *err);
 
 /* Put the saved dispositions back (no-op when not installed).  The
  * recorded signal is kept for the caller to read. */

@@ -72,9 +72,11 @@ typedef struct rc_force_result {
  *   per_face    : 1 to fill irradiation, absorbed_flux and face_force.
  * out->parts etc. are owned by *out (rc_force_result_free).
  */
-rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trace_result *r,
-                           int which, const rc_face_optics *optics, const double *E,
-                           const double *J, const double *com, int per_face, rc_error *err);
+RC_NODISCARD rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m,
+                                        const rc_trace_result *r, int which,
+                                        const rc_face_optics *optics, const double *E,
+                                        const double *J, const double *com, int per_face,
+                                        rc_error *err);
 
 void rc_force_result_free(rc_force_result *res);
 
@@ -92,8 +94,9 @@ void rc_force_result_free(rc_force_result *res);
  * mass the torques are about.  Leaves the errors unchanged when the
  * channel keeps no batch groups.  Failure: RC_ERR_NOMEM, solver errors.
  */
-rc_status rc_force_errors(rc_force_result *res, const rc_mesh *m, const rc_trace_result *r,
-                          int which, const rc_face_optics *optics, rc_radiosity *rad,
-                          const double *J, const double *com, rc_error *err);
+RC_NODISCARD rc_status rc_force_errors(rc_force_result *res, const rc_mesh *m,
+                                       const rc_trace_result *r, int which,
+                                       const rc_face_optics *optics, rc_radiosity *rad,
+                                       const double *J, const double *com, rc_error *err);
 
 #endif /* RC_FORCE_H */

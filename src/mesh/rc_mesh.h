@@ -48,13 +48,13 @@ typedef struct rc_mesh {
  * Create an empty mesh. max_facets: limit on the facet count, 0 for
  * RC_MESH_DEFAULT_MAX_FACETS. *out is owned by the caller (rc_mesh_destroy).
  */
-rc_status rc_mesh_create(rc_mesh **out, size_t max_facets, rc_error *err);
+RC_NODISCARD rc_status rc_mesh_create(rc_mesh **out, size_t max_facets, rc_error *err);
 
 /* Free the mesh and set *mesh to NULL. NULL or *mesh == NULL: no-op. */
 void rc_mesh_destroy(rc_mesh **mesh);
 
 /* Reserve room for nvert more vertices and nfacet more facets. */
-rc_status rc_mesh_reserve(rc_mesh *m, size_t nvert, size_t nfacet, rc_error *err);
+RC_NODISCARD rc_status rc_mesh_reserve(rc_mesh *m, size_t nvert, size_t nfacet, rc_error *err);
 
 /* Attributes of the facets added next: part index, front/back material
  * index, RC_SIDE_* flags. Defaults: 0, 0, 0, RC_SIDE_BOTH. */
@@ -62,23 +62,25 @@ void rc_mesh_set_attributes(rc_mesh *m, uint32_t part, uint32_t front, uint32_t 
                             uint8_t sides);
 
 /* Append a vertex; *index (may be NULL) receives its index. */
-rc_status rc_mesh_add_vertex(rc_mesh *m, rc_vec3 p, uint32_t *index, rc_error *err);
+RC_NODISCARD rc_status rc_mesh_add_vertex(rc_mesh *m, rc_vec3 p, uint32_t *index, rc_error *err);
 
 /* Append the facet (a, b, c), CCW seen from its front, with the current
  * attributes; fills its normal, area and centroid. Indices must exist
  * (RC_ERR_INTERNAL otherwise). RC_ERR_LIMIT past max_facets. */
-rc_status rc_mesh_add_facet(rc_mesh *m, uint32_t a, uint32_t b, uint32_t c, rc_error *err);
+RC_NODISCARD rc_status rc_mesh_add_facet(rc_mesh *m, uint32_t a, uint32_t b, uint32_t c,
+                                         rc_error *err);
 
 /* Append all of src's vertices and facets, mapped through xform, with the
  * current attributes of m (src's attributes are ignored). */
-rc_status rc_mesh_append(rc_mesh *m, const rc_mesh *src, const rc_xform *xform, rc_error *err);
+RC_NODISCARD rc_status rc_mesh_append(rc_mesh *m, const rc_mesh *src, const rc_xform *xform,
+                                      rc_error *err);
 
 /* Record that facets from now on belong to a new part (appends an offset to
  * part_first and sets cur_part). Call once per part, in order. */
-rc_status rc_mesh_begin_part(rc_mesh *m, rc_error *err);
+RC_NODISCARD rc_status rc_mesh_begin_part(rc_mesh *m, rc_error *err);
 
 /* Close the part list: part_first[npart] = nfacet. */
-rc_status rc_mesh_end_parts(rc_mesh *m, rc_error *err);
+RC_NODISCARD rc_status rc_mesh_end_parts(rc_mesh *m, rc_error *err);
 
 /* Total area of facets [first, first + count), m^2. */
 double rc_mesh_area(const rc_mesh *m, size_t first, size_t count);

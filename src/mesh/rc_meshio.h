@@ -28,13 +28,13 @@ typedef enum rc_meshio_format {
  * a facet whose area overflows to infinity, bad index), RC_ERR_LIMIT,
  * RC_ERR_NOMEM.
  */
-rc_status rc_meshio_read(rc_mesh **out, const char *path, rc_meshio_format format,
-                         size_t max_facets, rc_error *err);
+RC_NODISCARD rc_status rc_meshio_read(rc_mesh **out, const char *path, rc_meshio_format format,
+                                      size_t max_facets, rc_error *err);
 
 /* Write the mesh's facets (geometry only) in the given format (AUTO: from
  * the extension; .stl means binary). Coordinates are written so that they
  * read back bit-identical (OBJ: %.17g; binary STL stores float). */
-rc_status rc_meshio_write(const rc_mesh *m, const char *path, rc_meshio_format format,
-                          rc_error *err);
+RC_NODISCARD rc_status rc_meshio_write(const rc_mesh *m, const char *path, rc_meshio_format format,
+                                       rc_error *err);
 
 #endif /* RC_MESHIO_H */

@@ -34,7 +34,7 @@ typedef struct rc_quality_report {
 } rc_quality_report;
 
 /* Report on facets [first, first + count) of m (count 0: to the end). */
-rc_status rc_quality_check(rc_quality_report *out, const rc_mesh *m, size_t first, size_t count,
-                           const rc_quality_options *opt, rc_error *err);
+RC_NODISCARD rc_status rc_quality_check(rc_quality_report *out, const rc_mesh *m, size_t first,
+                                        size_t count, const rc_quality_options *opt, rc_error *err);
 
 #endif /* RC_QUALITY_H */

@@ -39,8 +39,8 @@ void rc_tess_options_default(rc_tess_options *opt);
  * file, a vertex coordinate or facet area that overflows to infinity: FILE:LINE
  * of the primitive, ...), RC_ERR_NOMEM.
  */
-rc_status rc_tess_scene(rc_mesh **out, const rc_scene *scene, const rc_tess_options *opt,
-                        rc_error *err);
+RC_NODISCARD rc_status rc_tess_scene(rc_mesh **out, const rc_scene *scene,
+                                     const rc_tess_options *opt, rc_error *err);
 
 /* Number of facets the primitive will produce (as a double, so that absurd
  * resolutions do not overflow). Mesh primitives: 0 (known only once read). */
@@ -48,7 +48,7 @@ double rc_tess_count(const rc_primitive *p);
 
 /* Append one primitive to m with m's current attributes, mapped through the
  * primitive's xform. */
-rc_status rc_tess_primitive(rc_mesh *m, const rc_primitive *p, rc_error *err);
+RC_NODISCARD rc_status rc_tess_primitive(rc_mesh *m, const rc_primitive *p, rc_error *err);
 
 /* Resolution actually used for the primitive (after max_edge is applied). */
 typedef struct rc_tess_resolution {

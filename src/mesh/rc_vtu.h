@@ -19,7 +19,7 @@ typedef struct rc_vtu_field {
 } rc_vtu_field;
 
 /* Write m (and nfields extra fields) to path. Failure: RC_ERR_IO. */
-rc_status rc_vtu_write(const rc_mesh *m, const char *path, const rc_vtu_field *fields,
-                       size_t nfields, rc_error *err);
+RC_NODISCARD rc_status rc_vtu_write(const rc_mesh *m, const char *path, const rc_vtu_field *fields,
+                                    size_t nfields, rc_error *err);
 
 #endif /* RC_VTU_H */

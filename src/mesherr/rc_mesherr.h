@@ -48,7 +48,7 @@ typedef struct rc_mesherr_options {
 void rc_mesherr_options_default(rc_mesherr_options *opt);
 
 /* Failure: RC_ERR_USAGE for levels not 2 or 3, or a ratio <= 0, = 1 or not finite. */
-rc_status rc_mesherr_options_check(const rc_mesherr_options *opt, rc_error *err);
+RC_NODISCARD rc_status rc_mesherr_options_check(const rc_mesherr_options *opt, rc_error *err);
 
 /* How the estimate of one quantity was made. */
 typedef enum rc_mesherr_kind {
@@ -87,7 +87,7 @@ void rc_mesherr_richardson(const double *f, const double *sigma, int nlevels, do
  * --mesh-error: part X is a mesh file and cannot be coarsened" (the line of
  * the primitive).
  */
-rc_status rc_mesherr_check_scene(const rc_scene *scene, rc_error *err);
+RC_NODISCARD rc_status rc_mesherr_check_scene(const rc_scene *scene, rc_error *err);
 
 /*
  * Scale the mesh of every primitive in place by the edge-length factor s
@@ -115,8 +115,9 @@ size_t rc_mesherr_scale_scene(rc_scene *scene, double s);
  * momenta are dropped).  value, sigma: 6 entries.  *nfacet: the facets.
  * Failure: as rc_model_create, rc_radiosity_solve, rc_force_compute.
  */
-rc_status rc_mesherr_solve_emission(const rc_scene *scene, const rc_model_options *mo,
-                                    double *value, double *sigma, size_t *nfacet, rc_error *err);
+RC_NODISCARD rc_status rc_mesherr_solve_emission(const rc_scene *scene, const rc_model_options *mo,
+                                                 double *value, double *sigma, size_t *nfacet,
+                                                 rc_error *err);
 
 /*
  * One level in thermal mode: the steady state (rc_thermal_steady), its
@@ -125,9 +126,9 @@ rc_status rc_mesherr_solve_emission(const rc_scene *scene, const rc_model_option
  * RC_MESHERR_NQ(nparts) entries.  Failure: as rc_model_create,
  * rc_thermal_create, rc_thermal_steady, rc_thermal_books_compute.
  */
-rc_status rc_mesherr_solve_thermal(const rc_scene *scene, const rc_model_options *mo,
-                                   const rc_thermal_options *to, double *value, double *sigma,
-                                   size_t *nfacet, rc_error *err);
+RC_NODISCARD rc_status rc_mesherr_solve_thermal(const rc_scene *scene, const rc_model_options *mo,
+                                                const rc_thermal_options *to, double *value,
+                                                double *sigma, size_t *nfacet, rc_error *err);
 
 /* A level's solve: the quantities (nq values and sigmas), the facet count
  * and the primitives held at their lowest resolution (rc_mesherr_scale_scene)
@@ -156,9 +157,10 @@ typedef struct rc_mesherr_result {
  * ratio <= 0 or 1); a level's status, its message prefixed with
  * "--mesh-error, edge length x S: "; RC_ERR_NOMEM.
  */
-rc_status rc_mesherr_run(rc_mesherr_result *out, const rc_mesherr_options *opt, size_t nq,
-                         const double *value1, const double *sigma1, size_t nfacet1,
-                         rc_mesherr_level_fn solve, void *ctx, rc_error *err);
+RC_NODISCARD rc_status rc_mesherr_run(rc_mesherr_result *out, const rc_mesherr_options *opt,
+                                      size_t nq, const double *value1, const double *sigma1,
+                                      size_t nfacet1, rc_mesherr_level_fn solve, void *ctx,
+                                      rc_error *err);
 
 void rc_mesherr_result_free(rc_mesherr_result *res);
 

@@ -65,8 +65,8 @@ typedef struct rc_model {
  * Failure: RC_ERR_INPUT (no face radiates: FILE:LINE of the first part;
  * a stale or corrupt --load file), RC_ERR_LIMIT, RC_ERR_LIBRARY, RC_ERR_IO.
  */
-rc_status rc_model_create(rc_model **out, const rc_scene *scene, const rc_model_options *opt,
-                          rc_error *err);
+RC_NODISCARD rc_status rc_model_create(rc_model **out, const rc_scene *scene,
+                                       const rc_model_options *opt, rc_error *err);
 
 /*
  * A model of `scene` at other reflectances on the same rays as `base`.
@@ -96,8 +96,9 @@ rc_status rc_model_create(rc_model **out, const rc_scene *scene, const rc_model_
  * record_paths = 1) or traced that material at rho_s = 0 (it has no paths:
  * give it rho_s > 0 when tracing); RC_ERR_NOMEM.  *out NULL on failure.
  */
-rc_status rc_model_derive(rc_model **out, const rc_model *base, const rc_scene *scene,
-                          const double *diffuse, const double *specular, rc_error *err);
+RC_NODISCARD rc_status rc_model_derive(rc_model **out, const rc_model *base, const rc_scene *scene,
+                                       const double *diffuse, const double *specular,
+                                       rc_error *err);
 
 /*
  * Factorise the radiosity system of channel `which` (idempotent).  For a
@@ -109,7 +110,7 @@ rc_status rc_model_derive(rc_model **out, const rc_model *base, const rc_scene *
  * assembled and factorised; the factor is the one a fresh analysis gives.
  * Failure: as rc_radiosity_create.
  */
-rc_status rc_model_radiosity(rc_model *model, int which, rc_error *err);
+RC_NODISCARD rc_status rc_model_radiosity(rc_model *model, int which, rc_error *err);
 
 /*
  * Emission vector of prescribed part powers (emission mode): face i of part
@@ -118,7 +119,8 @@ rc_status rc_model_radiosity(rc_model *model, int which, rc_error *err);
  * E: nface values, W/m^2. Failure: RC_ERR_INPUT if a part with power has
  * no active face.
  */
-rc_status rc_model_emission(const rc_model *model, const double *power, double *E, rc_error *err);
+RC_NODISCARD rc_status rc_model_emission(const rc_model *model, const double *power, double *E,
+                                         rc_error *err);
 
 /* Active area of every part, m^2 (npart values into area). */
 void rc_model_part_area(const rc_model *model, double *area);
@@ -140,9 +142,10 @@ void rc_model_part_area(const rc_model *model, double *area);
  * (may be NULL) receive a one-line description of what was done.
  * value, d_kd, d_ks: 3 nrhs each.
  */
-rc_status rc_model_coefficients(rc_model *model, size_t mat, double h, const double *E, size_t nrhs,
-                                double *value, double *d_kd, double *d_ks, char *method_kd,
-                                char *method_ks, size_t method_len, rc_error *err);
+RC_NODISCARD rc_status rc_model_coefficients(rc_model *model, size_t mat, double h, const double *E,
+                                             size_t nrhs, double *value, double *d_kd, double *d_ks,
+                                             char *method_kd, char *method_ks, size_t method_len,
+                                             rc_error *err);
 
 /* Free the model and set *model to NULL (NULL-safe).  A derived model frees
  * only what it owns (see above); its base is untouched. */

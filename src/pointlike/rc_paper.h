@@ -63,6 +63,6 @@ void rc_paper_nominal(double *v);
  * is outside [0, 1], a power is negative or any value is not finite
  * (outputs untouched).
  */
-rc_status rc_paper_eval(const double *v, double *force, double *accel, rc_error *err);
+RC_NODISCARD rc_status rc_paper_eval(const double *v, double *force, double *accel, rc_error *err);
 
 #endif /* RC_PAPER_H */

@@ -87,7 +87,7 @@ typedef struct rc_plfast_step {
  * Integrate the step's reflectors over the mesh of c (see above).  Quadrature
  * statistics are added to *st.  Failure: RC_ERR_NOMEM; RC_ERR_LIBRARY (Embree).
  */
-rc_status rc_plfast_run(rc_pl_context *c, const rc_mesh *m, const rc_embree *bvh,
-                        rc_plfast_step *step, rc_pl_stats *st, rc_error *err);
+RC_NODISCARD rc_status rc_plfast_run(rc_pl_context *c, const rc_mesh *m, const rc_embree *bvh,
+                                     rc_plfast_step *step, rc_pl_stats *st, rc_error *err);
 
 #endif /* RC_PLFAST_H */

@@ -186,8 +186,9 @@ typedef struct rc_pl_stats {
  * RC_ERR_INPUT for a bad option (message names it and its value),
  * RC_ERR_NOMEM.
  */
-rc_status rc_pl_context_create(rc_pl_context **out, const rc_mesh *m, const rc_embree *bvh,
-                               const rc_pl_quad_options *opt, rc_error *err);
+RC_NODISCARD rc_status rc_pl_context_create(rc_pl_context **out, const rc_mesh *m,
+                                            const rc_embree *bvh, const rc_pl_quad_options *opt,
+                                            rc_error *err);
 
 void rc_pl_context_destroy(rc_pl_context **c);
 
@@ -200,8 +201,8 @@ void rc_pl_context_destroy(rc_pl_context **c);
  * be started leaves its facets to the others.  Failure: RC_ERR_LIBRARY
  * (an Embree error).
  */
-rc_status rc_pl_illuminate(rc_pl_context *c, const rc_pl_emitter *e, double *E, double *M,
-                           rc_pl_stats *st, rc_error *err);
+RC_NODISCARD rc_status rc_pl_illuminate(rc_pl_context *c, const rc_pl_emitter *e, double *E,
+                                        double *M, rc_pl_stats *st, rc_error *err);
 
 /*
  * The same integral over one triangle (v0, v1, v2) with front normal n that

@@ -153,8 +153,9 @@ typedef struct rc_pointlike_result {
  * primitive is not a cylinder or prism, facet-centroid sources of a
  * cylindrical type or on a part without radiating faces; RC_ERR_NOMEM.
  */
-rc_status rc_pointlike_expand(const rc_scene *scene, const rc_mesh *m, rc_pl_emitter **em,
-                              size_t *nem, size_t *first, rc_error *err);
+RC_NODISCARD rc_status rc_pointlike_expand(const rc_scene *scene, const rc_mesh *m,
+                                           rc_pl_emitter **em, size_t *nem, size_t *first,
+                                           rc_error *err);
 
 /*
  * Run the method on a scene (see the top of this file).
@@ -163,8 +164,8 @@ rc_status rc_pointlike_expand(const rc_scene *scene, const rc_mesh *m, rc_pl_emi
  * rc_tess_scene and rc_embree_create; RC_ERR_NOMEM.  *out owned by the
  * caller (rc_pointlike_destroy); NULL on failure.
  */
-rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *scene,
-                               const rc_pointlike_options *opt, rc_error *err);
+RC_NODISCARD rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *scene,
+                                            const rc_pointlike_options *opt, rc_error *err);
 
 void rc_pointlike_destroy(rc_pointlike_result **r);
 

@@ -42,8 +42,9 @@ typedef struct rc_face_optics {
 /* Fill per-face optics (arrays of 2 nfacet, owned by the caller's struct;
  * free with rc_face_optics_free) from per-material values indexed by
  * mesh->mat_front / mat_back. */
-rc_status rc_face_optics_create(rc_face_optics *out, const rc_mesh *m, const double *diffuse,
-                                const double *specular, size_t nmat, rc_error *err);
+RC_NODISCARD rc_status rc_face_optics_create(rc_face_optics *out, const rc_mesh *m,
+                                             const double *diffuse, const double *specular,
+                                             size_t nmat, rc_error *err);
 void rc_face_optics_free(rc_face_optics *o);
 
 /*
@@ -52,17 +53,19 @@ void rc_face_optics_free(rc_face_optics *o);
  * optics. opt: NULL for rc_spd defaults. *out owned by the caller.
  * Failure: RC_ERR_NUMERIC (not positive definite), RC_ERR_NOMEM.
  */
-rc_status rc_radiosity_create(rc_radiosity **out, const rc_mesh *m, const rc_trace_result *r,
-                              int which, const rc_face_optics *optics, const rc_spd_options *opt,
-                              rc_error *err);
+RC_NODISCARD rc_status rc_radiosity_create(rc_radiosity **out, const rc_mesh *m,
+                                           const rc_trace_result *r, int which,
+                                           const rc_face_optics *optics, const rc_spd_options *opt,
+                                           rc_error *err);
 
 /* The same with an explicit channel (e.g. one made by rc_trace_reweight for
  * other specular reflectances); r gives the active faces. ch must outlive
  * the object. */
-rc_status rc_radiosity_create_channel(rc_radiosity **out, const rc_mesh *m,
-                                      const rc_trace_result *r, const rc_trace_channel *ch,
-                                      const rc_face_optics *optics, const rc_spd_options *opt,
-                                      rc_error *err);
+RC_NODISCARD rc_status rc_radiosity_create_channel(rc_radiosity **out, const rc_mesh *m,
+                                                   const rc_trace_result *r,
+                                                   const rc_trace_channel *ch,
+                                                   const rc_face_optics *optics,
+                                                   const rc_spd_options *opt, rc_error *err);
 
 /*
  * The same, reusing the work of `like` (NULL: none, as above), a system
@@ -79,18 +82,20 @@ rc_status rc_radiosity_create_channel(rc_radiosity **out, const rc_mesh *m,
  * like is only read, so several threads may create systems like the same
  * object at once; like (and its channel) must outlive the new object.
  */
-rc_status rc_radiosity_create_like(rc_radiosity **out, const rc_mesh *m, const rc_trace_result *r,
-                                   const rc_trace_channel *ch, const rc_face_optics *optics,
-                                   const rc_spd_options *opt, const rc_radiosity *like,
-                                   rc_error *err);
+RC_NODISCARD rc_status rc_radiosity_create_like(rc_radiosity **out, const rc_mesh *m,
+                                                const rc_trace_result *r,
+                                                const rc_trace_channel *ch,
+                                                const rc_face_optics *optics,
+                                                const rc_spd_options *opt, const rc_radiosity *like,
+                                                rc_error *err);
 
 /*
  * Solve for nrhs emission vectors: E (nface x nrhs, column-major, W/m^2 of
  * diffuse emission per face; entries of inactive faces must be 0) -> J
  * (nface x nrhs). J may not alias E.
  */
-rc_status rc_radiosity_solve(rc_radiosity *rad, double *J, const double *E, size_t nrhs,
-                             rc_error *err);
+RC_NODISCARD rc_status rc_radiosity_solve(rc_radiosity *rad, double *J, const double *E,
+                                          size_t nrhs, rc_error *err);
 
 /* Number of unknowns and the solver's report. */
 size_t rc_radiosity_unknowns(const rc_radiosity *rad);

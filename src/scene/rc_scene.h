@@ -213,7 +213,7 @@ double rc_part_power_at(const rc_part *part, double t);
  * Failure: RC_ERR_INPUT with err = FILE:LINE of the first problem; RC_ERR_IO
  * when a file cannot be read; RC_ERR_NOMEM.
  */
-rc_status rc_scene_read(rc_scene **out, const char *path, rc_error *err);
+RC_NODISCARD rc_status rc_scene_read(rc_scene **out, const char *path, rc_error *err);
 
 /*
  * The same for a scene held in memory: text (size bytes, not necessarily
@@ -221,8 +221,8 @@ rc_status rc_scene_read(rc_scene **out, const char *path, rc_error *err);
  * messages and against whose folder material libraries and meshes are
  * resolved (the file itself is not opened).  text NULL: read `path`.
  */
-rc_status rc_scene_read_memory(rc_scene **out, const char *path, const char *text, size_t size,
-                               rc_error *err);
+RC_NODISCARD rc_status rc_scene_read_memory(rc_scene **out, const char *path, const char *text,
+                                            size_t size, rc_error *err);
 
 /* Free a scene and set *scene to NULL. NULL or *scene == NULL is a no-op. */
 void rc_scene_destroy(rc_scene **scene);

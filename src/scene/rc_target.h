@@ -52,8 +52,8 @@ typedef struct rc_target {
  * RC_ERR_INPUT "unknown target ..." naming the offending part, material,
  * quantity or symbol.
  */
-rc_status rc_target_parse(rc_target *out, const rc_scene *scene, const char *text, const char *file,
-                          long line, rc_error *err);
+RC_NODISCARD rc_status rc_target_parse(rc_target *out, const rc_scene *scene, const char *text,
+                                       const char *file, long line, rc_error *err);
 
 /* The canonical text of a target into buf (size n). */
 void rc_target_format(char *buf, size_t n, const rc_target *t, const rc_scene *scene);
@@ -63,23 +63,23 @@ void rc_target_format(char *buf, size_t n, const rc_target *t, const rc_scene *s
  * values): RC_ERR_INPUT at file:line with the value and the range otherwise.
  * Paper targets: reflectances in [0, 1], powers >= 0.
  */
-rc_status rc_target_check(const rc_target *t, const rc_scene *scene, double value, const char *file,
-                          long line, rc_error *err);
+RC_NODISCARD rc_status rc_target_check(const rc_target *t, const rc_scene *scene, double value,
+                                       const char *file, long line, rc_error *err);
 
 /*
  * rc_target_check, then set the value on the scene (paper targets: nothing
  * to set, only checked).  A power target sets part.power and drops the
  * part's schedule, half-life and decay terms, so the power is constant.
  */
-rc_status rc_target_apply(rc_scene *scene, const rc_target *t, double value, const char *file,
-                          long line, rc_error *err);
+RC_NODISCARD rc_status rc_target_apply(rc_scene *scene, const rc_target *t, double value,
+                                       const char *file, long line, rc_error *err);
 
 /*
  * Apply one `TARGET=VALUE` assignment (the CLI's --set): file "--set", line
  * 0 in messages.  Failure: RC_ERR_USAGE without '=' or a number after it,
  * else as rc_target_parse / rc_target_apply.
  */
-rc_status rc_target_assign(rc_scene *scene, const char *assignment, rc_error *err);
+RC_NODISCARD rc_status rc_target_assign(rc_scene *scene, const char *assignment, rc_error *err);
 
 /*
  * Apply n `TARGET=VALUE` assignments in order (the CLI's repeated --set).
@@ -89,7 +89,7 @@ rc_status rc_target_assign(rc_scene *scene, const char *assignment, rc_error *er
  * reverse order mean the same.  Failure: as rc_target_assign; RC_ERR_INPUT
  * "--set:0: material:NAME: diffuse ... + specular ... > 1".
  */
-rc_status rc_target_assign_list(rc_scene *scene, const char *const *assignments, size_t n,
-                                rc_error *err);
+RC_NODISCARD rc_status rc_target_assign_list(rc_scene *scene, const char *const *assignments,
+                                             size_t n, rc_error *err);
 
 #endif /* RC_TARGET_H */

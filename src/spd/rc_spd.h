@@ -65,8 +65,8 @@ typedef struct rc_spd_info {
  * A is not positive definite (message gives the failing column),
  * RC_ERR_NOMEM, RC_ERR_LIBRARY.
  */
-rc_status rc_spd_create(rc_spd **out, const rc_spd_matrix *a, const rc_spd_options *opt,
-                        rc_error *err);
+RC_NODISCARD rc_status rc_spd_create(rc_spd **out, const rc_spd_matrix *a,
+                                     const rc_spd_options *opt, rc_error *err);
 
 /*
  * rc_spd_create with the analysis of `like` (NULL: none): when A has
@@ -83,12 +83,13 @@ rc_status rc_spd_create(rc_spd **out, const rc_spd_matrix *a, const rc_spd_optio
  * same like at once) and need not outlive the call; info.reused_analysis
  * says whether the analysis was reused.  Failure: as rc_spd_create.
  */
-rc_status rc_spd_create_like(rc_spd **out, const rc_spd_matrix *a, const rc_spd *like,
-                             const rc_spd_options *opt, rc_error *err);
+RC_NODISCARD rc_status rc_spd_create_like(rc_spd **out, const rc_spd_matrix *a, const rc_spd *like,
+                                          const rc_spd_options *opt, rc_error *err);
 
 /* Solve A X = B for nrhs right-hand sides, B and X n x nrhs column-major
  * (X may alias B). Failure: RC_ERR_NUMERIC if PCG does not converge. */
-rc_status rc_spd_solve(rc_spd *spd, double *x, const double *b, size_t nrhs, rc_error *err);
+RC_NODISCARD rc_status rc_spd_solve(rc_spd *spd, double *x, const double *b, size_t nrhs,
+                                    rc_error *err);
 
 void rc_spd_get_info(const rc_spd *spd, rc_spd_info *info);
 

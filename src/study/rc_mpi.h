@@ -37,7 +37,7 @@ int rc_mpi_launched(void);
  * when launched by mpirun in a build without MPI (the processes would all
  * run the whole study).
  */
-rc_status rc_mpi_init(rc_mpi *m, int *argc, char ***argv, rc_error *err);
+RC_NODISCARD rc_status rc_mpi_init(rc_mpi *m, int *argc, char ***argv, rc_error *err);
 
 /* MPI_Finalize when active; the record becomes rank 0 of 1. */
 void rc_mpi_finalize(rc_mpi *m);
@@ -52,7 +52,7 @@ void rc_mpi_block(uint64_t n, int rank, int size, uint64_t *lo, uint64_t *hi);
  * (MPI_Allreduce MIN of the failing rank, then MPI_Bcast of the record), so
  * that all ranks stop together and rank 0 can print the message.
  */
-rc_status rc_mpi_agree(const rc_mpi *m, rc_status local, rc_error *err);
+RC_NODISCARD rc_status rc_mpi_agree(const rc_mpi *m, rc_status local, rc_error *err);
 
 /*
  * Collective: gather every rank's block (rc_study_block of [lo_r, hi_r),
@@ -64,8 +64,9 @@ rc_status rc_mpi_agree(const rc_mpi *m, rc_status local, rc_error *err);
  * exceeds INT_MAX doubles, RC_ERR_NOMEM, RC_ERR_LIBRARY (returned on every
  * rank, like rc_mpi_agree).
  */
-rc_status rc_mpi_gather(const rc_mpi *m, const rc_study_problem *p, const rc_study_block *mine,
-                        rc_study_block *all, rc_error *err);
+RC_NODISCARD rc_status rc_mpi_gather(const rc_mpi *m, const rc_study_problem *p,
+                                     const rc_study_block *mine, rc_study_block *all,
+                                     rc_error *err);
 
 /*
  * Collective: rows [lo_r, hi_r) of an nrow x width row-major array (the
@@ -74,8 +75,8 @@ rc_status rc_mpi_gather(const rc_mpi *m, const rc_study_problem *p, const rc_stu
  * For work shared by all ranks, such as a surrogate's design.  Failure:
  * RC_ERR_LIMIT when the array exceeds INT_MAX doubles, RC_ERR_NOMEM.
  */
-rc_status rc_mpi_allgather_rows(const rc_mpi *m, double *rows, size_t nrow, size_t width,
-                                rc_error *err);
+RC_NODISCARD rc_status rc_mpi_allgather_rows(const rc_mpi *m, double *rows, size_t nrow,
+                                             size_t width, rc_error *err);
 
 /* Collective: the largest of x over the ranks (x itself on one process). */
 double rc_mpi_max(const rc_mpi *m, double x);

@@ -44,8 +44,8 @@ typedef struct rc_sampler rc_sampler;
  * unit diagonal; NULL = independent), the seed.  Failure: RC_ERR_INPUT when
  * the correlation matrix is not positive definite, RC_ERR_NOMEM.
  */
-rc_status rc_sampler_create(rc_sampler **out, const rc_dist *dists, size_t n, const double *corr,
-                            uint64_t seed, rc_error *err);
+RC_NODISCARD rc_status rc_sampler_create(rc_sampler **out, const rc_dist *dists, size_t n,
+                                         const double *corr, uint64_t seed, rc_error *err);
 
 /* x (n values) of sample `sample` of `stream`, attempt `attempt` (0 first;
  * a rejected sample is redrawn with attempt + 1).  Thread-safe. */

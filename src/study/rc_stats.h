@@ -27,7 +27,8 @@ typedef struct rc_summary {
 
 /* Summary of x[0..n-1] (n >= 2; workspace: a sorted copy, allocated here).
  * Failure: RC_ERR_INPUT for n < 2 or a non-finite value, RC_ERR_NOMEM. */
-rc_status rc_summary_compute(rc_summary *out, const double *x, size_t n, rc_error *err);
+RC_NODISCARD rc_status rc_summary_compute(rc_summary *out, const double *x, size_t n,
+                                          rc_error *err);
 
 /*
  * First-order and total Sobol' indices of d parameters from Saltelli's
@@ -39,8 +40,9 @@ rc_status rc_summary_compute(rc_summary *out, const double *x, size_t n, rc_erro
  * or the delta method; say which).  Failure: RC_ERR_INPUT for N < 2 or zero
  * variance.
  */
-rc_status rc_sobol_indices(double *S1, double *ST, double *S1_err, double *ST_err, const double *fA,
-                           const double *fB, const double *fAB, size_t N, size_t d, rc_error *err);
+RC_NODISCARD rc_status rc_sobol_indices(double *S1, double *ST, double *S1_err, double *ST_err,
+                                        const double *fA, const double *fB, const double *fAB,
+                                        size_t N, size_t d, rc_error *err);
 
 /* Histogram of x into nbin equal bins over [lo, hi]; counts: nbin values. */
 void rc_stats_histogram(size_t *counts, size_t nbin, double lo, double hi, const double *x,

@@ -114,8 +114,8 @@ typedef struct rc_study_block {
 
 /* Allocate a block of groups [lo, hi) of problem p (nothing done).
  * Failure: RC_ERR_INPUT for lo > hi or hi > N, RC_ERR_NOMEM. */
-rc_status rc_study_block_init(rc_study_block *b, const rc_study_problem *p, uint64_t lo,
-                              uint64_t hi, rc_error *err);
+RC_NODISCARD rc_status rc_study_block_init(rc_study_block *b, const rc_study_problem *p,
+                                           uint64_t lo, uint64_t hi, rc_error *err);
 
 /*
  * Load the done groups of a checkpoint into b (a block from
@@ -127,13 +127,15 @@ rc_status rc_study_block_init(rc_study_block *b, const rc_study_problem *p, uint
  * parameter count, another process count or block (with the mpirun -n to
  * use).  A missing file: RC_ERR_INPUT.
  */
-rc_status rc_study_block_load(rc_study_block *b, const rc_study_problem *p,
-                              const rc_study_options *opt, const char *path, rc_error *err);
+RC_NODISCARD rc_status rc_study_block_load(rc_study_block *b, const rc_study_problem *p,
+                                           const rc_study_options *opt, const char *path,
+                                           rc_error *err);
 
 /* Write the done groups of b to `path` atomically (format above).
  * Failure: RC_ERR_IO, RC_ERR_NOMEM. */
-rc_status rc_study_block_save(const rc_study_block *b, const rc_study_problem *p,
-                              const rc_study_options *opt, const char *path, rc_error *err);
+RC_NODISCARD rc_status rc_study_block_save(const rc_study_block *b, const rc_study_problem *p,
+                                           const rc_study_options *opt, const char *path,
+                                           rc_error *err);
 
 /*
  * Evaluate every group of b that is not done: draw and check (invalid
@@ -145,8 +147,8 @@ rc_status rc_study_block_save(const rc_study_block *b, const rc_study_problem *p
  * sample index), RC_ERR_IO (checkpoint), RC_ERR_NOMEM, RC_ERR_LIBRARY
  * (threads).  Groups finished before a failure stay done.
  */
-rc_status rc_study_block_run(rc_study_block *b, const rc_study_problem *p,
-                             const rc_study_options *opt, rc_error *err);
+RC_NODISCARD rc_status rc_study_block_run(rc_study_block *b, const rc_study_problem *p,
+                                          const rc_study_options *opt, rc_error *err);
 
 void rc_study_block_free(rc_study_block *b);
 
@@ -159,8 +161,8 @@ void rc_study_column(const rc_study_block *b, size_t r, size_t o, double *x);
  * Failure: as rc_summary_compute (N < 2, a non-finite output) with the
  * output's name, RC_ERR_NOMEM.
  */
-rc_status rc_study_summarize(const rc_study_block *b, const rc_study_problem *p, rc_summary *out,
-                             rc_error *err);
+RC_NODISCARD rc_status rc_study_summarize(const rc_study_block *b, const rc_study_problem *p,
+                                          rc_summary *out, rc_error *err);
 
 /*
  * Sobol' indices of a complete --sobol block: for output o and parameter i,
@@ -170,8 +172,8 @@ rc_status rc_study_summarize(const rc_study_block *b, const rc_study_problem *p,
  * Failure: RC_ERR_INPUT (not a Sobol' block, N < 2), as rc_sobol_indices,
  * RC_ERR_NOMEM.
  */
-rc_status rc_study_sobol(const rc_study_block *b, double *S1, double *ST, double *S1_err,
-                         double *ST_err, int *constant, rc_error *err);
+RC_NODISCARD rc_status rc_study_sobol(const rc_study_block *b, double *S1, double *ST,
+                                      double *S1_err, double *ST_err, int *constant, rc_error *err);
 
 /*
  * Evaluate nrow rows of parameter values (rows: nrow x d) into out
@@ -182,8 +184,9 @@ rc_status rc_study_sobol(const rc_study_block *b, double *S1, double *ST, double
  * result is independent of the thread that ran it.  For the surrogate's
  * design and its check samples.  Failure: the lowest failing row's error.
  */
-rc_status rc_study_evaluate_rows(const rc_study_setup *setup, const double *rows, size_t nrow,
-                                 size_t d, int threads, int exact, double *out, rc_error *err);
+RC_NODISCARD rc_status rc_study_evaluate_rows(const rc_study_setup *setup, const double *rows,
+                                              size_t nrow, size_t d, int threads, int exact,
+                                              double *out, rc_error *err);
 
 /*
  * One-at-a-time sensitivity (tornado): parameter i at the quantiles q_lo
@@ -198,9 +201,9 @@ rc_status rc_study_evaluate_rows(const rc_study_setup *setup, const double *rows
  * row with an unphysical value (FILE:LINE of the parameter, "tornado"), the
  * evaluator's errors, RC_ERR_NOMEM.
  */
-rc_status rc_study_tornado(const rc_study_problem *p, int threads, double q_lo, double q_hi,
-                           double *base, double *x_lo, double *x_hi, double *f_lo, double *f_hi,
-                           rc_error *err);
+RC_NODISCARD rc_status rc_study_tornado(const rc_study_problem *p, int threads, double q_lo,
+                                        double q_hi, double *base, double *x_lo, double *x_hi,
+                                        double *f_lo, double *f_hi, rc_error *err);
 
 /*
  * Running mean and standard deviation of x[0 .. n-1] in index order

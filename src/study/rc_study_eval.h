@@ -47,8 +47,8 @@ typedef enum rc_study_mode {
 } rc_study_mode;
 
 /* Parse "emission" | "thermal" | "paper"; RC_ERR_INPUT at file:line otherwise. */
-rc_status rc_study_mode_parse(rc_study_mode *out, const char *text, const char *file, long line,
-                              rc_error *err);
+RC_NODISCARD rc_status rc_study_mode_parse(rc_study_mode *out, const char *text, const char *file,
+                                           long line, rc_error *err);
 
 typedef struct rc_study_setup rc_study_setup;
 typedef struct rc_study_eval rc_study_eval;
@@ -63,12 +63,13 @@ typedef struct rc_study_eval rc_study_eval;
  * forced on).  Failure: as rc_model_create, rc_thermal_create,
  * rc_thermal_steady; RC_ERR_INPUT for outputs.
  */
-rc_status rc_study_setup_create(rc_study_setup **out, const rc_scene *scene, rc_study_mode mode,
-                                const rc_target *targets, const double *trace_value, size_t ntarget,
-                                const char *const *outputs, const long *output_lines,
-                                size_t noutput, const char *output_file,
-                                const rc_model_options *mopt, const rc_thermal_options *topt,
-                                rc_error *err);
+RC_NODISCARD rc_status rc_study_setup_create(rc_study_setup **out, const rc_scene *scene,
+                                             rc_study_mode mode, const rc_target *targets,
+                                             const double *trace_value, size_t ntarget,
+                                             const char *const *outputs, const long *output_lines,
+                                             size_t noutput, const char *output_file,
+                                             const rc_model_options *mopt,
+                                             const rc_thermal_options *topt, rc_error *err);
 
 size_t rc_study_setup_noutput(const rc_study_setup *s);
 const char *rc_study_setup_output_name(const rc_study_setup *s, size_t k);
@@ -76,7 +77,8 @@ const char *rc_study_setup_output_name(const rc_study_setup *s, size_t k);
 const rc_model *rc_study_setup_model(const rc_study_setup *s);
 void rc_study_setup_destroy(rc_study_setup **s);
 
-rc_status rc_study_eval_create(rc_study_eval **out, const rc_study_setup *setup, rc_error *err);
+RC_NODISCARD rc_status rc_study_eval_create(rc_study_eval **out, const rc_study_setup *setup,
+                                            rc_error *err);
 
 /*
  * values: ntarget values in target order -> out: noutput values.
@@ -84,11 +86,12 @@ rc_status rc_study_eval_create(rc_study_eval **out, const rc_study_setup *setup,
  * target in the message; the driver rejects or stops, as the study says),
  * a thermal solve that does not converge; RC_ERR_NUMERIC, RC_ERR_NOMEM.
  */
-rc_status rc_study_eval_run(rc_study_eval *ev, const double *values, double *out, rc_error *err);
+RC_NODISCARD rc_status rc_study_eval_run(rc_study_eval *ev, const double *values, double *out,
+                                         rc_error *err);
 
 /* The same, always by the exact evaluation (bypassing a surrogate). */
-rc_status rc_study_eval_run_exact(rc_study_eval *ev, const double *values, double *out,
-                                  rc_error *err);
+RC_NODISCARD rc_status rc_study_eval_run_exact(rc_study_eval *ev, const double *values, double *out,
+                                               rc_error *err);
 
 /*
  * Surrogate (optional; a study's surrogate="linear" or "quadratic"): every
@@ -115,8 +118,8 @@ rc_status rc_study_eval_run_exact(rc_study_eval *ev, const double *values, doubl
  * step <= 0, an unphysical centre, no physical design), or the exact
  * evaluation's status.
  */
-rc_status rc_study_setup_surrogate(rc_study_setup *s, int order, const double *center,
-                                   const double *step, rc_error *err);
+RC_NODISCARD rc_status rc_study_setup_surrogate(rc_study_setup *s, int order, const double *center,
+                                                const double *step, rc_error *err);
 /*
  * The same in two steps, so that the exact evaluations of the design can run
  * in parallel (rc_study_evaluate_rows): rc_study_surrogate_design fixes the
@@ -127,11 +130,11 @@ rc_status rc_study_setup_surrogate(rc_study_setup *s, int order, const double *c
  * exact outputs y (npoints x noutput) of those points and switches the
  * setup to the surrogate.
  */
-rc_status rc_study_surrogate_design(rc_study_setup *s, int order, const double *center,
-                                    const double *step, double **points, size_t *npoints,
-                                    rc_error *err);
-rc_status rc_study_surrogate_fit(rc_study_setup *s, int order, const double *y, size_t npoints,
-                                 rc_error *err);
+RC_NODISCARD rc_status rc_study_surrogate_design(rc_study_setup *s, int order, const double *center,
+                                                 const double *step, double **points,
+                                                 size_t *npoints, rc_error *err);
+RC_NODISCARD rc_status rc_study_surrogate_fit(rc_study_setup *s, int order, const double *y,
+                                              size_t npoints, rc_error *err);
 
 int rc_study_setup_surrogate_order(const rc_study_setup *s); /* 0: none */
 size_t rc_study_setup_surrogate_evaluations(const rc_study_setup *s);

@@ -101,7 +101,7 @@ typedef struct rc_study_file {
  * (Cholesky), duplicate targets.  Failure: RC_ERR_INPUT FILE:LINE with the
  * offending values, RC_ERR_IO, RC_ERR_NOMEM.  *out owned by the caller.
  */
-rc_status rc_study_file_read(rc_study_file **out, const char *path, rc_error *err);
+RC_NODISCARD rc_status rc_study_file_read(rc_study_file **out, const char *path, rc_error *err);
 
 void rc_study_file_destroy(rc_study_file **s);
 

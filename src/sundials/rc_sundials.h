@@ -148,9 +148,10 @@ typedef struct rc_sundials_steady rc_sundials_steady;
  * message names the row); RC_ERR_NOMEM; RC_ERR_LIBRARY when SUNDIALS
  * refuses a setting (the flag's name is in the message).
  */
-rc_status rc_sundials_steady_create(rc_sundials_steady **out,
-                                    const rc_sundials_steady_problem *prob,
-                                    const rc_sundials_steady_options *opt, rc_error *err);
+RC_NODISCARD rc_status rc_sundials_steady_create(rc_sundials_steady **out,
+                                                 const rc_sundials_steady_problem *prob,
+                                                 const rc_sundials_steady_options *opt,
+                                                 rc_error *err);
 
 /*
  * Solve R(x) = 0 from the guess in x (n values), stopping by (T6) with
@@ -163,8 +164,8 @@ rc_status rc_sundials_steady_create(rc_sundials_steady **out,
  * status and error when a callback failed; RC_ERR_INPUT for scale <= 0 or
  * non-finite; RC_ERR_LIBRARY, RC_ERR_NOMEM.
  */
-rc_status rc_sundials_steady_solve(rc_sundials_steady *s, double *x, double scale,
-                                   rc_sundials_steady_report *report, rc_error *err);
+RC_NODISCARD rc_status rc_sundials_steady_solve(rc_sundials_steady *s, double *x, double scale,
+                                                rc_sundials_steady_report *report, rc_error *err);
 
 /* Free everything (the SUNContext last) and set *s to NULL (NULL-safe). */
 void rc_sundials_steady_destroy(rc_sundials_steady **s);
@@ -233,9 +234,10 @@ typedef struct rc_sundials_transient rc_sundials_transient;
 
 /* Create an integrator for `prob` (copied; ctx must outlive the object).
  * Failure: as rc_sundials_steady_create. */
-rc_status rc_sundials_transient_create(rc_sundials_transient **out,
-                                       const rc_sundials_transient_problem *prob,
-                                       const rc_sundials_transient_options *opt, rc_error *err);
+RC_NODISCARD rc_status rc_sundials_transient_create(rc_sundials_transient **out,
+                                                    const rc_sundials_transient_problem *prob,
+                                                    const rc_sundials_transient_options *opt,
+                                                    rc_error *err);
 
 /*
  * Integrate from (t0, x) through the ntimes >= 1 output times (strictly
@@ -257,10 +259,12 @@ rc_status rc_sundials_transient_create(rc_sundials_transient **out,
  * RC_ERR_NOMEM.  *report (may be NULL) is filled in every case, its
  * counters summed over the segments between breakpoints.
  */
-rc_status rc_sundials_transient_run(rc_sundials_transient *tr, double t0, double *x,
-                                    const double *times, size_t ntimes, const double *breaks,
-                                    size_t nbreak, rc_sundials_output_fn output, void *out_ctx,
-                                    rc_sundials_transient_report *report, rc_error *err);
+RC_NODISCARD rc_status rc_sundials_transient_run(rc_sundials_transient *tr, double t0, double *x,
+                                                 const double *times, size_t ntimes,
+                                                 const double *breaks, size_t nbreak,
+                                                 rc_sundials_output_fn output, void *out_ctx,
+                                                 rc_sundials_transient_report *report,
+                                                 rc_error *err);
 
 /* Free everything (the SUNContext last) and set *tr to NULL (NULL-safe). */
 void rc_sundials_transient_destroy(rc_sundials_transient **tr);

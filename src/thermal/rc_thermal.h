@@ -296,8 +296,8 @@ typedef struct rc_thermal {
  * out of range; RC_ERR_LIBRARY (Embree), RC_ERR_NUMERIC (radiosity),
  * RC_ERR_NOMEM.
  */
-rc_status rc_thermal_create(rc_thermal **out, rc_model *model, const rc_thermal_options *opt,
-                            rc_error *err);
+RC_NODISCARD rc_status rc_thermal_create(rc_thermal **out, rc_model *model,
+                                         const rc_thermal_options *opt, rc_error *err);
 
 void rc_thermal_destroy(rc_thermal **th);
 
@@ -309,15 +309,17 @@ void rc_thermal_set_time(rc_thermal *th, double t);
  * current time; th->T receives x.  Costs one radiosity solve.  Failure: the
  * radiosity solver's status.
  */
-rc_status rc_thermal_residual(rc_thermal *th, const double *x, double *r, rc_error *err);
+RC_NODISCARD rc_status rc_thermal_residual(rc_thermal *th, const double *x, double *r,
+                                           rc_error *err);
 
 /* (H9): jv = dR/dx (x) v, one radiosity solve. */
-rc_status rc_thermal_jvp(rc_thermal *th, const double *x, const double *v, double *jv,
-                         rc_error *err);
+RC_NODISCARD rc_status rc_thermal_jvp(rc_thermal *th, const double *x, const double *v, double *jv,
+                                      rc_error *err);
 
 /* The preconditioner of (H9) in the pattern (th->rowptr, th->col); val
  * (th->nnz values) must be zeroed by the caller; entries are added. */
-rc_status rc_thermal_matrix(rc_thermal *th, const double *x, double *val, rc_error *err);
+RC_NODISCARD rc_status rc_thermal_matrix(rc_thermal *th, const double *x, double *val,
+                                         rc_error *err);
 
 /* P_tot of (H10) at the unknowns x (th->T is updated). */
 double rc_thermal_total_power(rc_thermal *th, const double *x);
@@ -331,7 +333,7 @@ double rc_thermal_total_power(rc_thermal *th, const double *x);
  * (sigma sum_all a_f))^(1/4), at least the mean fixed temperature and
  * T_sink (300 K without any heat).  Failure: radiosity, RC_ERR_NOMEM.
  */
-rc_status rc_thermal_guess(rc_thermal *th, double *x, rc_error *err);
+RC_NODISCARD rc_status rc_thermal_guess(rc_thermal *th, double *x, rc_error *err);
 
 /* How the steady state was reached. */
 typedef enum rc_thermal_start {
@@ -371,8 +373,8 @@ typedef struct rc_thermal_steady_report {
  * status 2), and for a scene where nothing supplies heat (P_tot = 0);
  * a callback's status (radiosity); RC_ERR_NOMEM, RC_ERR_LIBRARY.
  */
-rc_status rc_thermal_steady(rc_thermal *th, double *T, int use_T, rc_thermal_steady_report *rep,
-                            rc_error *err);
+RC_NODISCARD rc_status rc_thermal_steady(rc_thermal *th, double *T, int use_T,
+                                         rc_thermal_steady_report *rep, rc_error *err);
 
 /* Called at every output time with all nfacet temperatures (K). */
 typedef rc_status (*rc_thermal_output_fn)(void *ctx, double t, const double *T, rc_error *err);
@@ -386,8 +388,8 @@ typedef rc_status (*rc_thermal_output_fn)(void *ctx, double t, const double *T, 
  * CVODE at each (T8b).  *out (NULL when *n = 0) owned by the caller.
  * Failure: RC_ERR_NOMEM.
  */
-rc_status rc_thermal_breakpoints(const rc_thermal *th, double t0, double t1, double **out,
-                                 size_t *n, rc_error *err);
+RC_NODISCARD rc_status rc_thermal_breakpoints(const rc_thermal *th, double t0, double t1,
+                                              double **out, size_t *n, rc_error *err);
 
 /*
  * Transient C_f dT_f/dt = R_f(t, T) (H8) by CVODE (opt.transient) from
@@ -407,9 +409,10 @@ rc_status rc_thermal_breakpoints(const rc_thermal *th, double t0, double t1, dou
  * failures), with its message; otherwise as rc_sundials_transient_run (a
  * callback's status, RC_ERR_NOMEM, RC_ERR_LIBRARY); rep may be NULL.
  */
-rc_status rc_thermal_transient(rc_thermal *th, double *T, double t0, const double *times,
-                               size_t ntimes, rc_thermal_output_fn output, void *ctx,
-                               rc_sundials_transient_report *rep, rc_error *err);
+RC_NODISCARD rc_status rc_thermal_transient(rc_thermal *th, double *T, double t0,
+                                            const double *times, size_t ntimes,
+                                            rc_thermal_output_fn output, void *ctx,
+                                            rc_sundials_transient_report *rep, rc_error *err);
 
 /*
  * The books of temperatures T (nfacet, K) at the current time: the thermal
@@ -419,8 +422,9 @@ rc_status rc_thermal_transient(rc_thermal *th, double *T, double t0, const doubl
  * radiosity solve with one right-hand side per such part).  *out owned by
  * the caller (rc_thermal_books_free).  Failure: radiosity, RC_ERR_NOMEM.
  */
-rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const double *T,
-                                   int per_face, int force_per_W, rc_error *err);
+RC_NODISCARD rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th,
+                                                const double *T, int per_face, int force_per_W,
+                                                rc_error *err);
 
 /*
  * The ray-noise standard errors of b's net force and torque
@@ -430,7 +434,7 @@ rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const 
  * radiosity solves: callers that print the errors call it, transient frames
  * and study samples do not.  Failure: radiosity, RC_ERR_NOMEM.
  */
-rc_status rc_thermal_books_errors(rc_thermal_books *b, rc_thermal *th, rc_error *err);
+RC_NODISCARD rc_status rc_thermal_books_errors(rc_thermal_books *b, rc_thermal *th, rc_error *err);
 
 /*
  * Facet temperatures as CSV (the state file of --save-state / --initial):
@@ -438,8 +442,8 @@ rc_status rc_thermal_books_errors(rc_thermal_books *b, rc_thermal *th, rc_error 
  * facet in mesh order (T with 17 significant digits, so it reads back
  * bit-identical).  Written atomically (rc_outfile).  Failure: RC_ERR_IO.
  */
-rc_status rc_thermal_save_state(const rc_thermal *th, const double *T, const char *path,
-                                rc_error *err);
+RC_NODISCARD rc_status rc_thermal_save_state(const rc_thermal *th, const double *T,
+                                             const char *path, rc_error *err);
 
 /*
  * Read a state file written by rc_thermal_save_state into T (nfacet).
@@ -448,6 +452,7 @@ rc_status rc_thermal_save_state(const rc_thermal *th, const double *T, const cha
  * Failure: RC_ERR_INPUT with FILE:LINE (wrong header, facet count or order,
  * part name, bad number), RC_ERR_IO.
  */
-rc_status rc_thermal_load_state(const rc_thermal *th, double *T, const char *path, rc_error *err);
+RC_NODISCARD rc_status rc_thermal_load_state(const rc_thermal *th, double *T, const char *path,
+                                             rc_error *err);
 
 #endif /* RC_THERMAL_H */

@@ -15,10 +15,10 @@
  * a fixed temperature, a side that does not radiate, an outer face of
  * emissivity 0), numbers the outer nodes nuf + b, adds c_b A_f / 2 to the
  * inner capacities and sets nu = nuf + nblanket.  RC_ERR_NOMEM. */
-rc_status rc_thermal_blanket_setup(rc_thermal *th, rc_error *err);
+RC_NODISCARD rc_status rc_thermal_blanket_setup(rc_thermal *th, rc_error *err);
 
 /* Replace th->rowptr/col/nnz by the pattern with the blanket couplings. */
-rc_status rc_thermal_blanket_pattern(rc_thermal *th, rc_error *err);
+RC_NODISCARD rc_status rc_thermal_blanket_pattern(rc_thermal *th, rc_error *err);
 
 /* bl_Qc from the constant loads per face (after constant_loads). */
 void rc_thermal_blanket_loads(rc_thermal *th);
@@ -41,7 +41,7 @@ void rc_thermal_blanket_jvp(const rc_thermal *th, const double *x, const double 
 void rc_thermal_blanket_matrix(const rc_thermal *th, const double *x, double *val);
 
 /* RC_ERR_INPUT (FILE:LINE of <blanket>) when an outer node has no capacity. */
-rc_status rc_thermal_blanket_check_transient(const rc_thermal *th, rc_error *err);
+RC_NODISCARD rc_status rc_thermal_blanket_check_transient(const rc_thermal *th, rc_error *err);
 
 void rc_thermal_blanket_free(rc_thermal *th);
 

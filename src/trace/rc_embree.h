@@ -65,7 +65,8 @@ typedef struct rc_embree rc_embree;
  * names it), RC_ERR_LIMIT beyond 2^32 - 2 facets, RC_ERR_LIBRARY when Embree
  * reports an error, RC_ERR_NOMEM.
  */
-rc_status rc_embree_create(rc_embree **out, const rc_mesh *m, int threads, rc_error *err);
+RC_NODISCARD rc_status rc_embree_create(rc_embree **out, const rc_mesh *m, int threads,
+                                        rc_error *err);
 
 /* Release the BVH and set *e to NULL (NULL-safe). */
 void rc_embree_destroy(rc_embree **e);
@@ -76,7 +77,7 @@ void rc_embree_intersect(const rc_embree *e, rc_embree_ray *rays, size_t n, rc_e
 
 /* Check for an Embree error raised since the last check (e.g. during
  * queries): RC_ERR_LIBRARY with its message, else RC_OK. */
-rc_status rc_embree_check(const rc_embree *e, rc_error *err);
+RC_NODISCARD rc_status rc_embree_check(const rc_embree *e, rc_error *err);
 
 /* Embree's version string, e.g. "3.13.5". */
 const char *rc_embree_version(void);

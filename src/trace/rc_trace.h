@@ -231,9 +231,9 @@ typedef struct rc_trace_result {
  * for too many facets; RC_ERR_LIBRARY for Embree errors; RC_ERR_NOMEM.
  * *out is NULL on failure.
  */
-rc_status rc_trace_compute(rc_trace_result **out, const rc_mesh *m, const double *specular,
-                           const double *phong, size_t nmat, const rc_trace_options *opt,
-                           rc_error *err);
+RC_NODISCARD rc_status rc_trace_compute(rc_trace_result **out, const rc_mesh *m,
+                                        const double *specular, const double *phong, size_t nmat,
+                                        const rc_trace_options *opt, rc_error *err);
 
 /* Most batch groups kept per face (rc_trace_channel.bval; 4 bytes an entry each). */
 #define RC_TRACE_MAX_GROUPS 16
@@ -298,8 +298,8 @@ typedef struct rc_trace_parts {
  * (rc_trace_parts_destroy). Failure: RC_ERR_INPUT if m does not match r
  * (facet count), RC_ERR_NOMEM.
  */
-rc_status rc_trace_aggregate(rc_trace_parts **out, const rc_trace_result *r, const rc_mesh *m,
-                             int which, rc_error *err);
+RC_NODISCARD rc_status rc_trace_aggregate(rc_trace_parts **out, const rc_trace_result *r,
+                                          const rc_mesh *m, int which, rc_error *err);
 
 void rc_trace_parts_destroy(rc_trace_parts **p);
 
@@ -314,8 +314,8 @@ void rc_trace_parts_destroy(rc_trace_parts **p);
  * RC_TRACE_PART_FIT_MAX values (beyond, the fitting's correction is left out
  * and p->errors_bound set).  Failure: RC_ERR_INPUT, RC_ERR_NOMEM.
  */
-rc_status rc_trace_parts_errors(rc_trace_parts *p, const rc_trace_result *r, const rc_mesh *m,
-                                int which, rc_error *err);
+RC_NODISCARD rc_status rc_trace_parts_errors(rc_trace_parts *p, const rc_trace_result *r,
+                                             const rc_mesh *m, int which, rc_error *err);
 
 /* Stopping rule of the proportional fitting in rc_trace_symmetrize: stop
  * when every fitted row sum is within RC_TRACE_SYM_TOL (relative) of its
@@ -388,8 +388,9 @@ typedef struct rc_trace_sym_report {
  * Failure: RC_ERR_INPUT if m does not match r or a material index is out of
  * range, RC_ERR_NOMEM (r unchanged).
  */
-rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double *specular,
-                              size_t nmat, int which, rc_trace_sym_report *rep, rc_error *err);
+RC_NODISCARD rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m,
+                                           const double *specular, size_t nmat, int which,
+                                           rc_trace_sym_report *rep, rc_error *err);
 
 /*
  * Variances of nout linear functionals of channel `which` (docs/theory.md,
@@ -411,9 +412,10 @@ rc_status rc_trace_symmetrize(rc_trace_result *r, const rc_mesh *m, const double
  * keeps no batch groups (reweighted channels). Cost O(nout (nnz G + CG sweeps over the fitted
  * rows)).  Failure: RC_ERR_INPUT (mesh mismatch), RC_ERR_NOMEM.
  */
-rc_status rc_trace_linear_var(double *var, const rc_trace_result *r, const rc_mesh *m, int which,
-                              size_t nout, const double *sF, const double *sE, const double *se,
-                              const double *st, rc_error *err);
+RC_NODISCARD rc_status rc_trace_linear_var(double *var, const rc_trace_result *r, const rc_mesh *m,
+                                           int which, size_t nout, const double *sF,
+                                           const double *sE, const double *se, const double *st,
+                                           rc_error *err);
 
 /*
  * Recompute the specular channel for new reflectances from the recorded
@@ -440,8 +442,9 @@ rc_status rc_trace_linear_var(double *var, const rc_trace_result *r, const rc_me
  * (rc_trace_channel_free). Failure: RC_ERR_INPUT when no paths were
  * recorded or specular is out of range, RC_ERR_NOMEM.
  */
-rc_status rc_trace_reweight(rc_trace_channel *out, const rc_trace_result *r, const rc_mesh *m,
-                            const double *specular, size_t nmat, rc_error *err);
+RC_NODISCARD rc_status rc_trace_reweight(rc_trace_channel *out, const rc_trace_result *r,
+                                         const rc_mesh *m, const double *specular, size_t nmat,
+                                         rc_error *err);
 
 /* Free the arrays of a channel made by rc_trace_reweight and zero it. */
 void rc_trace_channel_free(rc_trace_channel *c);
@@ -459,7 +462,7 @@ void rc_trace_channel_free(rc_trace_channel *c);
  * values), and a trailing u64 hash of all preceding bytes.
  * Failure: RC_ERR_IO.
  */
-rc_status rc_trace_save(const rc_trace_result *r, const char *path, rc_error *err);
+RC_NODISCARD rc_status rc_trace_save(const rc_trace_result *r, const char *path, rc_error *err);
 
 /*
  * Load a result saved by rc_trace_save.  expected_hash is rc_trace_hash of
@@ -470,8 +473,8 @@ rc_status rc_trace_save(const rc_trace_result *r, const char *path, rc_error *er
  * offsets or indices) gives RC_ERR_INPUT naming the problem; a missing file
  * RC_ERR_INPUT; a read error RC_ERR_IO. *out owned by the caller.
  */
-rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expected_hash,
-                        rc_error *err);
+RC_NODISCARD rc_status rc_trace_load(rc_trace_result **out, const char *path,
+                                     uint64_t expected_hash, rc_error *err);
 
 /*
  * Check a result (normally one just loaded: its header hash is only the
@@ -487,7 +490,7 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
  * Failure: RC_ERR_INPUT with the message naming the field, its index and
  * value; err->file is left empty (line 0): the caller names the file.
  */
-rc_status rc_trace_check(const rc_trace_result *r, const rc_mesh *m, rc_error *err);
+RC_NODISCARD rc_status rc_trace_check(const rc_trace_result *r, const rc_mesh *m, rc_error *err);
 
 /*
  * The primary rays of active faces [face_begin, face_end) exactly as
@@ -496,8 +499,8 @@ rc_status rc_trace_check(const rc_trace_result *r, const rc_mesh *m, rc_error *e
  * over the active faces of the range.  Writes at most cap rays; returns how
  * many were written in *nrays. Failure: RC_ERR_INPUT for bad options.
  */
-rc_status rc_trace_primary_rays(const rc_mesh *m, const rc_trace_options *opt, size_t face_begin,
-                                size_t face_end, float *org, float *dir, size_t cap, size_t *nrays,
-                                rc_error *err);
+RC_NODISCARD rc_status rc_trace_primary_rays(const rc_mesh *m, const rc_trace_options *opt,
+                                             size_t face_begin, size_t face_end, float *org,
+                                             float *dir, size_t cap, size_t *nrays, rc_error *err);
 
 #endif /* RC_TRACE_H */

@@ -46,8 +46,8 @@ void rc_trace__finalize(rc_trace_result *r);
 
 /* Aggregation kernel behind rc_trace_aggregate; raw != 0 reads a raw result
  * (means S / N, variances from M2 with r->batches). */
-rc_status rc_trace__aggregate(rc_trace_parts **out, const rc_trace_result *r, const rc_mesh *m,
-                              int which, int raw, rc_error *err);
+RC_NODISCARD rc_status rc_trace__aggregate(rc_trace_parts **out, const rc_trace_result *r,
+                                           const rc_mesh *m, int which, int raw, rc_error *err);
 
 /* Index of entry (i, j) in the CSR rows (row, col: columns ascending), or
  * (size_t)-1 (binary search). */

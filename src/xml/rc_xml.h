@@ -119,15 +119,15 @@ char *rc_xml_path_beside(const char *of, const char *rel);
  * libxml2's first error (its message and line; line 1 and "not a well-formed
  * XML document" when libxml2 reports none); RC_ERR_NOMEM when the parser
  * cannot be allocated.  On failure *doc is NULL. */
-rc_status rc_xml_parse(rc_xml_doc **doc, const char *path, const char *text, size_t size,
-                       rc_error *err);
+RC_NODISCARD rc_status rc_xml_parse(rc_xml_doc **doc, const char *path, const char *text,
+                                    size_t size, rc_error *err);
 
 /* rc_xml_parse of the file `path` (read with rc_read_file, whose errors it
  * passes on: RC_ERR_INPUT naming a missing file or a directory, RC_ERR_IO
  * otherwise), or, when mem is not NULL, of the mem_size bytes at mem named
  * `path` (no file is read). */
-rc_status rc_xml_read(rc_xml_doc **doc, const char *path, const char *mem, size_t mem_size,
-                      rc_error *err);
+RC_NODISCARD rc_status rc_xml_read(rc_xml_doc **doc, const char *path, const char *mem,
+                                   size_t mem_size, rc_error *err);
 
 /* ------------------------------------------------------------------ */
 /* passes 2 and 3: the embedded schema                                  */
@@ -141,8 +141,8 @@ typedef struct rc_xml_schema rc_xml_schema;
  * schema's own name ("scene.rng"); it is not copied.  Failure (a broken
  * embedded schema, a bug in recoil): RC_ERR_INTERNAL, or RC_ERR_NOMEM; *out
  * is NULL then. */
-rc_status rc_xml_schema_create(rc_xml_schema **out, const char *rng, const char *what,
-                               rc_error *err);
+RC_NODISCARD rc_status rc_xml_schema_create(rc_xml_schema **out, const char *rng, const char *what,
+                                            rc_error *err);
 
 /* Free the schema and set *schema to NULL (no-op for NULL or *schema NULL). */
 void rc_xml_schema_destroy(rc_xml_schema **schema);
@@ -155,8 +155,8 @@ void rc_xml_schema_destroy(rc_xml_schema **schema);
  * most RC_XML_SHARED_MAX distinct texts (more: RC_ERR_INTERNAL).  Safe to
  * call from several threads (a lock guards the table). */
 #define RC_XML_SHARED_MAX 4
-rc_status rc_xml_schema_shared(const rc_xml_schema **out, const char *rng, const char *what,
-                               rc_error *err);
+RC_NODISCARD rc_status rc_xml_schema_shared(const rc_xml_schema **out, const char *rng,
+                                            const char *what, rc_error *err);
 
 /* Passes 2 and 3 of the document `doc` read from `file`: its root must be
  * <root_name> ("root element is <X>, expected <root_name>" at the root's
@@ -167,7 +167,7 @@ rc_status rc_xml_schema_shared(const rc_xml_schema **out, const char *rng, const
  * RELAX NG (libxml2's first message at its line, else line 1 and "document
  * does not match the WHAT schema").  All RC_ERR_INPUT; RC_ERR_NOMEM when a
  * validation context cannot be allocated.  The document is not changed. */
-rc_status rc_xml_check(const rc_xml_schema *schema, rc_xml_doc *doc, const char *root_name,
-                       const char *file, rc_error *err);
+RC_NODISCARD rc_status rc_xml_check(const rc_xml_schema *schema, rc_xml_doc *doc,
+                                    const char *root_name, const char *file, rc_error *err);
 
 #endif /* RC_XML_H */

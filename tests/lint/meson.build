@@ -11,3 +11,6 @@ test('fences-refuse', python,
 # `tests/lint/equations.py . --fix-style` has rewritten them (docs/theory.md).
 test('equations', python, args : [files('equations.py'), meson.project_source_root(), '--style-warn'],
   suite : ['lint'])
+# nodiscard: every rc_status function of src/**/*.h is RC_NODISCARD (--fix adds it)
+test('nodiscard', python, args : [files('nodiscard.py'), meson.project_source_root()],
+  suite : ['lint'])

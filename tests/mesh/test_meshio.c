@@ -81,7 +81,7 @@ static rc_mesh *new_mesh(void) {
   rc_status st = rc_mesh_create(&m, 0, &err);
   RC_CHECK(st == RC_OK, "rc_mesh_create: %s", err.message);
   if (m) {
-    rc_mesh_begin_part(m, &err);
+    RC_CHECK_OK(rc_mesh_begin_part(m, &err));
   }
   return m;
 }
@@ -102,7 +102,7 @@ static void add_f(rc_mesh *m, uint32_t a, uint32_t b, uint32_t c) {
 static void finish(rc_mesh *m) {
   rc_error err;
   rc_error_clear(&err);
-  rc_mesh_end_parts(m, &err);
+  RC_CHECK_OK(rc_mesh_end_parts(m, &err));
 }
 
 /* Tetrahedron with coordinates that are not exact in binary. */

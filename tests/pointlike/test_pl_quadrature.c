@@ -34,17 +34,17 @@ static double omega_rect(double a, double b, double h) {
  * about z, front +z, as two facets; part index `part`. */
 static void add_square(rc_mesh *m, double a, double z, double rot_deg, uint32_t part) {
   rc_error err;
-  rc_mesh_begin_part(m, &err);
+  RC_CHECK_OK(rc_mesh_begin_part(m, &err));
   rc_mesh_set_attributes(m, part, 0, 0, RC_SIDE_BOTH);
   double c = cos(rot_deg * RC_PI / 180), s = sin(rot_deg * RC_PI / 180);
   double pts[4][2] = {{-a, -a}, {a, -a}, {a, a}, {-a, a}};
   uint32_t idx[4];
   for (int k = 0; k < 4; k++) {
-    rc_mesh_add_vertex(m, rc_v3(c * pts[k][0] - s * pts[k][1], s * pts[k][0] + c * pts[k][1], z),
-                       &idx[k], &err);
+    RC_CHECK_OK(rc_mesh_add_vertex(
+        m, rc_v3(c * pts[k][0] - s * pts[k][1], s * pts[k][0] + c * pts[k][1], z), &idx[k], &err));
   }
-  rc_mesh_add_facet(m, idx[0], idx[1], idx[2], &err);
-  rc_mesh_add_facet(m, idx[0], idx[2], idx[3], &err);
+  RC_CHECK_OK(rc_mesh_add_facet(m, idx[0], idx[1], idx[2], &err));
+  RC_CHECK_OK(rc_mesh_add_facet(m, idx[0], idx[2], idx[3], &err));
 }
 
 static double sum_part(const rc_mesh *m, const double *E, uint32_t part, int side) {
@@ -62,10 +62,10 @@ static void test_isotropic_square(void) {
   rc_mesh *m = NULL;
   rc_embree *bvh = NULL;
   rc_pl_context *ctx = NULL;
-  rc_mesh_create(&m, 0, &err);
+  RC_CHECK_OK(rc_mesh_create(&m, 0, &err));
   double a = 0.7, h = 0.4, W = 50.0;
   add_square(m, a, 0.0, 0.0, 0);
-  rc_mesh_end_parts(m, &err);
+  RC_CHECK_OK(rc_mesh_end_parts(m, &err));
   RC_CHECK(rc_embree_create(&bvh, m, 1, &err) == RC_OK, "embree: %s", err.message);
   rc_pl_quad_options o;
   rc_pl_quad_options_default(&o);
@@ -109,18 +109,18 @@ static void run_shadow(int threads, double *E, double *M, rc_pl_stats *st, rc_me
   rc_mesh *m = NULL;
   rc_embree *bvh = NULL;
   rc_pl_context *ctx = NULL;
-  rc_mesh_create(&m, 0, &err);
+  RC_CHECK_OK(rc_mesh_create(&m, 0, &err));
   double a = 0.7, b = 0.2, h = 0.8;
   add_square(m, a, 0.0, 0.0, 0);
   add_square(m, b, h / 2, 30.0, 1);
-  rc_mesh_end_parts(m, &err);
-  rc_embree_create(&bvh, m, 1, &err);
+  RC_CHECK_OK(rc_mesh_end_parts(m, &err));
+  RC_CHECK_OK(rc_embree_create(&bvh, m, 1, &err));
   rc_pl_quad_options o;
   rc_pl_quad_options_default(&o);
   o.threads = threads;
   o.tolerance = 1e-6;
   o.max_cells = 20000;
-  rc_pl_context_create(&ctx, m, bvh, &o, &err);
+  RC_CHECK_OK(rc_pl_context_create(&ctx, m, bvh, &o, &err));
   rc_pl_emitter e;
   memset(&e, 0, sizeof e);
   e.kind = RC_PL_EM_ISOTROPIC;

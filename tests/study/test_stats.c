@@ -101,7 +101,7 @@ static void run_ishigami(size_t N, uint64_t seed, double *S1, double *ST, double
   rc_sampler *s = NULL;
   rc_error err;
   rc_error_clear(&err);
-  rc_sampler_create(&s, d, 3, NULL, seed, &err);
+  RC_CHECK_OK(rc_sampler_create(&s, d, 3, NULL, seed, &err));
   double *fA = malloc(N * sizeof *fA), *fB = malloc(N * sizeof *fB);
   double *fAB = malloc(3 * N * sizeof *fAB);
   for (size_t j = 0; j < N; j++) {

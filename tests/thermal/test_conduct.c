@@ -183,23 +183,23 @@ static void test_equilateral(void) {
   }
   for (size_t j = 0; j <= ny; j++) {
     for (size_t i = 0; i <= nx; i++) {
-      rc_mesh_add_vertex(m, rc_v3(((double)i + 0.5 * (double)(j % 2)) * s, (double)j * h, 0.0),
-                         NULL, &err);
+      RC_CHECK_OK(rc_mesh_add_vertex(
+          m, rc_v3(((double)i + 0.5 * (double)(j % 2)) * s, (double)j * h, 0.0), NULL, &err));
     }
   }
   for (size_t j = 0; j < ny; j++) {
     uint32_t b = (uint32_t)(j * (nx + 1)), t = (uint32_t)((j + 1) * (nx + 1));
     for (uint32_t i = 0; i < nx; i++) {
       if (j % 2 == 0) {
-        rc_mesh_add_facet(m, b + i, b + i + 1, t + i, &err);
-        rc_mesh_add_facet(m, b + i + 1, t + i + 1, t + i, &err);
+        RC_CHECK_OK(rc_mesh_add_facet(m, b + i, b + i + 1, t + i, &err));
+        RC_CHECK_OK(rc_mesh_add_facet(m, b + i + 1, t + i + 1, t + i, &err));
       } else {
-        rc_mesh_add_facet(m, b + i, b + i + 1, t + i + 1, &err);
-        rc_mesh_add_facet(m, b + i, t + i + 1, t + i, &err);
+        RC_CHECK_OK(rc_mesh_add_facet(m, b + i, b + i + 1, t + i + 1, &err));
+        RC_CHECK_OK(rc_mesh_add_facet(m, b + i, t + i + 1, t + i, &err));
       }
     }
   }
-  rc_mesh_end_parts(m, &err);
+  RC_CHECK_OK(rc_mesh_end_parts(m, &err));
   size_t n = m->nfacet;
   double *T = malloc(n * sizeof *T), *q = malloc(n * sizeof *q), *xc = malloc(n * sizeof *xc);
   for (size_t f = 0; f < n; f++) {
@@ -257,18 +257,18 @@ static void test_trapezoids(void) {
   rc_error err;
   rc_error_clear(&err);
   rc_mesh *m = new_mesh();
-  rc_mesh_begin_part(m, &err);
+  RC_CHECK_OK(rc_mesh_begin_part(m, &err));
   for (size_t k = 0; k <= nx; k++) {
     double sg = k % 2 == 0 ? -0.5 : 0.5;
-    rc_mesh_add_vertex(m, rc_v3((double)k * s + sg * d, 0.0, 0.0), NULL, &err);
-    rc_mesh_add_vertex(m, rc_v3((double)k * s - sg * d, h, 0.0), NULL, &err);
+    RC_CHECK_OK(rc_mesh_add_vertex(m, rc_v3((double)k * s + sg * d, 0.0, 0.0), NULL, &err));
+    RC_CHECK_OK(rc_mesh_add_vertex(m, rc_v3((double)k * s - sg * d, h, 0.0), NULL, &err));
   }
   for (uint32_t i = 0; i < nx; i++) {
     uint32_t b0 = 2 * i, t0 = 2 * i + 1, b1 = 2 * i + 2, t1 = 2 * i + 3;
-    rc_mesh_add_facet(m, b0, b1, t1, &err);
-    rc_mesh_add_facet(m, b0, t1, t0, &err);
+    RC_CHECK_OK(rc_mesh_add_facet(m, b0, b1, t1, &err));
+    RC_CHECK_OK(rc_mesh_add_facet(m, b0, t1, t0, &err));
   }
-  rc_mesh_end_parts(m, &err);
+  RC_CHECK_OK(rc_mesh_end_parts(m, &err));
   size_t n = m->nfacet;
   rc_conduct_matrix *G = build(m, kt, NULL, 0, NULL);
   if (G != NULL) {
@@ -320,13 +320,13 @@ static double seam_flow(int two_parts, double delta, double weld, size_t *welded
   rc_error err;
   rc_error_clear(&err);
   rc_mesh *m = new_mesh();
-  rc_mesh_begin_part(m, &err);
+  RC_CHECK_OK(rc_mesh_begin_part(m, &err));
   grid(m, 0.0, 0.0, 0.0, X, w, 4, 2);
   if (two_parts) {
-    rc_mesh_begin_part(m, &err);
+    RC_CHECK_OK(rc_mesh_begin_part(m, &err));
   }
   grid(m, X + delta, 0.0, 0.0, X, w, 4, 2);
-  rc_mesh_end_parts(m, &err);
+  RC_CHECK_OK(rc_mesh_end_parts(m, &err));
   rc_conduct_options opt;
   rc_conduct_options_default(&opt);
   opt.weld_tolerance = weld;
@@ -372,16 +372,16 @@ static rc_conduct_matrix *pair_mesh(rc_mesh **mp, rc_vec3 p, rc_vec3 r, double f
   rc_error err;
   rc_error_clear(&err);
   rc_mesh *m = new_mesh();
-  rc_mesh_begin_part(m, &err);
+  RC_CHECK_OK(rc_mesh_begin_part(m, &err));
   rc_xform x = rc_xform_rotation(rc_v3(1, 0, 0), fold * 180.0 / RC_PI);
   rc_vec3 rr = rc_xform_point(&x, r);
-  rc_mesh_add_vertex(m, rc_v3(0, 0, 0), NULL, &err);
-  rc_mesh_add_vertex(m, rc_v3(1, 0, 0), NULL, &err);
-  rc_mesh_add_vertex(m, p, NULL, &err);
-  rc_mesh_add_vertex(m, rr, NULL, &err);
-  rc_mesh_add_facet(m, 0, 1, 2, &err);
-  rc_mesh_add_facet(m, 1, 0, 3, &err);
-  rc_mesh_end_parts(m, &err);
+  RC_CHECK_OK(rc_mesh_add_vertex(m, rc_v3(0, 0, 0), NULL, &err));
+  RC_CHECK_OK(rc_mesh_add_vertex(m, rc_v3(1, 0, 0), NULL, &err));
+  RC_CHECK_OK(rc_mesh_add_vertex(m, p, NULL, &err));
+  RC_CHECK_OK(rc_mesh_add_vertex(m, rr, NULL, &err));
+  RC_CHECK_OK(rc_mesh_add_facet(m, 0, 1, 2, &err));
+  RC_CHECK_OK(rc_mesh_add_facet(m, 1, 0, 3, &err));
+  RC_CHECK_OK(rc_mesh_end_parts(m, &err));
   double t[2] = {1.0, 1.0}, k[2] = {kf, kg};
   rc_conduct_options opt;
   rc_conduct_options_default(&opt);
@@ -453,16 +453,16 @@ static void test_junction(void) {
   rc_error err;
   rc_error_clear(&err);
   rc_mesh *m = new_mesh();
-  rc_mesh_begin_part(m, &err);
+  RC_CHECK_OK(rc_mesh_begin_part(m, &err));
   const rc_vec3 apex[3] = {rc_v3(0.5, 0.7, 0), rc_v3(0.4, -0.6, 0), rc_v3(0.55, 0, 0.8)};
   for (int i = 0; i < 3; i++) { /* separate vertices: welded by position */
     uint32_t b = (uint32_t)m->nvert;
-    rc_mesh_add_vertex(m, rc_v3(0, 0, 0), NULL, &err);
-    rc_mesh_add_vertex(m, rc_v3(1, 0, 0), NULL, &err);
-    rc_mesh_add_vertex(m, apex[i], NULL, &err);
-    rc_mesh_add_facet(m, b, b + 1, b + 2, &err);
+    RC_CHECK_OK(rc_mesh_add_vertex(m, rc_v3(0, 0, 0), NULL, &err));
+    RC_CHECK_OK(rc_mesh_add_vertex(m, rc_v3(1, 0, 0), NULL, &err));
+    RC_CHECK_OK(rc_mesh_add_vertex(m, apex[i], NULL, &err));
+    RC_CHECK_OK(rc_mesh_add_facet(m, b, b + 1, b + 2, &err));
   }
-  rc_mesh_end_parts(m, &err);
+  RC_CHECK_OK(rc_mesh_end_parts(m, &err));
   double t[3] = {1, 1, 1}, k[3] = {1.0, 2.0, 3.0};
   rc_conduct_matrix *G = NULL;
   RC_CHECK(rc_conduct_build(&G, m, t, k, NULL, 0, NULL, NULL, &err) == RC_OK, "junction: %s",
@@ -503,11 +503,11 @@ static void test_coupling_rule(void) {
   rc_error err;
   rc_error_clear(&err);
   rc_mesh *m = new_mesh();
-  rc_mesh_begin_part(m, &err);
+  RC_CHECK_OK(rc_mesh_begin_part(m, &err));
   grid(m, 0.0, 0.0, 0.0, 1.0, 1.0, 2, 2);
-  rc_mesh_begin_part(m, &err);
+  RC_CHECK_OK(rc_mesh_begin_part(m, &err));
   grid(m, 0.2, 0.3, 0.5, 1.2, 0.9, 3, 3);
-  rc_mesh_end_parts(m, &err);
+  RC_CHECK_OK(rc_mesh_end_parts(m, &err));
   const double GAB = 7.0;
   rc_conduct_coupling cp = {0, 1, GAB};
   rc_conduct_matrix *G = build(m, 0.0, &cp, 1, NULL); /* no in-plane conduction */
@@ -576,15 +576,15 @@ static void test_coupling_kdtree(void) {
   rc_error err;
   rc_error_clear(&err);
   rc_mesh *m = new_mesh(), *b = new_mesh();
-  rc_mesh_begin_part(m, &err);
+  RC_CHECK_OK(rc_mesh_begin_part(m, &err));
   grid(m, 0.0, 0.0, 0.0, 2.0, 1.0, 30, 15);
-  rc_mesh_begin_part(m, &err);
+  RC_CHECK_OK(rc_mesh_begin_part(m, &err));
   grid(b, 0.0, 0.0, 0.0, 1.5, 1.5, 25, 25);
   rc_xform r = rc_xform_rotation(rc_v3(1, 1, 0), 35.0),
            tr = rc_xform_translation(rc_v3(0.6, -0.2, 0.3));
   rc_xform x = rc_xform_compose(&tr, &r);
-  rc_mesh_append(m, b, &x, &err);
-  rc_mesh_end_parts(m, &err);
+  RC_CHECK_OK(rc_mesh_append(m, b, &x, &err));
+  RC_CHECK_OK(rc_mesh_end_parts(m, &err));
   rc_conduct_coupling cp = {1, 0, 3.0};
   rc_conduct_options brute, kd;
   rc_conduct_options_default(&brute);
@@ -619,9 +619,9 @@ static void test_laplacian(void) {
   rc_error err;
   rc_error_clear(&err);
   rc_mesh *m = new_mesh();
-  rc_mesh_begin_part(m, &err);
+  RC_CHECK_OK(rc_mesh_begin_part(m, &err));
   grid(m, 0.0, 0.0, 0.0, 1.0, 0.5, 5, 3);
-  rc_mesh_end_parts(m, &err);
+  RC_CHECK_OK(rc_mesh_end_parts(m, &err));
   rc_conduct_matrix *G = build(m, 1.3, NULL, 0, NULL);
   if (G == NULL) {
     rc_mesh_destroy(&m);
@@ -702,11 +702,11 @@ static void test_laplacian(void) {
 static void test_inputs(void) {
   rc_error err;
   rc_mesh *m = new_mesh();
-  rc_mesh_begin_part(m, &err);
+  RC_CHECK_OK(rc_mesh_begin_part(m, &err));
   grid(m, 0.0, 0.0, 0.0, 1.0, 1.0, 2, 1);
-  rc_mesh_begin_part(m, &err);
+  RC_CHECK_OK(rc_mesh_begin_part(m, &err));
   grid(m, 0.0, 0.0, 1.0, 1.0, 1.0, 2, 1);
-  rc_mesh_end_parts(m, &err);
+  RC_CHECK_OK(rc_mesh_end_parts(m, &err));
   const char *names[] = {"bus", "plate"};
   double t[8], k[8], rho[8], c[8], cap[8];
   for (int f = 0; f < 8; f++) {

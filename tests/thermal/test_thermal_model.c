@@ -100,7 +100,7 @@ static void test_jvp(void) {
            dmax);
   /* the radiative part matters here: J v must differ from the sparse matrix */
   double *val = calloc(th->nnz, sizeof *val), *mv = calloc(nu, sizeof *mv);
-  rc_thermal_matrix(th, x, val, &err);
+  RC_CHECK_OK(rc_thermal_matrix(th, x, val, &err));
   for (size_t i = 0; i < nu; i++) {
     for (int64_t p = th->rowptr[i]; p < th->rowptr[i + 1]; p++) {
       mv[i] += val[p] * v[(size_t)th->col[p]];

@@ -33,9 +33,9 @@ static rc_mesh *box_mesh(void) {
   rc_xform tx = rc_xform_translation(rc_v3(B_A, 0, 0)), id = rc_xform_identity();
   rc_xform x[6] = {id, tz, rx, rc_xform_compose(&ty, &rx), ry, rc_xform_compose(&tx, &ry)};
   for (int i = 0; i < 6; i++) {
-    rc_mesh_append(m, face, &x[i], &err);
+    RC_CHECK_OK(rc_mesh_append(m, face, &x[i], &err));
   }
-  rc_mesh_end_parts(m, &err);
+  RC_CHECK_OK(rc_mesh_end_parts(m, &err));
   rc_mesh_destroy(&face);
   return m;
 }
@@ -163,7 +163,7 @@ static void test_box(void) {
     rc_mesh_destroy(&m);
     return;
   }
-  rc_conduct_capacitance(m, t, rho, c, NULL, md.cap, &err);
+  RC_CHECK_OK(rc_conduct_capacitance(m, t, rho, c, NULL, md.cap, &err));
   RC_CHECK(rc_conduct_check_transient(m, md.cap, md.unknown, NULL, &err) == RC_OK,
            "box capacities: %s", err.message);
   for (size_t f = 0; f < n; f++) {
