@@ -80,8 +80,12 @@ def read_labels(theory):
                     where[name] = no
                     order.append(name)
         r = REFERENCE_ONLY.match(line)
-        if r:
+        if r:  # the paragraph, up to the next blank line
             ranges.append((no, r.group(1)))
+            for k in range(no, len(lines)):
+                if not lines[k].strip():
+                    break
+                ranges.append((k + 1, lines[k]))
     return order, where, problems, ranges, define_lines
 
 
@@ -153,7 +157,7 @@ def main(argv):
 
     for path in files(root):
         rel = os.path.relpath(path, root).replace(os.sep, "/")
-        if rel == "tests/lint/equations.py":
+        if rel.startswith("tests/lint/equations"):
             continue
         try:
             with open(path, encoding="utf-8") as f:

@@ -14,3 +14,6 @@ test('equations', python, args : [files('equations.py'), meson.project_source_ro
 # nodiscard: every rc_status function of src/**/*.h is RC_NODISCARD (--fix adds it)
 test('nodiscard', python, args : [files('nodiscard.py'), meson.project_source_root()],
   suite : ['lint'])
+# equations-refuse: equations.py refuses each kind of mismatch on a small tree
+test('equations-refuse', python, args : [files('equations_refuse.py'), files('equations.py')],
+  suite : ['lint'])
