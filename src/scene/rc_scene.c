@@ -10,8 +10,9 @@
  *      messages where RELAX NG says only "failed to validate attributes";
  *   3. RELAX NG validation against the same schema (structure);
  *   4. values: numbers, ranges, references between materials and parts.
- * Passes 1 to 3 are the shared libxml2 plumbing of src/scene (rc_xml.h, also
- * used by the study reader); pass 4 is this file.  Material libraries named
+ * Passes 1 to 3 are the XML stage, src/xml (rc_xml.h, the only user of
+ * libxml2, also used by the study reader); pass 4 is this file, which walks
+ * the tree through rc_xml.h's opaque handles.  Material libraries named
  * by <materials file=...> go through the same passes.  The schema (table
  * and compiled RELAX NG) is built once per process (rc_xml_schema_shared);
  * the only other global state is libxml2's error hook, which is set and

@@ -16,8 +16,8 @@
  * returned and everything allocated is released.  Nothing is global except
  * libxml2's error hook, set and restored around the parse.
  *
- * Passes 1 to 3 are the libxml2 plumbing shared with the scene reader
- * (rc_xml.h); pass 4 is this file's.
+ * Passes 1 to 3 are the XML stage shared with the scene reader (src/xml,
+ * rc_xml.h: the only user of libxml2); pass 4 is this file's.
  */
 #include "rc_study_file.h"
 #include "../core/rc_alloc.h"
