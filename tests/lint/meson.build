@@ -1,0 +1,19 @@
+# tests/lint: checks on the text of the tree.
+# fences: scripts/check-fences on src/ (also run at configure and build time);
+# fences-refuse: it refuses a planted violation of each kind, with FILE:LINE.
+test('fences', python, args : [check_fences, meson.project_source_root()], suite : ['lint'])
+test('fences-refuse', python,
+  args : [files('fences_refuse.py'), check_fences, meson.project_source_root()],
+  suite : ['lint'], timeout : 120)
+# equations: every label cited exists in docs/theory.md, every label there is
+# cited or listed as reference only.  --style-warn: the citations of the old
+# parenthesised style "(H15)" outside docs/ are warnings until
+# `tests/lint/equations.py . --fix-style` has rewritten them (docs/theory.md).
+test('equations', python, args : [files('equations.py'), meson.project_source_root(), '--style-warn'],
+  suite : ['lint'])
+# nodiscard: every rc_status function of src/**/*.h is RC_NODISCARD (--fix adds it)
+test('nodiscard', python, args : [files('nodiscard.py'), meson.project_source_root()],
+  suite : ['lint'])
+# equations-refuse: equations.py refuses each kind of mismatch on a small tree
+test('equations-refuse', python, args : [files('equations_refuse.py'), files('equations.py')],
+  suite : ['lint'])
