@@ -92,8 +92,8 @@ void rc_force_result_free(rc_force_result *res);
  */
 typedef struct rc_force_workspace rc_force_workspace;
 
-rc_status rc_force_workspace_create(rc_force_workspace **out, size_t nface, size_t npart,
-                                    rc_error *err);
+RC_NODISCARD rc_status rc_force_workspace_create(rc_force_workspace **out, size_t nface,
+                                                 size_t npart, rc_error *err);
 void rc_force_workspace_destroy(rc_force_workspace **ws);
 
 /*
@@ -109,10 +109,11 @@ void rc_force_workspace_destroy(rc_force_workspace **ws);
  * Failure: RC_ERR_INPUT (a workspace or mesh of other sizes, parts = 1 on a
  * channel without part rows).
  */
-rc_status rc_force_compute_ws(rc_force_workspace *ws, rc_force_result *out, const rc_mesh *m,
-                              const rc_trace_result *r, int which, const rc_face_optics *optics,
-                              const double *E, const double *J, const double *com, int parts,
-                              rc_error *err);
+RC_NODISCARD rc_status rc_force_compute_ws(rc_force_workspace *ws, rc_force_result *out,
+                                           const rc_mesh *m, const rc_trace_result *r, int which,
+                                           const rc_face_optics *optics, const double *E,
+                                           const double *J, const double *com, int parts,
+                                           rc_error *err);
 
 /*
  * Standard errors from the ray noise of the net force and torque of a

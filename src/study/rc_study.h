@@ -182,8 +182,9 @@ double rc_study_column_max(const rc_study_block *b, size_t o);
  * RMS (the caller's arrays, b->noutput each).  Failure: the evaluator's
  * errors, RC_ERR_NOMEM.
  */
-rc_status rc_study_surrogate_check(const rc_study_block *b, const rc_study_problem *p, int threads,
-                                   size_t *ncheck, double *max_err, double *rms_err, rc_error *err);
+RC_NODISCARD rc_status rc_study_surrogate_check(const rc_study_block *b, const rc_study_problem *p,
+                                                int threads, size_t *ncheck, double *max_err,
+                                                double *rms_err, rc_error *err);
 
 /*
  * Evaluate nrow rows of parameter values (rows: nrow x d) into out

@@ -17,8 +17,8 @@ void rc_study__prefix_error(rc_error *err, const char *fmt, ...)
 
 /* Write a checkpoint of b with the done flags `flags` (ndone of them set):
  * b's own, or a snapshot of a running block (rc_study_ckpt.c). */
-rc_status rc_study__save(const rc_study_block *b, const unsigned char *flags, uint64_t ndone,
-                         const rc_study_problem *p, const rc_study_options *opt, const char *path,
-                         rc_error *err);
+RC_NODISCARD rc_status rc_study__save(const rc_study_block *b, const unsigned char *flags,
+                                      uint64_t ndone, const rc_study_problem *p,
+                                      const rc_study_options *opt, const char *path, rc_error *err);
 
 #endif /* RC_STUDY_IMPL_H */

@@ -100,9 +100,9 @@ void rc_study_problem_options_default(rc_study_problem_options *opt);
  * RC_ERR_USAGE (plot_output not an output), RC_ERR_IO (the scene file),
  * the model's and solvers' errors, RC_ERR_NOMEM.
  */
-rc_status rc_study_problem_create(rc_study_problem **out, const rc_study_file *file,
-                                  const rc_scene *scene, const rc_study_problem_options *opt,
-                                  rc_error *err);
+RC_NODISCARD rc_status rc_study_problem_create(rc_study_problem **out, const rc_study_file *file,
+                                               const rc_scene *scene,
+                                               const rc_study_problem_options *opt, rc_error *err);
 
 void rc_study_problem_destroy(rc_study_problem **p);
 
