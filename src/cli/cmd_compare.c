@@ -12,25 +12,15 @@
  *                   reflection (as `recoil solve`);
  *   FE (N refl.)    the finite-element model truncated to N <= 1
  *                   reflections, which is what the pointlike method
- *                   computes: with unit emission E of part p and c the speed
- *                   of light,
- *                     N = 0:  F = -(1/c) sum_i A_i E_i e_i(direct),
- *                     N = 1:  F = -(1/c) [ sum_i A_i E_i e_i(<= 1 specular)
- *                                         + sum_k A_k J1_k e_k(direct) ],
- *                             J1_k = rho_d,k (1/A_k) sum_i A_i E_i F_ik(direct),
- *                   e_i the escape momentum of face i (docs/theory.md, Eq.
- *                   10d) from the direct channel, or from a trace with
- *                   --max-bounces 1 (one specular reflection, then the path
- *                   deposits where it lands); J1 the diffuse reflection of
- *                   the first hits, not reflected again.  The light after
- *                   the N-th reflection is absorbed, as in the pointlike
- *                   method.  (n/a for N > 1.)
+ *                   computes (rc_model_truncated; docs/theory.md, Eqs. 16a,
+ *                   16b).  (n/a for N > 1.)
  *   FE thermal      the finite-element thermal mode (rc_thermal, default
  *                   options) on the same model (the rays are traced once):
  *                   each part's internal power is the summed power of its
- *                   sources (the scene's `power` attributes and <power>
- *                   schedules are replaced by these constants, 0 on parts
- *                   without sources; fixed-temperature parts keep their
+ *                   sources (rc_model_with_powers: the scene's `power`
+ *                   attributes and <power> schedules are replaced by these
+ *                   constants, 0 on parts without sources, in a copy of
+ *                   the scene; fixed-temperature parts keep their
  *                   temperature), the steady state (H8) = 0, and its
  *                   infrared recoil force (H11) and force per emitted watt
  *                   of each part.  The solar pressure (H12) is left out.
@@ -55,51 +45,10 @@
 #include "../core/rc_alloc.h"
 #include "../pointlike/rc_pointlike.h"
 #include "../model/rc_model.h"
+#include "../model/rc_model_force.h"
 #include "../thermal/rc_thermal.h"
 #include "rc_cli.h"
 #include "rc_json.h"
-
-/* Force per unit emission vector E of the truncated FE model (see above). */
-static void fe_truncated(const rc_model *md, const rc_model *md1, int nrefl, const double *E,
-                         double *J1, double F[3]) {
-  const rc_mesh *m = md->mesh;
-  const rc_trace_result *tr = md->trace;
-  const rc_trace_channel *dir = rc_trace_channel_get(tr, RC_TRACE_DIRECT);
-  const rc_trace_channel *one = rc_trace_channel_get(md1->trace, RC_TRACE_SPECULAR);
-  size_t nface = tr->nface;
-  double c = RC_SPEED_OF_LIGHT;
-  F[0] = F[1] = F[2] = 0.0;
-  const rc_trace_channel *first = nrefl == 0 ? dir : one;
-  for (size_t i = 0; i < nface; i++) {
-    double P = E[i] * m->area[i / 2];
-    if (P != 0.0) {
-      for (int d = 0; d < 3; d++) {
-        F[d] -= P * first->emom[3 * i + (size_t)d] / c;
-      }
-    }
-  }
-  if (nrefl == 0) {
-    return;
-  }
-  memset(J1, 0, nface * sizeof *J1);
-  for (size_t i = 0; i < nface; i++) {
-    double P = E[i] * m->area[i / 2];
-    if (P == 0.0) {
-      continue;
-    }
-    for (size_t k = dir->row[i]; k < dir->row[i + 1]; k++) {
-      J1[dir->col[k]] += P * dir->val[k]; /* W deposited at face col[k] */
-    }
-  }
-  for (size_t k = 0; k < nface; k++) {
-    double rd = tr->active[k] ? md->optics.diffuse[k] : 0.0, P = rd * J1[k];
-    if (P != 0.0) {
-      for (int d = 0; d < 3; d++) {
-        F[d] -= P * dir->emom[3 * k + (size_t)d] / c;
-      }
-    }
-  }
-}
 
 static double vrel(const double *a, const double *b) {
   double d = 0.0, n = 0.0;
@@ -132,35 +81,65 @@ static void row(const char *label, double pl, double fe, double fe1, double rel,
   printf("%-30.30s %13s %13s %13s %10s %10s %13s\n", label, a, b, c1, d, e, t);
 }
 
+/* Everything the command prints. */
+typedef struct compare_out {
+  const rc_scene *scene;
+  int reflections;
+  const char *norm;
+  rc_pointlike_result *pl;
+  rc_model *model;
+  rc_model_force fe;      /* FE, all reflections, at the sources' powers */
+  double *power;          /* npart: summed power of each part's sources, W */
+  double *fpw_pl;         /* 3 npart: pointlike force per watt, N/W */
+  double *frac_pl;        /* npart^2: pointlike first-arrival fractions */
+  double *fpw_fe1;        /* 3 npart: truncated FE force per watt, N/W */
+  double force_fe1[3];    /* truncated FE force, N */
+  int have_trunc;         /* reflections <= 1 */
+  rc_trace_parts *agg;    /* FE part factors of the direct channel */
+  rc_thermal_books books; /* FE thermal column */
+  rc_thermal_steady_report trep;
+  int th_ok;
+  char th_reason[RC_ERROR_MSG_MAX + RC_ERROR_FILE_MAX + 32];
+  double acc_pl[3], acc_fe[3], acc_fe1[3], force_th[3], acc_th[3];
+} compare_out;
+
+static void compare_out_free(compare_out *o) {
+  rc_model_force_free(&o->fe);
+  rc_thermal_books_free(&o->books);
+  rc_trace_parts_destroy(&o->agg);
+  rc_free(o->power);
+  rc_free(o->fpw_pl);
+  rc_free(o->frac_pl);
+  rc_free(o->fpw_fe1);
+  rc_model_destroy(&o->model);
+  rc_pointlike_destroy(&o->pl);
+}
+
 /*
- * The FE thermal column: every part's internal power becomes the constant
- * power[p] (W; the scene's `power`, schedule and half-life are overridden in
- * `scene`, which the caller owns and `model` borrows), then rc_thermal_create
- * on `model` with default options, rc_thermal_steady from the automatic
- * guess and rc_thermal_books_compute with the force per watt of every
- * emitting part.  On success *ok = 1 and *books (owned by the caller,
- * rc_thermal_books_free) and *rep hold the result.  A thermal model that
- * cannot be built or does not converge (RC_ERR_INPUT, RC_ERR_NUMERIC) is
- * not a failure: *ok = 0, `reason` receives the formatted error and RC_OK is
- * returned.  Other failures (RC_ERR_NOMEM, RC_ERR_LIBRARY, ...) are returned.
+ * The FE thermal column: the thermal mode on a model of the scene whose
+ * part powers are the constants power[p] (rc_model_with_powers, on model's
+ * rays; the scene is not modified), rc_thermal_create with default
+ * options, rc_thermal_steady from the automatic guess and
+ * rc_thermal_books_compute with the force per watt of every emitting part.
+ * On success *ok = 1 and *books (owned by the caller, rc_thermal_books_free)
+ * and *rep hold the result.  A thermal model that cannot be built or does
+ * not converge (RC_ERR_INPUT, RC_ERR_NUMERIC) is not a failure: *ok = 0,
+ * `reason` receives the formatted error and RC_OK is returned.  Other
+ * failures (RC_ERR_NOMEM, RC_ERR_LIBRARY, ...) are returned.
  */
-static rc_status thermal_column(rc_scene *scene, rc_model *model, const double *power,
-                                rc_thermal_books *books, rc_thermal_steady_report *rep, int *ok,
-                                char *reason, size_t nreason, rc_error *err) {
+static rc_status thermal_column(const rc_model *model, const double *power, rc_thermal_books *books,
+                                rc_thermal_steady_report *rep, int *ok, char *reason,
+                                size_t nreason, rc_error *err) {
   rc_status status = RC_OK;
+  rc_model *pm = NULL;
   rc_thermal *th = NULL;
   double *T = NULL;
   *ok = 0;
   reason[0] = '\0';
-  for (size_t p = 0; p < scene->nparts; p++) {
-    rc_part *pt = &scene->parts[p];
-    pt->power = power[p];
-    pt->nschedule = 0; /* the schedule stays allocated; rc_scene_destroy frees it */
-    pt->half_life = (double)NAN;
-  }
+  RC_TRY(rc_model_with_powers(&pm, model, power, err));
   rc_thermal_options to;
   rc_thermal_options_default(&to);
-  status = rc_thermal_create(&th, model, &to, err);
+  status = rc_thermal_create(&th, pm, &to, err);
   if (status == RC_OK) {
     T = rc_calloc(th->nfacet ? th->nfacet : 1, sizeof *T);
     RC_CHECK_ALLOC(T, th->nfacet * sizeof *T);
@@ -179,6 +158,7 @@ static rc_status thermal_column(rc_scene *scene, rc_model *model, const double *
 cleanup:
   rc_free(T);
   rc_thermal_destroy(&th);
+  rc_model_destroy(&pm);
   return status;
 }
 
@@ -187,24 +167,266 @@ static void json_vec_or_null(rc_json *j, const double *v, int ok) {
   rc_json_vec3(j, ok ? v : nanv);
 }
 
+static void compare_json_part(rc_json *j, const compare_out *o, size_t p) {
+  const rc_scene *scene = o->scene;
+  size_t np = scene->nparts;
+  int th_ok = o->th_ok;
+  rc_json_object_begin(j);
+  rc_json_kv_string(j, "name", scene->parts[p].name);
+  rc_json_kv_number(j, "power_W", o->power[p]);
+  rc_json_key(j, "illuminated");
+  rc_json_object_begin(j);
+  for (size_t q = 0; q < np; q++) {
+    rc_json_key(j, scene->parts[q].name);
+    rc_json_object_begin(j);
+    rc_json_kv_number(j, "pointlike", o->frac_pl[p * np + q]);
+    rc_json_kv_number(j, "fe", o->agg->F[p * np + q]);
+    rc_json_kv_number(j, "fe_err", o->agg->F_err[p * np + q]);
+    rc_json_object_end(j);
+  }
+  rc_json_object_end(j);
+  rc_json_key(j, "force_per_W");
+  rc_json_object_begin(j);
+  rc_json_kv_vec3(j, "pointlike", o->fpw_pl + 3 * p);
+  rc_json_kv_vec3(j, "fe", o->fe.force_per_W + 3 * p);
+  rc_json_key(j, "fe_reflections");
+  json_vec_or_null(j, o->fpw_fe1 + 3 * p, o->have_trunc);
+  rc_json_key(j, "thermal");
+  json_vec_or_null(j, th_ok ? o->books.parts[p].force_per_W : NULL, th_ok);
+  rc_json_object_end(j);
+  rc_json_key(j, "temperature_K");
+  rc_json_object_begin(j);
+  rc_json_kv_number(j, "thermal", th_ok ? o->books.parts[p].T_mean : (double)NAN);
+  rc_json_object_end(j);
+  rc_json_object_end(j);
+}
+
+static void compare_json(const compare_out *o) {
+  const rc_force_result *res = &o->fe.books;
+  const rc_thermal_books *books = &o->books;
+  int th_ok = o->th_ok;
+  rc_json j;
+  rc_json_init(&j, stdout);
+  rc_json_object_begin(&j);
+  rc_json_kv_integer(&j, "reflections", o->reflections);
+  rc_json_kv_string(&j, "phong_normalisation", o->norm);
+  rc_json_key(&j, "parts");
+  rc_json_array_begin(&j);
+  for (size_t p = 0; p < o->scene->nparts; p++) {
+    if (o->power[p] > 0) {
+      compare_json_part(&j, o, p);
+    }
+  }
+  rc_json_array_end(&j);
+  rc_json_key(&j, "force_N");
+  rc_json_object_begin(&j);
+  rc_json_kv_vec3(&j, "pointlike", o->pl->force);
+  rc_json_kv_vec3(&j, "fe", res->force);
+  rc_json_kv_vec3(&j, "fe_err", res->force_err);
+  rc_json_key(&j, "fe_reflections");
+  json_vec_or_null(&j, o->force_fe1, o->have_trunc);
+  rc_json_kv_vec3(&j, "thermal", o->force_th);
+  rc_json_object_end(&j);
+  rc_json_key(&j, "acceleration_m_s2");
+  rc_json_object_begin(&j);
+  rc_json_kv_vec3(&j, "pointlike", o->acc_pl);
+  rc_json_kv_vec3(&j, "fe", o->acc_fe);
+  rc_json_kv_vec3(&j, "fe_reflections", o->acc_fe1);
+  rc_json_kv_vec3(&j, "thermal", o->acc_th);
+  rc_json_object_end(&j);
+  rc_json_key(&j, "thermal");
+  rc_json_object_begin(&j);
+  rc_json_kv_bool(&j, "available", th_ok);
+  rc_json_key(&j, "reason");
+  if (th_ok) {
+    rc_json_number(&j, (double)NAN);
+  } else {
+    rc_json_string(&j, o->th_reason);
+  }
+  rc_json_kv_integer(&j, "newton_iterations", th_ok ? (long long)o->trep.newton.iterations : 0);
+  rc_json_kv_number(&j, "internal_W", th_ok ? books->internal : (double)NAN);
+  rc_json_kv_number(&j, "emitted_W", th_ok ? books->emitted : (double)NAN);
+  rc_json_kv_number(&j, "closure_energy", th_ok ? books->ir.closure_energy : (double)NAN);
+  rc_json_kv_number(&j, "closure_heat", th_ok ? books->closure_heat : (double)NAN);
+  rc_json_object_end(&j);
+  rc_json_key(&j, "relative_difference");
+  rc_json_object_begin(&j);
+  rc_json_kv_number(&j, "force_fe", vrel(o->pl->force, res->force));
+  rc_json_kv_number(&j, "force_fe_reflections",
+                    o->have_trunc ? vrel(o->pl->force, o->force_fe1) : (double)NAN);
+  rc_json_object_end(&j);
+  rc_json_kv_integer(&j, "rays_per_face", (long long)o->model->trace->rays);
+  rc_json_kv_integer(&j, "facets", (long long)o->model->mesh->nfacet);
+  rc_json_object_end(&j);
+  rc_json_end(&j);
+}
+
+static void compare_text_part(const compare_out *o, size_t p) {
+  const rc_scene *scene = o->scene;
+  size_t np = scene->nparts;
+  const double frac_floor = 1e-6; /* fractions below this in both methods are not listed */
+  int have_trunc = o->have_trunc, th_ok = o->th_ok;
+  const double *fpw_pl = o->fpw_pl, *fpw_fe = o->fe.force_per_W, *fpw_fe1 = o->fpw_fe1;
+  printf("-- part %s: %.6g W\n", scene->parts[p].name, o->power[p]);
+  for (size_t q = 0; q < np; q++) {
+    double a = o->frac_pl[p * np + q], b = o->agg->F[p * np + q];
+    if (!(a > frac_floor) && !(b > frac_floor)) {
+      continue;
+    }
+    char label[64];
+    snprintf(label, sizeof label, "fraction %s -> %s", scene->parts[p].name, scene->parts[q].name);
+    double rel = b > 0 ? (a - b) / b : (double)NAN;
+    row(label, q == p ? (double)NAN : a, b, b, q == p ? (double)NAN : rel,
+        q == p ? (double)NAN : rel, (double)NAN);
+  }
+  static const char ax[3] = {'x', 'y', 'z'};
+  for (int d = 0; d < 3; d++) {
+    char label[64];
+    snprintf(label, sizeof label, "force/W %s %c (N/W)", scene->parts[p].name, ax[d]);
+    double a = fpw_pl[3 * p + (size_t)d], b = fpw_fe[3 * p + (size_t)d];
+    double b1 = have_trunc ? fpw_fe1[3 * p + (size_t)d] : (double)NAN;
+    row(label, a, b, b1, b != 0 ? (a - b) / fabs(b) : (double)NAN,
+        have_trunc && b1 != 0 ? (a - b1) / fabs(b1) : (double)NAN,
+        th_ok ? o->books.parts[p].force_per_W[d] : (double)NAN);
+  }
+  char label[64];
+  snprintf(label, sizeof label, "|force/W| %s (vector diff)", scene->parts[p].name);
+  double nb1 = have_trunc ? vrel(fpw_pl + 3 * p, fpw_fe1 + 3 * p) : (double)NAN;
+  row(label, NAN, NAN, NAN, vrel(fpw_pl + 3 * p, fpw_fe + 3 * p), nb1, NAN);
+  snprintf(label, sizeof label, "temperature %s (K)", scene->parts[p].name);
+  row(label, NAN, NAN, NAN, NAN, NAN, th_ok ? o->books.parts[p].T_mean : (double)NAN);
+}
+
+static void compare_text(const compare_out *o) {
+  const rc_scene *scene = o->scene;
+  const rc_force_result *res = &o->fe.books;
+  const rc_pointlike_result *pl = o->pl;
+  const rc_thermal_books *books = &o->books;
+  int have_trunc = o->have_trunc;
+  const double *force_fe1 = o->force_fe1, *acc_pl = o->acc_pl, *acc_fe = o->acc_fe,
+               *acc_fe1 = o->acc_fe1;
+  char h1[32];
+  snprintf(h1, sizeof h1, "FE (%d refl.)", o->reflections);
+  printf("scene %s: pointlike (%d reflection step%s, %s lobe) vs finite-element emission "
+         "mode (%zu facets, %zu rays/face)\n\n",
+         scene->file, o->reflections, o->reflections == 1 ? "" : "s", o->norm,
+         o->model->mesh->nfacet, o->model->trace->rays);
+  printf("%-30s %13s %13s %13s %10s %10s %13s\n", "quantity", "pointlike", "FE (all)", h1,
+         "diff all", "diff trunc", "FE thermal");
+  for (size_t p = 0; p < scene->nparts; p++) {
+    if (o->power[p] > 0) {
+      compare_text_part(o, p);
+    }
+  }
+  printf("-- net\n");
+  static const char ax[3] = {'x', 'y', 'z'};
+  for (int d = 0; d < 3; d++) {
+    char label[64];
+    snprintf(label, sizeof label, "force %c (N)", ax[d]);
+    double b1 = have_trunc ? force_fe1[d] : (double)NAN;
+    row(label, pl->force[d], res->force[d], b1,
+        res->force[d] != 0 ? (pl->force[d] - res->force[d]) / fabs(res->force[d]) : (double)NAN,
+        have_trunc && b1 != 0 ? (pl->force[d] - b1) / fabs(b1) : (double)NAN, o->force_th[d]);
+  }
+  row("|force| (vector diff)", NAN, NAN, NAN, vrel(pl->force, res->force),
+      have_trunc ? vrel(pl->force, force_fe1) : (double)NAN, NAN);
+  for (int d = 0; d < 3; d++) {
+    char label[64];
+    snprintf(label, sizeof label, "acceleration %c (m/s^2)", ax[d]);
+    row(label, acc_pl[d], acc_fe[d], acc_fe1[d],
+        acc_fe[d] != 0 ? (acc_pl[d] - acc_fe[d]) / fabs(acc_fe[d]) : (double)NAN,
+        acc_fe1[d] != 0 ? (acc_pl[d] - acc_fe1[d]) / fabs(acc_fe1[d]) : (double)NAN, o->acc_th[d]);
+  }
+  printf("\nFE net force standard error [% .3e % .3e % .3e] N\n", res->force_err[0],
+         res->force_err[1], res->force_err[2]);
+  if (o->th_ok) {
+    printf("FE thermal: steady state in %zu Newton iterations, internal %.6g W, emitted %.6g W "
+           "(closure: energy %.2e, heat %.2e); infrared recoil only (no solar pressure); force/W "
+           "per emitted watt\n",
+           o->trep.newton.iterations, books->internal, books->emitted, books->ir.closure_energy,
+           books->closure_heat);
+  } else {
+    printf("FE thermal: n/a (%s)\n", o->th_reason);
+  }
+  printf("note: the thermal mode re-emits the radiation the parts absorb (and any sunlight "
+         "and sink heat), so it differs from the other columns by design\n");
+  if (!have_trunc) {
+    printf("the truncated FE column is computed for --reflections 0 and 1 only\n");
+  }
+}
+
+/* The finite-element columns at the pointlike run's part powers o->power. */
+static rc_status compare_fe(compare_out *o, const rc_model_options *mo, rc_error *err) {
+  rc_status status = RC_OK;
+  const rc_scene *scene = o->scene;
+  size_t np = scene->nparts;
+  RC_TRY(rc_model_create(&o->model, scene, mo, err));
+  rc_model_force_options fo;
+  rc_model_force_options_default(&fo);
+  fo.power = o->power;
+  RC_TRY(rc_model_force_per_watt(&o->fe, o->model, &fo, err));
+  o->fpw_fe1 = rc_calloc(3 * np, sizeof *o->fpw_fe1);
+  RC_CHECK_ALLOC(o->fpw_fe1, 3 * np * sizeof *o->fpw_fe1);
+  o->have_trunc = o->reflections <= 1;
+  if (o->have_trunc) {
+    RC_TRY(rc_model_truncated(o->model, &o->fe, o->reflections, o->fpw_fe1, o->force_fe1, err));
+  }
+  RC_TRY(rc_trace_aggregate(&o->agg, o->model->trace, o->model->mesh, RC_TRACE_DIRECT, err));
+  RC_TRY(thermal_column(o->model, o->power, &o->books, &o->trep, &o->th_ok, o->th_reason,
+                        sizeof o->th_reason, err));
+  int has_mass = scene->mass > 0;
+  for (int d = 0; d < 3; d++) {
+    o->acc_pl[d] = has_mass ? o->pl->force[d] / scene->mass : (double)NAN;
+    o->acc_fe[d] = has_mass ? o->fe.acceleration[d] : (double)NAN;
+    o->acc_fe1[d] = has_mass && o->have_trunc ? o->force_fe1[d] / scene->mass : (double)NAN;
+    o->force_th[d] = o->th_ok ? o->books.ir.force[d] : (double)NAN;
+    o->acc_th[d] = has_mass ? o->force_th[d] / scene->mass : (double)NAN;
+  }
+cleanup:
+  return status;
+}
+
+/* The options' ranges, and the pointlike options they set. */
+static rc_status compare_check(rc_pointlike_options *po, const rc_model_options *mo,
+                               const char *norm, const char *reflectors, rc_error *err) {
+  rc_status status = RC_OK;
+  if (po->reflections < 0) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: --reflections must be >= 0, got %d", po->reflections);
+  }
+  if (!(po->quad.tolerance > 0.0 && po->quad.tolerance < 1.0) || po->quad.max_cells < 16) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0,
+            "compare: --quad-tolerance must lie in (0, 1) and --max-cells be >= 16 (got %g, %zu)",
+            po->quad.tolerance, po->quad.max_cells);
+  }
+  if (mo->trace.rays == 0) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: --rays must be at least 1");
+  }
+  if (strcmp(norm, "paper") == 0) {
+    po->phong_norm = RC_PL_NORM_PAPER;
+  } else if (strcmp(norm, "energy") == 0) {
+    po->phong_norm = RC_PL_NORM_ENERGY;
+  } else {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: unknown --phong-normalisation '%s' (paper or energy)",
+            norm);
+  }
+  RC_TRY(rc_cli_parse_reflectors(reflectors, &po->reflectors, err));
+  if (!(po->far_ratio > 0.0 && po->far_ratio < 1.0)) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: --far-ratio must lie in (0, 1), got %g",
+            po->far_ratio);
+  }
+  po->quad.threads = mo->trace.threads;
+  po->tess = mo->tess;
+cleanup:
+  return status;
+}
+
 int rc_cmd_compare(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
   rc_error_clear(err);
   rc_scene *scene = NULL;
-  rc_pointlike_result *pl = NULL;
-  rc_model *model = NULL, *model1 = NULL;
-  rc_trace_parts *agg = NULL;
-  double *power = NULL, *E = NULL, *J = NULL, *J1 = NULL, *unit = NULL;
-  double *fpw_fe = NULL, *fpw_fe1 = NULL, *fpw_pl = NULL, *frac_pl = NULL;
-  rc_force_result res;
-  memset(&res, 0, sizeof res);
-  rc_thermal_books books;
-  memset(&books, 0, sizeof books);
-  rc_thermal_steady_report trep;
-  memset(&trep, 0, sizeof trep);
-  int th_ok = 0;
-  char th_reason[RC_ERROR_MSG_MAX + RC_ERROR_FILE_MAX + 32];
+  compare_out o;
+  memset(&o, 0, sizeof o);
   int json = 0, help = 0, progress = 0, quiet = 0;
   const char *norm = "paper", *reflectors = "farfield";
   rc_pointlike_options po;
@@ -236,31 +458,7 @@ int rc_cmd_compare(int argc, char **argv) {
   if (help) {
     return 0;
   }
-  if (po.reflections < 0) {
-    RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: --reflections must be >= 0, got %d", po.reflections);
-  }
-  if (!(po.quad.tolerance > 0.0 && po.quad.tolerance < 1.0) || po.quad.max_cells < 16) {
-    RC_FAIL(RC_ERR_USAGE, NULL, 0,
-            "compare: --quad-tolerance must lie in (0, 1) and --max-cells be >= 16 (got %g, %zu)",
-            po.quad.tolerance, po.quad.max_cells);
-  }
-  if (mo.trace.rays == 0) {
-    RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: --rays must be at least 1");
-  }
-  if (strcmp(norm, "paper") == 0) {
-    po.phong_norm = RC_PL_NORM_PAPER;
-  } else if (strcmp(norm, "energy") == 0) {
-    po.phong_norm = RC_PL_NORM_ENERGY;
-  } else {
-    RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: unknown --phong-normalisation '%s' (paper or energy)",
-            norm);
-  }
-  RC_TRY(rc_cli_parse_reflectors(reflectors, &po.reflectors, err));
-  if (!(po.far_ratio > 0.0 && po.far_ratio < 1.0)) {
-    RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: --far-ratio must lie in (0, 1), got %g", po.far_ratio);
-  }
-  po.quad.threads = mo.trace.threads;
-  po.tess = mo.tess;
+  RC_TRY(compare_check(&po, &mo, norm, reflectors, err));
   RC_TRY(rc_cli_read_scene(&scene, scene_path, &so, err));
   for (size_t k = 0; k < scene->npl_sources; k++) {
     if (scene->pl_sources[k].part == (size_t)-1) {
@@ -270,294 +468,30 @@ int rc_cmd_compare(int argc, char **argv) {
               scene->pl_sources[k].name);
     }
   }
+  o.scene = scene;
+  o.reflections = po.reflections;
+  o.norm = norm;
   rc_progress bar;
   rc_progress_start(&bar, "compare: pointlike", !quiet && (progress || isatty(STDERR_FILENO)));
   po.progress = rc_progress_update;
   po.progress_ctx = &bar;
-  status = rc_pointlike_compute(&pl, scene, &po, err);
+  status = rc_pointlike_compute(&o.pl, scene, &po, err);
   rc_progress_finish(&bar);
   RC_TRY(status);
   size_t np = scene->nparts;
-  power = rc_calloc(np, sizeof *power);
-  fpw_pl = rc_calloc(3 * np, sizeof *fpw_pl);
-  frac_pl = rc_calloc(np * np, sizeof *frac_pl);
-  RC_CHECK_ALLOC(power && fpw_pl && frac_pl ? power : NULL, (4 + np) * np * sizeof(double));
-  for (size_t k = 0; k < pl->nentry; k++) {
-    const rc_pointlike_entry *en = &pl->entry[k];
-    size_t p = en->part;
-    power[p] += en->power;
-    for (int d = 0; d < 3; d++) {
-      fpw_pl[3 * p + (size_t)d] += en->force[d];
-    }
-    for (size_t q = 0; q < np; q++) {
-      frac_pl[p * np + q] += en->power * en->illuminated[q];
-    }
-  }
-  size_t nemit = 0;
-  for (size_t p = 0; p < np; p++) {
-    if (power[p] > 0) {
-      nemit++;
-      for (int d = 0; d < 3; d++) {
-        fpw_pl[3 * p + (size_t)d] /= power[p];
-      }
-      for (size_t q = 0; q < np; q++) {
-        frac_pl[p * np + q] /= power[p];
-      }
-    }
-  }
-  /* finite-element emission mode with these powers */
-  RC_TRY(rc_model_create(&model, scene, &mo, err));
-  RC_TRY(rc_model_radiosity(model, RC_TRACE_SPECULAR, err));
-  int which = model->trace->nchannel > 1 ? RC_TRACE_SPECULAR : RC_TRACE_DIRECT;
-  size_t nface = model->trace->nface, nrhs = 1 + nemit;
-  E = rc_calloc(nface * nrhs, sizeof *E);
-  J = rc_calloc(nface * nrhs, sizeof *J);
-  J1 = rc_calloc(nface, sizeof *J1);
-  unit = rc_calloc(np, sizeof *unit);
-  fpw_fe = rc_calloc(3 * np, sizeof *fpw_fe);
-  fpw_fe1 = rc_calloc(3 * np, sizeof *fpw_fe1);
-  RC_CHECK_ALLOC(E && J && J1 && unit && fpw_fe && fpw_fe1 ? E : NULL,
-                 (2 * nrhs + 1) * nface * sizeof(double));
-  RC_TRY(rc_model_emission(model, power, E, err));
-  for (size_t p = 0, k = 1; p < np; p++) {
-    if (power[p] > 0) {
-      unit[p] = 1.0;
-      RC_TRY(rc_model_emission(model, unit, E + k * nface, err));
-      unit[p] = 0.0;
-      k++;
-    }
-  }
-  RC_TRY(rc_radiosity_solve(model->rad[which], J, E, nrhs, err));
-  const double *com = &scene->center_of_mass.x;
-  RC_TRY(
-      rc_force_compute(&res, model->mesh, model->trace, which, &model->optics, E, J, com, 0, err));
-  RC_TRY(rc_force_errors(&res, model->mesh, model->trace, which, &model->optics, model->rad[which],
-                         J, com, err));
-  for (size_t p = 0, k = 1; p < np; p++) {
-    if (power[p] > 0) {
-      rc_force_result r1;
-      RC_TRY(rc_force_compute(&r1, model->mesh, model->trace, which, &model->optics, E + k * nface,
-                              J + k * nface, com, 0, err));
-      memcpy(fpw_fe + 3 * p, r1.force, sizeof r1.force);
-      rc_force_result_free(&r1);
-      k++;
-    }
-  }
-  /* truncated FE: one specular bounce needs its own trace unless it is what was traced */
-  int have_trunc = po.reflections <= 1;
-  double force_fe1[3] = {0, 0, 0};
-  if (have_trunc) {
-    const rc_model *m1 = model;
-    if (po.reflections == 1 && model->trace->nchannel > 1 && mo.trace.max_bounces != 1) {
-      rc_model_options mo1 = mo;
-      mo1.trace.max_bounces = 1;
-      mo1.load = NULL;
-      mo1.save = NULL;
-      RC_TRY(rc_model_create(&model1, scene, &mo1, err));
-      m1 = model1;
-    }
-    for (size_t p = 0, k = 1; p < np; p++) {
-      if (power[p] > 0) {
-        fe_truncated(model, m1, po.reflections, E + k * nface, J1, fpw_fe1 + 3 * p);
-        for (int d = 0; d < 3; d++) {
-          force_fe1[d] += power[p] * fpw_fe1[3 * p + (size_t)d];
-        }
-        k++;
-      }
-    }
-  }
-  RC_TRY(rc_trace_aggregate(&agg, model->trace, model->mesh, RC_TRACE_DIRECT, err));
-  /* finite-element thermal mode on the same model (last: it overrides the scene's powers) */
-  RC_TRY(
-      thermal_column(scene, model, power, &books, &trep, &th_ok, th_reason, sizeof th_reason, err));
-  int has_mass = scene->mass > 0;
-  double acc_pl[3], acc_fe[3], acc_fe1[3], force_th[3], acc_th[3];
-  for (int d = 0; d < 3; d++) {
-    acc_pl[d] = has_mass ? pl->force[d] / scene->mass : (double)NAN;
-    acc_fe[d] = has_mass ? res.force[d] / scene->mass : (double)NAN;
-    acc_fe1[d] = has_mass && have_trunc ? force_fe1[d] / scene->mass : (double)NAN;
-    force_th[d] = th_ok ? books.ir.force[d] : (double)NAN;
-    acc_th[d] = has_mass ? force_th[d] / scene->mass : (double)NAN;
-  }
-  const double frac_floor = 1e-6; /* fractions below this in both methods are not listed */
+  o.power = rc_calloc(np, sizeof *o.power);
+  o.fpw_pl = rc_calloc(3 * np, sizeof *o.fpw_pl);
+  o.frac_pl = rc_calloc(np * np, sizeof *o.frac_pl);
+  RC_CHECK_ALLOC(o.power && o.fpw_pl && o.frac_pl ? o.power : NULL, (4 + np) * np * sizeof(double));
+  rc_pointlike_part_totals(o.pl, o.power, o.fpw_pl, o.frac_pl);
+  RC_TRY(compare_fe(&o, &mo, err));
   if (json) {
-    rc_json j;
-    rc_json_init(&j, stdout);
-    rc_json_object_begin(&j);
-    rc_json_kv_integer(&j, "reflections", po.reflections);
-    rc_json_kv_string(&j, "phong_normalisation", norm);
-    rc_json_key(&j, "parts");
-    rc_json_array_begin(&j);
-    for (size_t p = 0; p < np; p++) {
-      if (!(power[p] > 0)) {
-        continue;
-      }
-      rc_json_object_begin(&j);
-      rc_json_kv_string(&j, "name", scene->parts[p].name);
-      rc_json_kv_number(&j, "power_W", power[p]);
-      rc_json_key(&j, "illuminated");
-      rc_json_object_begin(&j);
-      for (size_t q = 0; q < np; q++) {
-        rc_json_key(&j, scene->parts[q].name);
-        rc_json_object_begin(&j);
-        rc_json_kv_number(&j, "pointlike", frac_pl[p * np + q]);
-        rc_json_kv_number(&j, "fe", agg->F[p * np + q]);
-        rc_json_kv_number(&j, "fe_err", agg->F_err[p * np + q]);
-        rc_json_object_end(&j);
-      }
-      rc_json_object_end(&j);
-      rc_json_key(&j, "force_per_W");
-      rc_json_object_begin(&j);
-      rc_json_kv_vec3(&j, "pointlike", fpw_pl + 3 * p);
-      rc_json_kv_vec3(&j, "fe", fpw_fe + 3 * p);
-      rc_json_key(&j, "fe_reflections");
-      json_vec_or_null(&j, fpw_fe1 + 3 * p, have_trunc);
-      rc_json_key(&j, "thermal");
-      json_vec_or_null(&j, th_ok ? books.parts[p].force_per_W : NULL, th_ok);
-      rc_json_object_end(&j);
-      rc_json_key(&j, "temperature_K");
-      rc_json_object_begin(&j);
-      rc_json_kv_number(&j, "thermal", th_ok ? books.parts[p].T_mean : (double)NAN);
-      rc_json_object_end(&j);
-      rc_json_object_end(&j);
-    }
-    rc_json_array_end(&j);
-    rc_json_key(&j, "force_N");
-    rc_json_object_begin(&j);
-    rc_json_kv_vec3(&j, "pointlike", pl->force);
-    rc_json_kv_vec3(&j, "fe", res.force);
-    rc_json_kv_vec3(&j, "fe_err", res.force_err);
-    rc_json_key(&j, "fe_reflections");
-    json_vec_or_null(&j, force_fe1, have_trunc);
-    rc_json_kv_vec3(&j, "thermal", force_th);
-    rc_json_object_end(&j);
-    rc_json_key(&j, "acceleration_m_s2");
-    rc_json_object_begin(&j);
-    rc_json_kv_vec3(&j, "pointlike", acc_pl);
-    rc_json_kv_vec3(&j, "fe", acc_fe);
-    rc_json_kv_vec3(&j, "fe_reflections", acc_fe1);
-    rc_json_kv_vec3(&j, "thermal", acc_th);
-    rc_json_object_end(&j);
-    rc_json_key(&j, "thermal");
-    rc_json_object_begin(&j);
-    rc_json_kv_bool(&j, "available", th_ok);
-    rc_json_key(&j, "reason");
-    if (th_ok) {
-      rc_json_number(&j, (double)NAN);
-    } else {
-      rc_json_string(&j, th_reason);
-    }
-    rc_json_kv_integer(&j, "newton_iterations", th_ok ? (long long)trep.newton.iterations : 0);
-    rc_json_kv_number(&j, "internal_W", th_ok ? books.internal : (double)NAN);
-    rc_json_kv_number(&j, "emitted_W", th_ok ? books.emitted : (double)NAN);
-    rc_json_kv_number(&j, "closure_energy", th_ok ? books.ir.closure_energy : (double)NAN);
-    rc_json_kv_number(&j, "closure_heat", th_ok ? books.closure_heat : (double)NAN);
-    rc_json_object_end(&j);
-    rc_json_key(&j, "relative_difference");
-    rc_json_object_begin(&j);
-    rc_json_kv_number(&j, "force_fe", vrel(pl->force, res.force));
-    rc_json_kv_number(&j, "force_fe_reflections",
-                      have_trunc ? vrel(pl->force, force_fe1) : (double)NAN);
-    rc_json_object_end(&j);
-    rc_json_kv_integer(&j, "rays_per_face", (long long)model->trace->rays);
-    rc_json_kv_integer(&j, "facets", (long long)model->mesh->nfacet);
-    rc_json_object_end(&j);
-    rc_json_end(&j);
+    compare_json(&o);
   } else {
-    char h1[32];
-    snprintf(h1, sizeof h1, "FE (%d refl.)", po.reflections);
-    printf("scene %s: pointlike (%d reflection step%s, %s lobe) vs finite-element emission "
-           "mode (%zu facets, %zu rays/face)\n\n",
-           scene->file, po.reflections, po.reflections == 1 ? "" : "s", norm, model->mesh->nfacet,
-           model->trace->rays);
-    printf("%-30s %13s %13s %13s %10s %10s %13s\n", "quantity", "pointlike", "FE (all)", h1,
-           "diff all", "diff trunc", "FE thermal");
-    for (size_t p = 0; p < np; p++) {
-      if (!(power[p] > 0)) {
-        continue;
-      }
-      printf("-- part %s: %.6g W\n", scene->parts[p].name, power[p]);
-      for (size_t q = 0; q < np; q++) {
-        double a = frac_pl[p * np + q], b = agg->F[p * np + q];
-        if (!(a > frac_floor) && !(b > frac_floor)) {
-          continue;
-        }
-        char label[64];
-        snprintf(label, sizeof label, "fraction %s -> %s", scene->parts[p].name,
-                 scene->parts[q].name);
-        double rel = b > 0 ? (a - b) / b : (double)NAN;
-        row(label, q == p ? (double)NAN : a, b, b, q == p ? (double)NAN : rel,
-            q == p ? (double)NAN : rel, (double)NAN);
-      }
-      static const char ax[3] = {'x', 'y', 'z'};
-      for (int d = 0; d < 3; d++) {
-        char label[64];
-        snprintf(label, sizeof label, "force/W %s %c (N/W)", scene->parts[p].name, ax[d]);
-        double a = fpw_pl[3 * p + (size_t)d], b = fpw_fe[3 * p + (size_t)d];
-        double b1 = have_trunc ? fpw_fe1[3 * p + (size_t)d] : (double)NAN;
-        row(label, a, b, b1, b != 0 ? (a - b) / fabs(b) : (double)NAN,
-            have_trunc && b1 != 0 ? (a - b1) / fabs(b1) : (double)NAN,
-            th_ok ? books.parts[p].force_per_W[d] : (double)NAN);
-      }
-      char label[64];
-      snprintf(label, sizeof label, "|force/W| %s (vector diff)", scene->parts[p].name);
-      double nb1 = have_trunc ? vrel(fpw_pl + 3 * p, fpw_fe1 + 3 * p) : (double)NAN;
-      row(label, NAN, NAN, NAN, vrel(fpw_pl + 3 * p, fpw_fe + 3 * p), nb1, NAN);
-      snprintf(label, sizeof label, "temperature %s (K)", scene->parts[p].name);
-      row(label, NAN, NAN, NAN, NAN, NAN, th_ok ? books.parts[p].T_mean : (double)NAN);
-    }
-    printf("-- net\n");
-    static const char ax[3] = {'x', 'y', 'z'};
-    for (int d = 0; d < 3; d++) {
-      char label[64];
-      snprintf(label, sizeof label, "force %c (N)", ax[d]);
-      double b1 = have_trunc ? force_fe1[d] : (double)NAN;
-      row(label, pl->force[d], res.force[d], b1,
-          res.force[d] != 0 ? (pl->force[d] - res.force[d]) / fabs(res.force[d]) : (double)NAN,
-          have_trunc && b1 != 0 ? (pl->force[d] - b1) / fabs(b1) : (double)NAN, force_th[d]);
-    }
-    row("|force| (vector diff)", NAN, NAN, NAN, vrel(pl->force, res.force),
-        have_trunc ? vrel(pl->force, force_fe1) : (double)NAN, NAN);
-    for (int d = 0; d < 3; d++) {
-      char label[64];
-      snprintf(label, sizeof label, "acceleration %c (m/s^2)", ax[d]);
-      row(label, acc_pl[d], acc_fe[d], acc_fe1[d],
-          acc_fe[d] != 0 ? (acc_pl[d] - acc_fe[d]) / fabs(acc_fe[d]) : (double)NAN,
-          acc_fe1[d] != 0 ? (acc_pl[d] - acc_fe1[d]) / fabs(acc_fe1[d]) : (double)NAN, acc_th[d]);
-    }
-    printf("\nFE net force standard error [% .3e % .3e % .3e] N\n", res.force_err[0],
-           res.force_err[1], res.force_err[2]);
-    if (th_ok) {
-      printf("FE thermal: steady state in %zu Newton iterations, internal %.6g W, emitted %.6g W "
-             "(closure: energy %.2e, heat %.2e); infrared recoil only (no solar pressure); force/W "
-             "per emitted watt\n",
-             trep.newton.iterations, books.internal, books.emitted, books.ir.closure_energy,
-             books.closure_heat);
-    } else {
-      printf("FE thermal: n/a (%s)\n", th_reason);
-    }
-    printf("note: the thermal mode re-emits the radiation the parts absorb (and any sunlight "
-           "and sink heat), so it differs from the other columns by design\n");
-    if (!have_trunc) {
-      printf("the truncated FE column is computed for --reflections 0 and 1 only\n");
-    }
+    compare_text(&o);
   }
 cleanup:
-  rc_force_result_free(&res);
-  rc_thermal_books_free(&books);
-  rc_trace_parts_destroy(&agg);
-  rc_free(power);
-  rc_free(E);
-  rc_free(J);
-  rc_free(J1);
-  rc_free(unit);
-  rc_free(fpw_fe);
-  rc_free(fpw_fe1);
-  rc_free(fpw_pl);
-  rc_free(frac_pl);
-  rc_model_destroy(&model1);
-  rc_model_destroy(&model);
-  rc_pointlike_destroy(&pl);
+  compare_out_free(&o);
   rc_scene_destroy(&scene);
   return status == RC_OK ? 0 : rc_cli_report(err);
 }

@@ -70,17 +70,8 @@ rc_status rc_cli_mesherr_thermal(rc_mesherr_result *out, const rc_cli_mesherr *m
   rc_status status = RC_OK;
   size_t nq = RC_MESHERR_NQ(scene->nparts);
   double *q = rc_calloc(2 * nq, sizeof *q);
-  RC_CHECK_ALLOC(q, 16 * nq);
-  for (int d = 0; d < 3; d++) {
-    q[d] = b->ir.force[d];
-    q[nq + d] = b->ir.force_err[d];
-    q[3 + d] = force_only ? (double)NAN : b->ir.force[d] / scene->mass;
-    q[nq + 3 + d] = b->ir.force_err[d] / scene->mass;
-  }
-  for (size_t p = 0; p < scene->nparts; p++) {
-    q[6 + p] = b->parts[p].T_mean;
-    q[nq + 6 + p] = NAN; /* the temperatures' ray noise is not known */
-  }
+  RC_CHECK_ALLOC(q, 2 * nq * sizeof *q);
+  rc_mesherr_thermal_values(b, scene, force_only, q, q + nq);
   RC_TRY(rc_cli_mesherr_run(out, me, path, so, mo, to, nq, q, q + nq, nfacet, err));
 cleanup:
   rc_free(q);

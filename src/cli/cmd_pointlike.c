@@ -259,7 +259,7 @@ int rc_cmd_pointlike(int argc, char **argv) {
   if (vtu) {
     size_t nf = res->mesh->nfacet;
     vtu_data = rc_calloc(4 * nf + 1, sizeof *vtu_data);
-    RC_CHECK_ALLOC(vtu_data, 32 * nf);
+    RC_CHECK_ALLOC(vtu_data, (4 * nf + 1) * sizeof *vtu_data);
     for (size_t f = 0; f < nf; f++) {
       for (size_t sd = 0; sd < 2; sd++) {
         vtu_data[sd * nf + f] = res->face_incident[2 * f + sd];

@@ -8,9 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../mesh/rc_vtu.h"
 #include "../core/rc_alloc.h"
 #include "../model/rc_model.h"
+#include "../model/rc_model_force.h"
 #include "rc_cli.h"
 #include "rc_json.h"
 
@@ -18,22 +18,12 @@ static void print_vec(const char *label, const double *v, const char *unit) {
   printf("%-28s [% .6e % .6e % .6e] %s\n", label, v[0], v[1], v[2], unit);
 }
 
-/* The paper's form F/W = (1/c)(a + b k_d + c k_s) per component d, from the
- * value and derivatives at the material's (k_d, k_s): b = c dF/dk_d,
- * c = c dF/dk_s, a = c F/W - b k_d - c k_s (dimensionless). */
-static void paper_form(const double *v, const double *dkd, const double *dks, const rc_material *m,
-                       int d, double *a, double *b, double *c) {
-  *b = RC_SPEED_OF_LIGHT * dkd[d];
-  *c = RC_SPEED_OF_LIGHT * dks[d];
-  *a = RC_SPEED_OF_LIGHT * v[d] - *b * m->diffuse - *c * m->specular;
-}
-
 static void write_coefficients(rc_json *j, const rc_scene *scene, size_t mat, const double *v,
                                const double *dkd, const double *dks) {
   const rc_material *m = &scene->materials[mat];
   double a[3], b[3], c[3];
   for (int d = 0; d < 3; d++) {
-    paper_form(v, dkd, dks, m, d, &a[d], &b[d], &c[d]);
+    rc_model_paper_form(v, dkd, dks, m->diffuse, m->specular, d, &a[d], &b[d], &c[d]);
   }
   rc_json_key(j, "coefficients");
   rc_json_object_begin(j);
@@ -72,15 +62,180 @@ int rc_cmd_solve(int argc, char **argv) {
   return rc_cmd_solve_emission(argc, argv);
 }
 
+/* What the emission solve printed comes from. */
+typedef struct emission_out {
+  const rc_scene *scene;
+  const rc_model *model;
+  const rc_model_force *f;
+  const char *mode;
+  int force_only;
+  const rc_cli_mesherr *me;
+  const rc_mesherr_result *mres;
+  size_t cmat; /* --coefficients material, or (size_t)-1 */
+  const double *cval, *cdkd, *cdks;
+  const char *mkd, *mks;
+} emission_out;
+
+static void emission_json(const emission_out *o, const double *acc, const double *acc_err) {
+  const rc_scene *scene = o->scene;
+  const rc_force_result *res = &o->f->books;
+  const double *power = o->f->power;
+  rc_json j;
+  rc_json_init(&j, stdout);
+  rc_json_object_begin(&j);
+  rc_json_kv_string(&j, "mode", o->mode);
+  rc_json_kv_vec3(&j, "force_N", res->force);
+  rc_json_kv_vec3(&j, "force_err_N", res->force_err);
+  rc_json_kv_vec3(&j, "torque_Nm", res->torque);
+  rc_json_kv_vec3(&j, "torque_err_Nm", res->torque_err);
+  rc_json_kv_vec3(&j, "acceleration_m_s2", acc);
+  rc_json_kv_vec3(&j, "acceleration_err_m_s2", acc_err);
+  rc_json_key(&j, "energy");
+  rc_json_object_begin(&j);
+  rc_json_kv_number(&j, "emitted_W", res->emitted);
+  rc_json_kv_number(&j, "absorbed_W", res->absorbed);
+  rc_json_kv_number(&j, "escaped_W", res->escaped);
+  rc_json_object_end(&j);
+  rc_json_key(&j, "closure");
+  rc_json_object_begin(&j);
+  rc_json_kv_number(&j, "energy", res->closure_energy);
+  rc_json_kv_number(&j, "momentum", res->closure_momentum);
+  rc_json_kv_number(&j, "torque", res->closure_torque);
+  rc_json_object_end(&j);
+  rc_json_kv_vec3(&j, "force_parts_N", res->force_parts);
+  rc_json_key(&j, "parts");
+  rc_json_array_begin(&j);
+  for (size_t p = 0, k = 0; p < scene->nparts; p++) {
+    rc_json_object_begin(&j);
+    rc_json_kv_string(&j, "name", scene->parts[p].name);
+    rc_json_kv_number(&j, "area_m2", res->parts[p].area);
+    rc_json_kv_number(&j, "power_W", power[p]);
+    rc_json_kv_number(&j, "emitted_W", res->parts[p].emitted);
+    rc_json_kv_number(&j, "absorbed_W", res->parts[p].absorbed);
+    rc_json_kv_vec3(&j, "force_N", res->parts[p].force);
+    rc_json_kv_vec3(&j, "torque_Nm", res->parts[p].torque);
+    rc_json_kv_vec3(&j, "force_per_W", o->f->force_per_W + 3 * p);
+    rc_json_kv_vec3(&j, "torque_per_W", o->f->torque_per_W + 3 * p);
+    if (o->cval && power[p] > 0) {
+      write_coefficients(&j, scene, o->cmat, o->cval + 3 * k, o->cdkd + 3 * k, o->cdks + 3 * k);
+    }
+    k += power[p] > 0;
+    rc_json_object_end(&j);
+  }
+  rc_json_array_end(&j);
+  rc_spd_info jinfo;
+  rc_radiosity_get_info(o->model->rad[o->f->which], &jinfo);
+  rc_json_kv_string(&j, "radiosity_solver", jinfo.method);
+  rc_json_kv_string(&j, "radiosity_note", jinfo.message);
+  rc_json_kv_integer(&j, "rays_per_face", (long long)o->model->trace->rays);
+  rc_json_kv_integer(&j, "facets", (long long)o->model->mesh->nfacet);
+  if (o->me->enabled) {
+    rc_cli_mesherr_json(&j, o->mres, scene, 0);
+  }
+  rc_json_object_end(&j);
+  rc_json_end(&j);
+}
+
+static void emission_coefficients_text(const emission_out *o) {
+  const rc_scene *scene = o->scene;
+  const rc_material *mt = &scene->materials[o->cmat];
+  printf("\nforce per watt as F = (W/c)[(a + b k_d + c k_s) e_x + ...], k_d = %g, k_s = %g "
+         "of '%s'\n  d/dk_d: %s\n  d/dk_s: %s\n",
+         mt->diffuse, mt->specular, mt->name, o->mkd, o->mks);
+  for (size_t p = 0, k = 0; p < scene->nparts; p++) {
+    if (!(o->f->power[p] > 0)) {
+      continue;
+    }
+    printf("  %-16s", scene->parts[p].name);
+    for (int d = 0; d < 3; d++) {
+      double a, b, c;
+      rc_model_paper_form(o->cval + 3 * k, o->cdkd + 3 * k, o->cdks + 3 * k, mt->diffuse,
+                          mt->specular, d, &a, &b, &c);
+      printf(" (%+.4f %+.4f k_d %+.4f k_s) e_%c", a, b, c, "xyz"[d]);
+    }
+    printf("\n");
+    k++;
+  }
+}
+
+static void emission_text(const emission_out *o, const double *acc, const double *acc_err) {
+  const rc_scene *scene = o->scene;
+  const rc_model *model = o->model;
+  const rc_force_result *res = &o->f->books;
+  const double *power = o->f->power, *fpw = o->f->force_per_W;
+  rc_radiosity *rad = model->rad[o->f->which];
+  rc_spd_info info;
+  rc_radiosity_get_info(rad, &info);
+  printf("scene %s: emission mode, %zu facets, %zu radiosity unknowns (%s), %zu rays/face\n",
+         scene->file, model->mesh->nfacet, rc_radiosity_unknowns(rad), info.method,
+         model->trace->rays);
+  if (info.message[0]) {
+    printf("note: %s\n", info.message); /* e.g. why conjugate gradients replaced CHOLMOD */
+  }
+  printf("\n");
+  printf("%-16s %10s %10s %10s %10s  %-40s %s\n", "part", "area_m2", "power_W", "emitted_W",
+         "absorbed_W", "force_N", "force_per_W (N/W)");
+  for (size_t p = 0; p < scene->nparts; p++) {
+    char f[64], g[64] = "";
+    snprintf(f, sizeof f, "[% .3e % .3e % .3e]", res->parts[p].force[0], res->parts[p].force[1],
+             res->parts[p].force[2]);
+    if (power[p] > 0) {
+      snprintf(g, sizeof g, "[% .3e % .3e % .3e]", fpw[3 * p], fpw[3 * p + 1], fpw[3 * p + 2]);
+    }
+    printf("%-16.16s %10.4g %10.4g %10.4g %10.4g  %-40s %s\n", scene->parts[p].name,
+           res->parts[p].area, power[p], res->parts[p].emitted, res->parts[p].absorbed, f, g);
+  }
+  printf("\n");
+  print_vec("net force (escaping photons)", res->force, "N");
+  print_vec("  ray standard error", res->force_err, "N");
+  print_vec("sum of part forces", res->force_parts, "N");
+  print_vec("torque about the CoM", res->torque, "N m");
+  print_vec("  ray standard error", res->torque_err, "N m");
+  if (!o->force_only) {
+    print_vec("acceleration", acc, "m/s^2");
+    print_vec("  ray standard error", acc_err, "m/s^2");
+  }
+  printf("energy: emitted %.9g W = absorbed %.9g W + escaped %.9g W\n", res->emitted, res->absorbed,
+         res->escaped);
+  printf("closure: energy %.2e, momentum %.2e, torque %.2e\n", res->closure_energy,
+         res->closure_momentum, res->closure_torque);
+  if (o->me->enabled) {
+    rc_cli_mesherr_text(o->mres, scene, 0, o->force_only);
+  }
+  if (o->cval) {
+    emission_coefficients_text(o);
+  }
+}
+
+/* The checks of the scene before anything is traced. */
+static rc_status emission_check(const rc_scene *scene, int force_only, rc_error *err) {
+  rc_status status = RC_OK;
+  size_t nemit = 0;
+  for (size_t p = 0; p < scene->nparts; p++) {
+    nemit += rc_part_power_at(&scene->parts[p], scene->epoch) > 0; /* Eq. 19, 19b */
+  }
+  if (nemit == 0) {
+    RC_FAIL(RC_ERR_INPUT, scene->file, scene->parts[0].line,
+            "--mode emission needs at least one part with power > 0 (none of the %zu parts has)",
+            scene->nparts);
+  }
+  if (!force_only && !(scene->mass > 0)) {
+    RC_FAIL(RC_ERR_INPUT, scene->file, 1,
+            "the acceleration needs the spacecraft's mass: add <spacecraft mass=\"...\"/> "
+            "(or use --force-only)");
+  }
+cleanup:
+  return status;
+}
+
 int rc_cmd_solve_emission(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
   rc_error_clear(err);
   rc_scene *scene = NULL;
   rc_model *model = NULL;
-  double *power = NULL, *E = NULL, *J = NULL, *fpw = NULL, *tpw = NULL, *vtu_data = NULL;
-  rc_force_result res;
-  memset(&res, 0, sizeof res);
+  rc_model_force f;
+  memset(&f, 0, sizeof f);
   int json = 0, help = 0, force_only = 0;
   const char *mode = "emission", *vtu = NULL, *coeff = NULL;
   double coeff_step = 1e-3;
@@ -131,7 +286,6 @@ int rc_cmd_solve_emission(int argc, char **argv) {
   }
   RC_TRY(rc_cli_read_scene(&scene, scene_path, &so, err));
   RC_TRY(rc_cli_mesherr_check(&me, scene, err));
-  size_t np = scene->nparts;
   size_t cmat = (size_t)-1;
   if (coeff) {
     cmat = rc_scene_find_material(scene, coeff);
@@ -141,246 +295,47 @@ int rc_cmd_solve_emission(int argc, char **argv) {
     }
     mo.trace.record_paths = 1;
   }
-  power = rc_calloc(np, sizeof *power);
-  RC_CHECK_ALLOC(power, np * sizeof *power);
-  size_t nemit = 0;
-  for (size_t p = 0; p < np; p++) {
-    power[p] = rc_part_power_at(&scene->parts[p], scene->epoch); /* Eq. 19, 19b */
-    nemit += power[p] > 0;
-  }
-  if (nemit == 0) {
-    RC_FAIL(RC_ERR_INPUT, scene->file, scene->parts[0].line,
-            "--mode emission needs at least one part with power > 0 (none of the %zu parts has)",
-            np);
-  }
-  if (!force_only && !(scene->mass > 0)) {
-    RC_FAIL(RC_ERR_INPUT, scene->file, 1,
-            "the acceleration needs the spacecraft's mass: add <spacecraft mass=\"...\"/> "
-            "(or use --force-only)");
-  }
+  RC_TRY(emission_check(scene, force_only, err));
   mo.trace.face_momentum = vtu != NULL; /* the force density needs per-entry momenta */
   RC_TRY(rc_model_create(&model, scene, &mo, err));
-  RC_TRY(rc_model_radiosity(model, RC_TRACE_SPECULAR, err));
-  int which = model->trace->nchannel > 1 ? RC_TRACE_SPECULAR : RC_TRACE_DIRECT;
-  rc_radiosity *rad = model->rad[which];
-  size_t nface = model->trace->nface;
-  /* column 0: the scene's powers; column 1 + k: 1 W from the k-th emitting part */
-  size_t nrhs = 1 + nemit;
-  E = rc_calloc(nface * nrhs, sizeof *E);
-  J = rc_calloc(nface * nrhs, sizeof *J);
-  double *unit = rc_calloc(np, sizeof *unit);
-  RC_CHECK_ALLOC(E && J && unit ? E : NULL, 16 * nface * nrhs);
-  status = rc_model_emission(model, power, E, err);
-  for (size_t p = 0, k = 1; p < np && status == RC_OK; p++) {
-    if (power[p] > 0) {
-      unit[p] = 1.0;
-      status = rc_model_emission(model, unit, E + k * nface, err);
-      unit[p] = 0.0;
-      k++;
-    }
-  }
-  rc_free(unit);
-  RC_TRY(status);
-  RC_TRY(rc_radiosity_solve(rad, J, E, nrhs, err));
-  const double *com = &scene->center_of_mass.x;
-  RC_TRY(rc_force_compute(&res, model->mesh, model->trace, which, &model->optics, E, J, com,
-                          vtu != NULL, err));
-  RC_TRY(rc_force_errors(&res, model->mesh, model->trace, which, &model->optics, rad, J, com, err));
-  fpw = rc_calloc(3 * np, sizeof *fpw);
-  tpw = rc_calloc(3 * np, sizeof *tpw);
-  RC_CHECK_ALLOC(fpw && tpw ? fpw : NULL, 48 * np);
-  for (size_t p = 0, k = 1; p < np; p++) {
-    if (power[p] > 0) {
-      rc_force_result r1;
-      RC_TRY(rc_force_compute(&r1, model->mesh, model->trace, which, &model->optics, E + k * nface,
-                              J + k * nface, com, 0, err));
-      memcpy(fpw + 3 * p, r1.force, sizeof r1.force);
-      memcpy(tpw + 3 * p, r1.torque, sizeof r1.torque);
-      rc_force_result_free(&r1);
-      k++;
-    }
-  }
+  rc_model_force_options fo;
+  rc_model_force_options_default(&fo);
+  fo.per_face = vtu != NULL;
+  RC_TRY(rc_model_force_per_watt(&f, model, &fo, err));
   if (me.enabled) {
     /* the coarser levels, before any file is written (Eqs. R2-R5) */
     double q[6], sq[6];
-    for (int d = 0; d < 3; d++) {
-      q[d] = res.force[d];
-      sq[d] = res.force_err[d];
-      q[3 + d] = force_only ? (double)NAN : res.force[d] / scene->mass;
-      sq[3 + d] = res.force_err[d] / scene->mass;
-    }
+    rc_mesherr_emission_values(&f, scene, force_only, q, sq);
     RC_TRY(rc_cli_mesherr_run(&mres, &me, scene_path, &so, &mo, NULL, 6, q, sq, model->mesh->nfacet,
                               err));
   }
   if (coeff) {
+    size_t nemit = f.nemit;
     cval = rc_calloc(3 * nemit, sizeof *cval);
     cdkd = rc_calloc(3 * nemit, sizeof *cdkd);
     cdks = rc_calloc(3 * nemit, sizeof *cdks);
-    RC_CHECK_ALLOC(cval && cdkd && cdks ? cval : NULL, 72 * nemit);
-    RC_TRY(rc_model_coefficients(model, cmat, coeff_step, E + nface, nemit, cval, cdkd, cdks, mkd,
-                                 mks, sizeof mkd, err));
+    RC_CHECK_ALLOC(cval && cdkd && cdks ? cval : NULL, 9 * nemit * sizeof *cval);
+    RC_TRY(rc_model_coefficients(model, cmat, coeff_step, f.E + f.nface, nemit, cval, cdkd, cdks,
+                                 mkd, mks, sizeof mkd, err));
   }
   if (vtu) {
-    size_t nf = model->mesh->nfacet;
-    vtu_data = rc_calloc(9 * nf, sizeof *vtu_data);
-    RC_CHECK_ALLOC(vtu_data, 72 * nf);
-    for (size_t f = 0; f < nf; f++) {
-      for (int s = 0; s < 2; s++) {
-        vtu_data[(size_t)s * nf + f] = J[2 * f + (size_t)s];
-        vtu_data[(2 + (size_t)s) * nf + f] = res.irradiation[2 * f + (size_t)s];
-        vtu_data[(4 + (size_t)s) * nf + f] = res.absorbed_flux[2 * f + (size_t)s];
-      }
-      /* force per unit area on the facet (both faces), N/m^2 */
-      for (int d = 0; d < 3 && res.face_force; d++) {
-        vtu_data[6 * nf + 3 * f + (size_t)d] = (res.face_force[3 * (2 * f) + (size_t)d] +
-                                                res.face_force[3 * (2 * f + 1) + (size_t)d]) /
-                                               model->mesh->area[f];
-      }
-    }
-    rc_vtu_field fields[7] = {
-        {"radiosity_front_W_m2", 1, vtu_data},
-        {"radiosity_back_W_m2", 1, vtu_data + nf},
-        {"irradiation_front_W_m2", 1, vtu_data + 2 * nf},
-        {"irradiation_back_W_m2", 1, vtu_data + 3 * nf},
-        {"absorbed_front_W_m2", 1, vtu_data + 4 * nf},
-        {"absorbed_back_W_m2", 1, vtu_data + 5 * nf},
-        {"force_density_N_m2", 3, vtu_data + 6 * nf},
-    };
-    RC_TRY(rc_vtu_write(model->mesh, vtu, fields, res.face_force ? 7 : 6, err));
+    RC_TRY(rc_model_force_write_vtu(model, &f, vtu, err));
   }
-  double mass = scene->mass, acc[3], acc_err[3];
+  double acc[3], acc_err[3];
   for (int d = 0; d < 3; d++) {
-    acc[d] = force_only ? (double)NAN : res.force[d] / mass;
-    acc_err[d] = force_only ? (double)NAN : res.force_err[d] / mass;
+    acc[d] = force_only ? (double)NAN : f.acceleration[d];
+    acc_err[d] = force_only ? (double)NAN : f.acceleration_err[d];
   }
+  emission_out o = {scene, model, &f,   mode, force_only, &me, &mres,
+                    cmat,  cval,  cdkd, cdks, mkd,        mks};
   if (json) {
-    rc_json j;
-    rc_json_init(&j, stdout);
-    rc_json_object_begin(&j);
-    rc_json_kv_string(&j, "mode", mode);
-    rc_json_kv_vec3(&j, "force_N", res.force);
-    rc_json_kv_vec3(&j, "force_err_N", res.force_err);
-    rc_json_kv_vec3(&j, "torque_Nm", res.torque);
-    rc_json_kv_vec3(&j, "torque_err_Nm", res.torque_err);
-    rc_json_kv_vec3(&j, "acceleration_m_s2", acc);
-    rc_json_kv_vec3(&j, "acceleration_err_m_s2", acc_err);
-    rc_json_key(&j, "energy");
-    rc_json_object_begin(&j);
-    rc_json_kv_number(&j, "emitted_W", res.emitted);
-    rc_json_kv_number(&j, "absorbed_W", res.absorbed);
-    rc_json_kv_number(&j, "escaped_W", res.escaped);
-    rc_json_object_end(&j);
-    rc_json_key(&j, "closure");
-    rc_json_object_begin(&j);
-    rc_json_kv_number(&j, "energy", res.closure_energy);
-    rc_json_kv_number(&j, "momentum", res.closure_momentum);
-    rc_json_kv_number(&j, "torque", res.closure_torque);
-    rc_json_object_end(&j);
-    rc_json_kv_vec3(&j, "force_parts_N", res.force_parts);
-    rc_json_key(&j, "parts");
-    rc_json_array_begin(&j);
-    for (size_t p = 0; p < np; p++) {
-      rc_json_object_begin(&j);
-      rc_json_kv_string(&j, "name", scene->parts[p].name);
-      rc_json_kv_number(&j, "area_m2", res.parts[p].area);
-      rc_json_kv_number(&j, "power_W", power[p]);
-      rc_json_kv_number(&j, "emitted_W", res.parts[p].emitted);
-      rc_json_kv_number(&j, "absorbed_W", res.parts[p].absorbed);
-      rc_json_kv_vec3(&j, "force_N", res.parts[p].force);
-      rc_json_kv_vec3(&j, "torque_Nm", res.parts[p].torque);
-      rc_json_key(&j, "force_per_W");
-      double nanv[3] = {NAN, NAN, NAN};
-      rc_json_vec3(&j, power[p] > 0 ? fpw + 3 * p : nanv);
-      rc_json_kv_vec3(&j, "torque_per_W", power[p] > 0 ? tpw + 3 * p : nanv);
-      if (coeff && power[p] > 0) {
-        size_t k = 0;
-        for (size_t q = 0; q < p; q++) {
-          k += power[q] > 0;
-        }
-        write_coefficients(&j, scene, cmat, cval + 3 * k, cdkd + 3 * k, cdks + 3 * k);
-      }
-      rc_json_object_end(&j);
-    }
-    rc_json_array_end(&j);
-    rc_spd_info jinfo;
-    rc_radiosity_get_info(rad, &jinfo);
-    rc_json_kv_string(&j, "radiosity_solver", jinfo.method);
-    rc_json_kv_string(&j, "radiosity_note", jinfo.message);
-    rc_json_kv_integer(&j, "rays_per_face", (long long)model->trace->rays);
-    rc_json_kv_integer(&j, "facets", (long long)model->mesh->nfacet);
-    if (me.enabled) {
-      rc_cli_mesherr_json(&j, &mres, scene, 0);
-    }
-    rc_json_object_end(&j);
-    rc_json_end(&j);
+    emission_json(&o, acc, acc_err);
   } else {
-    rc_spd_info info;
-    rc_radiosity_get_info(rad, &info);
-    printf("scene %s: emission mode, %zu facets, %zu radiosity unknowns (%s), %zu rays/face\n",
-           scene->file, model->mesh->nfacet, rc_radiosity_unknowns(rad), info.method,
-           model->trace->rays);
-    if (info.message[0]) {
-      printf("note: %s\n", info.message); /* e.g. why conjugate gradients replaced CHOLMOD */
-    }
-    printf("\n");
-    printf("%-16s %10s %10s %10s %10s  %-40s %s\n", "part", "area_m2", "power_W", "emitted_W",
-           "absorbed_W", "force_N", "force_per_W (N/W)");
-    for (size_t p = 0; p < np; p++) {
-      char f[64], g[64] = "";
-      snprintf(f, sizeof f, "[% .3e % .3e % .3e]", res.parts[p].force[0], res.parts[p].force[1],
-               res.parts[p].force[2]);
-      if (power[p] > 0) {
-        snprintf(g, sizeof g, "[% .3e % .3e % .3e]", fpw[3 * p], fpw[3 * p + 1], fpw[3 * p + 2]);
-      }
-      printf("%-16.16s %10.4g %10.4g %10.4g %10.4g  %-40s %s\n", scene->parts[p].name,
-             res.parts[p].area, power[p], res.parts[p].emitted, res.parts[p].absorbed, f, g);
-    }
-    printf("\n");
-    print_vec("net force (escaping photons)", res.force, "N");
-    print_vec("  ray standard error", res.force_err, "N");
-    print_vec("sum of part forces", res.force_parts, "N");
-    print_vec("torque about the CoM", res.torque, "N m");
-    print_vec("  ray standard error", res.torque_err, "N m");
-    if (!force_only) {
-      print_vec("acceleration", acc, "m/s^2");
-      print_vec("  ray standard error", acc_err, "m/s^2");
-    }
-    printf("energy: emitted %.9g W = absorbed %.9g W + escaped %.9g W\n", res.emitted, res.absorbed,
-           res.escaped);
-    printf("closure: energy %.2e, momentum %.2e, torque %.2e\n", res.closure_energy,
-           res.closure_momentum, res.closure_torque);
-    if (me.enabled) {
-      rc_cli_mesherr_text(&mres, scene, 0, force_only);
-    }
-    if (coeff) {
-      const rc_material *mt = &scene->materials[cmat];
-      printf("\nforce per watt as F = (W/c)[(a + b k_d + c k_s) e_x + ...], k_d = %g, k_s = %g "
-             "of '%s'\n  d/dk_d: %s\n  d/dk_s: %s\n",
-             mt->diffuse, mt->specular, mt->name, mkd, mks);
-      for (size_t p = 0, k = 0; p < np; p++) {
-        if (!(power[p] > 0)) {
-          continue;
-        }
-        printf("  %-16s", scene->parts[p].name);
-        for (int d = 0; d < 3; d++) {
-          double a, b, c;
-          paper_form(cval + 3 * k, cdkd + 3 * k, cdks + 3 * k, mt, d, &a, &b, &c);
-          printf(" (%+.4f %+.4f k_d %+.4f k_s) e_%c", a, b, c, "xyz"[d]);
-        }
-        printf("\n");
-        k++;
-      }
-    }
+    emission_text(&o, acc, acc_err);
   }
 cleanup:
   rc_mesherr_result_free(&mres);
-  rc_force_result_free(&res);
-  rc_free(power);
-  rc_free(E);
-  rc_free(J);
-  rc_free(fpw);
-  rc_free(tpw);
-  rc_free(vtu_data);
+  rc_model_force_free(&f);
   rc_free(cval);
   rc_free(cdkd);
   rc_free(cdks);

@@ -10,8 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../radiosity/rc_radiosity.h"
-
 void rc_mesherr_options_default(rc_mesherr_options *opt) {
   opt->levels = 2;
   opt->ratio = 2.0;
@@ -163,45 +161,57 @@ static void set_acceleration(const rc_scene *scene, double *value, double *sigma
   }
 }
 
+void rc_mesherr_emission_values(const rc_model_force *f, const rc_scene *scene, int force_only,
+                                double *value, double *sigma) {
+  for (int d = 0; d < 3; d++) {
+    value[d] = f->books.force[d];
+    sigma[d] = f->books.force_err[d];
+  }
+  set_acceleration(scene, value, sigma);
+  if (force_only) {
+    for (int d = 0; d < 3; d++) {
+      value[3 + d] = (double)NAN;
+    }
+  }
+}
+
 rc_status rc_mesherr_solve_emission(const rc_scene *scene, const rc_model_options *fine,
                                     double *value, double *sigma, size_t *nfacet, rc_error *err) {
   rc_status status = RC_OK;
   rc_model *model = NULL;
-  double *power = NULL, *E = NULL, *J = NULL;
-  rc_force_result res;
-  memset(&res, 0, sizeof res);
+  rc_model_force f;
+  memset(&f, 0, sizeof f);
   rc_model_options mo;
   level_options(&mo, fine);
   RC_TRY(rc_model_create(&model, scene, &mo, err));
-  RC_TRY(rc_model_radiosity(model, RC_TRACE_SPECULAR, err));
-  int which = model->trace->nchannel > 1 ? RC_TRACE_SPECULAR : RC_TRACE_DIRECT;
-  size_t np = scene->nparts, nface = model->trace->nface;
-  power = rc_calloc(np ? np : 1, sizeof *power);
-  E = rc_calloc(nface ? nface : 1, sizeof *E);
-  J = rc_calloc(nface ? nface : 1, sizeof *J);
-  RC_CHECK_ALLOC(power && E && J ? power : NULL, 8 * (np + 2 * nface));
-  for (size_t p = 0; p < np; p++) {
-    power[p] = rc_part_power_at(&scene->parts[p], scene->epoch); /* Eq. 19, 19b */
-  }
-  RC_TRY(rc_model_emission(model, power, E, err));
-  RC_TRY(rc_radiosity_solve(model->rad[which], J, E, 1, err));
-  RC_TRY(rc_force_compute(&res, model->mesh, model->trace, which, &model->optics, E, J,
-                          &scene->center_of_mass.x, 0, err));
-  RC_TRY(rc_force_errors(&res, model->mesh, model->trace, which, &model->optics, model->rad[which],
-                         J, &scene->center_of_mass.x, err));
-  for (int d = 0; d < 3; d++) {
-    value[d] = res.force[d];
-    sigma[d] = res.force_err[d];
-  }
-  set_acceleration(scene, value, sigma);
+  rc_model_force_options fo;
+  rc_model_force_options_default(&fo);
+  fo.per_watt = 0; /* the scene's powers only */
+  RC_TRY(rc_model_force_per_watt(&f, model, &fo, err));
+  rc_mesherr_emission_values(&f, scene, 0, value, sigma);
   *nfacet = model->mesh->nfacet;
 cleanup:
-  rc_force_result_free(&res);
-  rc_free(power);
-  rc_free(E);
-  rc_free(J);
+  rc_model_force_free(&f);
   rc_model_destroy(&model);
   return status;
+}
+
+void rc_mesherr_thermal_values(const rc_thermal_books *b, const rc_scene *scene, int force_only,
+                               double *value, double *sigma) {
+  for (int d = 0; d < 3; d++) {
+    value[d] = b->ir.force[d];
+    sigma[d] = b->ir.force_err[d];
+  }
+  set_acceleration(scene, value, sigma);
+  if (force_only) {
+    for (int d = 0; d < 3; d++) {
+      value[3 + d] = (double)NAN;
+    }
+  }
+  for (size_t p = 0; p < scene->nparts; p++) {
+    value[6 + p] = b->parts[p].T_mean;
+    sigma[6 + p] = NAN; /* the temperatures' ray noise is not known */
+  }
 }
 
 rc_status rc_mesherr_solve_thermal(const rc_scene *scene, const rc_model_options *fine,
@@ -222,15 +232,7 @@ rc_status rc_mesherr_solve_thermal(const rc_scene *scene, const rc_model_options
   RC_TRY(rc_thermal_steady(th, T, 0, NULL, err));
   RC_TRY(rc_thermal_books_compute(&books, th, T, 0, 0, err));
   RC_TRY(rc_thermal_books_errors(&books, th, err));
-  for (int d = 0; d < 3; d++) {
-    value[d] = books.ir.force[d];
-    sigma[d] = books.ir.force_err[d];
-  }
-  set_acceleration(scene, value, sigma);
-  for (size_t p = 0; p < scene->nparts; p++) {
-    value[6 + p] = books.parts[p].T_mean;
-    sigma[6 + p] = NAN;
-  }
+  rc_mesherr_thermal_values(&books, scene, 0, value, sigma);
   *nfacet = th->nfacet;
 cleanup:
   rc_thermal_books_free(&books);

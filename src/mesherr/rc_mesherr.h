@@ -31,6 +31,7 @@
 #include "../scene/rc_scene.h"
 #include "../mesh/rc_tess.h"
 #include "../model/rc_model.h"
+#include "../model/rc_model_force.h"
 #include "../thermal/rc_thermal.h"
 
 #define RC_MESHERR_FORMAL_ORDER 2.0   /* p of two levels (R2) */
@@ -109,14 +110,33 @@ size_t rc_mesherr_scale_scene(rc_scene *scene, double s);
 #define RC_MESHERR_NQ(nparts) (6 + (nparts))
 
 /*
+ * The quantities of a level in emission mode from its force books f
+ * (rc_model_force_per_watt): force and standard error (N), acceleration
+ * force / mass and its sigma (m/s^2; NAN without a mass, and the values,
+ * not the sigmas, NAN when force_only).  value, sigma: 6 entries.
+ */
+void rc_mesherr_emission_values(const rc_model_force *f, const rc_scene *scene, int force_only,
+                                double *value, double *sigma);
+
+/*
  * One level in emission mode: the net force (Eq. 16) of the scene's part
- * powers (Eq. 19, 19b at the epoch), its standard error, and force / mass.
+ * powers (Eq. 19, 19b at the epoch), its standard error, and force / mass
+ * (rc_model_force_per_watt without the per-watt columns).
  * mo: the fine level's options (load, save, recorded paths and per-face
  * momenta are dropped).  value, sigma: 6 entries.  *nfacet: the facets.
- * Failure: as rc_model_create, rc_radiosity_solve, rc_force_compute.
+ * Failure: as rc_model_create, rc_model_force_per_watt.
  */
 rc_status rc_mesherr_solve_emission(const rc_scene *scene, const rc_model_options *mo,
                                     double *value, double *sigma, size_t *nfacet, rc_error *err);
+
+/*
+ * The quantities of a level in thermal mode from its books b: the infrared
+ * recoil force and its sigma (N), force / mass (m/s^2; NAN without a mass;
+ * the values NAN when force_only), every part's mean temperature (K, sigma
+ * NAN).  value, sigma: RC_MESHERR_NQ(nparts) entries.
+ */
+void rc_mesherr_thermal_values(const rc_thermal_books *b, const rc_scene *scene, int force_only,
+                               double *value, double *sigma);
 
 /*
  * One level in thermal mode: the steady state (rc_thermal_steady), its

@@ -55,7 +55,8 @@ rc_status rc_model_create(rc_model **out, const rc_scene *scene, const rc_model_
   md->diffuse = rc_malloc(md->nmat * sizeof(double));
   md->specular = rc_malloc(md->nmat * sizeof(double));
   md->phong = rc_malloc(md->nmat * sizeof(double));
-  RC_CHECK_ALLOC(md->diffuse && md->specular && md->phong ? md : NULL, 24 * md->nmat);
+  RC_CHECK_ALLOC(md->diffuse && md->specular && md->phong ? md : NULL,
+                 3 * md->nmat * sizeof(double));
   for (size_t k = 0; k < md->nmat; k++) {
     md->diffuse[k] = scene->materials[k].diffuse;
     md->specular[k] = scene->materials[k].specular;
@@ -88,7 +89,9 @@ rc_status rc_model_create(rc_model **out, const rc_scene *scene, const rc_model_
     t->col = rc_malloc(nnz * sizeof *t->col);
     t->val = rc_malloc(nnz * sizeof *t->val);
     t->escape = rc_malloc((nface ? nface : 1) * sizeof *t->escape);
-    RC_CHECK_ALLOC(t->row && t->col && t->val && t->escape ? t : NULL, 12 * nnz + 16 * nface);
+    RC_CHECK_ALLOC(t->row && t->col && t->val && t->escape ? t : NULL,
+                   (nface + 1) * sizeof *t->row + nnz * (sizeof *t->col + sizeof *t->val) +
+                       (nface ? nface : 1) * sizeof *t->escape);
     memcpy(t->row, d->row, (nface + 1) * sizeof *t->row);
     memcpy(t->col, d->col, d->nnz * sizeof *t->col);
     memcpy(t->val, d->val, d->nnz * sizeof *t->val);
@@ -185,7 +188,8 @@ rc_status rc_model_derive(rc_model **out, const rc_model *base, const rc_scene *
   md->diffuse = rc_malloc(md->nmat * sizeof(double));
   md->specular = rc_malloc(md->nmat * sizeof(double));
   md->phong = rc_malloc(md->nmat * sizeof(double));
-  RC_CHECK_ALLOC(md->diffuse && md->specular && md->phong ? md : NULL, 24 * md->nmat);
+  RC_CHECK_ALLOC(md->diffuse && md->specular && md->phong ? md : NULL,
+                 3 * md->nmat * sizeof(double));
   int changed = 0;
   for (size_t k = 0; k < md->nmat; k++) {
     const rc_material *mt = &scene->materials[k];
@@ -358,7 +362,7 @@ rc_status rc_model_coefficients(rc_model *md, size_t mat, double h, const double
   dif = rc_malloc(md->nmat * sizeof *dif);
   Fa = rc_malloc(3 * nrhs * sizeof *Fa);
   Fb = rc_malloc(3 * nrhs * sizeof *Fb);
-  RC_CHECK_ALLOC(dif && Fa && Fb ? dif : NULL, md->nmat * 8 + 48 * nrhs);
+  RC_CHECK_ALLOC(dif && Fa && Fb ? dif : NULL, (md->nmat + 6 * nrhs) * sizeof(double));
   RC_TRY(net_force(value, md, ch, md->diffuse, md->specular, E, nrhs, err));
   /* d/dk_d: the same channel, only the radiosity changes */
   memcpy(dif, md->diffuse, md->nmat * sizeof *dif);
@@ -429,6 +433,10 @@ void rc_model_destroy(rc_model **model) {
   rc_free(md->diffuse);
   rc_free(md->specular);
   rc_free(md->phong);
+  if (md->own_scene) {
+    rc_free(md->own_scene->parts);
+    rc_free(md->own_scene);
+  }
   rc_free(md);
   *model = NULL;
 }

@@ -58,6 +58,9 @@ typedef struct rc_model {
    * direct channel: that channel's row, col, val and escape as traced
    * (owned; the other members NULL), which rc_trace_reweight reads */
   rc_trace_channel traced_direct;
+  /* a scene copy owned by the model (rc_model_with_powers): the struct and
+   * its parts array, every other pointer the borrowed scene's; else NULL */
+  struct rc_scene *own_scene;
 } rc_model;
 
 /*

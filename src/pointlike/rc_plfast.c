@@ -2,15 +2,17 @@
  * rc_plfast.c -- one reflection step of all entries, far receivers by a
  * fixed rule (rc_plfast.h; docs/theory.md, section 8, Eq. PL1).
  *
- * Work: blocks of RC_PLFAST_BLOCK receiving facets, handed out by an atomic
- * counter; a worker owns the faces of its block (En, Mn) and its block's
- * row of the per-block momentum sums, added in block order at the end.
+ * Work: blocks of RC_PLFAST_BLOCK receiving facets, claimed from a shared
+ * counter (rc_pool_run, rc_pool_claim); a worker owns the faces of its
+ * block (En, Mn) and its block's row of the per-block momentum sums, added
+ * in block order at the end, so the result does not depend on how many
+ * workers ran.
  */
 #include "rc_plfast.h"
 #include "../core/rc_alloc.h"
+#include "../core/rc_pool.h"
 
 #include <math.h>
-#include <pthread.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -22,7 +24,10 @@
 #define SHADOW_DEPTH 2   /* splits of a receiver that a shadow edge may cross */
 #define LOBE_CUT 1e-12   /* Phong lobes below this are 0 (rc_plquad.h's lobe_cut) */
 
+struct worker_arg;
+
 typedef struct fast_ctx {
+  struct worker_arg *args; /* one a worker */
   rc_pl_context *c;
   const rc_mesh *m;
   rc_plfast_step *s;
@@ -318,14 +323,14 @@ static void receiver(worker_arg *a, size_t g, double *Ub) {
   }
 }
 
-static void *worker(void *arg) {
-  worker_arg *a = arg;
-  fast_ctx *f = a->f;
+static void worker(void *ctx, int w) {
+  fast_ctx *f = ctx;
+  worker_arg *a = &f->args[w];
   const rc_mesh *m = f->m;
   rc_plfast_step *s = f->s;
   size_t ne = s->nentry, nf = m->nfacet;
   for (;;) {
-    size_t b = atomic_fetch_add(&f->next, 1);
+    size_t b = rc_pool_claim(&f->next);
     if (b >= f->nblock) {
       break;
     }
@@ -351,7 +356,6 @@ static void *worker(void *arg) {
       s->progress(s->progress_ctx, (double)dn / (double)f->nblock);
     }
   }
-  return NULL;
 }
 
 rc_status rc_plfast_run(rc_pl_context *c, const rc_mesh *m, const rc_embree *bvh, rc_plfast_step *s,
@@ -361,8 +365,8 @@ rc_status rc_plfast_run(rc_pl_context *c, const rc_mesh *m, const rc_embree *bvh
   memset(&f, 0, sizeof f);
   int nw = rc_pl_nworkers(c);
   worker_arg *args = rc_calloc((size_t)nw, sizeof *args);
-  pthread_t *tid = rc_calloc((size_t)nw, sizeof *tid);
-  RC_CHECK_ALLOC(args && tid ? args : NULL, (size_t)nw * (sizeof *args + sizeof *tid));
+  RC_CHECK_ALLOC(args, (size_t)nw * sizeof *args);
+  f.args = args;
   f.c = c;
   f.m = m;
   f.s = s;
@@ -371,32 +375,23 @@ rc_status rc_plfast_run(rc_pl_context *c, const rc_mesh *m, const rc_embree *bvh
   size_t nu = 6 * s->nentry * s->nmat;
   if (s->U) {
     f.Ublk = rc_calloc(f.nblock * nu + 1, sizeof(double));
-    RC_CHECK_ALLOC(f.Ublk, f.nblock * nu * sizeof(double));
+    RC_CHECK_ALLOC(f.Ublk, (f.nblock * nu + 1) * sizeof(double));
   }
+  size_t nacc = 8 * (s->nentry ? s->nentry : 1);
   for (int w = 0; w < nw; w++) {
     args[w].f = &f;
     args[w].w = w;
-    args[w].acc = rc_malloc(8 * (s->nentry ? s->nentry : 1) * sizeof(double));
+    args[w].acc = rc_malloc(nacc * sizeof(double));
     args[w].sub = rc_malloc(MAX_SUB * sizeof *args[w].sub);
     args[w].rp = rc_malloc(sizeof *args[w].rp);
     args[w].I = rc_malloc(7 * MAX_SUB * sizeof(double));
     RC_CHECK_ALLOC(args[w].acc && args[w].sub && args[w].rp && args[w].I ? args : NULL,
-                   sizeof(rule_pts) + 8 * s->nentry * sizeof(double));
+                   nacc * sizeof(double) + MAX_SUB * sizeof *args[w].sub + sizeof *args[w].rp +
+                       7 * MAX_SUB * sizeof(double));
   }
-  int started = 0;
-  for (int w = 1; w < nw && (size_t)w < f.nblock; w++) {
-    if (pthread_create(&tid[w], NULL, worker, &args[w]) != 0) {
-      break;
-    }
-    started = w;
-  }
-  worker(&args[0]);
-  for (int w = 1; w <= started; w++) {
-    pthread_join(tid[w], NULL);
-  }
-  if (atomic_load(&f.done) != f.nblock) {
-    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for the reflection step's workspaces");
-  }
+  /* no more workers than blocks (one when there is none) */
+  int nrun = (size_t)nw < f.nblock ? nw : (f.nblock > 0 ? (int)f.nblock : 1);
+  RC_TRY(rc_pool_run(NULL, nrun, worker, &f, 0.0, NULL, NULL, err));
   for (int w = 0; w < nw; w++) {
     rc_pl_worker_stats_take(c, w, st);
   }
@@ -424,7 +419,6 @@ cleanup:
     }
   }
   rc_free(args);
-  rc_free(tid);
   rc_free(f.Ublk);
   return status;
 }

@@ -31,7 +31,8 @@
  * measured against the exact path in tests/pointlike/test_pl_fast.c.
  *
  * Threads.  The receiving facets are shared in blocks of RC_PLFAST_BLOCK
- * among the context's workers; each face's sums run over the sites in
+ * among the context's workers (rc_pool_run; blocks claimed from a shared
+ * counter); each face's sums run over the sites in
  * their order, and the per-block sums are added in block order, so results
  * are bit-identical at any thread count.
  */
@@ -77,15 +78,16 @@ typedef struct rc_plfast_step {
   double *U;
   /* counters (added to) */
   uint64_t pairs, cells; /* (site, facet) pairs that received light; leaf cells */
-  /* progress: called by the calling thread after each block it finishes with
-   * the fraction of the blocks done (may be NULL) */
+  /* progress: called by worker 0 (one thread, never concurrently) after each
+   * block it finishes with the fraction of the blocks done (may be NULL) */
   void (*progress)(void *ctx, double fraction);
   void *progress_ctx;
 } rc_plfast_step;
 
 /*
  * Integrate the step's reflectors over the mesh of c (see above).  Quadrature
- * statistics are added to *st.  Failure: RC_ERR_NOMEM; RC_ERR_LIBRARY (Embree).
+ * statistics are added to *st.  Failure: RC_ERR_NOMEM; RC_ERR_LIBRARY (Embree, or
+ * not one worker thread could be started).
  */
 rc_status rc_plfast_run(rc_pl_context *c, const rc_mesh *m, const rc_embree *bvh,
                         rc_plfast_step *step, rc_pl_stats *st, rc_error *err);

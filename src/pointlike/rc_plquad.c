@@ -10,14 +10,14 @@
  */
 #include "rc_plquad.h"
 #include "../core/rc_alloc.h"
+#include "../core/rc_pool.h"
 
 #include <float.h>
 #include <math.h>
-#include <pthread.h>
+#include <pthread.h> /* pthread_once of the rule table */
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #define NCOMP 8 /* E front, E back, M front (3), M back (3) */
 /* Visibility probes sit this fraction of the way from a cell's vertex or
@@ -322,8 +322,7 @@ rc_status rc_pl_context_create(rc_pl_context **out, const rc_mesh *m, const rc_e
   double l = rc_v3_norm(rc_v3_sub(hi, lo));
   c->lsize = l > 0.0 ? l : 1.0;
   c->delta = o->offset_epsilon * c->lsize;
-  long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
-  c->nwork = o->threads > 0 ? o->threads : (ncpu > 0 ? (int)ncpu : 1);
+  c->nwork = rc_pool_threads(o->threads);
   if (c->nwork > 256) {
     c->nwork = 256;
   }
@@ -796,19 +795,14 @@ void rc_pl_worker_stats_take(rc_pl_context *c, int worker, rc_pl_stats *st) {
 
 /* ----------------------------------------------------------------- workers */
 
-typedef struct worker_arg {
-  rc_pl_context *c;
-  int w;
-} worker_arg;
-
-static void *worker(void *arg) {
-  worker_arg *a = arg;
-  rc_pl_context *c = a->c;
-  workspace *ws = &c->ws[a->w];
+/* One worker of rc_pl_illuminate: facets claimed from c->next (rc_pool_claim). */
+static void worker(void *ctx, int w) {
+  rc_pl_context *c = ctx;
+  workspace *ws = &c->ws[w];
   const rc_mesh *m = c->mesh;
   const rc_pl_emitter *e = c->em;
   for (;;) {
-    size_t f = atomic_fetch_add(&c->next, 1);
+    size_t f = rc_pool_claim(&c->next);
     if (f >= m->nfacet) {
       break;
     }
@@ -826,7 +820,6 @@ static void *worker(void *arg) {
       c->M[6 * f + (size_t)k] = out[2 + k];
     }
   }
-  return NULL;
 }
 
 rc_status rc_pl_illuminate(rc_pl_context *c, const rc_pl_emitter *e, double *E, double *M,
@@ -840,30 +833,14 @@ rc_status rc_pl_illuminate(rc_pl_context *c, const rc_pl_emitter *e, double *E, 
   for (int w = 0; w < c->nwork; w++) {
     memset(&c->ws[w].st, 0, sizeof c->ws[w].st);
   }
-  size_t nthr = (size_t)c->nwork;
+  int nthr = c->nwork;
   /* no more workers than there are blocks of 4 facets */
-  if (nthr > c->mesh->nfacet / 4 + 1) {
-    nthr = c->mesh->nfacet / 4 + 1;
+  if ((size_t)nthr > c->mesh->nfacet / 4 + 1) {
+    nthr = (int)(c->mesh->nfacet / 4 + 1);
   }
-  pthread_t tid[256];
-  worker_arg args[256];
-  size_t started = 0;
-  for (size_t w = 1; w < nthr; w++) {
-    args[w].c = c;
-    args[w].w = (int)w;
-    if (pthread_create(&tid[w], NULL, worker, &args[w]) != 0) {
-      break;
-    }
-    started = w;
-  }
-  args[0].c = c;
-  args[0].w = 0;
-  worker(&args[0]);
-  for (size_t w = 1; w <= started; w++) {
-    pthread_join(tid[w], NULL);
-  }
+  RC_TRY(rc_pool_run(NULL, nthr, worker, c, 0.0, NULL, NULL, err));
   /* a thread that could not be started leaves its facets to the others (the
-   * shared counter hands out every facet), so nothing is lost */
+   * shared counter hands out every facet, rc_pool_run), so nothing is lost */
   if (st) {
     double esum = 0.0;
     for (int w = 0; w < c->nwork; w++) {

@@ -60,9 +60,10 @@
  * about 1e-7 L.
  *
  * Threads: rc_pl_illuminate shares the facets among the context's workers
- * (each facet's result is computed by one worker alone), so results are
- * bit-identical at any thread count.  Workspaces are allocated once, in
- * rc_pl_context_create.
+ * (rc_pool_run; each facet, claimed from a shared counter, is computed by
+ * one worker alone), so results are bit-identical at any thread count.
+ * Workers: rc_pool_threads(threads), at most 256.  Workspaces are
+ * allocated once, in rc_pl_context_create.
  */
 #ifndef RC_PLQUAD_H
 #define RC_PLQUAD_H
@@ -198,7 +199,7 @@ void rc_pl_context_destroy(rc_pl_context **c);
  *   M : 6 nfacet values, M[3 (2f + side) + k] momentum flux, W (force M/c).
  * Statistics are added to *st (may be NULL).  A worker thread that cannot
  * be started leaves its facets to the others.  Failure: RC_ERR_LIBRARY
- * (an Embree error).
+ * (an Embree error, or not one thread could be started), RC_ERR_NOMEM.
  */
 rc_status rc_pl_illuminate(rc_pl_context *c, const rc_pl_emitter *e, double *E, double *M,
                            rc_pl_stats *st, rc_error *err);

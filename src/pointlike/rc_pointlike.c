@@ -218,6 +218,38 @@ cleanup:
 
 /* ------------------------------------------------------------- the method */
 
+void rc_pointlike_part_totals(const rc_pointlike_result *r, double *power, double *force_per_W,
+                              double *fraction) {
+  size_t np = r->npart;
+  memset(power, 0, np * sizeof *power);
+  memset(force_per_W, 0, 3 * np * sizeof *force_per_W);
+  memset(fraction, 0, np * np * sizeof *fraction);
+  for (size_t k = 0; k < r->nentry; k++) {
+    const rc_pointlike_entry *en = &r->entry[k];
+    size_t p = en->part;
+    if (p >= np) {
+      continue; /* models no part */
+    }
+    power[p] += en->power;
+    for (int d = 0; d < 3; d++) {
+      force_per_W[3 * p + (size_t)d] += en->force[d];
+    }
+    for (size_t q = 0; q < np; q++) {
+      fraction[p * np + q] += en->power * en->illuminated[q];
+    }
+  }
+  for (size_t p = 0; p < np; p++) {
+    if (power[p] > 0) {
+      for (int d = 0; d < 3; d++) {
+        force_per_W[3 * p + (size_t)d] /= power[p];
+      }
+      for (size_t q = 0; q < np; q++) {
+        fraction[p * np + q] /= power[p];
+      }
+    }
+  }
+}
+
 void rc_pointlike_destroy(rc_pointlike_result **res) {
   if (res == NULL || *res == NULL) {
     return;
@@ -617,7 +649,9 @@ static rc_status run_fast(rc_pl_context *ctx, const rc_embree *bvh, const rc_sce
   RC_CHECK_ALLOC(fa.w && fa.emitted && fa.incident && fa.En && fa.Mn && fa.U && fa.site && fa.refl
                      ? fa.w
                      : NULL,
-                 nface * ne * sizeof *fa.refl);
+                 ne * (sizeof *fa.w + 2 * sizeof(double) + 2 * sizeof(double *)) +
+                     6 * ne * (nmat ? nmat : 1) * sizeof(double) + (nface + 1) * sizeof *fa.site +
+                     (nface * ne + 1) * sizeof *fa.refl);
   for (size_t e = 0; e < ne; e++) {
     work *w = &fa.w[e];
     w->E = rc_calloc(nface + 1, sizeof(double));
@@ -628,7 +662,7 @@ static rc_status run_fast(rc_pl_context *ctx, const rc_embree *bvh, const rc_sce
     w->tE = shared->tE;
     w->tM = shared->tM;
     RC_CHECK_ALLOC(w->E && w->En && w->absorbed_face && w->M && w->Mn ? w : NULL,
-                   18 * nf * sizeof(double));
+                   (9 * nface + 5) * sizeof(double));
   }
   double share0 = opt->reflections > 0 ? 0.25 : 1.0;
   for (size_t e = 0; e < ne; e++) {
@@ -767,7 +801,7 @@ rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *s,
                          r->face_absorbed
                      ? r
                      : NULL,
-                 (3 * np + 2 * np + 4 * nf) * sizeof(double));
+                 (5 * (np ? np : 1) + 4 * nf + 2) * sizeof(double));
   w.E = rc_calloc(2 * nf + 1, sizeof(double));
   w.En = rc_calloc(2 * nf + 1, sizeof(double));
   w.tE = rc_calloc(2 * nf + 1, sizeof(double));
@@ -776,7 +810,7 @@ rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *s,
   w.Mn = rc_calloc(6 * nf + 1, sizeof(double));
   w.tM = rc_calloc(6 * nf + 1, sizeof(double));
   RC_CHECK_ALLOC(w.E && w.En && w.tE && w.absorbed_face && w.M && w.Mn && w.tM ? r : NULL,
-                 26 * nf * sizeof(double));
+                 (26 * nf + 7) * sizeof(double));
   if (nf > 0) {
     RC_TRY(rc_embree_create(&bvh, m, o.quad.threads, err));
   }

@@ -168,4 +168,15 @@ rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *scene,
 
 void rc_pointlike_destroy(rc_pointlike_result **r);
 
+/*
+ * The entries of r summed by the part they model (part=; entries without a
+ * part are left out): power[p] = sum of their powers W_e (W), and, for
+ * parts with power, force_per_W[3p..] = sum_e F_e / power[p] (N/W, all
+ * steps) and fraction[p npart + q] = sum_e W_e illuminated_e[q] / power[p]
+ * (the power-weighted first-arrival fraction at part q).  Parts without
+ * power get 0.  power: npart, force_per_W: 3 npart, fraction: npart^2.
+ */
+void rc_pointlike_part_totals(const rc_pointlike_result *r, double *power, double *force_per_W,
+                              double *fraction);
+
 #endif /* RC_POINTLIKE_H */
