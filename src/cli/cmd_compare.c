@@ -18,9 +18,10 @@
  *                   options) on the same model (the rays are traced once):
  *                   each part's internal power is the summed power of its
  *                   sources (rc_model_with_powers: the scene's `power`
- *                   attributes and <power> schedules are replaced by these
- *                   constants, 0 on parts without sources, in a copy of
- *                   the scene; fixed-temperature parts keep their
+ *                   attributes, <power> schedules and decay terms are
+ *                   replaced by these constants, 0 on parts without
+ *                   sources, in a copy of the scene; fixed-temperature
+ *                   parts keep their
  *                   temperature), the steady state (H8) = 0, and its
  *                   infrared recoil force (H11) and force per emitted watt
  *                   of each part.  The solar pressure (H12) is left out.

@@ -261,6 +261,7 @@ rc_status rc_model_with_powers(rc_model **out, const rc_model *base, const doubl
   for (size_t p = 0; p < np; p++) {
     parts[p].power = power[p];
     parts[p].nschedule = 0; /* the arrays stay the scene's; only the counts are ours */
+    parts[p].nterms = 0;
     parts[p].half_life = (double)NAN;
   }
   sc->parts = parts;

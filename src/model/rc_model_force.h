@@ -117,8 +117,8 @@ rc_status rc_model_truncated(const rc_model *model, const rc_model_force *f, int
 
 /*
  * A model of base's scene in which every part's power is the constant
- * power[p] (W; the scene's `power`, <power> schedule and half-life are
- * replaced by it), on base's rays, reflectances and options:
+ * power[p] (W; the scene's `power`, <power> schedule, decay terms and
+ * half-life are replaced by it), on base's rays, reflectances and options:
  * rc_model_derive on a copy of the scene that the new model owns (the
  * scene struct and its parts array; every other pointer is base's scene's,
  * which must outlive the model, as must base).  The scene itself is not
