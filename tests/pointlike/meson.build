@@ -5,6 +5,7 @@ pointlike_tests = {
   'pointlike_sources' : files('test_pl_sources.c'),
   'pointlike_fast' : files('test_pl_fast.c'),
   'paper' : files('test_paper.c'),
+  'pointlike_totals' : files('test_pl_totals.c'),
 }
 foreach name, src : pointlike_tests
   exe = executable('test_' + name, src, dependencies : recoil_dep,
