@@ -264,6 +264,8 @@ struct rc_pl_context {
   /* per call */
   const rc_pl_emitter *em;
   double *E, *M;
+  double *facet_err; /* nfacet: each facet's error estimate sum err(T), W, summed in
+                        facet order after the workers (thread-count independent) */
   atomic_size_t next;
 };
 
@@ -328,6 +330,8 @@ rc_status rc_pl_context_create(rc_pl_context **out, const rc_mesh *m, const rc_e
   }
   c->ws = rc_calloc((size_t)c->nwork, sizeof *c->ws);
   RC_CHECK_ALLOC(c->ws, (size_t)c->nwork * sizeof *c->ws);
+  c->facet_err = rc_calloc(m->nfacet + 1, sizeof *c->facet_err);
+  RC_CHECK_ALLOC(c->facet_err, (m->nfacet + 1) * sizeof *c->facet_err);
   for (int w = 0; w < c->nwork; w++) {
     c->ws[w].heap = rc_malloc(o->max_cells * sizeof(cell));
     c->ws[w].fifo = rc_malloc(o->max_cells * sizeof(tri));
@@ -353,6 +357,7 @@ void rc_pl_context_destroy(rc_pl_context **ctx) {
     }
   }
   rc_free(c->ws);
+  rc_free(c->facet_err);
   rc_free(c);
   *ctx = NULL;
 }
@@ -807,12 +812,18 @@ static void worker(void *ctx, int w) {
       break;
     }
     double out[NCOMP] = {0};
+    c->facet_err[f] = 0.0;
     if (m->area[f] > 0.0 && (uint32_t)f != e->skip_facet && m->part[f] != e->skip_part) {
       rc_vec3 v[3];
       for (int k = 0; k < 3; k++) {
         v[k] = rc_v3_load(m->vert + 3 * (size_t)m->tri[3 * f + (size_t)k]);
       }
+      /* this facet's error sum alone (0 + err exactly), kept in facet order */
+      double before = ws->st.err_sum;
+      ws->st.err_sum = 0.0;
       integrate(c, ws, e, v, rc_v3_load(m->normal + 3 * f), (uint32_t)f, out);
+      c->facet_err[f] = ws->st.err_sum;
+      ws->st.err_sum = before + c->facet_err[f];
     }
     c->E[2 * f] = out[0];
     c->E[2 * f + 1] = out[1];
@@ -849,7 +860,10 @@ rc_status rc_pl_illuminate(rc_pl_context *c, const rc_pl_emitter *e, double *E, 
       st->rays += c->ws[w].st.rays;
       st->capped += c->ws[w].st.capped;
       st->max_rel_err = fmax(st->max_rel_err, c->ws[w].st.max_rel_err);
-      esum += c->ws[w].st.err_sum;
+    }
+    /* in facet order, not by worker: the same sum at any thread count */
+    for (size_t f = 0; f < c->mesh->nfacet; f++) {
+      esum += c->facet_err[f];
     }
     if (e->power > 0.0) {
       st->max_emitter_err = fmax(st->max_emitter_err, esum / e->power);

@@ -13,7 +13,7 @@
  *   - the line source beyond its ends (zero) and at its middle (W/(2 pi l rho));
  *   - the Phong lobe moments against a brute-force midpoint rule on the
  *     sphere, both normalisations, and their unclipped closed forms;
- *   - bit-identical results with 1 and 3 worker threads.
+ *   - bit-identical results and statistics with 1 and 3 worker threads.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -151,6 +151,11 @@ static void test_shadow(void) {
   run_shadow(3, E3, M3, &st3, &m3);
   RC_CHECK(memcmp(E, E3, sizeof E) == 0 && memcmp(M, M3, sizeof M) == 0,
            "results differ between 1 and 3 threads");
+  /* and so are the statistics: the emitter's error sum is added in facet order */
+  RC_CHECK(st.max_emitter_err == st3.max_emitter_err && st.max_rel_err == st3.max_rel_err &&
+               st.cells == st3.cells && st.rays == st3.rays,
+           "statistics differ between 1 and 3 threads: %.17g %.17g", st.max_emitter_err,
+           st3.max_emitter_err);
   /* without the blocker's shadow the square would get the full solid angle */
   RC_CHECK(sum_part(m, E, 0, 0) < omega_rect(a, a, h) / (4 * RC_PI) - 0.5 * ob / (4 * RC_PI),
            "the shadow removes power (%g)", sum_part(m, E, 0, 0));
