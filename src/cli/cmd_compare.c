@@ -143,7 +143,7 @@ static rc_status thermal_column(const rc_model *model, const double *power, rc_t
   status = rc_thermal_create(&th, pm, &to, err);
   if (status == RC_OK) {
     T = rc_calloc(th->nfacet ? th->nfacet : 1, sizeof *T);
-    RC_CHECK_ALLOC(T, th->nfacet * sizeof *T);
+    RC_CHECK_ALLOC(T, (th->nfacet ? th->nfacet : 1) * sizeof *T);
     status = rc_thermal_steady(th, T, 0, rep, err);
   }
   if (status == RC_ERR_INPUT || status == RC_ERR_NUMERIC) {

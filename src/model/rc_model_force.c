@@ -33,7 +33,7 @@ static rc_status emission_columns(rc_model_force *f, const rc_model *model, rc_e
   rc_status status = RC_OK;
   size_t np = f->npart, nface = f->nface;
   double *unit = rc_calloc(np ? np : 1, sizeof *unit);
-  RC_CHECK_ALLOC(unit, np * sizeof *unit);
+  RC_CHECK_ALLOC(unit, (np ? np : 1) * sizeof *unit);
   RC_TRY(rc_model_emission(model, f->power, f->E, err));
   for (size_t k = 0; k < f->nemit; k++) {
     size_t p = f->emit_part[k];
@@ -82,7 +82,7 @@ rc_status rc_model_force_per_watt(rc_model_force *out, rc_model *model,
   out->force_per_W = rc_malloc(3 * (np ? np : 1) * sizeof *out->force_per_W);
   out->torque_per_W = rc_malloc(3 * (np ? np : 1) * sizeof *out->torque_per_W);
   RC_CHECK_ALLOC(out->power && out->emit_part && out->force_per_W && out->torque_per_W ? out : NULL,
-                 np * (2 * sizeof(double) + sizeof(size_t) + 6 * sizeof(double)));
+                 (np ? np : 1) * (7 * sizeof(double) + sizeof(size_t)));
   for (size_t p = 0; p < np; p++) {
     /* Eq. 19, 19b at the epoch, or the override */
     out->power[p] = o.power ? o.power[p] : rc_part_power_at(&scene->parts[p], scene->epoch);
@@ -101,7 +101,7 @@ rc_status rc_model_force_per_watt(rc_model_force *out, rc_model *model,
   size_t nval = nface * nrhs > 0 ? nface * nrhs : 1;
   out->E = rc_calloc(nval, sizeof *out->E);
   out->J = rc_calloc(nval, sizeof *out->J);
-  RC_CHECK_ALLOC(out->E && out->J ? out : NULL, 2 * nface * nrhs * sizeof(double));
+  RC_CHECK_ALLOC(out->E && out->J ? out : NULL, 2 * nval * sizeof(double));
   RC_TRY(emission_columns(out, model, err));
   RC_TRY(rc_radiosity_solve(rad, out->J, out->E, nrhs, err)); /* Eq. 12 */
   const double *com = &scene->center_of_mass.x;
@@ -136,7 +136,7 @@ rc_status rc_model_force_write_vtu(const rc_model *model, const rc_model_force *
   const rc_force_result *res = &f->books;
   size_t nf = model->mesh->nfacet;
   double *data = rc_calloc(nf > 0 ? 9 * nf : 1, sizeof *data);
-  RC_CHECK_ALLOC(data, 9 * nf * sizeof *data);
+  RC_CHECK_ALLOC(data, (nf > 0 ? 9 * nf : 1) * sizeof *data);
   for (size_t k = 0; k < nf; k++) {
     for (int s = 0; s < 2; s++) {
       data[(size_t)s * nf + k] = f->J[2 * k + (size_t)s];
@@ -230,7 +230,7 @@ rc_status rc_model_truncated(const rc_model *model, const rc_model_force *f, int
     one = model1;
   }
   J1 = rc_calloc(f->nface ? f->nface : 1, sizeof *J1);
-  RC_CHECK_ALLOC(J1, f->nface * sizeof *J1);
+  RC_CHECK_ALLOC(J1, (f->nface ? f->nface : 1) * sizeof *J1);
   force[0] = force[1] = force[2] = 0.0;
   for (size_t k = 0; k < f->nemit; k++) {
     size_t p = f->emit_part[k];
@@ -255,7 +255,7 @@ rc_status rc_model_with_powers(rc_model **out, const rc_model *base, const doubl
   size_t np = scene->nparts;
   sc = rc_malloc(sizeof *sc);
   parts = rc_malloc((np ? np : 1) * sizeof *parts);
-  RC_CHECK_ALLOC(sc && parts ? sc : NULL, sizeof *sc + np * sizeof *parts);
+  RC_CHECK_ALLOC(sc && parts ? sc : NULL, sizeof *sc + (np ? np : 1) * sizeof *parts);
   *sc = *scene;
   memcpy(parts, scene->parts, np * sizeof *parts);
   for (size_t p = 0; p < np; p++) {
