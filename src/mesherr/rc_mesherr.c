@@ -228,7 +228,7 @@ rc_status rc_mesherr_solve_thermal(const rc_scene *scene, const rc_model_options
   RC_TRY(rc_model_create(&model, scene, &mo, err));
   RC_TRY(rc_thermal_create(&th, model, to, err));
   T = rc_calloc(th->nfacet ? th->nfacet : 1, sizeof *T);
-  RC_CHECK_ALLOC(T, th->nfacet * sizeof *T);
+  RC_CHECK_ALLOC(T, (th->nfacet ? th->nfacet : 1) * sizeof *T);
   RC_TRY(rc_thermal_steady(th, T, 0, NULL, err));
   RC_TRY(rc_thermal_books_compute(&books, th, T, 0, 0, err));
   RC_TRY(rc_thermal_books_errors(&books, th, err));
@@ -275,11 +275,12 @@ rc_status rc_mesherr_run(rc_mesherr_result *out, const rc_mesherr_options *opt, 
   for (int k = 0; k < opt->levels; k++) {
     out->value[k] = rc_calloc(nq ? nq : 1, sizeof(double));
     out->sigma[k] = rc_calloc(nq ? nq : 1, sizeof(double));
-    RC_CHECK_ALLOC(out->value[k] && out->sigma[k] ? out->value[k] : NULL, 16 * nq);
+    RC_CHECK_ALLOC(out->value[k] && out->sigma[k] ? out->value[k] : NULL,
+                   2 * (nq ? nq : 1) * sizeof(double));
     out->scale[k] = pow(opt->ratio, k);
   }
   out->est = rc_calloc(nq ? nq : 1, sizeof *out->est);
-  RC_CHECK_ALLOC(out->est, nq * sizeof *out->est);
+  RC_CHECK_ALLOC(out->est, (nq ? nq : 1) * sizeof *out->est);
   memcpy(out->value[0], value1, nq * sizeof *value1);
   memcpy(out->sigma[0], sigma1, nq * sizeof *sigma1);
   out->nfacet[0] = nfacet1;
