@@ -10,14 +10,14 @@
  */
 #include "rc_plquad.h"
 #include "../core/rc_alloc.h"
+#include "../core/rc_pool.h"
 
 #include <float.h>
 #include <math.h>
-#include <pthread.h>
+#include <pthread.h> /* pthread_once of the rule table */
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #define NCOMP 8 /* E front, E back, M front (3), M back (3) */
 /* Visibility probes sit this fraction of the way from a cell's vertex or
@@ -264,6 +264,8 @@ struct rc_pl_context {
   /* per call */
   const rc_pl_emitter *em;
   double *E, *M;
+  double *facet_err; /* nfacet: each facet's error estimate sum err(T), W, summed in
+                        facet order after the workers (thread-count independent) */
   atomic_size_t next;
 };
 
@@ -322,13 +324,14 @@ rc_status rc_pl_context_create(rc_pl_context **out, const rc_mesh *m, const rc_e
   double l = rc_v3_norm(rc_v3_sub(hi, lo));
   c->lsize = l > 0.0 ? l : 1.0;
   c->delta = o->offset_epsilon * c->lsize;
-  long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
-  c->nwork = o->threads > 0 ? o->threads : (ncpu > 0 ? (int)ncpu : 1);
+  c->nwork = rc_pool_threads(o->threads);
   if (c->nwork > 256) {
     c->nwork = 256;
   }
   c->ws = rc_calloc((size_t)c->nwork, sizeof *c->ws);
   RC_CHECK_ALLOC(c->ws, (size_t)c->nwork * sizeof *c->ws);
+  c->facet_err = rc_calloc(m->nfacet + 1, sizeof *c->facet_err);
+  RC_CHECK_ALLOC(c->facet_err, (m->nfacet + 1) * sizeof *c->facet_err);
   for (int w = 0; w < c->nwork; w++) {
     c->ws[w].heap = rc_malloc(o->max_cells * sizeof(cell));
     c->ws[w].fifo = rc_malloc(o->max_cells * sizeof(tri));
@@ -354,6 +357,7 @@ void rc_pl_context_destroy(rc_pl_context **ctx) {
     }
   }
   rc_free(c->ws);
+  rc_free(c->facet_err);
   rc_free(c);
   *ctx = NULL;
 }
@@ -796,29 +800,30 @@ void rc_pl_worker_stats_take(rc_pl_context *c, int worker, rc_pl_stats *st) {
 
 /* ----------------------------------------------------------------- workers */
 
-typedef struct worker_arg {
-  rc_pl_context *c;
-  int w;
-} worker_arg;
-
-static void *worker(void *arg) {
-  worker_arg *a = arg;
-  rc_pl_context *c = a->c;
-  workspace *ws = &c->ws[a->w];
+/* One worker of rc_pl_illuminate: facets claimed from c->next (rc_pool_claim). */
+static void worker(void *ctx, int w) {
+  rc_pl_context *c = ctx;
+  workspace *ws = &c->ws[w];
   const rc_mesh *m = c->mesh;
   const rc_pl_emitter *e = c->em;
   for (;;) {
-    size_t f = atomic_fetch_add(&c->next, 1);
+    size_t f = rc_pool_claim(&c->next);
     if (f >= m->nfacet) {
       break;
     }
     double out[NCOMP] = {0};
+    c->facet_err[f] = 0.0;
     if (m->area[f] > 0.0 && (uint32_t)f != e->skip_facet && m->part[f] != e->skip_part) {
       rc_vec3 v[3];
       for (int k = 0; k < 3; k++) {
         v[k] = rc_v3_load(m->vert + 3 * (size_t)m->tri[3 * f + (size_t)k]);
       }
+      /* this facet's error sum alone (0 + err exactly), kept in facet order */
+      double before = ws->st.err_sum;
+      ws->st.err_sum = 0.0;
       integrate(c, ws, e, v, rc_v3_load(m->normal + 3 * f), (uint32_t)f, out);
+      c->facet_err[f] = ws->st.err_sum;
+      ws->st.err_sum = before + c->facet_err[f];
     }
     c->E[2 * f] = out[0];
     c->E[2 * f + 1] = out[1];
@@ -826,7 +831,6 @@ static void *worker(void *arg) {
       c->M[6 * f + (size_t)k] = out[2 + k];
     }
   }
-  return NULL;
 }
 
 rc_status rc_pl_illuminate(rc_pl_context *c, const rc_pl_emitter *e, double *E, double *M,
@@ -840,30 +844,14 @@ rc_status rc_pl_illuminate(rc_pl_context *c, const rc_pl_emitter *e, double *E, 
   for (int w = 0; w < c->nwork; w++) {
     memset(&c->ws[w].st, 0, sizeof c->ws[w].st);
   }
-  size_t nthr = (size_t)c->nwork;
+  int nthr = c->nwork;
   /* no more workers than there are blocks of 4 facets */
-  if (nthr > c->mesh->nfacet / 4 + 1) {
-    nthr = c->mesh->nfacet / 4 + 1;
+  if ((size_t)nthr > c->mesh->nfacet / 4 + 1) {
+    nthr = (int)(c->mesh->nfacet / 4 + 1);
   }
-  pthread_t tid[256];
-  worker_arg args[256];
-  size_t started = 0;
-  for (size_t w = 1; w < nthr; w++) {
-    args[w].c = c;
-    args[w].w = (int)w;
-    if (pthread_create(&tid[w], NULL, worker, &args[w]) != 0) {
-      break;
-    }
-    started = w;
-  }
-  args[0].c = c;
-  args[0].w = 0;
-  worker(&args[0]);
-  for (size_t w = 1; w <= started; w++) {
-    pthread_join(tid[w], NULL);
-  }
+  RC_TRY(rc_pool_run(NULL, nthr, worker, c, 0.0, NULL, NULL, err));
   /* a thread that could not be started leaves its facets to the others (the
-   * shared counter hands out every facet), so nothing is lost */
+   * shared counter hands out every facet, rc_pool_run), so nothing is lost */
   if (st) {
     double esum = 0.0;
     for (int w = 0; w < c->nwork; w++) {
@@ -872,7 +860,10 @@ rc_status rc_pl_illuminate(rc_pl_context *c, const rc_pl_emitter *e, double *E, 
       st->rays += c->ws[w].st.rays;
       st->capped += c->ws[w].st.capped;
       st->max_rel_err = fmax(st->max_rel_err, c->ws[w].st.max_rel_err);
-      esum += c->ws[w].st.err_sum;
+    }
+    /* in facet order, not by worker: the same sum at any thread count */
+    for (size_t f = 0; f < c->mesh->nfacet; f++) {
+      esum += c->facet_err[f];
     }
     if (e->power > 0.0) {
       st->max_emitter_err = fmax(st->max_emitter_err, esum / e->power);
