@@ -63,8 +63,8 @@ typedef struct rc_model_force {
  * nemit = 0).  Failure: RC_ERR_INPUT when a part with power has no active
  * face (rc_model_emission); RC_ERR_NOMEM; the solver's errors.
  */
-rc_status rc_model_force_per_watt(rc_model_force *out, rc_model *model,
-                                  const rc_model_force_options *opt, rc_error *err);
+RC_NODISCARD rc_status rc_model_force_per_watt(rc_model_force *out, rc_model *model,
+                                               const rc_model_force_options *opt, rc_error *err);
 
 void rc_model_force_free(rc_model_force *f);
 
@@ -85,8 +85,8 @@ void rc_model_paper_form(const double *value, const double *d_kd, const double *
  * per-entry momenta), the force density (front + back) / A_f (N/m^2).
  * Failure: RC_ERR_NOMEM, RC_ERR_IO (rc_vtu_write).
  */
-rc_status rc_model_force_write_vtu(const rc_model *model, const rc_model_force *f, const char *path,
-                                   rc_error *err);
+RC_NODISCARD rc_status rc_model_force_write_vtu(const rc_model *model, const rc_model_force *f,
+                                                const char *path, rc_error *err);
 
 /*
  * The force per unit emission vector E (nface, W/m^2) of the model truncated
@@ -112,8 +112,8 @@ void rc_model_truncated_force(const rc_model *model, const rc_model *one, int nr
  * (N/W; untouched for parts without power), force: 3 (N).
  * Failure: RC_ERR_USAGE for nrefl not 0 or 1; rc_model_create's; RC_ERR_NOMEM.
  */
-rc_status rc_model_truncated(const rc_model *model, const rc_model_force *f, int nrefl,
-                             double *force_per_W, double *force, rc_error *err);
+RC_NODISCARD rc_status rc_model_truncated(const rc_model *model, const rc_model_force *f, int nrefl,
+                                          double *force_per_W, double *force, rc_error *err);
 
 /*
  * A model of base's scene in which every part's power is the constant
@@ -125,7 +125,7 @@ rc_status rc_model_truncated(const rc_model *model, const rc_model_force *f, int
  * modified.  Fixed temperatures are kept.  *out: owned by the caller
  * (rc_model_destroy).  Failure: as rc_model_derive; RC_ERR_NOMEM.
  */
-rc_status rc_model_with_powers(rc_model **out, const rc_model *base, const double *power,
-                               rc_error *err);
+RC_NODISCARD rc_status rc_model_with_powers(rc_model **out, const rc_model *base,
+                                            const double *power, rc_error *err);
 
 #endif /* RC_MODEL_FORCE_H */
