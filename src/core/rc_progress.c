@@ -3,7 +3,7 @@
 
 #include <math.h>
 #include <stdio.h>
-#include <time.h>
+#include "rc_clock.h"
 
 void rc_progress_bar(char bar[33], double fraction) {
   double f = fraction < 0.0 ? 0.0 : (fraction > 1.0 ? 1.0 : fraction);
@@ -26,17 +26,11 @@ void rc_progress_fmt_time(char *buf, size_t n, double s) {
   }
 }
 
-double rc_progress_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 void rc_progress_start(rc_progress *p, const char *label, int enabled) {
   p->label = label;
   p->enabled = enabled;
   p->drawn = 0;
-  p->t_start = rc_progress_now();
+  p->t_start = rc_clock_s();
   p->t_last = p->t_start - 1e9;
 }
 
@@ -57,7 +51,7 @@ void rc_progress_update(void *vp, double fraction) {
   if (!p->enabled) {
     return;
   }
-  double t = rc_progress_now();
+  double t = rc_clock_s();
   if (t - p->t_last >= 0.2) {
     draw(p, fraction, t);
   }
@@ -67,7 +61,7 @@ void rc_progress_finish(rc_progress *p) {
   if (!p->enabled || !p->drawn) {
     return;
   }
-  draw(p, 1.0, rc_progress_now());
+  draw(p, 1.0, rc_clock_s());
   fprintf(stderr, "\n");
   fflush(stderr);
 }

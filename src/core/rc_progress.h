@@ -18,9 +18,6 @@ void rc_progress_bar(char bar[33], double fraction);
 /* "--" (unknown), "12 s", "3:05" or "2h07" for s seconds. */
 void rc_progress_fmt_time(char *buf, size_t n, double s);
 
-/* Monotonic seconds. */
-double rc_progress_now(void);
-
 typedef struct rc_progress {
   const char *label;
   int enabled;

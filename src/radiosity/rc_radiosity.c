@@ -51,10 +51,11 @@ rc_status rc_face_optics_create(rc_face_optics *out, const rc_mesh *m, const dou
   size_t nface = 2 * m->nfacet;
   memset(out, 0, sizeof *out);
   out->diffuse = rc_malloc(nface * sizeof(double));
+  RC_CHECK_ALLOC(out->diffuse, nface * sizeof(double));
   out->specular = rc_malloc(nface * sizeof(double));
+  RC_CHECK_ALLOC(out->specular, nface * sizeof(double));
   out->emissivity = rc_malloc(nface * sizeof(double));
-  RC_CHECK_ALLOC(out->diffuse && out->specular && out->emissivity ? out : NULL,
-                 3 * nface * sizeof(double));
+  RC_CHECK_ALLOC(out->emissivity, nface * sizeof(double));
   for (size_t f = 0; f < m->nfacet; f++) {
     uint32_t mats[2] = {m->mat_front[f], m->mat_back[f]};
     for (int s = 0; s < 2; s++) {
@@ -124,11 +125,14 @@ static rc_status build_pattern(rc_radiosity *rad, rc_error *err) {
   size_t n = rad->nunk;
   int64_t *pr = NULL, *pc = NULL, *src = NULL, *tmp = NULL, *cnt = NULL, *cr = NULL, *cs = NULL;
   rc_radiosity_pattern *p = &rad->pat;
-  p->map = rc_malloc((ch->nnz ? ch->nnz : 1) * sizeof *p->map);
-  p->dpos = rc_malloc((n ? n : 1) * sizeof *p->dpos);
-  p->colptr = rc_calloc(n + 1, sizeof *p->colptr);
+  size_t nnz1 = ch->nnz ? ch->nnz : 1, n1 = n ? n : 1;
   p->own = 1;
-  RC_CHECK_ALLOC(p->map && p->dpos && p->colptr ? p : NULL, ch->nnz * 8 + n * 16);
+  p->map = rc_malloc(nnz1 * sizeof *p->map);
+  RC_CHECK_ALLOC(p->map, nnz1 * sizeof *p->map);
+  p->dpos = rc_malloc(n1 * sizeof *p->dpos);
+  RC_CHECK_ALLOC(p->dpos, n1 * sizeof *p->dpos);
+  p->colptr = rc_calloc(n + 1, sizeof *p->colptr);
+  RC_CHECK_ALLOC(p->colptr, (n + 1) * sizeof *p->colptr);
   for (size_t k = 0; k < ch->nnz; k++) {
     p->map[k] = -1;
   }
@@ -138,12 +142,16 @@ static rc_status build_pattern(rc_radiosity *rad, rc_error *err) {
     cap += ch->row[i + 1] - ch->row[i];
   }
   size_t c1 = cap ? cap : 1;
-  pr = rc_malloc(c1 * sizeof *pr);   /* row of pair */
-  pc = rc_malloc(c1 * sizeof *pc);   /* column */
+  pr = rc_malloc(c1 * sizeof *pr); /* row of pair */
+  RC_CHECK_ALLOC(pr, c1 * sizeof *pr);
+  pc = rc_malloc(c1 * sizeof *pc); /* column */
+  RC_CHECK_ALLOC(pc, c1 * sizeof *pc);
   src = rc_malloc(c1 * sizeof *src); /* channel entry, or -1 - u for u's diagonal */
+  RC_CHECK_ALLOC(src, c1 * sizeof *src);
   tmp = rc_malloc(c1 * sizeof *tmp);
+  RC_CHECK_ALLOC(tmp, c1 * sizeof *tmp);
   cnt = rc_calloc(n + 1, sizeof *cnt);
-  RC_CHECK_ALLOC(pr && pc && src && tmp && cnt ? pr : NULL, c1 * 32 + n * 8);
+  RC_CHECK_ALLOC(cnt, (n + 1) * sizeof *cnt);
   size_t np = 0;
   for (size_t u = 0; u < n; u++) {
     size_t i = rad->face[u];
@@ -178,8 +186,9 @@ static rc_status build_pattern(rc_radiosity *rad, rc_error *err) {
     cnt[u + 1] += cnt[u];
   }
   cr = rc_malloc(c1 * sizeof *cr);
+  RC_CHECK_ALLOC(cr, c1 * sizeof *cr);
   cs = rc_malloc(c1 * sizeof *cs);
-  RC_CHECK_ALLOC(cr && cs ? cr : NULL, c1 * 16);
+  RC_CHECK_ALLOC(cs, c1 * sizeof *cs);
   for (size_t b = 0; b < np; b++) {
     int64_t a = tmp[b];
     int64_t q = cnt[pc[a]]++;
@@ -206,7 +215,7 @@ static rc_status build_pattern(rc_radiosity *rad, rc_error *err) {
     begin = end;
   }
   p->row = rc_malloc((nz ? nz : 1) * sizeof *p->row);
-  RC_CHECK_ALLOC(p->row, nz * sizeof *p->row);
+  RC_CHECK_ALLOC(p->row, (nz ? nz : 1) * sizeof *p->row);
   for (size_t z = 0; z < nz; z++) {
     p->row[z] = cr[tmp[z]];
   }
@@ -263,13 +272,17 @@ rc_status rc_radiosity_create_like(rc_radiosity **out, const rc_mesh *m, const r
   size_t nface = r->nface;
   rad->nface = nface;
   rad->unk = rc_malloc(nface * sizeof *rad->unk);
+  RC_CHECK_ALLOC(rad->unk, nface * sizeof *rad->unk);
   rad->face = rc_malloc(nface * sizeof *rad->face);
+  RC_CHECK_ALLOC(rad->face, nface * sizeof *rad->face);
   rad->known = rc_calloc(nface, 1);
+  RC_CHECK_ALLOC(rad->known, nface);
   rad->area = rc_malloc(nface * sizeof *rad->area);
+  RC_CHECK_ALLOC(rad->area, nface * sizeof *rad->area);
   rad->rd = rc_malloc(nface * sizeof *rad->rd);
+  RC_CHECK_ALLOC(rad->rd, nface * sizeof *rad->rd);
   rad->w = rc_malloc(nface * sizeof *rad->w);
-  RC_CHECK_ALLOC(rad->unk && rad->face && rad->known && rad->area && rad->rd && rad->w ? rad : NULL,
-                 nface * 49);
+  RC_CHECK_ALLOC(rad->w, nface * sizeof *rad->w);
   for (size_t i = 0; i < nface; i++) {
     rad->area[i] = m->area[i / 2];
     rad->rd[i] = optics->diffuse[i];
@@ -293,7 +306,7 @@ rc_status rc_radiosity_create_like(rc_radiosity **out, const rc_mesh *m, const r
   }
   size_t nz = (size_t)rad->pat.colptr[n];
   vals = rc_malloc((nz ? nz : 1) * sizeof *vals);
-  RC_CHECK_ALLOC(vals, nz * sizeof *vals);
+  RC_CHECK_ALLOC(vals, (nz ? nz : 1) * sizeof *vals);
   fill_values(rad, vals);
   rc_spd_matrix a = {n, rad->pat.colptr, rad->pat.row, vals};
   if (n > 0) {
@@ -314,7 +327,7 @@ rc_status rc_radiosity_solve(rc_radiosity *rad, double *J, const double *E, size
   const rc_trace_channel *ch = rad->ch;
   if (nrhs > rad->cap_rhs) {
     double *b = rc_realloc(rad->b, (n ? n : 1) * nrhs * sizeof *b);
-    RC_CHECK_ALLOC(b, n * nrhs * sizeof *b);
+    RC_CHECK_ALLOC(b, (n ? n : 1) * nrhs * sizeof *b);
     rad->b = b;
     rad->cap_rhs = nrhs;
   }

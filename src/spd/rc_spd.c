@@ -13,6 +13,7 @@
  */
 #include "rc_spd.h"
 #include "../core/rc_alloc.h"
+#include "../core/rc_clock.h"
 
 #include <cholmod.h>
 #include <math.h>
@@ -37,12 +38,6 @@ struct rc_spd {
   rc_spd_info info;
   double *work; /* PCG: 4 n doubles (r, z, p, q), allocated on first use */
 };
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void rc_spd_options_default(rc_spd_options *opt) {
   opt->method = RC_SPD_AUTO;
@@ -106,11 +101,15 @@ rc_status rc_spd_create_like(rc_spd **out, const rc_spd_matrix *a, const rc_spd 
   }
   size_t n = a->n, nnz = (size_t)a->colptr[n];
   s->n = n;
+  size_t nnz1 = nnz ? nnz : 1, n1 = n ? n : 1;
   s->colptr = rc_malloc((n + 1) * sizeof *s->colptr);
-  s->row = rc_malloc((nnz ? nnz : 1) * sizeof *s->row);
-  s->val = rc_malloc((nnz ? nnz : 1) * sizeof *s->val);
-  s->diag = rc_calloc(n ? n : 1, sizeof *s->diag);
-  RC_CHECK_ALLOC(s->colptr && s->row && s->val && s->diag ? s : NULL, nnz * 16 + n * 16);
+  RC_CHECK_ALLOC(s->colptr, (n + 1) * sizeof *s->colptr);
+  s->row = rc_malloc(nnz1 * sizeof *s->row);
+  RC_CHECK_ALLOC(s->row, nnz1 * sizeof *s->row);
+  s->val = rc_malloc(nnz1 * sizeof *s->val);
+  RC_CHECK_ALLOC(s->val, nnz1 * sizeof *s->val);
+  s->diag = rc_calloc(n1, sizeof *s->diag);
+  RC_CHECK_ALLOC(s->diag, n1 * sizeof *s->diag);
   memcpy(s->colptr, a->colptr, (n + 1) * sizeof *s->colptr);
   memcpy(s->row, a->row, nnz * sizeof *s->row);
   memcpy(s->val, a->val, nnz * sizeof *s->val);
@@ -183,7 +182,7 @@ rc_status rc_spd_create_like(rc_spd **out, const rc_spd_matrix *a, const rc_spd 
   s->a.dtype = CHOLMOD_DOUBLE;
   s->a.sorted = 1;
   s->a.packed = 1;
-  double t0 = now_s();
+  double t0 = rc_clock_s();
   if (reuse) {
     s->sym = cholmod_l_copy_factor(like->sym, &s->cm);
     RC_TRY(cholmod_status(&s->cm, "copy of the analysis", err));
@@ -192,7 +191,7 @@ rc_status rc_spd_create_like(rc_spd **out, const rc_spd_matrix *a, const rc_spd 
     s->info.reused_analysis = 1;
   } else {
     s->sym = cholmod_l_analyze(&s->a, &s->cm);
-    s->info.analyse_s = now_s() - t0;
+    s->info.analyse_s = rc_clock_s() - t0;
     RC_TRY(cholmod_status(&s->cm, "analyse", err));
     s->info.nnz_l = s->cm.lnz;
     s->info.flops = s->cm.fl;
@@ -212,9 +211,9 @@ rc_status rc_spd_create_like(rc_spd **out, const rc_spd_matrix *a, const rc_spd 
   /* the factor is a copy of the analysis, which stays symbolic for others */
   s->l = cholmod_l_copy_factor(s->sym, &s->cm);
   RC_TRY(cholmod_status(&s->cm, "copy of the analysis", err));
-  t0 = now_s();
+  t0 = rc_clock_s();
   cholmod_l_factorize(&s->a, s->l, &s->cm);
-  s->info.factorise_s = now_s() - t0;
+  s->info.factorise_s = rc_clock_s() - t0;
   if (s->cm.status == CHOLMOD_NOT_POSDEF) {
     RC_FAIL(RC_ERR_NUMERIC, NULL, 0,
             "CHOLMOD factorise: matrix is not positive definite (leading minor %lld of %zu)",
