@@ -1,5 +1,6 @@
 # One folder a module of src/, as src/ is laid out (docs/architecture.md);
 # tests/cli and tests/hostile run the program.
+subdir('core')
 subdir('mesh')
 subdir('scene')
 subdir('spd')

@@ -6,6 +6,7 @@
  */
 #include <stdio.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 #include "../mesh/rc_meshio.h"
 #include "../core/rc_alloc.h"
@@ -30,6 +31,7 @@ int rc_cmd_mesh(int argc, char **argv) {
   rc_mesh *mesh = NULL;
   part_report *rep = NULL;
   const char *vtu = NULL, *obj = NULL, *stl = NULL;
+  const char *written[3] = {NULL, NULL, NULL}; /* removed again if a later step fails */
   int json = 0, help = 0;
   rc_tess_options topt;
   rc_tess_options_default(&topt);
@@ -72,12 +74,15 @@ int rc_cmd_mesh(int argc, char **argv) {
   }
   if (vtu) {
     RC_TRY(rc_vtu_write(mesh, vtu, NULL, 0, err));
+    written[0] = vtu;
   }
   if (obj) {
     RC_TRY(rc_meshio_write(mesh, obj, RC_MESHIO_OBJ, err));
+    written[1] = obj;
   }
   if (stl) {
     RC_TRY(rc_meshio_write(mesh, stl, RC_MESHIO_STL_BINARY, err));
+    written[2] = stl;
   }
   double total = rc_mesh_area(mesh, 0, mesh->nfacet);
   rc_vec3 lo, hi;
@@ -142,6 +147,11 @@ int rc_cmd_mesh(int argc, char **argv) {
     }
   }
 cleanup:
+  for (int k = 0; k < 3 && status != RC_OK; k++) {
+    if (written[k] != NULL) {
+      unlink(written[k]);
+    }
+  }
   rc_free(rep);
   rc_mesh_destroy(&mesh);
   rc_scene_destroy(&scene);

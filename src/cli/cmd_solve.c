@@ -167,9 +167,11 @@ int rc_cmd_solve_emission(int argc, char **argv) {
   /* column 0: the scene's powers; column 1 + k: 1 W from the k-th emitting part */
   size_t nrhs = 1 + nemit;
   E = rc_calloc(nface * nrhs, sizeof *E);
+  RC_CHECK_ALLOC(E, nface * nrhs * sizeof *E);
   J = rc_calloc(nface * nrhs, sizeof *J);
+  RC_CHECK_ALLOC(J, nface * nrhs * sizeof *J);
   double *unit = rc_calloc(np, sizeof *unit);
-  RC_CHECK_ALLOC(E && J && unit ? E : NULL, 16 * nface * nrhs);
+  RC_CHECK_ALLOC(unit, np * sizeof *unit);
   status = rc_model_emission(model, power, E, err);
   for (size_t p = 0, k = 1; p < np && status == RC_OK; p++) {
     if (power[p] > 0) {

@@ -1342,8 +1342,8 @@ int rc_cmd_study(int argc, char **argv) {
   rc_error_clear(err);
   study_cli *c = rc_calloc(1, sizeof *c);
   if (c == NULL) {
-    fprintf(stderr, "recoil: out of memory\n");
-    return 1;
+    rc_error_set(err, RC_ERR_NOMEM, NULL, 0, "out of memory allocating %zu bytes", sizeof *c);
+    return rc_cli_report(err);
   }
   c->bins = 50;
   c->max_attempts = 1000;

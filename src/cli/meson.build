@@ -6,10 +6,18 @@ builtin_scene_c = custom_target('builtin_scene',
   command : [python, files('../../scripts/embed-text.py'), 'rc_builtin_cassini_xml', '@INPUT@',
     '@OUTPUT@'])
 
-recoil_exe = executable('recoil',
-  files('main.c', 'rc_cli.c', 'rc_json.c', 'cmd_mesh.c', 'cmd_viewfactors.c', 'cmd_solve.c',
+# The commands as a library (rc_cli_run, rc_run.h): the program below and
+# the in-process tests (tests/core/test_oom.c) link the same code.
+rc_cli_lib = static_library('rc_cli',
+  files('rc_run.c', 'rc_cli.c', 'rc_json.c', 'cmd_mesh.c', 'cmd_viewfactors.c', 'cmd_solve.c',
   'cmd_thermal.c', 'rc_series.c', 'cmd_mesherr.c', 'cmd_pointlike.c', 'cmd_compare.c',
   'cmd_study.c') + [builtin_scene_c],
   include_directories : [recoil_inc, include_directories('..')],
-  dependencies : [recoil_dep, mpi_dep],
+  dependencies : [recoil_dep, mpi_dep])
+rc_cli_dep = declare_dependency(link_with : rc_cli_lib,
+  include_directories : [recoil_inc, include_directories('.')],
+  dependencies : [recoil_dep, mpi_dep])
+
+recoil_exe = executable('recoil', files('main.c'),
+  dependencies : rc_cli_dep,
   install : true)

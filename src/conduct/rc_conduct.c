@@ -64,6 +64,11 @@ typedef struct pairbuf {
   size_t n, cap;
 } pairbuf;
 
+/* Bytes the next growth of b asks for (the allocation-failure messages). */
+static size_t pairbuf_grow_bytes(const pairbuf *b) {
+  return (b->cap ? 2 * b->cap : 1024) * sizeof(gpair);
+}
+
 static int pairbuf_push(pairbuf *b, size_t f, size_t g, double G) {
   if (b->n == b->cap) {
     size_t cap = b->cap ? 2 * b->cap : 1024;
@@ -429,7 +434,8 @@ static rc_status part_network(const rc_mesh *m, size_t p, const double *kappa,
     if (mcount == 1) {
       st->boundary_edges++;
     } else if (!edge_group(w, mcount, opt, st, out, cocirc)) {
-      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for %zu conductance pairs", out->n);
+      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for %zu conductance pairs (%zu bytes)", out->n,
+              pairbuf_grow_bytes(out));
     }
     s = t;
   }
@@ -484,7 +490,8 @@ static rc_status merge_cocircular(const rc_mesh *m, pairbuf *links, const pairbu
     }
     /* the pair's own link, (T1), inside a cluster or plain */
     if (!pairbuf_push(links, f, g, cocirc->p[i].G)) {
-      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for %zu conductance pairs", links->n);
+      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for %zu conductance pairs (%zu bytes)",
+              links->n, pairbuf_grow_bytes(links));
     }
   }
   /* members of each cluster, in facet order, and their area weights */
@@ -521,7 +528,8 @@ static rc_status merge_cocircular(const rc_mesh *m, pairbuf *links, const pairbu
     size_t nf = first[rf + 1] - first[rf], ng = first[rg + 1] - first[rg];
     if (rf == rg || (nf == 1 && ng == 1)) {
       if (!pairbuf_push(&out, l.f, l.g, l.G)) {
-        RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for %zu conductance pairs", out.n);
+        RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for %zu conductance pairs (%zu bytes)", out.n,
+                pairbuf_grow_bytes(&out));
       }
       continue;
     }
@@ -529,7 +537,8 @@ static rc_status merge_cocircular(const rc_mesh *m, pairbuf *links, const pairbu
       for (size_t b = first[rg]; b < first[rg + 1]; b++) {
         size_t fa = member[a], gb = member[b];
         if (!pairbuf_push(&out, fa, gb, l.G * cw[fa] * cw[gb])) {
-          RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for %zu conductance pairs", out.n);
+          RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for %zu conductance pairs (%zu bytes)",
+                  out.n, pairbuf_grow_bytes(&out));
         }
       }
     }
@@ -808,7 +817,8 @@ static rc_status coupling_pairs(const rc_mesh *m, const rc_conduct_coupling *cp,
   }
   for (size_t i = 0; i < nu; i++) {
     if (!pairbuf_push(out, pp[i].f, pp[i].g, cp->conductance * (pp[i].G / wsum))) {
-      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for %zu conductance pairs", out->n);
+      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for %zu conductance pairs (%zu bytes)", out->n,
+              pairbuf_grow_bytes(out));
     }
   }
   st->coupling_pairs += nu;

@@ -39,14 +39,12 @@ void *rc_calloc(size_t n, size_t size) {
 }
 
 void *rc_realloc(void *p, size_t n) {
+  if (n == 0) { /* the contract, whatever libc's realloc(p, 0) does */
+    rc_free(p);
+    return NULL;
+  }
   if (hook_fn == NULL) {
     return realloc(p, n);
-  }
-  if (n == 0) {
-    if (p != NULL) {
-      hook_fn(hook_ud, p, 0);
-    }
-    return NULL;
   }
   return hook_fn(hook_ud, p, n);
 }

@@ -64,7 +64,8 @@ rc_status rc_mesh_reserve(rc_mesh *m, size_t nvert, size_t nfacet, rc_error *err
               (unsigned)UINT32_MAX);
     }
     if (!grow((void **)&m->vert, 3 * cap, sizeof(double))) {
-      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for %zu vertices", cap);
+      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for %zu vertices (%zu bytes)", cap,
+              3 * cap * sizeof(double));
     }
     m->cap_vert = cap;
   }
@@ -81,7 +82,8 @@ rc_status rc_mesh_reserve(rc_mesh *m, size_t nvert, size_t nfacet, rc_error *err
         !grow((void **)&m->normal, 3 * cap, sizeof(double)) ||
         !grow((void **)&m->area, cap, sizeof(double)) ||
         !grow((void **)&m->centroid, 3 * cap, sizeof(double))) {
-      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for %zu facets", cap);
+      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for %zu facets (up to %zu bytes an array)", cap,
+              3 * cap * sizeof(double));
     }
     m->cap_facet = cap;
   }

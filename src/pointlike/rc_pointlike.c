@@ -754,7 +754,9 @@ rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *s,
     en->coef_mat = rc_calloc(nmat ? nmat : 1, 1);
     if (!en->illuminated || !en->coef_d || !en->coef_s || !en->coef_mat) {
       rc_free(ord);
-      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for the results of %zu entries", nentry);
+      RC_FAIL(RC_ERR_NOMEM, NULL, 0,
+              "out of memory for the results of %zu entries (%zu bytes an entry)", nentry,
+              ((np ? np : 1) + 6 * (nmat ? nmat : 1)) * sizeof(double) + (nmat ? nmat : 1));
     }
   }
   rc_free(ord);

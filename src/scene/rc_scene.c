@@ -139,7 +139,8 @@ static rc_status get_numbers(reader *r, const xmlNode *node, const char *attr, d
                              size_t count, int c, int required, int *present) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
-  char *text = rc_xml_attr_dup(node, attr);
+  char *text = NULL;
+  RC_TRY(rc_xml_attr_copy(node, attr, &text, err));
   if (present) {
     *present = text != NULL;
   }
@@ -183,7 +184,8 @@ static rc_status get_counts(reader *r, const xmlNode *node, const char *attr, in
                             size_t max, int lo) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
-  char *text = rc_xml_attr_dup(node, attr);
+  char *text = NULL;
+  RC_TRY(rc_xml_attr_copy(node, attr, &text, err));
   if (text == NULL) {
     goto cleanup;
   }
@@ -242,11 +244,11 @@ static rc_status add_material(reader *r, const xmlNode *node) {
   rc_scene *s = r->scene;
   rc_material m;
   memset(&m, 0, sizeof m);
-  m.name = rc_xml_attr_dup(node, "name");
-  m.file = rc_xml_strdup(r->file);
   m.line = rc_xml_line(node);
-  RC_CHECK_ALLOC(m.name, 1);
-  RC_CHECK_ALLOC(m.file, 1);
+  RC_TRY(rc_xml_attr_copy(node, "name", &m.name, err));
+  RC_CHECK_ALLOC(m.name, 1); /* required by the schema */
+  m.file = rc_xml_strdup(r->file);
+  RC_CHECK_ALLOC(m.file, strlen(r->file) + 1);
   if (m.name[0] == '\0') {
     RC_FAIL(RC_ERR_INPUT, r->file, m.line, "<material> has an empty name");
   }
@@ -325,10 +327,11 @@ static rc_status read_library(reader *r, const xmlNode *node) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   xmlDoc *doc = NULL;
-  char *rel = rc_xml_attr_dup(node, "file");
+  char *rel = NULL;
   char *path = NULL;
   const char *outer = r->file;
-  RC_CHECK_ALLOC(rel, 1);
+  RC_TRY(rc_xml_attr_copy(node, "file", &rel, err));
+  RC_CHECK_ALLOC(rel, 1); /* required by the schema */
   path = rc_xml_path_beside(r->file, rel);
   RC_CHECK_ALLOC(path, strlen(rel) + 1);
   struct stat st;
@@ -371,7 +374,8 @@ static const struct {
 };
 
 static int caps_value(const xmlNode *node) {
-  char *c = rc_xml_attr_dup(node, "caps");
+  /* libxml2's copy (not ours: cannot fail here as out of memory) */
+  char *c = (char *)xmlGetProp(node, (const xmlChar *)"caps");
   int v = RC_CAPS_NONE;
   if (c) {
     v = strcmp(c, "both") == 0     ? RC_CAPS_BOTH
@@ -379,7 +383,7 @@ static int caps_value(const xmlNode *node) {
         : strcmp(c, "bottom") == 0 ? RC_CAPS_BOTTOM
                                    : RC_CAPS_NONE;
   }
-  rc_free(c);
+  xmlFree(c);
   return v;
 }
 
@@ -419,10 +423,11 @@ static rc_status read_primitive(reader *r, rc_part *part, const xmlNode *node, r
     }
     break;
   case RC_PRIM_POLYGON: {
-    char *text = rc_xml_attr_dup(node, "points");
+    char *text = NULL;
     double *pts = NULL;
     size_t n = 0;
-    RC_CHECK_ALLOC(text, 1);
+    RC_TRY(rc_xml_attr_copy(node, "points", &text, err));
+    RC_CHECK_ALLOC(text, 1); /* required by the schema */
     size_t cap = strlen(text) / 2 + 3;
     pts = rc_malloc(cap * sizeof *pts);
     if (pts == NULL) {
@@ -489,8 +494,9 @@ static rc_status read_primitive(reader *r, rc_part *part, const xmlNode *node, r
     RC_TRY(get_double(r, node, "focal-length", &p.focal_length, POSITIVE, 1));
     break;
   case RC_PRIM_MESH: {
-    char *rel = rc_xml_attr_dup(node, "file");
-    RC_CHECK_ALLOC(rel, 1);
+    char *rel = NULL;
+    RC_TRY(rc_xml_attr_copy(node, "file", &rel, err));
+    RC_CHECK_ALLOC(rel, 1); /* required by the schema */
     p.mesh_file = rc_xml_path_beside(r->scene->file, rel);
     if (p.mesh_file == NULL) {
       rc_free(rel);
@@ -629,7 +635,7 @@ static rc_status read_blanket(reader *r, rc_part *part, const xmlNode *node) {
             part->name, part->blanket_line);
   }
   part->blanket_line = line;
-  inner = rc_xml_attr_dup(node, "inner");
+  RC_TRY(rc_xml_attr_copy(node, "inner", &inner, err));
   if (inner == NULL || (strcmp(inner, "front") != 0 && strcmp(inner, "back") != 0)) {
     RC_FAIL(RC_ERR_INPUT, r->file, line, "<blanket> needs inner=\"front\" or inner=\"back\"");
   }
@@ -677,9 +683,9 @@ static rc_status read_part(reader *r, const xmlNode *node, pending_refs *refs) {
   rc_part part;
   memset(&part, 0, sizeof part);
   char *mat = NULL, *back = NULL, *sides = NULL;
-  part.name = rc_xml_attr_dup(node, "name");
   part.line = rc_xml_line(node);
-  RC_CHECK_ALLOC(part.name, 1);
+  RC_TRY(rc_xml_attr_copy(node, "name", &part.name, err));
+  RC_CHECK_ALLOC(part.name, 1); /* required by the schema */
   if (part.name[0] == '\0') {
     RC_FAIL(RC_ERR_INPUT, r->file, part.line, "<part> has an empty name");
   }
@@ -688,9 +694,9 @@ static rc_status read_part(reader *r, const xmlNode *node, pending_refs *refs) {
     RC_FAIL(RC_ERR_INPUT, r->file, part.line, "duplicate part name '%s' (first at line %ld)",
             part.name, s->parts[prev].line);
   }
-  mat = rc_xml_attr_dup(node, "material");
-  back = rc_xml_attr_dup(node, "back-material");
-  sides = rc_xml_attr_dup(node, "sides");
+  RC_TRY(rc_xml_attr_copy(node, "material", &mat, err));
+  RC_TRY(rc_xml_attr_copy(node, "back-material", &back, err));
+  RC_TRY(rc_xml_attr_copy(node, "sides", &sides, err));
   part.sides = sides == NULL                 ? 0
                : strcmp(sides, "front") == 0 ? RC_SIDE_FRONT
                : strcmp(sides, "back") == 0  ? RC_SIDE_BACK
@@ -824,8 +830,9 @@ size_t rc_scene_find_material(const rc_scene *scene, const char *name) {
 static rc_status part_ref(reader *r, const xmlNode *node, const char *attr, size_t *out) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
-  char *name = rc_xml_attr_dup(node, attr);
-  RC_CHECK_ALLOC(name, 1);
+  char *name = NULL;
+  RC_TRY(rc_xml_attr_copy(node, attr, &name, err));
+  RC_CHECK_ALLOC(name, 1); /* required by the schema */
   *out = rc_names_get(&r->part_index, name);
   if (*out == (size_t)-1) {
     RC_FAIL(RC_ERR_INPUT, r->file, rc_xml_line(node), "<%s> %s=\"%s\": no part of that name",
@@ -857,14 +864,15 @@ cleanup:
 }
 
 static rc_pl_type pl_type(const xmlNode *node) {
-  char *t = rc_xml_attr_dup(node, "type");
+  /* libxml2's copy (not ours: cannot fail here as out of memory) */
+  char *t = (char *)xmlGetProp(node, (const xmlChar *)"type");
   rc_pl_type v = RC_PL_ISOTROPIC;
   if (t && strcmp(t, "lambertian") == 0) {
     v = RC_PL_LAMBERTIAN;
   } else if (t && strcmp(t, "cylindrical") == 0) {
     v = RC_PL_CYLINDRICAL;
   }
-  rc_free(t);
+  xmlFree(t);
   return v;
 }
 
@@ -877,8 +885,8 @@ static rc_status read_pl_source(reader *r, const xmlNode *node) {
   src.line = rc_xml_line(node);
   src.part = (size_t)-1;
   src.type = pl_type(node);
-  src.name = rc_xml_attr_dup(node, "name");
-  RC_CHECK_ALLOC(src.name, 1);
+  RC_TRY(rc_xml_attr_copy(node, "name", &src.name, err));
+  RC_CHECK_ALLOC(src.name, 1); /* required by the schema */
   RC_TRY(get_double(r, node, "power", &src.power, ANY, 1));
   if (!(src.power > 0)) {
     RC_FAIL(RC_ERR_INPUT, r->file, src.line, "source '%s': power must be > 0 W, got %g", src.name,
@@ -942,19 +950,17 @@ static rc_status read_pl_generator(reader *r, const xmlNode *node) {
   g.line = rc_xml_line(node);
   g.type = pl_type(node);
   RC_TRY(part_ref(r, node, "part", &g.part));
-  g.name = rc_xml_attr_dup(node, "name");
+  RC_TRY(rc_xml_attr_copy(node, "name", &g.name, err));
   if (g.name == NULL) {
     g.name = rc_xml_strdup(s->parts[g.part].name);
+    RC_CHECK_ALLOC(g.name, strlen(s->parts[g.part].name) + 1);
   }
-  RC_CHECK_ALLOC(g.name, 1);
   RC_TRY(get_double(r, node, "power", &g.power, ANY, 1));
   if (!(g.power > 0)) {
     RC_FAIL(RC_ERR_INPUT, r->file, g.line, "<sources> for part '%s': power must be > 0 W, got %g",
             s->parts[g.part].name, g.power);
   }
-  char *at = rc_xml_attr_dup(node, "at");
-  g.at_centroids = at != NULL;
-  rc_free(at);
+  g.at_centroids = rc_xml_attr_text(node, "at") != NULL;
   RC_TRY(get_counts(r, node, "rings", &g.rings, 1, 1, 1));
   RC_TRY(get_counts(r, node, "per-ring", &g.per_ring, 1, 1, 1));
   if (!g.at_centroids && g.rings == 0 && g.type != RC_PL_CYLINDRICAL) {

@@ -77,6 +77,24 @@ char *rc_xml_attr_dup(const xmlNode *node, const char *name) {
   return s;
 }
 
+rc_status rc_xml_attr_copy(const xmlNode *node, const char *name, char **out, rc_error *err) {
+  *out = NULL;
+  xmlChar *v = xmlGetProp(node, (const xmlChar *)name);
+  if (v == NULL) {
+    return RC_OK;
+  }
+  size_t n = strlen((const char *)v) + 1;
+  *out = rc_malloc(n);
+  if (*out != NULL) {
+    memcpy(*out, v, n);
+  }
+  xmlFree(v);
+  if (*out == NULL) {
+    return rc_error_set(err, RC_ERR_NOMEM, NULL, 0, "out of memory allocating %zu bytes", n);
+  }
+  return RC_OK;
+}
+
 const char *rc_xml_attr_text(const xmlNode *node, const char *name) {
   for (const xmlAttr *a = node->properties; a; a = a->next) {
     if (strcmp((const char *)a->name, name) == 0) {

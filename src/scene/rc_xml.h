@@ -68,6 +68,11 @@ int rc_xml_is(const xmlNode *node, const char *name);
  * allocation fails. */
 char *rc_xml_attr_dup(const xmlNode *node, const char *name);
 
+/* The same with the two NULLs told apart: *out = the copy (caller frees)
+ * or NULL when the attribute is absent (RC_OK); RC_ERR_NOMEM (with the
+ * size) when the copy cannot be allocated. */
+rc_status rc_xml_attr_copy(const xmlNode *node, const char *name, char **out, rc_error *err);
+
 /* Attribute `name` of element `node` as its text node's content, owned by
  * the tree (valid while the document lives): "" for an empty value, NULL
  * when the attribute is absent. */

@@ -17,6 +17,7 @@
 
 #include <cholmod.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -38,6 +39,17 @@ struct rc_spd {
   rc_spd_info info;
   double *work; /* PCG: 4 n doubles (r, z, p, q), allocated on first use */
 };
+
+/* CHOLMOD (and every SuiteSparse library) allocates through
+ * SuiteSparse_config: route it to recoil's allocator once, so that an
+ * installed rc_alloc hook sees CHOLMOD's requests too (rc_alloc.h). */
+static pthread_once_t route_once = PTHREAD_ONCE_INIT;
+static void route_suitesparse(void) {
+  SuiteSparse_config.malloc_func = rc_malloc;
+  SuiteSparse_config.calloc_func = rc_calloc;
+  SuiteSparse_config.realloc_func = rc_realloc;
+  SuiteSparse_config.free_func = rc_free;
+}
 
 void rc_spd_options_default(rc_spd_options *opt) {
   opt->method = RC_SPD_AUTO;
@@ -165,6 +177,7 @@ rc_status rc_spd_create_like(rc_spd **out, const rc_spd_matrix *a, const rc_spd 
     reuse = 0; /* like is PCG but this one may factorise (RC_SPD_CHOLMOD, other limit) */
   }
 
+  pthread_once(&route_once, route_suitesparse);
   cholmod_l_start(&s->cm);
   s->cm_started = 1;
   s->cm.print = 0;

@@ -172,12 +172,16 @@ static void flag_name(char *buf, size_t n, char *name) {
   rc_free(name);
 }
 
-/* KLU's status after a failed factorisation, as words. */
-static void klu_note(cbstate *c, SUNLinearSolver klu, const char *what) {
+/* KLU's status after a failed factorisation, as words; 1 when KLU ran out
+ * of memory (the failure is then RC_ERR_NOMEM, not a convergence failure). */
+static int klu_note(cbstate *c, SUNLinearSolver klu, const char *what) {
   sun_klu_common *common = SUNLinSol_KLUGetCommon(klu);
   long st = common ? (long)common->status : 0L;
   snprintf(c->note, sizeof c->note, "KLU could not factorise the %s (KLU status %ld%s)", what, st,
-           st == KLU_SINGULAR ? ": singular matrix" : "");
+           st == KLU_SINGULAR        ? ": singular matrix"
+           : st == KLU_OUT_OF_MEMORY ? ": out of memory"
+                                     : "");
+  return st == KLU_OUT_OF_MEMORY;
 }
 
 /* " (detail)" parts for a message. */
@@ -548,13 +552,17 @@ rc_status rc_sundials_steady_solve(rc_sundials_steady *s, double *x, double scal
     status = s->cb.status;
     goto cleanup;
   }
+  int klu_nomem = 0;
   if (flag == KIN_LSETUP_FAIL && s->opt.method == RC_SUNDIALS_NEWTON_DIRECT && !s->cb.note[0]) {
-    klu_note(&s->cb, s->ls, "Jacobian");
+    klu_nomem = klu_note(&s->cb, s->ls, "Jacobian");
   }
   if (!rep.converged) {
     char det[2 * MSG_MAX + 8];
     details(det, sizeof det, &s->cb);
-    RC_FAIL(flag < 0 ? kin_flag_status(flag) : RC_ERR_NUMERIC, NULL, 0,
+    RC_FAIL(klu_nomem  ? RC_ERR_NOMEM
+            : flag < 0 ? kin_flag_status(flag)
+                       : RC_ERR_NUMERIC,
+            NULL, 0,
             "KINSOL %s (%s) after %zu Newton iteration%s (%zu linear): max |R| = %g at "
             "unknown %zu exceeds the tolerance %g (ftol %g * scale %g)%s",
             flag < 0 ? "failed" : "stopped without converging", rep.flag, rep.iterations,
@@ -951,8 +959,9 @@ static rc_status cv_advance(rc_sundials_transient *tr, double tout, size_t iout,
     status = tr->cb.status;
     goto cleanup;
   }
+  int klu_nomem = 0;
   if (flag == CV_LSETUP_FAIL && tr->opt.method == RC_SUNDIALS_BDF_DIRECT && !tr->cb.note[0]) {
-    klu_note(&tr->cb, tr->ls, "Newton matrix I - gamma J");
+    klu_nomem = klu_note(&tr->cb, tr->ls, "Newton matrix I - gamma J");
   }
   if (flag < 0) {
     char det[2 * MSG_MAX + 8];
@@ -961,7 +970,7 @@ static rc_status cv_advance(rc_sundials_transient *tr, double tout, size_t iout,
     details(det, sizeof det, &tr->cb);
     CVodeGetCurrentStep(tr->cv, &h);
     CVodeGetNumSteps(tr->cv, &nst);
-    RC_FAIL(cv_flag_status(flag), NULL, 0,
+    RC_FAIL(klu_nomem ? RC_ERR_NOMEM : cv_flag_status(flag), NULL, 0,
             "CVODE failed with %s at t = %.9g s on the way to output time %zu = %.9g s "
             "(step %g s, %ld steps since t = %.9g s, max_steps %zu per output)%s",
             rep->flag, tret, iout, tgoal, h, nst, rep->segment_start, tr->opt.max_steps, det);
