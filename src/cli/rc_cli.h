@@ -127,7 +127,7 @@ void rc_cli_print_help(const rc_cli_command *cmd, const rc_cli_option *opts, siz
 /* Print an error as one line on stderr and return its exit status. */
 int rc_cli_report(const rc_error *err);
 
-/* The command table (main.c). */
+/* The command table (rc_run.c). */
 extern const rc_cli_command rc_cli_commands[];
 extern const size_t rc_cli_ncommands;
 const rc_cli_command *rc_cli_find(const char *name);

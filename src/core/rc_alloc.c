@@ -24,11 +24,11 @@ void *rc_malloc(size_t n) {
 }
 
 void *rc_calloc(size_t n, size_t size) {
+  if (size != 0 && n > SIZE_MAX / size) {
+    return NULL; /* the contract, whatever libc's calloc does (ASan aborts) */
+  }
   if (hook_fn == NULL) {
     return calloc(n, size);
-  }
-  if (size != 0 && n > SIZE_MAX / size) {
-    return NULL;
   }
   size_t bytes = n * size;
   void *p = hook_fn(hook_ud, NULL, bytes > 0 ? bytes : 1);
