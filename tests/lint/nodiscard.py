@@ -6,7 +6,7 @@ usage: nodiscard.py SOURCE_ROOT [--fix]
 A declaration is a line of a header that starts (after `static inline`,
 if any) with `rc_status rc_NAME(`; it must carry RC_NODISCARD (defined in
 src/core/rc_error.h: __attribute__((warn_unused_result))) at its start.
-Excepted: rc_error_set, whose returned status is a convenience (it records
+Excepted: rc_error_set (and rc_error_set_at behind it), whose returned status is a convenience (it records
 the error; RC_FAIL and the readers call it as a statement).  Without
 --fix: one line FILE:LINE: NAME lacks RC_NODISCARD for each, exit status 1.
 With --fix: the attribute is added in place (then run clang-format -i on
@@ -16,7 +16,7 @@ import os
 import re
 import sys
 
-EXCEPT = {"rc_error_set"}
+EXCEPT = {"rc_error_set", "rc_error_set_at"}
 DECL = re.compile(r"^(static inline )?rc_status (rc_\w+)\(")
 
 
