@@ -1,7 +1,11 @@
 /*
  * rc_trace_impl.h -- internals shared by the files of the ray-tracing module
  * (not installed, not for other modules): growable byte buffers, the raw
- * (unnormalised) form of a result and the per-part aggregation kernel.
+ * (unnormalised) form of a result, the per-part aggregation kernel, the
+ * emitter of a face, and the two steps of the driver rc_trace_compute: one
+ * round of tracing (rc_trace_round.c) and the merge of two rounds
+ * (rc_trace_merge.c).  The internals of the tracing engine itself are in
+ * rc_trace_work.h.
  *
  * Raw form.  While tracing, and between tolerance rounds, a result holds
  * sums instead of means: val, escape, emom, pval, pmom and ptorque hold
@@ -17,6 +21,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "rc_embree.h"
+#include "rc_qmc.h"
 #include "rc_trace.h"
 
 typedef struct rc_gbuf {
@@ -63,7 +69,55 @@ int rc_trace__face_active(const rc_mesh *m, size_t face);
 /* Largest options.max_bounces. */
 #define RC_TRACE_BOUNCE_LIMIT 255
 
-/* Monotonic wall clock, seconds. */
-double rc_trace__now(void);
+void rc_trace__paths_free(rc_trace_paths *p);
+
+/* Batch groups G of the per-group estimates: the largest divisor of
+ * options.batches that is at most RC_TRACE_MAX_GROUPS, so that every group
+ * holds the same number of batches in every round. */
+int rc_trace__group_count(const rc_trace_options *o);
+/* Rays per batch: ceil(rays / batches). */
+size_t rc_trace__rays_per_batch(const rc_trace_options *o);
+/* Scene size L: the largest of the bounding-box diagonal and the largest
+ * coordinate magnitude (float rounding of the geometry scales with both). */
+double rc_trace__scene_size(const rc_mesh *m);
+
+/* Geometry of one emitting face. */
+typedef struct emitter {
+  rc_vec3 v0, v1, v2; /* vertices */
+  rc_vec3 n, t1, t2;  /* face normal (reversed for the back) and basis */
+  rc_vec3 off;        /* offset vector: offset * n */
+} emitter;
+
+/* The primary ray of the walk's current point. */
+static inline void primary_ray(const emitter *e, const rc_qmc_walk *w, rc_vec3 *org, rc_vec3 *dir) {
+  double b0, b1, b2;
+  rc_qmc_triangle(rc_qmc_walk_get(w, 0), rc_qmc_walk_get(w, 1), &b0, &b1, &b2);
+  rc_vec3 p =
+      rc_v3(b0 * e->v0.x + b1 * e->v1.x + b2 * e->v2.x, b0 * e->v0.y + b1 * e->v1.y + b2 * e->v2.y,
+            b0 * e->v0.z + b1 * e->v1.z + b2 * e->v2.z);
+  *org = rc_v3_add(p, e->off);
+  *dir = rc_qmc_cosine_dir(rc_qmc_walk_get(w, 2), rc_qmc_walk_get(w, 3), e->n, e->t1, e->t2);
+}
+
+static inline uint64_t batch_seed(uint64_t seed, size_t face, int b) {
+  return rc_qmc_hash3(seed, (uint64_t)face, (uint64_t)b);
+}
+
+/* The emitter of face `face` (2f front, 2f + 1 back), rays offset by
+ * `offset` along its normal. */
+void rc_trace__emitter_init(emitter *e, const rc_mesh *m, size_t face, double offset);
+
+/* One round (rc_trace_round.c): batches [b0, b0 + nb) of every active face,
+ * into a new raw result *out (active flags copied from `active`, nactive of
+ * them); nchan 2 traces the specular channel too (rho, phong per material,
+ * refl per facet: bit 0 the front reflects, bit 1 the back). */
+rc_status rc_trace__run_round(rc_trace_result **out, const rc_mesh *m, const rc_embree *bvh,
+                              const rc_trace_options *o, const double *rho, const double *phong,
+                              const uint8_t *refl, int nchan, const uint8_t *active, size_t nactive,
+                              int b0, int nb, rc_error *err);
+
+/* *a = *a + *b (raw results of the same faces; rc_trace_merge.c); b is
+ * consumed by the caller afterwards. */
+rc_status rc_trace__merge_results(rc_trace_result *a, rc_trace_result *b, rc_error *err);
 
 #endif /* RC_TRACE_IMPL_H */
