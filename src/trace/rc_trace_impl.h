@@ -50,6 +50,9 @@ void rc_trace__channel_free(rc_trace_channel *c);
 /* Raw -> normalised (see above); N rays per active face in B batches. */
 void rc_trace__finalize(rc_trace_result *r);
 
+/* RC_ERR_INPUT unless m has the facets r was computed for. */
+rc_status rc_trace__check_match(const rc_trace_result *r, const rc_mesh *m, rc_error *err);
+
 /* Aggregation kernel behind rc_trace_aggregate; raw != 0 reads a raw result
  * (means S / N, variances from M2 with r->batches). */
 rc_status rc_trace__aggregate(rc_trace_parts **out, const rc_trace_result *r, const rc_mesh *m,
