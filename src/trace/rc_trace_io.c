@@ -349,30 +349,38 @@ static int columns_ok(const size_t *row, const uint32_t *col, size_t n, size_t l
   return 1;
 }
 
-rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expected_hash,
-                        rc_error *err) {
+/* The header of a file of saved factors (the layout of rc_trace_save). */
+typedef struct file_header {
+  uint64_t nfacet, npart, hash, rays;
+  uint32_t batches, nchannel;
+  uint64_t nnz[2], pnnz[2];
+  uint32_t has_paths, rounds;
+  uint64_t npath, nevent, rays_traced;
+  uint32_t tol_met, groups;
+  double stats[3];
+} file_header;
+
+/* Open path for reading and check its magic, byte order and version; *st
+ * receives its status. */
+static rc_status load_open(reader *rd, struct stat *st, const char *path, rc_error *err) {
   rc_status status = RC_OK;
-  rc_trace_result *r = NULL;
-  reader rd = {NULL, {0, {0}, 0, 0}, 0};
-  *out = NULL;
-  struct stat st;
-  if (stat(path, &st) != 0) {
+  if (stat(path, st) != 0) {
     RC_FAIL(RC_ERR_INPUT, path, 0, "cannot open saved factors: %s", strerror(errno));
   }
-  if (S_ISDIR(st.st_mode)) {
+  if (S_ISDIR(st->st_mode)) {
     RC_FAIL(RC_ERR_INPUT, path, 0, "is a directory, not a file of saved factors");
   }
-  rd.fp = fopen(path, "rb");
-  if (rd.fp == NULL) {
+  rd->fp = fopen(path, "rb");
+  if (rd->fp == NULL) {
     RC_FAIL(RC_ERR_INPUT, path, 0, "cannot open saved factors: %s", strerror(errno));
   }
-  hasher_init(&rd.h, 0);
+  hasher_init(&rd->h, 0);
   char magic[8];
-  get(&rd, magic, 8);
-  if (rd.short_read || memcmp(magic, RC_TRACE_MAGIC, 8) != 0) {
+  get(rd, magic, 8);
+  if (rd->short_read || memcmp(magic, RC_TRACE_MAGIC, 8) != 0) {
     RC_FAIL(RC_ERR_INPUT, path, 0, "not a file of saved exchange factors (bad magic)");
   }
-  uint32_t version = get_u32(&rd), bom = get_u32(&rd);
+  uint32_t version = get_u32(rd), bom = get_u32(rd);
   if (bom != RC_TRACE_BOM) {
     RC_FAIL(RC_ERR_INPUT, path, 0, "saved factors were written with another byte order");
   }
@@ -380,8 +388,20 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
     RC_FAIL(RC_ERR_INPUT, path, 0, "saved factors have format version %u, this program reads %u",
             version, RC_TRACE_VERSION);
   }
-  uint64_t nfacet = get_u64(&rd), npart = get_u64(&rd), hash = get_u64(&rd);
-  if (rd.short_read) {
+cleanup:
+  return status;
+}
+
+/* Read the rest of the header into *hd and check it: the hash, the ranges
+ * of its values and the file size (file_size bytes) it implies. */
+static rc_status load_header(reader *rd, file_header *hd, uint64_t expected_hash, off_t file_size,
+                             const char *path, rc_error *err) {
+  rc_status status = RC_OK;
+  hd->nfacet = get_u64(rd);
+  hd->npart = get_u64(rd);
+  hd->hash = get_u64(rd);
+  uint64_t nfacet = hd->nfacet, npart = hd->npart, hash = hd->hash;
+  if (rd->short_read) {
     RC_FAIL(RC_ERR_INPUT, path, 0, "truncated saved factors (header)");
   }
   if (hash != expected_hash) {
@@ -389,22 +409,28 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
             "saved factors were computed for another scene or options (hash %016llx vs %016llx)",
             (unsigned long long)hash, (unsigned long long)expected_hash);
   }
-  uint64_t rays = get_u64(&rd);
-  uint32_t batches = get_u32(&rd), nchannel = get_u32(&rd);
-  uint64_t nnz[2], pnnz[2];
+  hd->rays = get_u64(rd);
+  hd->batches = get_u32(rd);
+  hd->nchannel = get_u32(rd);
   for (int c = 0; c < 2; c++) {
-    nnz[c] = get_u64(&rd);
-    pnnz[c] = get_u64(&rd);
+    hd->nnz[c] = get_u64(rd);
+    hd->pnnz[c] = get_u64(rd);
   }
-  uint32_t has_paths = get_u32(&rd), rounds = get_u32(&rd);
-  uint64_t npath = get_u64(&rd), nevent = get_u64(&rd), rays_traced = get_u64(&rd);
-  uint32_t tol_met = get_u32(&rd);
-  uint32_t groups = get_u32(&rd);
-  double stats[3];
-  get(&rd, stats, sizeof stats);
-  if (rd.short_read) {
+  hd->has_paths = get_u32(rd);
+  hd->rounds = get_u32(rd);
+  hd->npath = get_u64(rd);
+  hd->nevent = get_u64(rd);
+  hd->rays_traced = get_u64(rd);
+  hd->tol_met = get_u32(rd);
+  hd->groups = get_u32(rd);
+  get(rd, hd->stats, sizeof hd->stats);
+  if (rd->short_read) {
     RC_FAIL(RC_ERR_INPUT, path, 0, "truncated saved factors (header)");
   }
+  uint64_t rays = hd->rays, npath = hd->npath, nevent = hd->nevent;
+  uint32_t batches = hd->batches, nchannel = hd->nchannel, has_paths = hd->has_paths;
+  uint32_t tol_met = hd->tol_met, groups = hd->groups;
+  const uint64_t *nnz = hd->nnz, *pnnz = hd->pnnz;
   if (nfacet == 0 || nfacet > (uint64_t)UINT32_MAX / 2 || npart > nfacet || nchannel < 1 ||
       nchannel > 2 || batches < 2 || rays == 0 || has_paths > 1 || tol_met > 1 || groups == 1 ||
       groups > RC_TRACE_MAX_GROUPS || (groups > 0 && batches % groups != 0)) {
@@ -422,107 +448,102 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
     expect += 8.0L * (nface + 1) + 8.0L * (npath + 1) + 4.0L * nevent + 49.0L * npath;
   }
   expect += 8;
-  if ((long double)st.st_size != expect) {
+  if ((long double)file_size != expect) {
     RC_FAIL(RC_ERR_INPUT, path, 0,
             "truncated or corrupt saved factors: %lld bytes, the header implies %.0Lf",
-            (long long)st.st_size, expect);
+            (long long)file_size, expect);
   }
-  r = rc_calloc(1, sizeof *r);
-  RC_CHECK_ALLOC(r, sizeof *r);
-  r->nfacet = (size_t)nfacet;
-  r->nface = (size_t)nface;
-  r->npart = (size_t)npart;
-  r->hash = hash;
-  r->rays = (size_t)rays;
-  r->batches = (int)batches;
-  r->groups = (int)groups;
-  r->nchannel = nchannel;
-  r->rounds = (int)rounds;
-  r->rays_traced = rays_traced;
-  r->tolerance_met = (int)tol_met;
-  r->max_rel_error = stats[0];
-  r->build_seconds = stats[1];
-  r->trace_seconds = stats[2];
-  r->active = rc_malloc(r->nface);
-  RC_CHECK_ALLOC(r->active, r->nface);
-  get(&rd, r->active, r->nface);
-  for (size_t i = 0; i < r->nface; i++) {
-    if (r->active[i] > 1) {
-      RC_FAIL(RC_ERR_INPUT, path, 0, "corrupt saved factors (face flag %u)", r->active[i]);
-    }
-    r->nactive += r->active[i];
+cleanup:
+  return status;
+}
+
+/* Allocate and read channel ch of r (nnz and pnnz entries, G groups). */
+static rc_status load_channel(reader *rd, rc_trace_result *r, rc_trace_channel *ch, uint64_t nnz,
+                              uint64_t pnnz, uint32_t groups, rc_error *err) {
+  rc_status status = RC_OK;
+  if (!rc_trace__channel_alloc(ch, r->nface)) {
+    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu faces", r->nface);
   }
-  for (uint32_t c = 0; c < nchannel; c++) {
-    rc_trace_channel *ch = &r->chan[c];
-    if (!rc_trace__channel_alloc(ch, r->nface)) {
-      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu faces", r->nface);
-    }
-    ch->nnz = (size_t)nnz[c];
-    ch->pnnz = (size_t)pnnz[c];
-    size_t a = ch->nnz ? ch->nnz : 1, b = ch->pnnz ? ch->pnnz : 1;
-    ch->col = rc_malloc(a * sizeof *ch->col);
-    ch->val = rc_malloc(a * sizeof *ch->val);
-    ch->pcol = rc_malloc(b * sizeof *ch->pcol);
-    ch->pval = rc_malloc(b * sizeof *ch->pval);
-    ch->pvar = rc_malloc(b * sizeof *ch->pvar);
-    ch->pmom = rc_malloc(3 * b * sizeof *ch->pmom);
-    ch->ptorque = rc_malloc(3 * b * sizeof *ch->ptorque);
-    if (!ch->col || !ch->val || !ch->pcol || !ch->pval || !ch->pvar || !ch->pmom || !ch->ptorque) {
-      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu factors", ch->nnz);
-    }
-    get_sizes(&rd, ch->row, r->nface + 1);
-    get(&rd, ch->col, ch->nnz * sizeof *ch->col);
-    get(&rd, ch->val, ch->nnz * sizeof *ch->val);
-    get(&rd, ch->escape, r->nface * sizeof(double));
-    get(&rd, ch->escape_var, r->nface * sizeof(double));
-    get(&rd, ch->emom, 3 * r->nface * sizeof(double));
-    get(&rd, ch->emom_var, 3 * r->nface * sizeof(double));
-    get(&rd, ch->etorque, 3 * r->nface * sizeof(double));
-    get(&rd, ch->rmom, 3 * r->nface * sizeof(double));
-    get(&rd, ch->rtorque, 3 * r->nface * sizeof(double));
-    get_sizes(&rd, ch->prow, r->nface + 1);
-    get(&rd, ch->pcol, ch->pnnz * sizeof *ch->pcol);
-    get(&rd, ch->pval, ch->pnnz * sizeof(double));
-    get(&rd, ch->pvar, ch->pnnz * sizeof(double));
-    get(&rd, ch->pmom, 3 * ch->pnnz * sizeof(double));
-    get(&rd, ch->ptorque, 3 * ch->pnnz * sizeof(double));
-    if (groups > 0) {
-      size_t g = groups;
-      ch->bval = rc_malloc(g * a * sizeof *ch->bval);
-      if (!ch->bval || !rc_trace__channel_alloc_groups(ch, r->nface, (int)g)) {
-        RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu batch-group factors", ch->nnz);
-      }
-      get(&rd, ch->bval, g * ch->nnz * sizeof(float));
-      get(&rd, ch->besc, g * r->nface * sizeof(double));
-      get(&rd, ch->bemom, 3 * g * r->nface * sizeof(double));
-      get(&rd, ch->betor, 3 * g * r->nface * sizeof(double));
-    }
+  ch->nnz = (size_t)nnz;
+  ch->pnnz = (size_t)pnnz;
+  size_t a = ch->nnz ? ch->nnz : 1, b = ch->pnnz ? ch->pnnz : 1;
+  ch->col = rc_malloc(a * sizeof *ch->col);
+  ch->val = rc_malloc(a * sizeof *ch->val);
+  ch->pcol = rc_malloc(b * sizeof *ch->pcol);
+  ch->pval = rc_malloc(b * sizeof *ch->pval);
+  ch->pvar = rc_malloc(b * sizeof *ch->pvar);
+  ch->pmom = rc_malloc(3 * b * sizeof *ch->pmom);
+  ch->ptorque = rc_malloc(3 * b * sizeof *ch->ptorque);
+  if (!ch->col || !ch->val || !ch->pcol || !ch->pval || !ch->pvar || !ch->pmom || !ch->ptorque) {
+    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu factors", ch->nnz);
   }
-  if (has_paths) {
-    rc_trace_paths *p = &r->paths;
-    p->npath = (size_t)npath;
-    p->nevent = (size_t)nevent;
-    p->face_first = rc_malloc((r->nface + 1) * sizeof *p->face_first);
-    p->event_first = rc_malloc((p->npath + 1) * sizeof *p->event_first);
-    p->events = rc_malloc((p->nevent ? p->nevent : 1) * sizeof *p->events);
-    p->end = rc_malloc(p->npath ? p->npath : 1);
-    p->dir = rc_malloc(3 * (p->npath ? p->npath : 1) * sizeof *p->dir);
-    p->moment = rc_malloc(3 * (p->npath ? p->npath : 1) * sizeof *p->moment);
-    if (!p->face_first || !p->event_first || !p->events || !p->end || !p->dir || !p->moment) {
-      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu paths", p->npath);
+  get_sizes(rd, ch->row, r->nface + 1);
+  get(rd, ch->col, ch->nnz * sizeof *ch->col);
+  get(rd, ch->val, ch->nnz * sizeof *ch->val);
+  get(rd, ch->escape, r->nface * sizeof(double));
+  get(rd, ch->escape_var, r->nface * sizeof(double));
+  get(rd, ch->emom, 3 * r->nface * sizeof(double));
+  get(rd, ch->emom_var, 3 * r->nface * sizeof(double));
+  get(rd, ch->etorque, 3 * r->nface * sizeof(double));
+  get(rd, ch->rmom, 3 * r->nface * sizeof(double));
+  get(rd, ch->rtorque, 3 * r->nface * sizeof(double));
+  get_sizes(rd, ch->prow, r->nface + 1);
+  get(rd, ch->pcol, ch->pnnz * sizeof *ch->pcol);
+  get(rd, ch->pval, ch->pnnz * sizeof(double));
+  get(rd, ch->pvar, ch->pnnz * sizeof(double));
+  get(rd, ch->pmom, 3 * ch->pnnz * sizeof(double));
+  get(rd, ch->ptorque, 3 * ch->pnnz * sizeof(double));
+  if (groups > 0) {
+    size_t g = groups;
+    ch->bval = rc_malloc(g * a * sizeof *ch->bval);
+    if (!ch->bval || !rc_trace__channel_alloc_groups(ch, r->nface, (int)g)) {
+      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu batch-group factors", ch->nnz);
     }
-    get_sizes(&rd, p->face_first, r->nface + 1);
-    get_sizes(&rd, p->event_first, p->npath + 1);
-    get(&rd, p->events, p->nevent * sizeof *p->events);
-    get(&rd, p->end, p->npath);
-    get(&rd, p->dir, 3 * p->npath * sizeof *p->dir);
-    get(&rd, p->moment, 3 * p->npath * sizeof *p->moment);
+    get(rd, ch->bval, g * ch->nnz * sizeof(float));
+    get(rd, ch->besc, g * r->nface * sizeof(double));
+    get(rd, ch->bemom, 3 * g * r->nface * sizeof(double));
+    get(rd, ch->betor, 3 * g * r->nface * sizeof(double));
   }
-  uint64_t sum = hasher_final(&rd.h), stored = 0;
-  if (!rd.short_read && fread(&stored, sizeof stored, 1, rd.fp) != 1) {
-    rd.short_read = 1;
+cleanup:
+  return status;
+}
+
+/* Allocate and read the recorded paths of r. */
+static rc_status load_paths(reader *rd, rc_trace_result *r, uint64_t npath, uint64_t nevent,
+                            rc_error *err) {
+  rc_status status = RC_OK;
+  rc_trace_paths *p = &r->paths;
+  p->npath = (size_t)npath;
+  p->nevent = (size_t)nevent;
+  p->face_first = rc_malloc((r->nface + 1) * sizeof *p->face_first);
+  p->event_first = rc_malloc((p->npath + 1) * sizeof *p->event_first);
+  p->events = rc_malloc((p->nevent ? p->nevent : 1) * sizeof *p->events);
+  p->end = rc_malloc(p->npath ? p->npath : 1);
+  p->dir = rc_malloc(3 * (p->npath ? p->npath : 1) * sizeof *p->dir);
+  p->moment = rc_malloc(3 * (p->npath ? p->npath : 1) * sizeof *p->moment);
+  if (!p->face_first || !p->event_first || !p->events || !p->end || !p->dir || !p->moment) {
+    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu paths", p->npath);
   }
-  if (rd.short_read) {
+  get_sizes(rd, p->face_first, r->nface + 1);
+  get_sizes(rd, p->event_first, p->npath + 1);
+  get(rd, p->events, p->nevent * sizeof *p->events);
+  get(rd, p->end, p->npath);
+  get(rd, p->dir, 3 * p->npath * sizeof *p->dir);
+  get(rd, p->moment, 3 * p->npath * sizeof *p->moment);
+cleanup:
+  return status;
+}
+
+/* The checksum at the end of the file, then the structure of what was read:
+ * row offsets and columns of every channel, path offsets, events and ends. */
+static rc_status load_verify(reader *rd, const rc_trace_result *r, const char *path,
+                             rc_error *err) {
+  rc_status status = RC_OK;
+  uint64_t sum = hasher_final(&rd->h), stored = 0;
+  if (!rd->short_read && fread(&stored, sizeof stored, 1, rd->fp) != 1) {
+    rd->short_read = 1;
+  }
+  if (rd->short_read) {
     RC_FAIL(RC_ERR_INPUT, path, 0, "truncated saved factors");
   }
   if (stored != sum) {
@@ -530,7 +551,7 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
             "corrupt saved factors: checksum %016llx, the content gives %016llx",
             (unsigned long long)stored, (unsigned long long)sum);
   }
-  for (uint32_t c = 0; c < nchannel; c++) {
+  for (uint32_t c = 0; c < r->nchannel; c++) {
     const rc_trace_channel *ch = &r->chan[c];
     if (!offsets_ok(ch->row, r->nface, ch->nnz) ||
         !columns_ok(ch->row, ch->col, r->nface, r->nface) ||
@@ -539,7 +560,7 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
       RC_FAIL(RC_ERR_INPUT, path, 0, "corrupt saved factors (channel %u rows)", c);
     }
   }
-  if (has_paths) {
+  if (r->paths.face_first) {
     const rc_trace_paths *p = &r->paths;
     if (!offsets_ok(p->face_first, r->nface, p->npath) ||
         !offsets_ok(p->event_first, p->npath, p->nevent)) {
@@ -556,6 +577,53 @@ rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expect
       }
     }
   }
+cleanup:
+  return status;
+}
+
+rc_status rc_trace_load(rc_trace_result **out, const char *path, uint64_t expected_hash,
+                        rc_error *err) {
+  rc_status status = RC_OK;
+  rc_trace_result *r = NULL;
+  reader rd = {NULL, {0, {0}, 0, 0}, 0};
+  file_header hd;
+  memset(&hd, 0, sizeof hd);
+  *out = NULL;
+  struct stat st;
+  RC_TRY(load_open(&rd, &st, path, err));
+  RC_TRY(load_header(&rd, &hd, expected_hash, st.st_size, path, err));
+  r = rc_calloc(1, sizeof *r);
+  RC_CHECK_ALLOC(r, sizeof *r);
+  r->nfacet = (size_t)hd.nfacet;
+  r->nface = (size_t)(2 * hd.nfacet);
+  r->npart = (size_t)hd.npart;
+  r->hash = hd.hash;
+  r->rays = (size_t)hd.rays;
+  r->batches = (int)hd.batches;
+  r->groups = (int)hd.groups;
+  r->nchannel = hd.nchannel;
+  r->rounds = (int)hd.rounds;
+  r->rays_traced = hd.rays_traced;
+  r->tolerance_met = (int)hd.tol_met;
+  r->max_rel_error = hd.stats[0];
+  r->build_seconds = hd.stats[1];
+  r->trace_seconds = hd.stats[2];
+  r->active = rc_malloc(r->nface);
+  RC_CHECK_ALLOC(r->active, r->nface);
+  get(&rd, r->active, r->nface);
+  for (size_t i = 0; i < r->nface; i++) {
+    if (r->active[i] > 1) {
+      RC_FAIL(RC_ERR_INPUT, path, 0, "corrupt saved factors (face flag %u)", r->active[i]);
+    }
+    r->nactive += r->active[i];
+  }
+  for (uint32_t c = 0; c < hd.nchannel; c++) {
+    RC_TRY(load_channel(&rd, r, &r->chan[c], hd.nnz[c], hd.pnnz[c], hd.groups, err));
+  }
+  if (hd.has_paths) {
+    RC_TRY(load_paths(&rd, r, hd.npath, hd.nevent, err));
+  }
+  RC_TRY(load_verify(&rd, r, path, err));
   *out = r;
   r = NULL;
 cleanup:

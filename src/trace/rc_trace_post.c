@@ -222,13 +222,11 @@ static int u32_cmp(const void *a, const void *b) {
   return x < y ? -1 : (x > y);
 }
 
-rc_status rc_trace_reweight(rc_trace_channel *out, const rc_trace_result *r, const rc_mesh *m,
-                            const double *specular, size_t nmat, rc_error *err) {
+/* The inputs of rc_trace_reweight: mesh, recorded paths, reflectances in
+ * [0, 1] for every material named. */
+static rc_status reweight_check(const rc_trace_result *r, const rc_mesh *m, const double *specular,
+                                size_t nmat, rc_error *err) {
   rc_status status = RC_OK;
-  double *acc = NULL;
-  uint8_t *seen = NULL;
-  uint32_t *keys = NULL;
-  memset(out, 0, sizeof *out);
   RC_TRY(rc_trace__check_match(r, m, err));
   const rc_trace_paths *P = &r->paths;
   if (P->face_first == NULL) {
@@ -251,6 +249,19 @@ rc_status rc_trace_reweight(rc_trace_channel *out, const rc_trace_result *r, con
               m->mat_front[f], m->mat_back[f], nmat);
     }
   }
+cleanup:
+  return status;
+}
+
+rc_status rc_trace_reweight(rc_trace_channel *out, const rc_trace_result *r, const rc_mesh *m,
+                            const double *specular, size_t nmat, rc_error *err) {
+  rc_status status = RC_OK;
+  double *acc = NULL;
+  uint8_t *seen = NULL;
+  uint32_t *keys = NULL;
+  memset(out, 0, sizeof *out);
+  RC_TRY(reweight_check(r, m, specular, nmat, err));
+  const rc_trace_paths *P = &r->paths;
   const rc_trace_channel *d = &r->chan[0];
   size_t nface = r->nface;
   double N = (double)r->rays, inv = 1.0 / N;
@@ -274,7 +285,9 @@ rc_status rc_trace_reweight(rc_trace_channel *out, const rc_trace_result *r, con
     total += need;
   }
   keys = rc_malloc(2 * (kcap ? kcap : 1) * sizeof *keys);
-  RC_CHECK_ALLOC(acc && seen && keys ? acc : NULL, nface * 9 + 8 * kcap);
+  RC_CHECK_ALLOC(acc, (nface ? nface : 1) * sizeof *acc);
+  RC_CHECK_ALLOC(seen, nface ? nface : 1);
+  RC_CHECK_ALLOC(keys, 2 * (kcap ? kcap : 1) * sizeof *keys);
   /* the result has at most `total` entries: reserve them once */
   out->col = rc_malloc((total ? total : 1) * sizeof *out->col);
   out->val = rc_malloc((total ? total : 1) * sizeof *out->val);

@@ -205,14 +205,14 @@ static rc_status vws_init(vws *v, int *ok, const rc_trace_result *r, const rc_me
   v->symd = ch->sym_scale != NULL;
   v->w = ch->sym_w;
   v->sig = rc_malloc((nnz ? nnz : 1) * sizeof *v->sig);
-  RC_CHECK_ALLOC(v->sig, nnz * sizeof *v->sig);
+  RC_CHECK_ALLOC(v->sig, (nnz ? nnz : 1) * sizeof *v->sig);
   if (v->symd) {
     v->sym = rc_malloc(nnz ? nnz : 1);
     v->partner = rc_malloc((nnz ? nnz : 1) * sizeof *v->partner);
     v->rsum = rc_calloc(n ? n : 1, sizeof *v->rsum);
-    RC_CHECK_ALLOC(v->sym, nnz);
-    RC_CHECK_ALLOC(v->partner, nnz * sizeof *v->partner);
-    RC_CHECK_ALLOC(v->rsum, n * sizeof *v->rsum);
+    RC_CHECK_ALLOC(v->sym, nnz ? nnz : 1);
+    RC_CHECK_ALLOC(v->partner, (nnz ? nnz : 1) * sizeof *v->partner);
+    RC_CHECK_ALLOC(v->rsum, (n ? n : 1) * sizeof *v->rsum);
     for (size_t i = 0; i < n; i++) {
       for (size_t e = ch->row[i]; e < ch->row[i + 1]; e++) {
         size_t j = ch->col[e];
@@ -227,7 +227,7 @@ static rc_status vws_init(vws *v, int *ok, const rc_trace_result *r, const rc_me
     double **vec[6] = {&v->c, &v->y, &v->res, &v->p, &v->q, &v->dinv};
     for (int k = 0; k < 6; k++) {
       *vec[k] = rc_calloc(n ? n : 1, sizeof(double));
-      RC_CHECK_ALLOC(*vec[k], n * sizeof(double));
+      RC_CHECK_ALLOC(*vec[k], (n ? n : 1) * sizeof(double));
     }
     for (size_t i = 0; i < n; i++) {
       v->fitted |= ch->sym_fit[i];
@@ -343,7 +343,9 @@ static rc_status parts_var_fast(vws *v, const rc_trace_parts *p, double *var, rc
   double *X = rc_calloc(2 * np * ng, sizeof *X), *Y = X ? X + np * ng : NULL;
   uint32_t *touched = rc_malloc((np ? np : 1) * sizeof *touched);
   uint8_t *hit = rc_calloc(np ? np : 1, 1);
-  RC_CHECK_ALLOC(X && touched && hit ? X : NULL, 2 * np * ng * sizeof *X + np * 5);
+  RC_CHECK_ALLOC(X, 2 * np * ng * sizeof *X);
+  RC_CHECK_ALLOC(touched, (np ? np : 1) * sizeof *touched);
+  RC_CHECK_ALLOC(hit, np ? np : 1);
   double *Fv = var, *Ev = var + np * np, *ev = Ev + np;
   for (size_t k = 0; k < r->nface; k++) {
     if (!r->active[k]) {
@@ -428,7 +430,7 @@ rc_status rc_trace_parts_errors(rc_trace_parts *p, const rc_trace_result *r, con
   p->errors_bound = fitted && nval > RC_TRACE_PART_FIT_MAX;
   if (!fitted || p->errors_bound) {
     double *var = rc_calloc(np * np + 4 * np + 1, sizeof *var);
-    RC_CHECK_ALLOC(var, (np * np + 4 * np) * sizeof *var);
+    RC_CHECK_ALLOC(var, (np * np + 4 * np + 1) * sizeof *var);
     status = parts_var_fast(&v, p, var, err);
     for (size_t a = 0; status == RC_OK && a < np; a++) {
       if (p->area[a] <= 0.0) {
@@ -448,9 +450,9 @@ rc_status rc_trace_parts_errors(rc_trace_parts *p, const rc_trace_result *r, con
   sF = rc_calloc(ch->nnz ? ch->nnz : 1, sizeof *sF);
   sE = rc_calloc(n ? n : 1, sizeof *sE);
   se = rc_calloc(3 * (n ? n : 1), sizeof *se);
-  RC_CHECK_ALLOC(sF, ch->nnz * sizeof *sF);
-  RC_CHECK_ALLOC(sE, n * sizeof *sE);
-  RC_CHECK_ALLOC(se, 3 * n * sizeof *se);
+  RC_CHECK_ALLOC(sF, (ch->nnz ? ch->nnz : 1) * sizeof *sF);
+  RC_CHECK_ALLOC(sE, (n ? n : 1) * sizeof *sE);
+  RC_CHECK_ALLOC(se, 3 * (n ? n : 1) * sizeof *se);
   for (size_t a = 0; a < np; a++) {
     double Ap = p->area[a];
     if (Ap <= 0.0) {
