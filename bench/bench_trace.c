@@ -26,24 +26,20 @@
  * measurement uses the first 4M primary rays.
  */
 #include <math.h>
-#include <pthread.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
 #include <time.h>
 
+#include "core/rc_clock.h"
+#include "core/rc_pool.h"
 #include "core/rc_vec.h"
 #include "mesh/rc_mesh.h"
 #include "scene/rc_scene.h"
 #include "trace/rc_embree.h"
 #include "trace/rc_trace.h"
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* CPU time of the whole process (all threads), s. */
 static double cpu_time(void) {
@@ -183,22 +179,32 @@ static rc_mesh *plates_scene(size_t n) {
   return m;
 }
 
-/* Raw first-hit throughput: T threads, each tracing a contiguous share of
- * the rays in chunks of 64 (as the exchange computation's waves). */
+/* Raw first-hit throughput: T workers of the thread pool claiming chunks of
+ * RAW_CHUNK rays, each traced in waves of 64 (as the exchange computation's
+ * waves). */
+#define RAW_CHUNK 4096
 typedef struct raw_job {
   const rc_embree *bvh;
   rc_embree_ray *rays;
   size_t n;
   rc_embree_mode mode;
+  atomic_size_t next; /* next chunk */
 } raw_job;
 
-static void *raw_main(void *arg) {
-  raw_job *j = arg;
-  for (size_t i = 0; i < j->n; i += 64) {
-    size_t k = j->n - i < 64 ? j->n - i : 64;
-    rc_embree_intersect(j->bvh, j->rays + i, k, j->mode);
+static void raw_main(void *ctx, int w) {
+  raw_job *j = ctx;
+  (void)w;
+  for (;;) {
+    size_t c = rc_pool_claim(&j->next);
+    if (c >= (j->n + RAW_CHUNK - 1) / RAW_CHUNK) {
+      break;
+    }
+    size_t end = (c + 1) * RAW_CHUNK < j->n ? (c + 1) * RAW_CHUNK : j->n;
+    for (size_t i = c * RAW_CHUNK; i < end; i += 64) {
+      size_t k = end - i < 64 ? end - i : 64;
+      rc_embree_intersect(j->bvh, j->rays + i, k, j->mode);
+    }
   }
-  return NULL;
 }
 
 /* Rays per second of wall time; *cpu_rate: per second of CPU time (all
@@ -211,21 +217,16 @@ static double raw_rate(const rc_embree *bvh, const float *org, const float *dir,
     rays[i].tnear = 0.0f;
     rays[i].tfar = INFINITY;
   }
-  pthread_t tid[64];
-  raw_job job[64];
-  double t0 = now(), c0 = cpu_time();
-  for (int t = 0; t < threads; t++) {
-    size_t a = n * (size_t)t / (size_t)threads, b = n * (size_t)(t + 1) / (size_t)threads;
-    job[t] = (raw_job){bvh, rays + a, b - a, mode};
-    pthread_create(&tid[t], NULL, raw_main, &job[t]);
-  }
-  for (int t = 0; t < threads; t++) {
-    pthread_join(tid[t], NULL);
-  }
+  raw_job job = {bvh, rays, n, mode, 0};
+  atomic_init(&job.next, 0);
+  rc_error err;
+  memset(&err, 0, sizeof err);
+  double t0 = rc_clock_s(), c0 = cpu_time();
+  die(rc_pool_run(NULL, threads, raw_main, &job, 0.0, NULL, NULL, &err), &err);
   if (cpu_rate) {
     *cpu_rate = (double)n / (cpu_time() - c0);
   }
-  return (double)n / (now() - t0);
+  return (double)n / (rc_clock_s() - t0);
 }
 
 static int parse_list(const char *s, double *v, int max) {
@@ -326,9 +327,9 @@ int main(int argc, char **argv) {
       for (int t = 0; t < nt; t++) {
         int th = (int)tl[t];
         rc_embree *bvh = NULL;
-        double t0 = now();
+        double t0 = rc_clock_s();
         die(rc_embree_create(&bvh, m, th, &err), &err);
-        double tb = now() - t0;
+        double tb = rc_clock_s() - t0;
         double c1, cm = (double)NAN, cp = (double)NAN;
         double r1 = raw_rate(bvh, org, dir, got, th, RC_EMBREE_SINGLE, er, &c1);
         double rm =
@@ -338,9 +339,9 @@ int main(int argc, char **argv) {
         rc_embree_destroy(&bvh);
         o.threads = th;
         rc_trace_result *res = NULL;
-        double w0 = now(), cc0 = cpu_time();
+        double w0 = rc_clock_s(), cc0 = cpu_time();
         die(rc_trace_compute(&res, m, NULL, NULL, 0, &o, &err), &err);
-        double wall = now() - w0, cpu = cpu_time() - cc0;
+        double wall = rc_clock_s() - w0, cpu = cpu_time() - cc0;
         double rate = (double)res->rays_traced / res->trace_seconds;
         double crate = (double)res->rays_traced / cpu;
         printf("%-7s %8zu %4d %6zu | %7.3f | %7.2f %7.2f %7.2f | %7.2f %7.2f %6.3f | %7.2f %7.2f "

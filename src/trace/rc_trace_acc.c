@@ -4,8 +4,10 @@
  * buffers (rc_gbuf, rc_trace_impl.h) the rows are written to.
  *
  * rc_gbuf: p holds cap bytes of which the first n are used; pushing grows cap
- * to the next power of two (at least 256) that holds the bytes, so n appends
- * cost O(n) copies; a buffer emptied by setting n = 0 keeps its storage.
+ * to the next power of two (at least 256, rc_array_capacity) that holds the
+ * bytes, so n appends cost O(n) copies; a buffer emptied by setting n = 0
+ * keeps its storage (hence the capacity field, which rc_array.h does not
+ * keep).
  * rc_trace__take hands the storage over, shrunk to n bytes.
  *
  * acc: a key is in the table iff slot[h] == e for its probe position h and
@@ -21,10 +23,10 @@
 
 int rc_trace__push(rc_gbuf *b, const void *src, size_t bytes) {
   if (b->n + bytes > b->cap) {
-    size_t cap = b->cap ? b->cap : 256;
-    while (cap < b->n + bytes) {
-      cap *= 2;
-    }
+    /* the next power of two that holds the bytes, at least 256 (cap is 0 or
+     * such a power: the doubling from cap gives the same) */
+    size_t need = b->n + bytes;
+    size_t cap = rc_array_capacity(need > 256 ? need : 256);
     char *p = rc_realloc(b->p, cap);
     if (p == NULL) {
       return 0;
@@ -263,29 +265,22 @@ int rc_trace__worker_scratch(worker *w, size_t n) {
   if (n <= w->scap) {
     return 1;
   }
-  size_t cap = w->scap ? w->scap : 256;
-  while (cap < n) {
-    cap *= 2;
+  /* scap is 0 or a power of two (rc_array_capacity), so each array holds
+   * rc_array_capacity(scap) = scap entries and grows to the next power of
+   * two at or above n */
+  uint32_t **arr[4] = {&w->sk, &w->si, &w->tk, &w->ti};
+  int ok = 1;
+  for (int k = 0; k < 4; k++) {
+    void *p = *arr[k];
+    if (rc_array_reserve(&p, w->scap, n, sizeof(uint32_t))) {
+      *arr[k] = p;
+    } else {
+      ok = 0;
+    }
   }
-  uint32_t *a = rc_realloc(w->sk, cap * sizeof *a);
-  if (a) {
-    w->sk = a;
-  }
-  uint32_t *b = rc_realloc(w->si, cap * sizeof *b);
-  if (b) {
-    w->si = b;
-  }
-  uint32_t *c = rc_realloc(w->tk, cap * sizeof *c);
-  if (c) {
-    w->tk = c;
-  }
-  uint32_t *d = rc_realloc(w->ti, cap * sizeof *d);
-  if (d) {
-    w->ti = d;
-  }
-  if (!a || !b || !c || !d) {
+  if (!ok) {
     return 0;
   }
-  w->scap = cap;
+  w->scap = rc_array_capacity(n);
   return 1;
 }
