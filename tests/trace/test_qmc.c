@@ -83,8 +83,10 @@ static int is_stratified_1d(const uint32_t *x, int m) {
   return 1;
 }
 
-int main(void) {
-  /* 1. the table is the bit-reversed Joe-Kuo direction numbers */
+enum { M = 10, N = 1 << M };
+
+/* 1. the table is the bit-reversed Joe-Kuo direction numbers */
+static void check_directions(void) {
   for (int d = 0; d < RC_QMC_DIMS; d++) {
     uint32_t V[33];
     joe_kuo(d, V);
@@ -95,9 +97,10 @@ int main(void) {
     RC_CHECK(ok, "direction numbers of dimension %d", d);
   }
   RC_CHECK(rc_qmc_reverse(0x12345678u) == rev32(0x12345678u), "bit reversal");
+}
 
-  /* 2. net properties, m = 10 (1024 points) */
-  enum { M = 10, N = 1 << M };
+/* 2. net properties, m = 10 (1024 points) */
+static void check_nets(void) {
   static uint32_t pts[RC_QMC_DIMS][N], spt[RC_QMC_DIMS][N];
   for (uint32_t i = 0; i < N; i++) {
     for (int d = 0; d < RC_QMC_DIMS; d++) {
@@ -149,14 +152,17 @@ int main(void) {
     }
     RC_CHECK_CLOSE(s / nseed, 0.5, 0.0, 4.0 * sqrt(1.0 / 12.0 / nseed), "scrambled point mean");
   }
+}
 
-  /* 3. maps, with 4096 scrambled points */
+/* 3. maps, with 4096 scrambled points */
+static void check_maps(void) {
   enum { NP = 4096 };
   double mb0 = 0, mb1 = 0, mb2 = 0, mb00 = 0, mz = 0, mz2 = 0, mx = 0, my = 0, mr2 = 0,
          worst_norm = 0;
   double mc3 = 0, mc10 = 0, mcbig = 0, cbig_min = 1;
   rc_vec3 n = rc_v3_normalize(rc_v3(0.3, -0.4, 0.8)), t1, t2;
   rc_qmc_basis(n, &t1, &t2);
+  rc_qmc_walk w;
   rc_qmc_walk_init(&w, 99);
   for (uint32_t k = 0; k < NP; k++) {
     if (k) {
@@ -205,8 +211,10 @@ int main(void) {
   RC_CHECK_CLOSE(mc10 / NP, 11.0 / 12, 0.0, 3e-4, "Phong n=10 E[cos psi]");
   RC_CHECK_CLOSE(mcbig / NP, (1e6 + 1) / (1e6 + 2), 0.0, 1e-8, "Phong n=1e6 E[cos psi]");
   RC_CHECK(cbig_min > 0.9999, "Phong n=1e6 stays near the axis (min cos %.9f)", cbig_min);
+}
 
-  /* 4. sine/cosine polynomials and the basis */
+/* 4. sine/cosine polynomials and the basis */
+static void check_polynomials(void) {
   double worst = 0;
   for (int k = -1000; k <= 1000; k++) {
     double t = (RC_PI / 4) * k / 1000.0, s, c;
@@ -234,5 +242,12 @@ int main(void) {
     }
     RC_CHECK(is_stratified_1d(xs, M), "shuffled points stratified");
   }
+}
+
+int main(void) {
+  check_directions();
+  check_nets();
+  check_maps();
+  check_polynomials();
   return rc_test_summary("trace_qmc");
 }

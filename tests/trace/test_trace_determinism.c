@@ -78,6 +78,118 @@ static int same_paths(const rc_trace_paths *a, const rc_trace_paths *b, size_t n
          SAME(a->moment, b->moment, 3 * a->npath * sizeof(double));
 }
 
+/* 2. symmetrisation of both channels of r1 (traced on m with reflectances spec) */
+static void check_symmetrize(rc_trace_result *r1, rc_mesh *m, const double *spec) {
+  for (int c = 0; c < 2; c++) {
+    rc_trace_parts *before = tg_parts(r1, m, c);
+    rc_trace_sym_report rep;
+    rc_error err;
+    rc_error_clear(&err);
+    tg_ok(rc_trace_symmetrize(r1, m, spec, 2, c, &rep, &err), &err, "symmetrize");
+    printf("  channel %d: reciprocity %.2e -> %.2e, closure %.2e -> %.2e; fitting: %d sweeps, "
+           "row sums within %.1e of the traced ones, %zu rows scaled\n",
+           c, rep.reciprocity_before, rep.reciprocity_after, rep.closure_before, rep.closure_after,
+           rep.iterations, rep.target_defect, rep.scaled_rows);
+    RC_CHECK(rep.reciprocity_after <= 1e-12, "reciprocity after %g", rep.reciprocity_after);
+    RC_CHECK(rep.closure_after <= 1e-12, "closure after %g", rep.closure_after);
+    RC_CHECK(rep.reciprocity_before > 1e-6, "there was something to fix (%g)",
+             rep.reciprocity_before);
+    RC_CHECK(rep.closure_before <= 1e-12, "traced rows close (%g)", rep.closure_before);
+    const rc_trace_channel *ch = rc_trace_channel_get(r1, c);
+    /* independent check of reciprocity on every stored pair */
+    double worst = 0, Emin = 1;
+    for (size_t i = 0; i < r1->nface; i++) {
+      if (!r1->active[i]) {
+        continue;
+      }
+      Emin = fmin(Emin, ch->escape[i]);
+      for (size_t k = ch->row[i]; k < ch->row[i + 1]; k++) {
+        size_t j = ch->col[k];
+        if (!r1->active[j]) {
+          continue;
+        }
+        double wi = 1, wj = 1;
+        if (c == 1) {
+          wi = 1 - spec[(i & 1) ? m->mat_back[i >> 1] : m->mat_front[i >> 1]];
+          wj = 1 - spec[(j & 1) ? m->mat_back[j >> 1] : m->mat_front[j >> 1]];
+        }
+        double gij = m->area[i >> 1] * ch->val[k] / wj;
+        double gji = m->area[j >> 1] * rc_trace_factor(ch, j, i) / wi;
+        worst = fmax(worst, fabs(gij - gji) / fmax(m->area[i >> 1], m->area[j >> 1]));
+      }
+    }
+    RC_CHECK(worst <= 1e-12, "recomputed reciprocity defect %g", worst);
+    RC_CHECK(Emin >= 0.0, "escape stays >= 0 (min %g)", Emin);
+    /* the scene is closed: nothing may leak after symmetrisation */
+    double Emax = 0;
+    for (size_t i = 0; i < r1->nface; i++) {
+      Emax = r1->active[i] ? fmax(Emax, ch->escape[i]) : Emax;
+    }
+    RC_CHECK(Emax < 1e-12, "closed scene stays closed (max E %g)", Emax);
+    rc_trace_parts *after = tg_parts(r1, m, c);
+    /* the corrections are of the size of the statistical errors: RMS of
+     * (change / standard error) over the part pairs near 1, worst below 8
+     * (the 4-batch error estimates of single pairs are themselves noisy) */
+    double dev = 0, rms = 0;
+    size_t np2 = after->npart * after->npart;
+    for (size_t k = 0; k < np2; k++) {
+      double e = fmax(before->F_err[k], 1e-4);
+      double z = fabs(after->F[k] - before->F[k]) / e;
+      dev = fmax(dev, z);
+      rms += z * z;
+    }
+    rms = sqrt(rms / (double)np2);
+    printf("  channel %d: part factors moved by %.2f standard errors RMS, %.2f at most\n", c, rms,
+           dev);
+    RC_CHECK(rms < 2.0 && dev < 8.0, "symmetrisation moves part factors by %g sigma RMS, %g max",
+             rms, dev);
+    rc_trace_parts_destroy(&before);
+    rc_trace_parts_destroy(&after);
+  }
+}
+
+static void check_rounds(rc_mesh *m) {
+  rc_trace_options ot;
+  rc_trace_options_default(&ot);
+  ot.rays = 100;
+  ot.threads = 2;
+  ot.tolerance = 2e-2;
+  ot.tolerance_floor = 0.05;
+  ot.max_rays = 100 * 256;
+  rc_trace_result *q = tg_trace(m, NULL, NULL, 0, &ot);
+  printf("  tolerance %.0e: %d rounds, %zu rays/face, worst relative error %.2e, met %d\n",
+         ot.tolerance, q->rounds, q->rays, q->max_rel_error, q->tolerance_met);
+  RC_CHECK(q->rounds > 1 && q->rays > 100, "rounds were added (%d)", q->rounds);
+  RC_CHECK(q->tolerance_met && q->max_rel_error <= ot.tolerance, "tolerance met (%g)",
+           q->max_rel_error);
+  /* the reported error is what the final aggregation gives */
+  rc_trace_parts *p = tg_parts(q, m, RC_TRACE_DIRECT);
+  double worst = 0;
+  for (size_t a = 0; a < p->npart; a++) {
+    for (size_t b = 0; b < p->npart; b++) {
+      double v = p->F[a * p->npart + b];
+      worst = fmax(worst, p->F_err[a * p->npart + b] / fmax(v, ot.tolerance_floor));
+    }
+    worst = fmax(worst, p->escape_err[a] / fmax(p->escape[a], ot.tolerance_floor));
+  }
+  RC_CHECK_CLOSE(worst, q->max_rel_error, 1e-9, 0.0, "reported worst error");
+  /* the sums of the rounds still close ray by ray */
+  const rc_trace_channel *c = rc_trace_channel_get(q, 0);
+  double wc = 0;
+  for (size_t i = 0; i < q->nface; i++) {
+    if (q->active[i]) {
+      double s = c->escape[i];
+      for (size_t k = c->row[i]; k < c->row[i + 1]; k++) {
+        s += c->val[k];
+      }
+      wc = fmax(wc, fabs(s - 1));
+    }
+  }
+  RC_CHECK(wc < 1e-12, "closure after rounds %g", wc);
+  rc_trace_parts_destroy(&p);
+  rc_trace_destroy(&q);
+}
+
 int main(void) {
   double spec[2] = {0.0, 0.4}, phong[2] = {1e6, 20.0};
   rc_mesh *m = plate_box(40, 4);
@@ -129,118 +241,13 @@ int main(void) {
   }
 
   /* 2. symmetrisation */
-  for (int c = 0; c < 2; c++) {
-    rc_trace_parts *before = tg_parts(r[1], m, c);
-    rc_trace_sym_report rep;
-    rc_error err;
-    rc_error_clear(&err);
-    tg_ok(rc_trace_symmetrize(r[1], m, spec, 2, c, &rep, &err), &err, "symmetrize");
-    printf("  channel %d: reciprocity %.2e -> %.2e, closure %.2e -> %.2e; fitting: %d sweeps, "
-           "row sums within %.1e of the traced ones, %zu rows scaled\n",
-           c, rep.reciprocity_before, rep.reciprocity_after, rep.closure_before, rep.closure_after,
-           rep.iterations, rep.target_defect, rep.scaled_rows);
-    RC_CHECK(rep.reciprocity_after <= 1e-12, "reciprocity after %g", rep.reciprocity_after);
-    RC_CHECK(rep.closure_after <= 1e-12, "closure after %g", rep.closure_after);
-    RC_CHECK(rep.reciprocity_before > 1e-6, "there was something to fix (%g)",
-             rep.reciprocity_before);
-    RC_CHECK(rep.closure_before <= 1e-12, "traced rows close (%g)", rep.closure_before);
-    const rc_trace_channel *ch = rc_trace_channel_get(r[1], c);
-    /* independent check of reciprocity on every stored pair */
-    double worst = 0, Emin = 1;
-    for (size_t i = 0; i < r[1]->nface; i++) {
-      if (!r[1]->active[i]) {
-        continue;
-      }
-      Emin = fmin(Emin, ch->escape[i]);
-      for (size_t k = ch->row[i]; k < ch->row[i + 1]; k++) {
-        size_t j = ch->col[k];
-        if (!r[1]->active[j]) {
-          continue;
-        }
-        double wi = 1, wj = 1;
-        if (c == 1) {
-          wi = 1 - spec[(i & 1) ? m->mat_back[i >> 1] : m->mat_front[i >> 1]];
-          wj = 1 - spec[(j & 1) ? m->mat_back[j >> 1] : m->mat_front[j >> 1]];
-        }
-        double gij = m->area[i >> 1] * ch->val[k] / wj;
-        double gji = m->area[j >> 1] * rc_trace_factor(ch, j, i) / wi;
-        worst = fmax(worst, fabs(gij - gji) / fmax(m->area[i >> 1], m->area[j >> 1]));
-      }
-    }
-    RC_CHECK(worst <= 1e-12, "recomputed reciprocity defect %g", worst);
-    RC_CHECK(Emin >= 0.0, "escape stays >= 0 (min %g)", Emin);
-    /* the scene is closed: nothing may leak after symmetrisation */
-    double Emax = 0;
-    for (size_t i = 0; i < r[1]->nface; i++) {
-      Emax = r[1]->active[i] ? fmax(Emax, ch->escape[i]) : Emax;
-    }
-    RC_CHECK(Emax < 1e-12, "closed scene stays closed (max E %g)", Emax);
-    rc_trace_parts *after = tg_parts(r[1], m, c);
-    /* the corrections are of the size of the statistical errors: RMS of
-     * (change / standard error) over the part pairs near 1, worst below 8
-     * (the 4-batch error estimates of single pairs are themselves noisy) */
-    double dev = 0, rms = 0;
-    size_t np2 = after->npart * after->npart;
-    for (size_t k = 0; k < np2; k++) {
-      double e = fmax(before->F_err[k], 1e-4);
-      double z = fabs(after->F[k] - before->F[k]) / e;
-      dev = fmax(dev, z);
-      rms += z * z;
-    }
-    rms = sqrt(rms / (double)np2);
-    printf("  channel %d: part factors moved by %.2f standard errors RMS, %.2f at most\n", c, rms,
-           dev);
-    RC_CHECK(rms < 2.0 && dev < 8.0, "symmetrisation moves part factors by %g sigma RMS, %g max",
-             rms, dev);
-    rc_trace_parts_destroy(&before);
-    rc_trace_parts_destroy(&after);
-  }
+  check_symmetrize(r[1], m, spec);
   for (int t = 0; t < 3; t++) {
     rc_trace_destroy(&r[t]);
   }
 
   /* 3. tolerance rounds */
-  {
-    rc_trace_options ot;
-    rc_trace_options_default(&ot);
-    ot.rays = 100;
-    ot.threads = 2;
-    ot.tolerance = 2e-2;
-    ot.tolerance_floor = 0.05;
-    ot.max_rays = 100 * 256;
-    rc_trace_result *q = tg_trace(m, NULL, NULL, 0, &ot);
-    printf("  tolerance %.0e: %d rounds, %zu rays/face, worst relative error %.2e, met %d\n",
-           ot.tolerance, q->rounds, q->rays, q->max_rel_error, q->tolerance_met);
-    RC_CHECK(q->rounds > 1 && q->rays > 100, "rounds were added (%d)", q->rounds);
-    RC_CHECK(q->tolerance_met && q->max_rel_error <= ot.tolerance, "tolerance met (%g)",
-             q->max_rel_error);
-    /* the reported error is what the final aggregation gives */
-    rc_trace_parts *p = tg_parts(q, m, RC_TRACE_DIRECT);
-    double worst = 0;
-    for (size_t a = 0; a < p->npart; a++) {
-      for (size_t b = 0; b < p->npart; b++) {
-        double v = p->F[a * p->npart + b];
-        worst = fmax(worst, p->F_err[a * p->npart + b] / fmax(v, ot.tolerance_floor));
-      }
-      worst = fmax(worst, p->escape_err[a] / fmax(p->escape[a], ot.tolerance_floor));
-    }
-    RC_CHECK_CLOSE(worst, q->max_rel_error, 1e-9, 0.0, "reported worst error");
-    /* the sums of the rounds still close ray by ray */
-    const rc_trace_channel *c = rc_trace_channel_get(q, 0);
-    double wc = 0;
-    for (size_t i = 0; i < q->nface; i++) {
-      if (q->active[i]) {
-        double s = c->escape[i];
-        for (size_t k = c->row[i]; k < c->row[i + 1]; k++) {
-          s += c->val[k];
-        }
-        wc = fmax(wc, fabs(s - 1));
-      }
-    }
-    RC_CHECK(wc < 1e-12, "closure after rounds %g", wc);
-    rc_trace_parts_destroy(&p);
-    rc_trace_destroy(&q);
-  }
+  check_rounds(m);
   rc_mesh_destroy(&m);
   return rc_test_summary("trace_determinism");
 }

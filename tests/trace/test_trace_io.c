@@ -91,6 +91,167 @@ static void copy_bytes(const char *src, const char *dst, long n, long flip) {
   fclose(out);
 }
 
+/* the file's last 8 bytes: rc_trace_checksum of the bytes before them */
+static void check_checksum(const char *path) {
+  long n = file_size(path);
+  unsigned char *bytes = malloc((size_t)n);
+  FILE *fp = fopen(path, "rb");
+  RC_CHECK(bytes && fp && fread(bytes, 1, (size_t)n, fp) == (size_t)n, "read back the file");
+  fclose(fp);
+  uint64_t stored;
+  memcpy(&stored, bytes + n - 8, sizeof stored);
+  RC_CHECK(stored == rc_trace_checksum(bytes, (size_t)n - 8), "checksum %016llx, stored %016llx",
+           (unsigned long long)rc_trace_checksum(bytes, (size_t)n - 8), (unsigned long long)stored);
+  bytes[n / 2] ^= 1;
+  RC_CHECK(stored != rc_trace_checksum(bytes, (size_t)n - 8), "a flipped bit changes it");
+  free(bytes);
+}
+
+/* the hash follows the inputs */
+static void check_hash(rc_mesh *m, const double *spec, const double *phong,
+                       const rc_trace_options *o, uint64_t h, const char *path) {
+  rc_trace_result *l = NULL;
+  rc_error err;
+  rc_trace_options o2 = *o;
+  o2.threads = 1;
+  o2.intersect = 1;
+  RC_CHECK(rc_trace_hash(m, spec, phong, 2, &o2) == h, "threads/intersect do not change it");
+  o2 = *o;
+  o2.seed = 7;
+  RC_CHECK(rc_trace_hash(m, spec, phong, 2, &o2) != h, "seed changes it");
+  o2 = *o;
+  o2.rays = 300;
+  RC_CHECK(rc_trace_hash(m, spec, phong, 2, &o2) != h, "rays change it");
+  double spec2[2] = {0.0, 0.51};
+  RC_CHECK(rc_trace_hash(m, spec2, phong, 2, o) != h, "a reflectance changes it");
+  rc_mesh *m2 = scene(1e-9);
+  RC_CHECK(rc_trace_hash(m2, spec, phong, 2, o) != h, "a vertex changes it");
+  rc_mesh_destroy(&m2);
+  m->sides[3] = RC_SIDE_FRONT;
+  uint64_t h2 = rc_trace_hash(m, spec, phong, 2, o);
+  m->sides[3] = RC_SIDE_BOTH;
+  RC_CHECK(h2 != h, "the active sides change it");
+  /* a stale file is refused with the documented message */
+  rc_error_clear(&err);
+  RC_CHECK(rc_trace_load(&l, path, h ^ 1, &err) == RC_ERR_INPUT && l == NULL, "stale refused");
+  RC_CHECK(contains(&err, "saved factors were computed for another scene or options (hash") &&
+               strcmp(err.file, path) == 0 && err.line == 0,
+           "stale message: %s:%ld: %s", err.file, err.line, err.message);
+}
+
+/* truncated, corrupted, foreign, missing */
+static void check_bad_files(const rc_trace_result *r, uint64_t h, const char *dir, const char *path,
+                            const char *bad) {
+  rc_trace_result *l = NULL;
+  rc_error err;
+  long n = file_size(path);
+  copy_bytes(path, bad, n - 100, -1);
+  rc_error_clear(&err);
+  RC_CHECK(rc_trace_load(&l, bad, h, &err) == RC_ERR_INPUT && contains(&err, "truncated"),
+           "truncated: %s", err.message);
+  copy_bytes(path, bad, 100, -1);
+  rc_error_clear(&err);
+  RC_CHECK(rc_trace_load(&l, bad, h, &err) == RC_ERR_INPUT && contains(&err, "truncated"),
+           "truncated header: %s", err.message);
+  copy_bytes(path, bad, n, n / 2);
+  rc_error_clear(&err);
+  RC_CHECK(rc_trace_load(&l, bad, h, &err) == RC_ERR_INPUT && contains(&err, "checksum"),
+           "corrupt byte: %s", err.message);
+  copy_bytes(path, bad, n, n - 3);
+  rc_error_clear(&err);
+  RC_CHECK(rc_trace_load(&l, bad, h, &err) == RC_ERR_INPUT && contains(&err, "checksum"),
+           "corrupt checksum: %s", err.message);
+  FILE *fp = fopen(bad, "wb");
+  fputs("<?xml version='1.0'?><scene/>\n", fp);
+  fclose(fp);
+  rc_error_clear(&err);
+  RC_CHECK(rc_trace_load(&l, bad, h, &err) == RC_ERR_INPUT && contains(&err, "magic"),
+           "foreign file: %s", err.message);
+  fp = fopen(bad, "wb");
+  fclose(fp);
+  rc_error_clear(&err);
+  RC_CHECK(rc_trace_load(&l, bad, h, &err) == RC_ERR_INPUT, "empty file: %s", err.message);
+  rc_error_clear(&err);
+  RC_CHECK(rc_trace_load(&l, "/nonexistent/x.bin", h, &err) == RC_ERR_INPUT, "missing file: %s",
+           err.message);
+  rc_error_clear(&err);
+  RC_CHECK(rc_trace_load(&l, dir, h, &err) == RC_ERR_INPUT && contains(&err, "directory"),
+           "directory: %s", err.message);
+  rc_error_clear(&err);
+  RC_CHECK(rc_trace_save(r, dir, &err) == RC_ERR_INPUT, "saving onto a directory: %s", err.message);
+  rc_error_clear(&err);
+  RC_CHECK(rc_trace_save(r, "/nonexistent/dir/x.bin", &err) == RC_ERR_IO,
+           "saving into a missing folder: %s", err.message);
+  RC_CHECK(l == NULL, "nothing returned on failure");
+}
+
+/* bad options and materials */
+static void check_bad_options(rc_mesh *m, const double *spec, const double *phong,
+                              const rc_trace_options *o) {
+  rc_error err;
+  struct {
+    const char *what, *word;
+    rc_trace_options o;
+  } cases[8];
+  for (int k = 0; k < 8; k++) {
+    rc_trace_options_default(&cases[k].o);
+  }
+  cases[0].what = "rays 0";
+  cases[0].word = "--rays 0";
+  cases[0].o.rays = 0;
+  cases[1].what = "batches 1";
+  cases[1].word = "batches 1";
+  cases[1].o.batches = 1;
+  cases[2].what = "cutoff 1";
+  cases[2].word = "cutoff 1";
+  cases[2].o.cutoff = 1.0;
+  cases[3].what = "threads -1";
+  cases[3].word = "--threads -1";
+  cases[3].o.threads = -1;
+  cases[4].what = "tolerance nan";
+  cases[4].word = "--tolerance";
+  cases[4].o.tolerance = (double)NAN;
+  cases[5].what = "max_bounces 300";
+  cases[5].word = "max_bounces 300";
+  cases[5].o.max_bounces = 300;
+  cases[6].what = "offset 0.5";
+  cases[6].word = "offset_epsilon 0.5";
+  cases[6].o.offset_epsilon = 0.5;
+  cases[7].what = "specular 2";
+  cases[7].word = "--specular 2";
+  cases[7].o.specular = 2;
+  for (int k = 0; k < 8; k++) {
+    rc_trace_result *q = NULL;
+    rc_error_clear(&err);
+    rc_status st = rc_trace_compute(&q, m, spec, phong, 2, &cases[k].o, &err);
+    RC_CHECK(st == RC_ERR_INPUT && q == NULL && contains(&err, cases[k].word), "%s: %s",
+             cases[k].what, err.message);
+  }
+  rc_trace_result *q = NULL;
+  rc_error_clear(&err);
+  RC_CHECK(rc_trace_compute(&q, m, spec, phong, 1, o, &err) == RC_ERR_INPUT &&
+               contains(&err, "only 1 reflectances"),
+           "material beyond the array: %s", err.message);
+  double spec3[2] = {0.0, 1.5};
+  rc_error_clear(&err);
+  RC_CHECK(rc_trace_compute(&q, m, spec3, phong, 2, o, &err) == RC_ERR_INPUT &&
+               contains(&err, "1.5"),
+           "reflectance 1.5: %s", err.message);
+  rc_mesh *e = tg_mesh();
+  rc_error_clear(&err);
+  RC_CHECK(rc_trace_compute(&q, e, NULL, NULL, 0, o, &err) == RC_ERR_INPUT, "empty mesh: %s",
+           err.message);
+  rc_mesh_destroy(&e);
+  /* a non-finite vertex is refused before it reaches Embree */
+  rc_mesh *nanm = scene(0.0);
+  nanm->vert[4] = (double)NAN;
+  rc_error_clear(&err);
+  RC_CHECK(rc_trace_compute(&q, nanm, spec, phong, 2, o, &err) == RC_ERR_INPUT &&
+               contains(&err, "vertex 1"),
+           "NaN vertex: %s", err.message);
+  rc_mesh_destroy(&nanm);
+}
+
 int main(void) {
   double spec[2] = {0.0, 0.5}, phong[2] = {1e6, 30.0};
   rc_trace_options o;
@@ -118,158 +279,11 @@ int main(void) {
   RC_CHECK(l && same_result(r, l), "loaded result identical to the saved one");
   rc_trace_destroy(&l);
 
-  /* the file's last 8 bytes: rc_trace_checksum of the bytes before them */
-  {
-    long n = file_size(path);
-    unsigned char *bytes = malloc((size_t)n);
-    FILE *fp = fopen(path, "rb");
-    RC_CHECK(bytes && fp && fread(bytes, 1, (size_t)n, fp) == (size_t)n, "read back the file");
-    fclose(fp);
-    uint64_t stored;
-    memcpy(&stored, bytes + n - 8, sizeof stored);
-    RC_CHECK(stored == rc_trace_checksum(bytes, (size_t)n - 8), "checksum %016llx, stored %016llx",
-             (unsigned long long)rc_trace_checksum(bytes, (size_t)n - 8),
-             (unsigned long long)stored);
-    bytes[n / 2] ^= 1;
-    RC_CHECK(stored != rc_trace_checksum(bytes, (size_t)n - 8), "a flipped bit changes it");
-    free(bytes);
-  }
+  check_checksum(path);
 
-  /* the hash follows the inputs */
-  {
-    rc_trace_options o2 = o;
-    o2.threads = 1;
-    o2.intersect = 1;
-    RC_CHECK(rc_trace_hash(m, spec, phong, 2, &o2) == h, "threads/intersect do not change it");
-    o2 = o;
-    o2.seed = 7;
-    RC_CHECK(rc_trace_hash(m, spec, phong, 2, &o2) != h, "seed changes it");
-    o2 = o;
-    o2.rays = 300;
-    RC_CHECK(rc_trace_hash(m, spec, phong, 2, &o2) != h, "rays change it");
-    double spec2[2] = {0.0, 0.51};
-    RC_CHECK(rc_trace_hash(m, spec2, phong, 2, &o) != h, "a reflectance changes it");
-    rc_mesh *m2 = scene(1e-9);
-    RC_CHECK(rc_trace_hash(m2, spec, phong, 2, &o) != h, "a vertex changes it");
-    rc_mesh_destroy(&m2);
-    m->sides[3] = RC_SIDE_FRONT;
-    uint64_t h2 = rc_trace_hash(m, spec, phong, 2, &o);
-    m->sides[3] = RC_SIDE_BOTH;
-    RC_CHECK(h2 != h, "the active sides change it");
-    /* a stale file is refused with the documented message */
-    rc_error_clear(&err);
-    RC_CHECK(rc_trace_load(&l, path, h ^ 1, &err) == RC_ERR_INPUT && l == NULL, "stale refused");
-    RC_CHECK(contains(&err, "saved factors were computed for another scene or options (hash") &&
-                 strcmp(err.file, path) == 0 && err.line == 0,
-             "stale message: %s:%ld: %s", err.file, err.line, err.message);
-  }
-  /* truncated, corrupted, foreign, missing */
-  {
-    long n = file_size(path);
-    copy_bytes(path, bad, n - 100, -1);
-    rc_error_clear(&err);
-    RC_CHECK(rc_trace_load(&l, bad, h, &err) == RC_ERR_INPUT && contains(&err, "truncated"),
-             "truncated: %s", err.message);
-    copy_bytes(path, bad, 100, -1);
-    rc_error_clear(&err);
-    RC_CHECK(rc_trace_load(&l, bad, h, &err) == RC_ERR_INPUT && contains(&err, "truncated"),
-             "truncated header: %s", err.message);
-    copy_bytes(path, bad, n, n / 2);
-    rc_error_clear(&err);
-    RC_CHECK(rc_trace_load(&l, bad, h, &err) == RC_ERR_INPUT && contains(&err, "checksum"),
-             "corrupt byte: %s", err.message);
-    copy_bytes(path, bad, n, n - 3);
-    rc_error_clear(&err);
-    RC_CHECK(rc_trace_load(&l, bad, h, &err) == RC_ERR_INPUT && contains(&err, "checksum"),
-             "corrupt checksum: %s", err.message);
-    FILE *fp = fopen(bad, "wb");
-    fputs("<?xml version='1.0'?><scene/>\n", fp);
-    fclose(fp);
-    rc_error_clear(&err);
-    RC_CHECK(rc_trace_load(&l, bad, h, &err) == RC_ERR_INPUT && contains(&err, "magic"),
-             "foreign file: %s", err.message);
-    fp = fopen(bad, "wb");
-    fclose(fp);
-    rc_error_clear(&err);
-    RC_CHECK(rc_trace_load(&l, bad, h, &err) == RC_ERR_INPUT, "empty file: %s", err.message);
-    rc_error_clear(&err);
-    RC_CHECK(rc_trace_load(&l, "/nonexistent/x.bin", h, &err) == RC_ERR_INPUT, "missing file: %s",
-             err.message);
-    rc_error_clear(&err);
-    RC_CHECK(rc_trace_load(&l, dir, h, &err) == RC_ERR_INPUT && contains(&err, "directory"),
-             "directory: %s", err.message);
-    rc_error_clear(&err);
-    RC_CHECK(rc_trace_save(r, dir, &err) == RC_ERR_INPUT, "saving onto a directory: %s",
-             err.message);
-    rc_error_clear(&err);
-    RC_CHECK(rc_trace_save(r, "/nonexistent/dir/x.bin", &err) == RC_ERR_IO,
-             "saving into a missing folder: %s", err.message);
-    RC_CHECK(l == NULL, "nothing returned on failure");
-  }
-  /* bad options and materials */
-  {
-    struct {
-      const char *what, *word;
-      rc_trace_options o;
-    } cases[8];
-    for (int k = 0; k < 8; k++) {
-      rc_trace_options_default(&cases[k].o);
-    }
-    cases[0].what = "rays 0";
-    cases[0].word = "--rays 0";
-    cases[0].o.rays = 0;
-    cases[1].what = "batches 1";
-    cases[1].word = "batches 1";
-    cases[1].o.batches = 1;
-    cases[2].what = "cutoff 1";
-    cases[2].word = "cutoff 1";
-    cases[2].o.cutoff = 1.0;
-    cases[3].what = "threads -1";
-    cases[3].word = "--threads -1";
-    cases[3].o.threads = -1;
-    cases[4].what = "tolerance nan";
-    cases[4].word = "--tolerance";
-    cases[4].o.tolerance = (double)NAN;
-    cases[5].what = "max_bounces 300";
-    cases[5].word = "max_bounces 300";
-    cases[5].o.max_bounces = 300;
-    cases[6].what = "offset 0.5";
-    cases[6].word = "offset_epsilon 0.5";
-    cases[6].o.offset_epsilon = 0.5;
-    cases[7].what = "specular 2";
-    cases[7].word = "--specular 2";
-    cases[7].o.specular = 2;
-    for (int k = 0; k < 8; k++) {
-      rc_trace_result *q = NULL;
-      rc_error_clear(&err);
-      rc_status st = rc_trace_compute(&q, m, spec, phong, 2, &cases[k].o, &err);
-      RC_CHECK(st == RC_ERR_INPUT && q == NULL && contains(&err, cases[k].word), "%s: %s",
-               cases[k].what, err.message);
-    }
-    rc_trace_result *q = NULL;
-    rc_error_clear(&err);
-    RC_CHECK(rc_trace_compute(&q, m, spec, phong, 1, &o, &err) == RC_ERR_INPUT &&
-                 contains(&err, "only 1 reflectances"),
-             "material beyond the array: %s", err.message);
-    double spec3[2] = {0.0, 1.5};
-    rc_error_clear(&err);
-    RC_CHECK(rc_trace_compute(&q, m, spec3, phong, 2, &o, &err) == RC_ERR_INPUT &&
-                 contains(&err, "1.5"),
-             "reflectance 1.5: %s", err.message);
-    rc_mesh *e = tg_mesh();
-    rc_error_clear(&err);
-    RC_CHECK(rc_trace_compute(&q, e, NULL, NULL, 0, &o, &err) == RC_ERR_INPUT, "empty mesh: %s",
-             err.message);
-    rc_mesh_destroy(&e);
-    /* a non-finite vertex is refused before it reaches Embree */
-    rc_mesh *nanm = scene(0.0);
-    nanm->vert[4] = (double)NAN;
-    rc_error_clear(&err);
-    RC_CHECK(rc_trace_compute(&q, nanm, spec, phong, 2, &o, &err) == RC_ERR_INPUT &&
-                 contains(&err, "vertex 1"),
-             "NaN vertex: %s", err.message);
-    rc_mesh_destroy(&nanm);
-  }
+  check_hash(m, spec, phong, &o, h, path);
+  check_bad_files(r, h, dir, path, bad);
+  check_bad_options(m, spec, phong, &o);
   unlink(path);
   unlink(bad);
   rmdir(dir);
