@@ -191,10 +191,7 @@ cleanup:
   return status;
 }
 
-/* Rays per batch: ceil(rays / batches). */
-/* Batch groups G of the per-group estimates: the largest divisor of
- * options.batches that is at most RC_TRACE_MAX_GROUPS, so that every group
- * holds the same number of batches in every round. */
+/* Batch groups G (rc_trace_impl.h). */
 int rc_trace__group_count(const rc_trace_options *o) {
   int g = o->batches < RC_TRACE_MAX_GROUPS ? o->batches : RC_TRACE_MAX_GROUPS;
   while (g > 1 && o->batches % g != 0) {
@@ -203,6 +200,7 @@ int rc_trace__group_count(const rc_trace_options *o) {
   return g;
 }
 
+/* Rays per batch: ceil(rays / batches). */
 size_t rc_trace__rays_per_batch(const rc_trace_options *o) {
   return (o->rays + (size_t)o->batches - 1) / (size_t)o->batches;
 }
