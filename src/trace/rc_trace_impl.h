@@ -51,7 +51,8 @@ void rc_trace__channel_free(rc_trace_channel *c);
 void rc_trace__finalize(rc_trace_result *r);
 
 /* RC_ERR_INPUT unless m has the facets r was computed for. */
-rc_status rc_trace__check_match(const rc_trace_result *r, const rc_mesh *m, rc_error *err);
+RC_NODISCARD rc_status rc_trace__check_match(const rc_trace_result *r, const rc_mesh *m,
+                                             rc_error *err);
 
 /* Aggregation kernel behind rc_trace_aggregate; raw != 0 reads a raw result
  * (means S / N, variances from M2 with r->batches). */
@@ -114,13 +115,15 @@ void rc_trace__emitter_init(emitter *e, const rc_mesh *m, size_t face, double of
  * into a new raw result *out (active flags copied from `active`, nactive of
  * them); nchan 2 traces the specular channel too (rho, phong per material,
  * refl per facet: bit 0 the front reflects, bit 1 the back). */
-rc_status rc_trace__run_round(rc_trace_result **out, const rc_mesh *m, const rc_embree *bvh,
-                              const rc_trace_options *o, const double *rho, const double *phong,
-                              const uint8_t *refl, int nchan, const uint8_t *active, size_t nactive,
-                              int b0, int nb, rc_error *err);
+RC_NODISCARD rc_status rc_trace__run_round(rc_trace_result **out, const rc_mesh *m,
+                                           const rc_embree *bvh, const rc_trace_options *o,
+                                           const double *rho, const double *phong,
+                                           const uint8_t *refl, int nchan, const uint8_t *active,
+                                           size_t nactive, int b0, int nb, rc_error *err);
 
 /* *a = *a + *b (raw results of the same faces; rc_trace_merge.c); b is
  * consumed by the caller afterwards. */
-rc_status rc_trace__merge_results(rc_trace_result *a, rc_trace_result *b, rc_error *err);
+RC_NODISCARD rc_status rc_trace__merge_results(rc_trace_result *a, rc_trace_result *b,
+                                               rc_error *err);
 
 #endif /* RC_TRACE_IMPL_H */
