@@ -25,12 +25,9 @@
 #include "../core/rc_signal.h"
 #include "../mesh/rc_vtu.h"
 #include "../thermal/rc_thermal.h"
+#include "../thermal/rc_thermal_output.h"
 #include "rc_cli.h"
 #include "rc_json.h"
-#include "rc_series.h"
-
-/* Most output times of one transient (bad input beyond). */
-#define RC_TRANSIENT_MAX_OUTPUTS ((size_t)10000000)
 
 static void print_vec(const char *label, const double *v, const char *unit) {
   printf("%-30s [% .6e % .6e % .6e] %s\n", label, v[0], v[1], v[2], unit);
@@ -339,41 +336,6 @@ static void print_steady_table(const rc_scene *scene, const rc_thermal *th,
          so->closure_energy, so->closure_momentum);
 }
 
-/* Write the steady VTU: temperatures and the per-face fluxes. */
-static rc_status write_steady_vtu(const rc_thermal *th, const rc_thermal_books *b, const char *path,
-                                  rc_error *err) {
-  rc_status status = RC_OK;
-  size_t nf = th->nfacet;
-  double *d = rc_calloc(9 * (nf ? nf : 1), sizeof *d);
-  RC_CHECK_ALLOC(d, 72 * nf);
-  for (size_t f = 0; f < nf; f++) {
-    d[f] = b->temperature[f];
-    for (int s = 0; s < 2; s++) {
-      size_t k = 2 * f + (size_t)s;
-      double A = th->mesh->area[f];
-      d[(1 + (size_t)s) * nf + f] = th->J[k];
-      d[(3 + (size_t)s) * nf + f] = b->ir.irradiation[k];
-      d[(5 + (size_t)s) * nf + f] = b->ir.absorbed_flux[k];
-      d[(7 + (size_t)s) * nf + f] = A > 0.0 ? th->sol_abs[k] / A : 0.0;
-    }
-  }
-  rc_vtu_field fields[9] = {
-      {"temperature_K", 1, d},
-      {"radiosity_front_W_m2", 1, d + nf},
-      {"radiosity_back_W_m2", 1, d + 2 * nf},
-      {"irradiation_front_W_m2", 1, d + 3 * nf},
-      {"irradiation_back_W_m2", 1, d + 4 * nf},
-      {"absorbed_front_W_m2", 1, d + 5 * nf},
-      {"absorbed_back_W_m2", 1, d + 6 * nf},
-      {"solar_absorbed_front_W_m2", 1, d + 7 * nf},
-      {"solar_absorbed_back_W_m2", 1, d + 8 * nf},
-  };
-  RC_TRY(rc_vtu_write(th->mesh, path, fields, 9, err));
-cleanup:
-  rc_free(d);
-  return status;
-}
-
 int rc_cmd_solve_thermal(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
@@ -432,7 +394,7 @@ int rc_cmd_solve_thermal(int argc, char **argv) {
                                   &books, th->nfacet, err));
   }
   if (vtu) {
-    RC_TRY(write_steady_vtu(th, &books, vtu, err));
+    RC_TRY(rc_thermal_write_vtu(th, &books, vtu, err));
     vtu_written = 1;
   }
   if (c.save_state) {
@@ -466,71 +428,7 @@ cleanup:
 
 /* ---------------------------------------------------------- transient */
 
-/* "2700 kg/m^3", or "not given" for NAN. */
-static void fmt_given(char *buf, size_t n, double v, const char *unit) {
-  if (isnan(v)) {
-    snprintf(buf, n, "not given");
-  } else {
-    snprintf(buf, n, "%g %s", v, unit);
-  }
-}
-
-/* Heat capacity of every free part, from the scene (before tracing). */
-static rc_status check_capacity(const rc_scene *scene, rc_error *err) {
-  for (size_t p = 0; p < scene->nparts; p++) {
-    const rc_part *pt = &scene->parts[p];
-    if (!isnan(pt->temperature)) {
-      continue;
-    }
-    const rc_material *mt = &scene->materials[pt->material];
-    double t = !isnan(pt->thickness) ? pt->thickness : mt->thickness;
-    if (!(t > 0.0) || !(mt->density > 0.0) || !(mt->specific_heat > 0.0)) {
-      char vt[32], vd[32], vc[32];
-      fmt_given(vt, sizeof vt, t, "m");
-      fmt_given(vd, sizeof vd, mt->density, "kg/m^3");
-      fmt_given(vc, sizeof vc, mt->specific_heat, "J/(kg K)");
-      return rc_error_set(err, RC_ERR_INPUT, scene->file, pt->line,
-                          "part '%s' has zero heat capacity (thickness %s; material '%s': "
-                          "density %s, specific-heat %s): a transient needs rho c t > 0 on "
-                          "every part without a fixed temperature",
-                          pt->name, vt, mt->name, vd, vc);
-    }
-  }
-  return RC_OK;
-}
-
-/* Output times t0, t0 + dt, ..., t0 + duration (the last one added if the
- * interval does not divide the duration). */
-static rc_status output_times(double t0, double duration, double dt, double **times, size_t *n,
-                              rc_error *err) {
-  rc_status status = RC_OK;
-  *times = NULL;
-  *n = 0;
-  double k = floor(duration / dt * (1.0 + 1e-12));
-  if (!(k + 2.0 <= (double)RC_TRANSIENT_MAX_OUTPUTS)) {
-    RC_FAIL(RC_ERR_USAGE, NULL, 0,
-            "transient: --duration %g / --output-interval %g gives more than %zu outputs", duration,
-            dt, RC_TRANSIENT_MAX_OUTPUTS);
-  }
-  size_t cnt = (size_t)k + 1;
-  int extra = (double)(cnt - 1) * dt < duration * (1.0 - 1e-12);
-  double *t = rc_malloc((cnt + 1) * sizeof *t);
-  RC_CHECK_ALLOC(t, (cnt + 1) * sizeof *t);
-  for (size_t i = 0; i < cnt; i++) {
-    t[i] = t0 + (double)i * dt;
-  }
-  if (extra) {
-    t[cnt++] = t0 + duration;
-  } else {
-    t[cnt - 1] = t0 + duration;
-  }
-  *times = t;
-  *n = cnt;
-cleanup:
-  return status;
-}
-
-static void print_transient_json(const rc_series *s, const rc_thermal *th,
+static void print_transient_json(const rc_thermal_series *s, const rc_thermal *th,
                                  const rc_sundials_transient_report *tr, const char *initial,
                                  double t0, const char *csv, const double *acc, int sig) {
   rc_json j;
@@ -584,7 +482,7 @@ static void print_transient_json(const rc_series *s, const rc_thermal *th,
   rc_json_array_begin(&j);
   for (size_t c = 0; c < s->ncol; c++) {
     char name[1200];
-    rc_series_column_name(s, c, name, sizeof name);
+    rc_thermal_series_column_name(s, c, name, sizeof name);
     rc_json_string(&j, name);
   }
   rc_json_array_end(&j);
@@ -606,8 +504,8 @@ static void print_transient_json(const rc_series *s, const rc_thermal *th,
  * until the files are written: a signal stops the integration at its next right-hand side
  * (*sig set, the reason in *stop) and the files then hold the output times done.  Before
  * and after, the default actions apply (nothing is written yet, or everything is). */
-static rc_status run_series(rc_series *s, double *T, double t0, const double *times, size_t ntimes,
-                            const char *csv, const char *save_state,
+static rc_status run_series(rc_thermal_series *s, double *T, double t0, const double *times,
+                            size_t ntimes, const char *csv, const char *save_state,
                             rc_sundials_transient_report *tr, int *sig, rc_error *stop,
                             rc_error *err) {
   rc_status status = RC_OK;
@@ -617,7 +515,7 @@ static rc_status run_series(rc_series *s, double *T, double t0, const double *ti
   RC_TRY(rc_interrupt_install(&intr, err));
   rc_error e;
   rc_error_clear(&e);
-  status = rc_thermal_transient(s->th, T, t0, times, ntimes, rc_series_output, s, tr, &e);
+  status = rc_thermal_transient(s->th, T, t0, times, ntimes, rc_thermal_series_output, s, tr, &e);
   if (status == RC_ERR_INTERRUPTED) {
     *sig = rc_interrupt_signal();
     *stop = e;
@@ -626,14 +524,14 @@ static rc_status run_series(rc_series *s, double *T, double t0, const double *ti
     *err = e;
     goto cleanup;
   }
-  RC_TRY(rc_series_write(s, csv, save_state, err));
+  RC_TRY(rc_thermal_series_write(s, csv, save_state, err));
 cleanup:
   rc_interrupt_restore(&intr);
   return status;
 }
 
 /* Standard output of a transient: the JSON, the CSV (without --output) or a summary. */
-static void print_transient(const rc_series *s, const thermal_cli *c,
+static void print_transient(const rc_thermal_series *s, const thermal_cli *c,
                             const rc_sundials_transient_report *tr, const char *initial, double t0,
                             const char *csv, int sig) {
   const rc_scene *scene = s->scene;
@@ -645,7 +543,7 @@ static void print_transient(const rc_series *s, const thermal_cli *c,
   if (c->json) {
     print_transient_json(s, s->th, tr, initial, t0, csv, acc, sig);
   } else if (!csv) {
-    rc_series_csv(stdout, s);
+    rc_thermal_series_csv(stdout, s);
   } else {
     printf("scene %s: transient %g s .. %g s%s, %zu outputs, %zu steps (%zu rhs, %zu Newton, %zu "
            "GMRES, %zu error-test failures, %zu restarts at schedule breakpoints); CSV in %s\n",
@@ -664,7 +562,7 @@ static void print_transient(const rc_series *s, const thermal_cli *c,
 
 /* A run stopped by signal sig: the message (what was done) on stderr; the exit status
  * 128 + sig, as a shell reports a process ended by that signal. */
-static int report_interrupt(rc_error *stop, const rc_series *s, double t0, int sig) {
+static int report_interrupt(rc_error *stop, const rc_thermal_series *s, double t0, int sig) {
   size_t l = strlen(stop->message);
   if (s->nrow > 0) {
     snprintf(stop->message + l, sizeof stop->message - l,
@@ -687,7 +585,7 @@ int rc_cmd_transient(int argc, char **argv) {
   rc_thermal *th = NULL;
   double *T = NULL, *times = NULL;
   size_t ntimes = 0;
-  rc_series s;
+  rc_thermal_series s;
   memset(&s, 0, sizeof s);
   rc_error stop; /* the interruption, when a signal stopped the run */
   rc_error_clear(&stop);
@@ -765,7 +663,7 @@ int rc_cmd_transient(int argc, char **argv) {
     c.to.transient.max_steps = max_steps;
   }
   /* --initial: steady, a number or a file */
-  double T_init = (double)NAN;
+  double T_init = 0.0; /* K; 0: steady or a state file */
   int init_steady = strcmp(initial, "steady") == 0;
   if (!init_steady) {
     char *end = NULL;
@@ -783,27 +681,18 @@ int rc_cmd_transient(int argc, char **argv) {
   if (isnan(t0)) {
     t0 = scene->epoch;
   }
-  RC_TRY(output_times(t0, duration, interval, &times, &ntimes, err));
+  RC_TRY(rc_thermal_output_times(t0, duration, interval, &times, &ntimes, err));
   RC_TRY(check_mass(scene, c.force_only, err));
-  RC_TRY(check_capacity(scene, err));
+  RC_TRY(rc_thermal_check_capacity(scene, err));
   RC_TRY(rc_model_create(&model, scene, &c.mo, err));
   RC_TRY(rc_thermal_create(&th, model, &c.to, err));
   size_t nf = th->nfacet;
   T = rc_calloc(nf ? nf : 1, sizeof *T);
   RC_CHECK_ALLOC(T, nf * sizeof *T);
-  rc_thermal_set_time(th, t0);
-  if (init_steady) {
-    rc_thermal_steady_report srep;
-    RC_TRY(rc_thermal_steady(th, T, 0, &srep, err));
-  } else if (!isnan(T_init)) {
-    for (size_t f = 0; f < nf; f++) {
-      T[f] = th->unknown[f] < 0 && th->mesh->area[f] > 0.0 ? th->T[f] : T_init;
-    }
-  } else {
-    RC_TRY(rc_thermal_load_state(th, T, initial, err));
-  }
+  RC_TRY(rc_thermal_initial_state(th, t0, T_init, init_steady || T_init > 0.0 ? NULL : initial, T,
+                                  NULL, err));
   /* the series: frames as the run goes, the other files once it has ended */
-  RC_TRY(rc_series_init(&s, th, scene, c.force_only, ntimes, vtu_prefix, err));
+  RC_TRY(rc_thermal_series_init(&s, th, scene, c.force_only, ntimes, vtu_prefix, err));
   rc_sundials_transient_report tr;
   int sig = 0;
   RC_TRY(run_series(&s, T, t0, times, ntimes, output, c.save_state, &tr, &sig, &stop, err));
@@ -815,9 +704,9 @@ int rc_cmd_transient(int argc, char **argv) {
   }
 cleanup:
   if (status != RC_OK) {
-    rc_series_remove(&s);
+    rc_thermal_series_remove(&s);
   }
-  rc_series_free(&s);
+  rc_thermal_series_free(&s);
   rc_free(T);
   rc_free(times);
   rc_thermal_destroy(&th);

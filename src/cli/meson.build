@@ -8,7 +8,7 @@ builtin_scene_c = custom_target('builtin_scene',
 
 recoil_exe = executable('recoil',
   files('main.c', 'rc_cli.c', 'rc_json.c', 'cmd_mesh.c', 'cmd_viewfactors.c', 'cmd_solve.c',
-  'cmd_thermal.c', 'rc_series.c', 'cmd_mesherr.c', 'cmd_pointlike.c', 'cmd_compare.c',
+  'cmd_thermal.c', 'cmd_mesherr.c', 'cmd_pointlike.c', 'cmd_compare.c',
   'cmd_study.c') + [builtin_scene_c],
   include_directories : [recoil_inc, include_directories('..')],
   dependencies : [recoil_dep, mpi_dep],

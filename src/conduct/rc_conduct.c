@@ -1184,22 +1184,3 @@ rc_status rc_conduct_capacitance(const rc_mesh *mesh, const double *thickness,
 cleanup:
   return status;
 }
-
-rc_status rc_conduct_check_transient(const rc_mesh *mesh, const double *cap, const int64_t *unknown,
-                                     const char *const *part_names, rc_error *err) {
-  for (size_t f = 0; f < mesh->nfacet; f++) {
-    if (unknown != NULL && unknown[f] < 0) {
-      continue;
-    }
-    if (!(cap[f] > 0.0) || !isfinite(cap[f])) {
-      char fl[400];
-      facet_label(fl, sizeof fl, mesh, part_names, f);
-      return rc_error_set(err, RC_ERR_INPUT, NULL, 0,
-                          "%s has zero heat capacity (C = %g J/K, area %g m^2) but is not held "
-                          "at a fixed temperature: a transient needs rho c_p t > 0 on every "
-                          "free facet",
-                          fl, cap[f], mesh->area[f]);
-    }
-  }
-  return RC_OK;
-}

@@ -207,12 +207,4 @@ rc_status rc_conduct_capacitance(const rc_mesh *mesh, const double *thickness,
                                  const double *density, const double *specific_heat,
                                  const char *const *part_names, double *cap, rc_error *err);
 
-/*
- * Check that every unknown (free) facet has cap[f] > 0, which a transient
- * needs.  Failure: RC_ERR_INPUT "facet N of part P (mesh facet F) has zero
- * heat capacity ..." for the first that has not.
- */
-rc_status rc_conduct_check_transient(const rc_mesh *mesh, const double *cap, const int64_t *unknown,
-                                     const char *const *part_names, rc_error *err);
-
 #endif /* RC_CONDUCT_H */

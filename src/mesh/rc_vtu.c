@@ -241,3 +241,34 @@ cleanup:
   rc_outfile_abort(&of);
   return status;
 }
+
+void rc_vtu_frame_name(char *buf, size_t n, const char *prefix, size_t i) {
+  snprintf(buf, n, "%s_%06zu.vtu", prefix, i);
+}
+
+rc_status rc_vtu_write_pvd(const char *prefix, const double *times, size_t nframe, char *pvd_path,
+                           size_t n, rc_error *err) {
+  rc_status status = RC_OK;
+  rc_outfile of = {NULL, NULL, NULL};
+  char path[4096];
+  snprintf(path, sizeof path, "%s.pvd", prefix);
+  if (pvd_path != NULL) {
+    snprintf(pvd_path, n, "%s", path);
+  }
+  RC_TRY(rc_outfile_open(&of, path, err));
+  fprintf(of.fp, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
+                 "byte_order=\"LittleEndian\">\n  <Collection>\n");
+  for (size_t i = 0; i < nframe; i++) {
+    char name[4096];
+    rc_vtu_frame_name(name, sizeof name, prefix, i);
+    const char *base = strrchr(name, '/');
+    fprintf(of.fp, "    <DataSet timestep=\"%.17g\" group=\"\" part=\"0\" file=\"", times[i]);
+    put_xml_attr(of.fp, base ? base + 1 : name);
+    fprintf(of.fp, "\"/>\n");
+  }
+  fprintf(of.fp, "  </Collection>\n</VTKFile>\n");
+  RC_TRY(rc_outfile_commit(&of, err));
+cleanup:
+  rc_outfile_abort(&of);
+  return status;
+}

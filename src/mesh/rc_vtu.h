@@ -5,7 +5,8 @@
  * normal, active_sides (1 front, 2 back, 3 both), front_material and
  * back_material, plus any extra per-facet fields the caller passes (e.g.
  * radiosity).  ASCII format; the file is written to a temporary name and
- * renamed, so an existing file is never left half-written.
+ * renamed, so an existing file is never left half-written.  Also the
+ * ParaView collection (.pvd) of a series of frames over time.
  */
 #ifndef RC_VTU_H
 #define RC_VTU_H
@@ -21,5 +22,28 @@ typedef struct rc_vtu_field {
 /* Write m (and nfields extra fields) to path. Failure: RC_ERR_IO. */
 rc_status rc_vtu_write(const rc_mesh *m, const char *path, const rc_vtu_field *fields,
                        size_t nfields, rc_error *err);
+
+/*
+ * A time series of VTU frames, for ParaView: frame i of the series PREFIX is
+ * the file PREFIX_NNNNNN.vtu (i with at least 6 digits), and the collection
+ * PREFIX.pvd lists frames with their times:
+ *   <VTKFile type="Collection" version="0.1" byte_order="LittleEndian">
+ *     <Collection>
+ *       <DataSet timestep="T_i" group="" part="0" file="BASE_i"/>  (one per frame)
+ *     </Collection>
+ *   </VTKFile>
+ * with T_i in s (%.17g: reads back bit-identical) and BASE_i the frame's
+ * name without its folders (the collection sits beside its frames).
+ */
+
+/* The name of frame i of the series prefix into buf (n bytes, truncated to fit). */
+void rc_vtu_frame_name(char *buf, size_t n, const char *prefix, size_t i);
+
+/* Write the collection of frames 0 .. nframe-1 of the series prefix, frame i at
+ * times[i] (s), to PREFIX.pvd, atomically (rc_outfile); its path into pvd_path
+ * (n bytes) when not NULL.  Failure: RC_ERR_IO (RC_ERR_INPUT for a target that is
+ * not a regular file, as rc_outfile_open). */
+rc_status rc_vtu_write_pvd(const char *prefix, const double *times, size_t nframe, char *pvd_path,
+                           size_t n, rc_error *err);
 
 #endif /* RC_VTU_H */

@@ -24,7 +24,8 @@
  *   thickness t_f = p.thickness if given, else m.thickness, else 0;
  *   conductivity k_f, density rho_f, specific heat c_f from m, else 0.
  * k t = 0 means no in-plane conduction (the steady state needs none);
- * rho c t = 0 is refused by a transient on a free facet.
+ * rho c t = 0 is refused by a transient on a free part
+ * (rc_thermal_check_capacity).
  *
  * Equations (symbols and units; numbered for docs/theory.md; faces
  * k = 2f + s as in rc_trace.h, A_f the facet area, sigma the
@@ -396,8 +397,8 @@ rc_status rc_thermal_breakpoints(const rc_thermal *th, double t0, double t1, dou
  * and restarting CVODE at every breakpoint in (t0, t_last)
  * (rc_thermal_breakpoints, T8b), so that no step steps over a change of a
  * power schedule.  On return T holds the state at the last time reached.
- * Heat capacities are checked first (rc_conduct_check_transient): a free
- * facet with rho c t = 0 is RC_ERR_INPUT with FILE:LINE of its part.
+ * Heat capacities are checked first (rc_thermal_check_capacity, then the
+ * blankets' areal capacity): RC_ERR_INPUT with FILE:LINE of the part.
  * Interruption: when rc_interrupt_signal() (rc_signal.h) is nonzero at a
  * right-hand side or an output, the run stops there with
  * RC_ERR_INTERRUPTED (no output is made after the signal; rep->outputs
@@ -410,6 +411,42 @@ rc_status rc_thermal_breakpoints(const rc_thermal *th, double t0, double t1, dou
 rc_status rc_thermal_transient(rc_thermal *th, double *T, double t0, const double *times,
                                size_t ntimes, rc_thermal_output_fn output, void *ctx,
                                rc_sundials_transient_report *rep, rc_error *err);
+
+/* Most output times of one transient (rc_thermal_output_times refuses more). */
+#define RC_THERMAL_MAX_OUTPUTS ((size_t)10000000)
+
+/*
+ * The output times of a transient of `duration` s from t0 every dt s:
+ * t0, t0 + dt, ..., and t0 + duration always last (added when dt does not
+ * divide the duration; k dt counts as reaching it within a relative 1e-12,
+ * and the last time is then exactly t0 + duration).  n = floor(duration / dt
+ * (1 + 1e-12)) + 1, plus one for the end.  *times (n values) owned by the
+ * caller.  Failure: RC_ERR_USAGE beyond RC_THERMAL_MAX_OUTPUTS (the message
+ * names --duration and --output-interval), RC_ERR_NOMEM.
+ */
+rc_status rc_thermal_output_times(double t0, double duration, double dt, double **times, size_t *n,
+                                  rc_error *err);
+
+/*
+ * The heat capacity a transient needs (T5), from the scene alone (so that a
+ * command can refuse before tracing): every part without a fixed
+ * temperature has thickness t (the part's, else its material's), density
+ * rho and specific heat c all > 0.  The one copy of this check
+ * (rc_thermal_transient calls it too).  Failure: RC_ERR_INPUT at FILE:LINE
+ * of the first part that has not, naming the three values ("not given").
+ */
+rc_status rc_thermal_check_capacity(const rc_scene *scene, rc_error *err);
+
+/*
+ * The initial state of a transient at t0 into T (nfacet): the time is set
+ * (rc_thermal_set_time), then T_uniform > 0: every facet at T_uniform K but
+ * the fixed ones at their temperature; else state_file != NULL: read it
+ * (rc_thermal_load_state); else the steady state at t0 from the automatic
+ * first guess (rc_thermal_steady; rep may be NULL).  Failure: as those.
+ */
+rc_status rc_thermal_initial_state(rc_thermal *th, double t0, double T_uniform,
+                                   const char *state_file, double *T, rc_thermal_steady_report *rep,
+                                   rc_error *err);
 
 /*
  * The books of temperatures T (nfacet, K) at the current time: the thermal

@@ -1,8 +1,10 @@
 /*
- * rc_thermal_impl.h -- internals shared by the two files of the thermal
- * mode: rc_thermal.c (model, residual, transient, books) and
- * rc_thermal_steady.c (first guess, Newton, continuation).  Not part of the
- * API; the equations are those of rc_thermal.h.
+ * rc_thermal_impl.h -- internals shared by the files of the thermal mode:
+ * rc_thermal.c (model, residual, Jacobian), rc_thermal_checks.c (refusals
+ * at create), rc_thermal_sun.c (constant loads), rc_thermal_steady.c (first
+ * guess, Newton, continuation), rc_thermal_transient.c, rc_thermal_books.c,
+ * rc_thermal_state.c, rc_thermal_blanket.c (H17).  Not part of the API; the
+ * equations are those of rc_thermal.h, the data the rc_thermal struct.
  */
 #ifndef RC_THERMAL_IMPL_H
 #define RC_THERMAL_IMPL_H
@@ -46,6 +48,20 @@ static inline double rc_thermal_blanket_flow(const rc_thermal *th, size_t b, dou
   double A = th->mesh->area[th->bl_facet[b]];
   return A * (SIGMA * th->bl_eps[b] * (pow4(Ti) - pow4(To)) + th->bl_h[b] * (Ti - To));
 }
+
+/* At create, after the unknowns and the conduction network (rc_thermal_checks.c):
+ * a part given a power has a facet of positive area; every free facet can lose
+ * heat (radiates or conducts to one that does or is fixed), and heat can leave
+ * the scene.  RC_ERR_INPUT with FILE:LINE, RC_ERR_NOMEM. */
+rc_status rc_thermal_check_powered_areas(const rc_thermal *th, rc_error *err);
+rc_status rc_thermal_check_heat_paths(const rc_thermal *th, rc_error *err);
+
+/* The constant loads (H3)-(H7) and the solar books (H12) (rc_thermal_sun.c).
+ * RC_ERR_LIBRARY (Embree), the radiosity's status, RC_ERR_NOMEM. */
+rc_status rc_thermal_constant_loads(rc_thermal *th, rc_error *err);
+
+/* P_tot of (H10) at the current temperatures th->T. */
+double rc_thermal_total_power_at(const rc_thermal *th);
 
 /* Degenerate facets of T (nfacet) at their part's area-weighted mean. */
 void rc_thermal_fill_degenerate(const rc_thermal *th, double *T);

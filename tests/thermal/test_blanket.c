@@ -167,9 +167,11 @@ static rc_status track_out(void *ctx, double t, const double *T, rc_error *err) 
 static void test_plate(void) {
   rc_error err;
   rc_error_clear(&err);
-  const char *xml = "<scene><material name='gold' emissivity='0.05' solar-absorptance='0.3'/>\n"
-                    " <material name='black' emissivity='0.8' density='1400' "
-                    "specific-heat='1000' thickness='0.0001'/>\n"
+  /* the heat capacity rho c t is the part's (its front material's, T5); it only sets the
+   * time scale of the transient, not the steady state it reaches */
+  const char *xml = "<scene><material name='gold' emissivity='0.05' solar-absorptance='0.3' "
+                    "density='1400' specific-heat='1000' thickness='0.0001'/>\n"
+                    " <material name='black' emissivity='0.8'/>\n"
                     " <environment sink-temperature='0'><sun direction='0 0 1' flux='1000'/>"
                     "</environment>\n"
                     " <part name='p' material='gold' back-material='black' power='50'>"

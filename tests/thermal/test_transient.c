@@ -6,8 +6,8 @@
  *    times, with the exact, an approximate (half) Jacobian and Krylov;
  *  - the strip from a non-steady start: the end state equals KINSOL's
  *    steady solution of the same problem;
- *  - zero heat capacity on a free facet, too many steps, bad times and a
- *    failing callback.
+ *  - too many steps, bad times and a failing callback (zero heat capacity
+ *    is refused by rc_thermal_check_capacity, tests/thermal/test_outputs.c).
  */
 #include <stdio.h>
 
@@ -163,9 +163,11 @@ static void test_box(void) {
     rc_mesh_destroy(&m);
     return;
   }
-  rc_conduct_capacitance(m, t, rho, c, NULL, md.cap, &err);
-  RC_CHECK(rc_conduct_check_transient(m, md.cap, md.unknown, NULL, &err) == RC_OK,
-           "box capacities: %s", err.message);
+  RC_CHECK(rc_conduct_capacitance(m, t, rho, c, NULL, md.cap, &err) == RC_OK, "box capacities: %s",
+           err.message);
+  for (size_t f = 0; f < n; f++) {
+    RC_CHECK_CLOSE(md.cap[f], B_RHO * B_C * B_T * m->area[f], 1e-15, 0.0, "box C_f = rho c t A");
+  }
   for (size_t f = 0; f < n; f++) {
     md.e[f] = B_EPS * m->area[f]; /* the outer face only */
   }
@@ -273,9 +275,10 @@ static void test_to_steady(void) {
   }
   const char *names[] = {"strip"};
   rc_status st = rc_conduct_capacitance(s.mesh, t, rho, c, names, s.md.cap, &err);
-  RC_CHECK(st == RC_OK &&
-               rc_conduct_check_transient(s.mesh, s.md.cap, s.md.unknown, names, &err) == RC_OK,
-           "strip capacities: %s", err.message);
+  RC_CHECK(st == RC_OK, "strip capacities: %s", err.message);
+  for (size_t f = 0; f < n && st == RC_OK; f++) {
+    RC_CHECK(s.md.cap[f] > 0.0, "strip C_f > 0 at facet %zu", f);
+  }
   double *xs = malloc(nu * sizeof *xs), *xt = malloc(nu * sizeof *xt);
   rc_sundials_steady_report srep;
   st = strip_solve(&s, RC_SUNDIALS_NEWTON_DIRECT, 0, xs, &srep, &err);
@@ -312,18 +315,6 @@ static void test_to_steady(void) {
            rep.matrix_evaluations, rep.nonlinear_iterations, rep.linear_iterations);
     rc_sundials_transient_destroy(&tr);
   }
-  /* zero heat capacity on a free facet (local 5; 0..3 are the fixed column) */
-  rho[5] = 0.0;
-  rho[1] = 0.0; /* a fixed facet may have none */
-  rc_error_clear(&err);
-  st = rc_conduct_capacitance(s.mesh, t, rho, c, names, s.md.cap, &err);
-  RC_CHECK(st == RC_OK, "zero density is valid input: %s", err.message);
-  rc_error_clear(&err);
-  st = rc_conduct_check_transient(s.mesh, s.md.cap, s.md.unknown, names, &err);
-  RC_CHECK(st == RC_ERR_INPUT && strstr(err.message, "facet 5 of part 'strip'") &&
-               strstr(err.message, "has zero heat capacity"),
-           "zero heat capacity: %d %s", (int)st, err.message);
-  printf("zero heat capacity: %s\n", err.message);
   free(t);
   free(rho);
   free(c);

@@ -1,7 +1,10 @@
 /*
- * rc_series.c -- the output series of `recoil transient` (see rc_series.h).
+ * rc_thermal_output.c -- the files of the thermal mode (see rc_thermal_output.h):
+ * the steady VTU and the series of a transient (rc_thermal_series: rows of
+ * books in memory, frames written as the run goes, the collection, CSV and
+ * state once it has ended).
  */
-#include "rc_series.h"
+#include "rc_thermal_output.h"
 #include "../core/rc_alloc.h"
 
 #include <stdlib.h>
@@ -12,8 +15,43 @@
 #include "../core/rc_io.h"
 #include "../mesh/rc_vtu.h"
 
-rc_status rc_series_init(rc_series *s, rc_thermal *th, const rc_scene *scene, int force_only,
-                         size_t cap, const char *vtu_prefix, rc_error *err) {
+rc_status rc_thermal_write_vtu(const rc_thermal *th, const rc_thermal_books *b, const char *path,
+                               rc_error *err) {
+  rc_status status = RC_OK;
+  size_t nf = th->nfacet;
+  double *d = rc_calloc(9 * (nf ? nf : 1), sizeof *d);
+  RC_CHECK_ALLOC(d, 72 * nf);
+  for (size_t f = 0; f < nf; f++) {
+    d[f] = b->temperature[f];
+    for (int s = 0; s < 2; s++) {
+      size_t k = 2 * f + (size_t)s;
+      double A = th->mesh->area[f];
+      d[(1 + (size_t)s) * nf + f] = th->J[k];
+      d[(3 + (size_t)s) * nf + f] = b->ir.irradiation[k];
+      d[(5 + (size_t)s) * nf + f] = b->ir.absorbed_flux[k];
+      d[(7 + (size_t)s) * nf + f] = A > 0.0 ? th->sol_abs[k] / A : 0.0;
+    }
+  }
+  rc_vtu_field fields[9] = {
+      {"temperature_K", 1, d},
+      {"radiosity_front_W_m2", 1, d + nf},
+      {"radiosity_back_W_m2", 1, d + 2 * nf},
+      {"irradiation_front_W_m2", 1, d + 3 * nf},
+      {"irradiation_back_W_m2", 1, d + 4 * nf},
+      {"absorbed_front_W_m2", 1, d + 5 * nf},
+      {"absorbed_back_W_m2", 1, d + 6 * nf},
+      {"solar_absorbed_front_W_m2", 1, d + 7 * nf},
+      {"solar_absorbed_back_W_m2", 1, d + 8 * nf},
+  };
+  RC_TRY(rc_vtu_write(th->mesh, path, fields, 9, err));
+cleanup:
+  rc_free(d);
+  return status;
+}
+
+rc_status rc_thermal_series_init(rc_thermal_series *s, rc_thermal *th, const rc_scene *scene,
+                                 int force_only, size_t cap, const char *vtu_prefix,
+                                 rc_error *err) {
   rc_status status = RC_OK;
   memset(s, 0, sizeof *s);
   s->th = th;
@@ -34,13 +72,9 @@ cleanup:
   return status;
 }
 
-static void vtu_name(char *buf, size_t n, const char *prefix, size_t i) {
-  snprintf(buf, n, "%s_%06zu.vtu", prefix, i);
-}
-
-rc_status rc_series_output(void *ctx, double t, const double *T, rc_error *err) {
+rc_status rc_thermal_series_output(void *ctx, double t, const double *T, rc_error *err) {
   rc_status status = RC_OK;
-  rc_series *s = ctx;
+  rc_thermal_series *s = ctx;
   if (s->nrow == s->cap) {
     RC_FAIL(RC_ERR_INTERNAL, NULL, 0, "transient: more outputs (%zu) than output times",
             s->nrow + 1);
@@ -69,7 +103,7 @@ rc_status rc_series_output(void *ctx, double t, const double *T, rc_error *err) 
   }
   if (s->vtu_prefix) {
     char name[4096];
-    vtu_name(name, sizeof name, s->vtu_prefix, s->nvtu);
+    rc_vtu_frame_name(name, sizeof name, s->vtu_prefix, s->nvtu);
     rc_vtu_field f = {"temperature_K", 1, s->state};
     RC_TRY(rc_vtu_write(s->th->mesh, name, &f, 1, err));
     s->vtu_times[s->nvtu++] = t;
@@ -80,7 +114,7 @@ cleanup:
   return status;
 }
 
-void rc_series_column_name(const rc_series *s, size_t c, char *buf, size_t n) {
+void rc_thermal_series_column_name(const rc_thermal_series *s, size_t c, char *buf, size_t n) {
   static const char *const head[] = {"time_s",      "force_x_N",   "force_y_N",  "force_z_N",
                                      "torque_x_Nm", "torque_y_Nm", "torque_z_Nm"};
   static const char *const acc[] = {"acceleration_x_m_s2", "acceleration_y_m_s2",
@@ -106,10 +140,10 @@ void rc_series_column_name(const rc_series *s, size_t c, char *buf, size_t n) {
   snprintf(buf, n, "temperature_K:%s", s->scene->parts[c].name);
 }
 
-void rc_series_csv(FILE *fp, const rc_series *s) {
+void rc_thermal_series_csv(FILE *fp, const rc_thermal_series *s) {
   for (size_t c = 0; c < s->ncol; c++) {
     char name[1200];
-    rc_series_column_name(s, c, name, sizeof name);
+    rc_thermal_series_column_name(s, c, name, sizeof name);
     fprintf(fp, c ? "," : "");
     rc_csv_field(fp, name); /* RFC 4180: part names may hold commas and quotes */
   }
@@ -122,31 +156,8 @@ void rc_series_csv(FILE *fp, const rc_series *s) {
   }
 }
 
-/* The ParaView collection of the frames written: PREFIX.pvd. */
-static rc_status write_pvd(rc_series *s, rc_error *err) {
-  rc_status status = RC_OK;
-  rc_outfile of;
-  memset(&of, 0, sizeof of);
-  snprintf(s->pvd, sizeof s->pvd, "%s.pvd", s->vtu_prefix);
-  RC_TRY(rc_outfile_open(&of, s->pvd, err));
-  fprintf(of.fp, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
-                 "byte_order=\"LittleEndian\">\n  <Collection>\n");
-  for (size_t i = 0; i < s->nvtu; i++) {
-    char name[4096];
-    vtu_name(name, sizeof name, s->vtu_prefix, i);
-    const char *base = strrchr(name, '/');
-    fprintf(of.fp, "    <DataSet timestep=\"%.17g\" group=\"\" part=\"0\" file=\"%s\"/>\n",
-            s->vtu_times[i], base ? base + 1 : name);
-  }
-  fprintf(of.fp, "  </Collection>\n</VTKFile>\n");
-  RC_TRY(rc_outfile_commit(&of, err));
-  s->pvd_written = 1;
-cleanup:
-  rc_outfile_abort(&of);
-  return status;
-}
-
-rc_status rc_series_write(rc_series *s, const char *csv, const char *save_state, rc_error *err) {
+rc_status rc_thermal_series_write(rc_thermal_series *s, const char *csv, const char *save_state,
+                                  rc_error *err) {
   rc_status status = RC_OK;
   rc_outfile of;
   memset(&of, 0, sizeof of);
@@ -154,12 +165,13 @@ rc_status rc_series_write(rc_series *s, const char *csv, const char *save_state,
     goto cleanup;
   }
   if (s->vtu_prefix) {
-    RC_TRY(write_pvd(s, err));
+    RC_TRY(rc_vtu_write_pvd(s->vtu_prefix, s->vtu_times, s->nvtu, s->pvd, sizeof s->pvd, err));
+    s->pvd_written = 1;
   }
   if (csv) {
     s->csv = csv;
     RC_TRY(rc_outfile_open(&of, csv, err));
-    rc_series_csv(of.fp, s);
+    rc_thermal_series_csv(of.fp, s);
     RC_TRY(rc_outfile_commit(&of, err));
     s->csv_written = 1;
   }
@@ -173,10 +185,10 @@ cleanup:
   return status;
 }
 
-void rc_series_remove(rc_series *s) {
+void rc_thermal_series_remove(rc_thermal_series *s) {
   for (size_t i = 0; i < s->nvtu; i++) {
     char name[4096];
-    vtu_name(name, sizeof name, s->vtu_prefix, i);
+    rc_vtu_frame_name(name, sizeof name, s->vtu_prefix, i);
     unlink(name);
   }
   if (s->pvd_written) {
@@ -192,7 +204,7 @@ void rc_series_remove(rc_series *s) {
   s->pvd_written = s->csv_written = s->state_written = 0;
 }
 
-void rc_series_free(rc_series *s) {
+void rc_thermal_series_free(rc_thermal_series *s) {
   rc_thermal_books_free(&s->last);
   rc_free(s->rows);
   rc_free(s->state);
