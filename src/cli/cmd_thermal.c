@@ -1,15 +1,20 @@
 /*
  * cmd_thermal.c -- `recoil solve --mode thermal` (steady state) and
  * `recoil transient` (time series): the thin-shell heat balance of
- * src/solve/rc_thermal.h with the thermal recoil force, the solar pressure,
- * part temperatures and the heat books.
+ * src/thermal/rc_thermal.h with the thermal recoil force, the solar
+ * pressure, part temperatures and the heat books.
  *
- * Both commands read the scene, check what can be checked before tracing
- * (mass, heat capacities), build the model (rays) and the thermal model,
- * solve, and only then write anything: stdout, --vtu, --save-state, the CSV
- * (--output) and the VTU series (--vtu-prefix).  The VTU files of a series
- * are written as the run goes (each atomically) and removed again if the
- * run fails, so that a failure leaves no partial output.
+ * The commands parse, call the library and print.  Both read the scene,
+ * check what can be checked before tracing (the mass; for a transient the
+ * heat capacities, rc_thermal_check_capacity, and the output times,
+ * rc_thermal_output_times), build the model (rays) and the thermal model,
+ * solve (rc_thermal_steady; rc_thermal_initial_state then
+ * rc_thermal_transient into an rc_thermal_series), and only then write
+ * anything: stdout, --vtu (rc_thermal_write_vtu), --save-state, the CSV
+ * (--output) and the VTU series (--vtu-prefix, with its .pvd).  The VTU
+ * files of a series are written as the run goes (each atomically) and
+ * removed again if the run fails, so that a failure leaves no partial
+ * output (src/thermal/rc_thermal_output.h).
  */
 #include <errno.h>
 #include <math.h>
@@ -18,12 +23,9 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "../core/rc_csv.h"
 #include "../core/rc_alloc.h"
-#include "../core/rc_io.h"
 #include "../core/rc_num.h"
 #include "../core/rc_signal.h"
-#include "../mesh/rc_vtu.h"
 #include "../thermal/rc_thermal.h"
 #include "../thermal/rc_thermal_output.h"
 #include "rc_cli.h"

@@ -2,11 +2,11 @@
  * rc_sundials.h -- the SUNDIALS layer of the thermal solver: a steady
  * nonlinear solver (KINSOL) and a transient integrator (CVODE BDF), both
  * with KLU (SuiteSparse, through SUNLinSol_KLU) on a caller-given sparse
- * pattern.  rc_sundials.c is the only file of recoil that includes SUNDIALS
- * headers; every SUNDIALS return flag becomes an rc_status here
- * (RC_ERR_NUMERIC for a method that failed, RC_ERR_NOMEM, RC_ERR_LIBRARY
- * for misuse or an internal SUNDIALS error) with a message that names the
- * flag and carries the iteration or time and the residual.
+ * pattern.  src/sundials is the only stage of recoil that includes SUNDIALS
+ * headers (through rc_sundials_impl.h); every SUNDIALS return flag becomes
+ * an rc_status here (RC_ERR_NUMERIC for a method that failed, RC_ERR_NOMEM,
+ * RC_ERR_LIBRARY for misuse or an internal SUNDIALS error) with a message
+ * that names the flag and carries the iteration or time and the residual.
  *
  * Data: an object owns its SUNContext (created first, freed last), its
  * N_Vectors, its SUNMatrix_Sparse copies of the pattern, its linear solvers

@@ -1,7 +1,7 @@
 /*
  * rc_thermal_blanket.h -- multilayer insulation blankets of the thermal mode
  * (rc_thermal.h (H17); docs/theory.md 9.8, (H17)-(H18)).  Internal to
- * src/solve: the outer-face nodes of blanket facets, their pattern entries
+ * src/thermal: the outer-face nodes of blanket facets, their pattern entries
  * and their terms of the residual (H8), the Jacobian (H9) and the KLU matrix.
  * Every function does nothing when th->nblanket = 0.
  */

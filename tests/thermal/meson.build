@@ -1,4 +1,5 @@
-# tests/thermal: conduction network, KINSOL steady and CVODE transient solves
+# tests/thermal: conduction network, KINSOL steady and CVODE transient solves, the
+# transient's checks, output grid and files
 thermal_tests = {
   'thermal_conduct' : files('test_conduct.c'),
   'thermal_steady' : files('test_steady.c'),
@@ -6,6 +7,7 @@ thermal_tests = {
   'thermal_model' : files('test_thermal_model.c'),
   'thermal_breakpoints' : files('test_breakpoints.c'),
   'thermal_blanket' : files('test_blanket.c'),
+  'thermal_outputs' : files('test_outputs.c'),
 }
 foreach name, src : thermal_tests
   exe = executable('test_' + name, src, dependencies : recoil_dep,

@@ -1,6 +1,6 @@
 /*
  * test_thermal_model.c -- the thermal model of a traced scene
- * (src/solve/rc_thermal.h) against values computed here:
+ * (src/thermal/rc_thermal.h) against values computed here:
  *  - the exact Jacobian-vector product (H9) against a central difference of
  *    the residual (H8) on a concave scene with diffuse and specular walls,
  *    sunlight, a fixed-temperature part, conduction and a <conductor>;
