@@ -30,6 +30,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "core/rc_alloc.h"
 #include "thermal/rc_thermal.h"
 
 static double now(void) {
@@ -197,11 +198,9 @@ static void run_transient(const char *dir, size_t faces, size_t rays, double hou
   build(&b, dir, faces, rays, &to);
   double *T = calloc(b.th->nfacet, sizeof *T);
   die(rc_thermal_steady(b.th, T, 0, NULL, &err), &err);
-  size_t nout = (size_t)(hours * 60.0) + 1;
-  double *times = malloc(nout * sizeof *times);
-  for (size_t i = 0; i < nout; i++) {
-    times[i] = 60.0 * (double)i;
-  }
+  size_t nout = 0;
+  double *times = NULL; /* every minute (the library's grid, as `recoil transient`) */
+  die(rc_thermal_output_times(0.0, hours * 3600.0, 60.0, &times, &nout, &err), &err);
   counter c = {0};
   rc_sundials_transient_report rep;
   double t = now();
@@ -213,7 +212,7 @@ static void run_transient(const char *dir, size_t faces, size_t rays, double hou
          rep.steps, rep.rhs_evaluations, rep.nonlinear_iterations, rep.linear_iterations,
          rep.jvp_evaluations, rep.matrix_evaluations, rep.error_test_failures, run_s, peak_mib());
   fflush(stdout);
-  free(times);
+  rc_free(times);
   free(T);
   unbuild(&b);
 }

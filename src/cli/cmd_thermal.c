@@ -188,7 +188,7 @@ static void print_steady_start(const rc_thermal_steady_report *rep) {
 
 static void print_steady_json(const rc_scene *scene, const rc_thermal *th,
                               const rc_thermal_books *b, const rc_thermal_steady_report *rep,
-                              const double *acc, const double *sacc,
+                              const double *acc, const double *aerr, const double *sacc,
                               const rc_mesherr_result *mres) {
   const rc_force_result *r = &b->ir;
   const rc_thermal_solar *so = &th->solar;
@@ -201,10 +201,6 @@ static void print_steady_json(const rc_scene *scene, const rc_thermal *th,
   rc_json_kv_vec3(&j, "torque_Nm", r->torque);
   rc_json_kv_vec3(&j, "torque_err_Nm", r->torque_err);
   rc_json_kv_vec3(&j, "acceleration_m_s2", acc);
-  double aerr[3];
-  for (int d = 0; d < 3; d++) {
-    aerr[d] = isnan(acc[d]) ? (double)NAN : r->force_err[d] / scene->mass;
-  }
   rc_json_kv_vec3(&j, "acceleration_err_m_s2", aerr);
   rc_json_kv_vec3(&j, "solar_pressure_N", so->force);
   rc_json_kv_vec3(&j, "solar_torque_Nm", so->torque);
@@ -272,7 +268,8 @@ static void print_steady_json(const rc_scene *scene, const rc_thermal *th,
 
 static void print_steady_table(const rc_scene *scene, const rc_thermal *th,
                                const rc_thermal_books *b, const rc_thermal_steady_report *rep,
-                               const double *acc, const double *sacc, int force_only) {
+                               const double *acc, const double *aerr, const double *sacc,
+                               int force_only) {
   const rc_force_result *r = &b->ir;
   const rc_thermal_solar *so = &th->solar;
   rc_spd_info info;
@@ -312,10 +309,6 @@ static void print_steady_table(const rc_scene *scene, const rc_thermal *th,
   print_vec("torque about the CoM", r->torque, "N m");
   print_vec("  ray standard error", r->torque_err, "N m");
   if (!force_only) {
-    double aerr[3];
-    for (int d = 0; d < 3; d++) {
-      aerr[d] = r->force_err[d] / scene->mass;
-    }
     print_vec("acceleration", acc, "m/s^2");
     print_vec("  ray standard error", aerr, "m/s^2");
   }
@@ -402,15 +395,12 @@ int rc_cmd_solve_thermal(int argc, char **argv) {
   if (c.save_state) {
     RC_TRY(rc_thermal_save_state(th, T, c.save_state, err));
   }
-  double acc[3], sacc[3];
-  for (int d = 0; d < 3; d++) {
-    acc[d] = c.force_only ? (double)NAN : books.ir.force[d] / scene->mass;
-    sacc[d] = c.force_only ? (double)NAN : th->solar.force[d] / scene->mass;
-  }
+  double acc[3], aerr[3], sacc[3];
+  rc_thermal_acceleration(th, &books, c.force_only, acc, aerr, sacc);
   if (c.json) {
-    print_steady_json(scene, th, &books, &rep, acc, sacc, me.enabled ? &mres : NULL);
+    print_steady_json(scene, th, &books, &rep, acc, aerr, sacc, me.enabled ? &mres : NULL);
   } else {
-    print_steady_table(scene, th, &books, &rep, acc, sacc, c.force_only);
+    print_steady_table(scene, th, &books, &rep, acc, aerr, sacc, c.force_only);
     if (me.enabled) {
       rc_cli_mesherr_text(&mres, scene, 1, c.force_only);
     }
@@ -538,9 +528,7 @@ static void print_transient(const rc_thermal_series *s, const thermal_cli *c,
                             const char *csv, int sig) {
   const rc_scene *scene = s->scene;
   double acc[3];
-  for (int d = 0; d < 3; d++) {
-    acc[d] = c->force_only ? (double)NAN : s->last.ir.force[d] / scene->mass;
-  }
+  rc_thermal_acceleration(s->th, &s->last, c->force_only, acc, NULL, NULL);
   double t1 = s->rows[(s->nrow - 1) * s->ncol];
   if (c->json) {
     print_transient_json(s, s->th, tr, initial, t0, csv, acc, sig);

@@ -470,6 +470,15 @@ rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const 
 rc_status rc_thermal_books_errors(rc_thermal_books *b, rc_thermal *th, rc_error *err);
 
 /*
+ * The accelerations a = F / m of b's forces (m the scene's spacecraft mass,
+ * kg), m/s^2: acc of the thermal recoil, acc_err of its ray standard error
+ * (rc_thermal_books_errors; 0 when not computed), solar_acc of the solar
+ * pressure; each 3 values, NULL: not wanted; all NAN when force_only.
+ */
+void rc_thermal_acceleration(const rc_thermal *th, const rc_thermal_books *b, int force_only,
+                             double *acc, double *acc_err, double *solar_acc);
+
+/*
  * Facet temperatures as CSV (the state file of --save-state / --initial):
  * a header line `facet,part,temperature_K`, then one line `f,PART,T` per
  * facet in mesh order (T with 17 significant digits, so it reads back

@@ -219,3 +219,19 @@ rc_status rc_thermal_books_errors(rc_thermal_books *b, rc_thermal *th, rc_error 
   return rc_force_errors(&b->ir, th->mesh, th->model->trace, th->which, &th->model->optics, th->rad,
                          th->J, &th->scene->center_of_mass.x, err);
 }
+
+void rc_thermal_acceleration(const rc_thermal *th, const rc_thermal_books *b, int force_only,
+                             double *acc, double *acc_err, double *solar_acc) {
+  double mass = th->scene->mass;
+  for (int d = 0; d < 3; d++) {
+    if (acc) {
+      acc[d] = force_only ? (double)NAN : b->ir.force[d] / mass;
+    }
+    if (acc_err) {
+      acc_err[d] = force_only ? (double)NAN : b->ir.force_err[d] / mass;
+    }
+    if (solar_acc) {
+      solar_acc[d] = force_only ? (double)NAN : th->solar.force[d] / mass;
+    }
+  }
+}

@@ -13,7 +13,8 @@
  *    state file reads back bit-identical;
  *  - the series of a short transient (rc_thermal_series_*): one CSV row and
  *    one frame per output time at those times, internal_W = the scene's
- *    power, the collection listing exactly the frames.
+ *    power, the collection listing exactly the frames; the accelerations
+ *    F / m (rc_thermal_acceleration).
  */
 #include <math.h>
 #include <stdio.h>
@@ -310,6 +311,16 @@ static void test_initial_and_series(void) {
     same = T2[f] == s.state[f];
   }
   RC_CHECK(same, "state file read back bit-identical: %s", err.message);
+  /* the accelerations of the last books: F / 10 kg (the scene's mass), NAN with force_only */
+  double acc[3], aerr[3], sacc[3];
+  rc_thermal_acceleration(th, &s.last, 0, acc, aerr, sacc);
+  for (int d = 0; d < 3; d++) {
+    RC_CHECK(acc[d] == s.last.ir.force[d] / 10.0 && aerr[d] == s.last.ir.force_err[d] / 10.0 &&
+                 sacc[d] == th->solar.force[d] / 10.0,
+             "acceleration %d: %g m/s^2", d, acc[d]);
+  }
+  rc_thermal_acceleration(th, &s.last, 1, acc, NULL, sacc);
+  RC_CHECK(isnan(acc[0]) && isnan(acc[2]) && isnan(sacc[1]), "force_only: no acceleration");
   printf("series: %zu rows, %zu frames, the collection and the state read back\n", rows, n);
   rc_thermal_series_remove(&s);
   RC_CHECK(access(pvd, F_OK) != 0 && access(csv, F_OK) != 0 && access(state, F_OK) != 0,
