@@ -228,7 +228,8 @@ rc_status rc_conduct_coupling_pairs(const rc_mesh *m, const rc_conduct_coupling 
   t.axis = rc_malloc(mx ? mx : 1);
   t.box = rc_malloc((mx ? mx : 1) * 6 * sizeof *t.box);
   int ok = ia && ib && nna && nnb && da && db && pp && t.idx && t.axis && t.box;
-  RC_CHECK_ALLOC(ok ? ia : NULL, (ma + mb) * (3 * sizeof(size_t) + sizeof(double)));
+  RC_CHECK_ALLOC(ok ? ia : NULL, (ma + mb) * (sizeof *ia + sizeof *nna + sizeof *da + sizeof *pp) +
+                                     mx * (sizeof *t.idx + 1 + 6 * sizeof *t.box));
   size_t na = part_facets(m, pa, ia), nb = part_facets(m, pb, ib);
   if (na == 0 || nb == 0) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0,

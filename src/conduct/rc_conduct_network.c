@@ -336,7 +336,8 @@ static rc_status part_network(const rc_mesh *m, size_t p, const double *kappa,
       if (ng != NULL) {
         w->gfac = ng;
       }
-      RC_CHECK_ALLOC(ns != NULL && nk != NULL && ng != NULL ? ns : NULL, cap * sizeof *ns);
+      RC_CHECK_ALLOC(ns != NULL && nk != NULL && ng != NULL ? ns : NULL,
+                     cap * (sizeof *ns + sizeof *nk + sizeof *ng));
       w->group_cap = cap;
     }
     size_t mcount = 0;
@@ -391,7 +392,7 @@ static rc_status merge_cocircular(const rc_mesh *m, pairbuf *links, const pairbu
   fill = rc_calloc(n, sizeof *fill);
   cw = rc_malloc(n * sizeof *cw);
   RC_CHECK_ALLOC(parent && size && first && member && fill && cw ? parent : NULL,
-                 n * (5 * sizeof(size_t) + sizeof(double)));
+                 (5 * n + 1) * sizeof(size_t) + n * sizeof *cw);
   for (size_t f = 0; f < n; f++) {
     parent[f] = f;
     size[f] = 1;

@@ -155,7 +155,12 @@ rc_status rc_thermal_create(rc_thermal **out, rc_model *model, const rc_thermal_
            th->sol_abs && th->sink_abs && th->E_sun && th->E_sink && th->Qc && th->P && th->E &&
            th->J && th->dep && th->q && th->vs && th->part_names && th->solar.part_force &&
            th->solar.part_torque && th->solar.part_incident && th->solar.part_absorbed;
-  RC_CHECK_ALLOC(ok ? th : NULL, 30 * nface * sizeof(double));
+  /* per facet: unknown, facet_of and 11 doubles; per face: 9 doubles; per part: part_area,
+   * part_names and 8 doubles of the solar books */
+  RC_CHECK_ALLOC(ok ? th : NULL,
+                 nn * (sizeof *th->unknown + sizeof *th->facet_of + 11 * sizeof(double)) +
+                     nf2 * 9 * sizeof(double) +
+                     np1 * (sizeof *th->part_area + sizeof *th->part_names + 8 * sizeof(double)));
   for (size_t p = 0; p < npart; p++) {
     th->part_names[p] = sc->parts[p].name;
   }

@@ -99,7 +99,10 @@ rc_status rc_thermal_blanket_setup(rc_thermal *th, rc_error *err) {
   }
   int ok = th->blanket_of && th->bl_facet && th->bl_face && th->bl_eps && th->bl_h && th->bl_a &&
            th->bl_Qc && th->bl_cap && th->Tout && fo;
-  RC_CHECK_ALLOC(ok ? fo : NULL, nb * 80);
+  RC_CHECK_ALLOC(ok ? fo : NULL,
+                 n * sizeof *th->blanket_of +
+                     nb * (sizeof *th->bl_facet + sizeof *th->bl_face + 7 * sizeof(double)) +
+                     (th->nuf + nb) * sizeof *fo);
   for (size_t f = 0; f < n; f++) {
     th->blanket_of[f] = -1;
   }

@@ -108,7 +108,9 @@ rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const 
   out->parts = rc_calloc(npart ? npart : 1, sizeof *out->parts);
   out->temperature = rc_malloc((n ? n : 1) * sizeof *out->temperature);
   ps = rc_calloc(NPS * (npart ? npart : 1), sizeof *ps);
-  RC_CHECK_ALLOC(out->parts && out->temperature && ps ? ps : NULL, npart * 200 + n * 8);
+  RC_CHECK_ALLOC(out->parts && out->temperature && ps ? ps : NULL,
+                 (npart ? npart : 1) * (sizeof *out->parts + NPS * sizeof *ps) +
+                     (n ? n : 1) * sizeof *out->temperature);
   memcpy(out->temperature, T, n * sizeof *T);
   /* the unknowns at T (the fixed facets keep theirs) */
   for (size_t i = 0; i < th->nu; i++) {

@@ -173,7 +173,7 @@ static rc_status part_balance(rc_thermal *th, double *x, rc_error *err) {
   double *X = rc_calloc(np * np, sizeof *X), *Gp = rc_calloc(np * np, sizeof *Gp);
   int *free_part = rc_calloc(np, sizeof *free_part);
   RC_CHECK_ALLOC(apart && S && Tp && X && Gp && free_part ? apart : NULL,
-                 np * (3 + 2 * np) * sizeof *X);
+                 np * (3 + 2 * np) * sizeof *X + np * sizeof *free_part);
   for (size_t f = 0; f < th->nfacet; f++) {
     if (!(m->area[f] > 0.0)) {
       continue;

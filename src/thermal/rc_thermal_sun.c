@@ -173,7 +173,8 @@ static rc_status sun_trace(rc_thermal *th, rc_ksum *pf, rc_ksum *fesc, rc_ksum *
   rays = rc_malloc(SUN_CHUNK * sizeof *rays);
   info = rc_malloc(SUN_CHUNK * sizeof *info);
   bounce = rc_malloc(SUN_CHUNK * sizeof *bounce);
-  RC_CHECK_ALLOC(rays && info && bounce ? rays : NULL, SUN_CHUNK * (sizeof *rays + sizeof *info));
+  RC_CHECK_ALLOC(rays && info && bounce ? rays : NULL,
+                 SUN_CHUNK * (sizeof *rays + sizeof *info + sizeof *bounce));
   size_t f = 0;
   while (f < m->nfacet) {
     /* fill a chunk with the sample points of whole facets */
@@ -287,7 +288,8 @@ rc_status rc_thermal_constant_loads(rc_thermal *th, rc_error *err) {
   inc = rc_calloc(npart ? npart : 1, sizeof *inc);
   E2 = rc_calloc(2 * nface, sizeof *E2);
   J2 = rc_calloc(2 * nface, sizeof *J2);
-  RC_CHECK_ALLOC(pf && inc && E2 && J2 ? E2 : NULL, 32 * nface + 64 * npart);
+  RC_CHECK_ALLOC(pf && inc && E2 && J2 ? E2 : NULL,
+                 7 * (npart ? npart : 1) * sizeof *pf + 4 * nface * sizeof *E2);
   rc_ksum fesc[3] = {{0, 0}, {0, 0}, {0, 0}}, esc = {0, 0};
   RC_TRY(sun_trace(th, pf, fesc, &esc, inc, err));
   /* E_sun: W per face so far -> W/m^2 */
