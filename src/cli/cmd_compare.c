@@ -216,13 +216,14 @@ int rc_cmd_compare(int argc, char **argv) {
   const rc_cli_option opts[] = {
       RC_CLI_SCENE_OPTIONS(so),
       {"reflections", RC_CLI_INT, &po.reflections, "N",
-       "pointlike reflection steps (default 1); the truncated FE column uses the same N"},
+       "pointlike reflection steps (default " RC_CLI_DEFAULT
+       "); the truncated FE column uses the same N"},
       {"phong-normalisation", RC_CLI_STRING, &norm, "NORM",
        "pointlike specular lobe: paper or energy (default paper)"},
       {"quad-tolerance", RC_CLI_DOUBLE, &po.quad.tolerance, "T",
-       "relative tolerance of the pointlike facet quadrature (default 1e-5)"},
+       "relative tolerance of the pointlike facet quadrature (default " RC_CLI_DEFAULT ")"},
       {"max-cells", RC_CLI_SIZE, &po.quad.max_cells, "N",
-       "most pointlike quadrature cells per source and facet (default 4000)"},
+       "most pointlike quadrature cells per source and facet (default " RC_CLI_DEFAULT ")"},
       RC_CLI_REFLECTOR_OPTIONS(reflectors, po),
       {"progress", RC_CLI_FLAG, &progress, NULL,
        "progress bar of the pointlike run on stderr even when it is not a terminal"},

@@ -44,9 +44,10 @@ int rc_cmd_mesh(int argc, char **argv) {
       {"obj", RC_CLI_STRING, &obj, "FILE", "write the facets as Wavefront OBJ"},
       {"stl", RC_CLI_STRING, &stl, "FILE", "write the facets as binary STL"},
       {"max-facets", RC_CLI_SIZE, &topt.max_facets, "N",
-       "refuse scenes with more than N facets (default 10000000)"},
+       "refuse scenes with more than N facets (default " RC_CLI_DEFAULT ")"},
       {"sliver-quality", RC_CLI_DOUBLE, &qopt.sliver_quality, "Q",
-       "report facets with quality 4*sqrt(3)*A/sum(l^2) below Q as slivers (default 0.01)"},
+       "report facets with quality 4*sqrt(3)*A/sum(l^2) below Q as slivers (default " RC_CLI_DEFAULT
+       ")"},
   };
   const size_t nopts = sizeof opts / sizeof opts[0];
   const char *scene_path = NULL;

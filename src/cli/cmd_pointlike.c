@@ -203,15 +203,17 @@ int rc_cmd_pointlike(int argc, char **argv) {
   const rc_cli_option opts[] = {
       RC_CLI_SCENE_OPTIONS(so),
       {"reflections", RC_CLI_INT, &po.reflections, "N",
-       "reflection steps through pointlike reflectors (default 1, as in the paper)"},
+       "reflection steps through pointlike reflectors (default " RC_CLI_DEFAULT
+       ", as in the paper)"},
       {"phong-normalisation", RC_CLI_STRING, &norm, "NORM",
        "specular lobe: paper ((1+a)/(2 pi) cos^a) or energy (modified Phong BRDF, "
        "(a+2)/(2 pi) cos^a cos); default paper"},
       {"tolerance", RC_CLI_DOUBLE, &po.quad.tolerance, "T",
-       "relative tolerance of the adaptive facet quadrature (default 1e-5)"},
+       "relative tolerance of the adaptive facet quadrature (default " RC_CLI_DEFAULT ")"},
       {"max-cells", RC_CLI_SIZE, &po.quad.max_cells, "N",
-       "most quadrature cells per source and facet (default 4000)"},
-      {"threads", RC_CLI_INT, &po.quad.threads, "N", "worker threads, 0 = all cores (default 0)"},
+       "most quadrature cells per source and facet (default " RC_CLI_DEFAULT ")"},
+      {"threads", RC_CLI_INT, &po.quad.threads, "N",
+       "worker threads, 0 = all cores (default " RC_CLI_DEFAULT ")"},
       RC_CLI_REFLECTOR_OPTIONS(reflectors, po),
       {"progress", RC_CLI_FLAG, &progress, NULL,
        "progress bar on stderr even when it is not a terminal"},
@@ -220,7 +222,7 @@ int rc_cmd_pointlike(int argc, char **argv) {
       {"vtu", RC_CLI_STRING, &vtu, "FILE",
        "write the mesh with the incident and absorbed flux of both faces (W/m^2)"},
       {"max-facets", RC_CLI_SIZE, &po.tess.max_facets, "N",
-       "refuse scenes with more than N facets (default 10000000)"},
+       "refuse scenes with more than N facets (default " RC_CLI_DEFAULT ")"},
   };
   const size_t nopts = sizeof opts / sizeof opts[0];
   const char *scene_path = NULL;

@@ -108,7 +108,7 @@ int rc_cmd_solve_emission(int argc, char **argv) {
        "also the derivatives of every part's force per watt with respect to MATERIAL's diffuse "
        "and specular reflectance (finite differences on the same rays)"},
       {"coefficient-step", RC_CLI_DOUBLE, &coeff_step, "H",
-       "reflectance step of those finite differences (default 1e-3)"},
+       "reflectance step of those finite differences (default " RC_CLI_DEFAULT ")"},
       RC_CLI_MESHERR_OPTIONS(me),
       RC_CLI_MODEL_OPTIONS(mo),
   };

@@ -58,8 +58,8 @@ typedef struct study_cli {
   /* options */
   uint64_t samples, seed;
   int threads, sobol, json, progress, help;
-  size_t bins, max_newton, max_attempts;
-  double heat_tol, ckpt_interval;
+  size_t bins, max_attempts;
+  double ckpt_interval;
   const char *out_path[OUT_COUNT];
   const char *plot_output, *checkpoint, *resume;
   rc_model_options mo;
@@ -143,22 +143,23 @@ static rc_status phase_options(study_cli *c, int argc, char **argv, rc_error *er
        "quantiles, the others at their medians)"},
       {"plot-output", RC_CLI_STRING, &c->plot_output, "NAME",
        "output of the plots (default acceleration_z_m_s2 when present, else the first)"},
-      {"bins", RC_CLI_SIZE, &c->bins, "N", "histogram bins (default 50)"},
+      {"bins", RC_CLI_SIZE, &c->bins, "N", "histogram bins (default " RC_CLI_DEFAULT ")"},
       {"checkpoint", RC_CLI_STRING, &c->checkpoint, "FILE",
        "checkpoint file, kept after the run (default: STUDY.ckpt next to --csv or in the "
        "current folder, removed after a successful run; .rankR appended under MPI)"},
       {"checkpoint-interval", RC_CLI_DOUBLE, &c->ckpt_interval, "S",
-       "seconds between checkpoints, 0 = none (default 5)"},
+       "seconds between checkpoints, 0 = none (default " RC_CLI_DEFAULT ")"},
       {"resume", RC_CLI_STRING, &c->resume, "FILE",
        "continue the run that wrote checkpoint FILE (same study, options and process count)"},
       {"progress", RC_CLI_FLAG, &c->progress, NULL,
        "progress bar on stderr even when it is not a terminal"},
       {"max-attempts", RC_CLI_SIZE, &c->max_attempts, "N",
-       "invalid=\"reject\": most draws of one sample (default 1000)"},
-      {"max-newton", RC_CLI_SIZE, &c->max_newton, "N",
-       "thermal mode: most Newton iterations of a sample's steady solve (default 50)"},
-      {"heat-tolerance", RC_CLI_DOUBLE, &c->heat_tol, "R",
-       "thermal mode: relative heat residual of a steady solve (default 1e-9)"},
+       "invalid=\"reject\": most draws of one sample (default " RC_CLI_DEFAULT ")"},
+      {"max-newton", RC_CLI_SIZE, &c->to.steady.max_newton, "N",
+       "thermal mode: most Newton iterations of a sample's steady solve (default " RC_CLI_DEFAULT
+       ")"},
+      {"heat-tolerance", RC_CLI_DOUBLE, &c->to.steady.heat_tolerance, "R",
+       "thermal mode: relative heat residual of a steady solve (default " RC_CLI_DEFAULT ")"},
       RC_CLI_MODEL_OPTIONS(c->mo),
       RC_CLI_SCENE_OPTIONS(c->so),
   };
@@ -168,11 +169,11 @@ static rc_status phase_options(study_cli *c, int argc, char **argv, rc_error *er
   for (size_t k = 0; k < nopts; k++) {
     if (opts[k].value == &c->mo.trace.seed) {
       opts[k].name = "ray-seed";
-      opts[k].help = "seed of the scrambled ray sequences (default 1)";
+      opts[k].help = "seed of the scrambled ray sequences (default " RC_CLI_DEFAULT ")";
     } else if (opts[k].value == &c->mo.trace.threads) {
       opts[k].value = &c->threads;
       opts[k].help = "worker threads of the samples and the ray tracing, 0 = all cores shared "
-                     "by the processes on this machine (default 0)";
+                     "by the processes on this machine (default " RC_CLI_DEFAULT ")";
     }
   }
   char *pos[1];
@@ -207,19 +208,17 @@ static rc_status phase_options(study_cli *c, int argc, char **argv, rc_error *er
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "study: --max-attempts must be in [1, %u], got %zu", UINT32_MAX,
             c->max_attempts);
   }
-  if (c->max_newton < 1) {
+  if (c->to.steady.max_newton < 1) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "study: --max-newton must be at least 1");
   }
-  if (!(c->heat_tol > 0.0 && c->heat_tol < 1.0)) {
+  if (!(c->to.steady.heat_tolerance > 0.0 && c->to.steady.heat_tolerance < 1.0)) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "study: --heat-tolerance must be in (0, 1), got %g",
-            c->heat_tol);
+            c->to.steady.heat_tolerance);
   }
   if (!(c->ckpt_interval >= 0.0)) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "study: --checkpoint-interval must be >= 0 s, got %g",
             c->ckpt_interval);
   }
-  c->to.steady.max_iterations = c->max_newton;
-  c->to.steady.ftol = c->heat_tol;
 cleanup:
   return status;
 }
@@ -480,7 +479,7 @@ static rc_status phase_setup(study_cli *c, rc_error *err) {
            "max-facets=%zu max-newton=%zu heat-tolerance=%.17g load=%s",
            c->mo.trace.rays, (unsigned long long)c->mo.trace.seed, c->mo.trace.max_bounces,
            c->mo.trace.cutoff, c->mo.trace.tolerance, c->mo.no_specular, c->mo.tess.max_facets,
-           c->max_newton, c->heat_tol, c->mo.load ? c->mo.load : "");
+           c->to.steady.max_newton, c->to.steady.heat_tolerance, c->mo.load ? c->mo.load : "");
   uint64_t oh = rc_study_fnv1a(RC_STUDY_FNV_OFFSET, opt_text, strlen(opt_text));
   oh = rc_study_fnv1a(oh, &c->so.max_edge, sizeof c->so.max_edge);
   oh = rc_study_fnv1a(oh, &c->so.mesh_scale, sizeof c->so.mesh_scale);
@@ -1351,8 +1350,6 @@ int rc_cmd_study(int argc, char **argv) {
   rc_model_options_default(&c->mo);
   rc_thermal_options_default(&c->to);
   rc_cli_scene_options_default(&c->so);
-  c->max_newton = c->to.steady.max_iterations;
-  c->heat_tol = c->to.steady.ftol;
   c->threads = c->mo.trace.threads;
   status = rc_mpi_init(&c->mpi, &argc, &argv, err);
   if (status != RC_OK) {

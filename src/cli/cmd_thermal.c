@@ -41,9 +41,6 @@ typedef struct thermal_cli {
   rc_model_options mo;
   rc_thermal_options to;
   int json, force_only, no_sun_specular, no_continuation;
-  size_t max_newton;
-  double heat_tol, guess;
-  int sun_points;
   const char *save_state;
 } thermal_cli;
 
@@ -51,9 +48,6 @@ static void thermal_cli_default(thermal_cli *c) {
   memset(c, 0, sizeof *c);
   rc_model_options_default(&c->mo);
   rc_thermal_options_default(&c->to);
-  c->max_newton = c->to.steady.max_iterations;
-  c->heat_tol = c->to.steady.ftol;
-  c->sun_points = c->to.solar_subdivision;
 }
 
 #define THERMAL_CLI_OPTIONS(c)                                                                     \
@@ -62,19 +56,20 @@ static void thermal_cli_default(thermal_cli *c) {
        "do not compute accelerations (the scene then needs no mass)"},                             \
       {"save-state", RC_CLI_STRING, &(c).save_state, "FILE",                                       \
        "write the facet temperatures (CSV facet,part,temperature_K) for --initial FILE"},          \
-      {"max-newton", RC_CLI_SIZE, &(c).max_newton, "N",                                            \
-       "most Newton iterations of a steady solve (default 50)"},                                   \
-      {"heat-tolerance", RC_CLI_DOUBLE, &(c).heat_tol, "R",                                        \
+      {"max-newton", RC_CLI_SIZE, &(c).to.steady.max_newton, "N",                                  \
+       "most Newton iterations of a steady solve (default " RC_CLI_DEFAULT ")"},                   \
+      {"heat-tolerance", RC_CLI_DOUBLE, &(c).to.steady.heat_tolerance, "R",                        \
        "steady state: largest facet heat residual, and their sum, relative to the total power "    \
-       "(default 1e-9)"},                                                                          \
-      {"guess", RC_CLI_DOUBLE, &(c).guess, "K",                                                    \
-       "initial Newton temperature of every free facet (default 0: automatic, the per-part "       \
+       "(default " RC_CLI_DEFAULT ")"},                                                            \
+      {"guess", RC_CLI_DOUBLE, &(c).to.guess, "K",                                                 \
+       "initial Newton temperature of every free facet (default " RC_CLI_DEFAULT                   \
+       ": automatic, the per-part "                                                                \
        "radiative balance)"},                                                                      \
       {"no-continuation", RC_CLI_FLAG, &(c).no_continuation, NULL,                                 \
        "fail when Newton from the first guess does not converge (default: pseudo-transient "       \
        "continuation, then Newton again)"},                                                        \
-      {"sun-points", RC_CLI_INT, &(c).sun_points, "M",                                             \
-       "M x M shadow rays per facet for the sunlight (default 4)"},                                \
+      {"sun-points", RC_CLI_INT, &(c).to.sun_points, "M",                                          \
+       "M x M shadow rays per facet for the sunlight (default " RC_CLI_DEFAULT ")"},               \
       {"no-sun-specular", RC_CLI_FLAG, &(c).no_sun_specular, NULL,                                 \
        "fold the specularly reflected sunlight into the diffuse part (default: trace its first "   \
        "bounce)"},                                                                                 \
@@ -86,26 +81,22 @@ static rc_status thermal_cli_apply(thermal_cli *c, const char *cmd, rc_error *er
   if (c->mo.trace.rays == 0) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "%s: --rays must be at least 1", cmd);
   }
-  if (c->max_newton < 1) {
+  if (c->to.steady.max_newton < 1) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "%s: --max-newton must be at least 1", cmd);
   }
-  if (!(c->heat_tol > 0.0 && c->heat_tol < 1.0)) {
+  if (!(c->to.steady.heat_tolerance > 0.0 && c->to.steady.heat_tolerance < 1.0)) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "%s: --heat-tolerance must be in (0, 1), got %g", cmd,
-            c->heat_tol);
+            c->to.steady.heat_tolerance);
   }
-  if (!(c->guess >= 0.0)) {
+  if (!(c->to.guess >= 0.0)) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "%s: --guess must be >= 0 K (0: automatic), got %g", cmd,
-            c->guess);
+            c->to.guess);
   }
-  if (c->sun_points < 1 || c->sun_points > 64) {
+  if (c->to.sun_points < 1 || c->to.sun_points > 64) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "%s: --sun-points must be in [1, 64], got %d", cmd,
-            c->sun_points);
+            c->to.sun_points);
   }
-  c->to.steady.max_iterations = c->max_newton;
-  c->to.steady.ftol = c->heat_tol;
-  c->to.guess = c->guess;
   c->to.continuation = !c->no_continuation;
-  c->to.solar_subdivision = c->sun_points;
   c->to.specular_sun = !c->no_sun_specular;
 cleanup:
   return status;
@@ -251,7 +242,7 @@ static void print_steady_json(const rc_scene *scene, const rc_thermal *th,
   rc_json_kv_integer(&j, "jvp_evaluations", (long long)rep->newton.jvp_evaluations);
   rc_json_kv_integer(&j, "solves", (long long)rep->solves);
   rc_json_kv_number(&j, "max_residual_W", b->max_residual);
-  rc_json_kv_number(&j, "tolerance_W", th->opt.steady.ftol * b->total_power);
+  rc_json_kv_number(&j, "tolerance_W", th->opt.steady.heat_tolerance * b->total_power);
   rc_json_object_end(&j);
   json_steady(&j, rep);
   rc_json_kv_vec3(&j, "force_parts_N", r->force_parts);
@@ -286,7 +277,7 @@ static void print_steady_table(const rc_scene *scene, const rc_thermal *th,
   printf("steady state: %zu Newton iterations (%zu linear), max heat residual %.3e W "
          "(tolerance %.3e W)\n\n",
          rep->newton.iterations, rep->newton.linear_iterations, b->max_residual,
-         th->opt.steady.ftol * b->total_power);
+         th->opt.steady.heat_tolerance * b->total_power);
   /* with blankets (H17), the heat through each and its outer-face temperature */
   int bl = th->nblanket > 0;
   printf("%-16s %10s %10s %10s %10s %10s %10s %10s %10s", "part", "T_K", "T_min_K", "T_max_K",
@@ -698,6 +689,9 @@ int rc_cmd_transient(int argc, char **argv) {
   const char *initial = "steady", *output = NULL, *vtu_prefix = NULL, *linear = "direct";
   thermal_cli c;
   thermal_cli_default(&c);
+  rtol = c.to.transient.rtol; /* the defaults, for the help text */
+  atol = c.to.transient.atol;
+  max_steps = c.to.transient.max_steps;
   rc_cli_scene_options so;
   rc_cli_scene_options_default(&so);
   const rc_cli_option opts[] = {
@@ -715,11 +709,14 @@ int rc_cmd_transient(int argc, char **argv) {
       {"vtu-prefix", RC_CLI_STRING, &vtu_prefix, "PREFIX",
        "write PREFIX_NNNNNN.vtu (temperatures) at every output time and the ParaView "
        "collection PREFIX.pvd"},
-      {"rtol", RC_CLI_DOUBLE, &rtol, "R", "relative error tolerance of CVODE (default 1e-6)"},
-      {"atol", RC_CLI_DOUBLE, &atol, "K", "absolute error tolerance of CVODE, K (default 1e-6)"},
-      {"max-step", RC_CLI_DOUBLE, &max_step, "S", "largest time step, s (default 0: unlimited)"},
+      {"rtol", RC_CLI_DOUBLE, &rtol, "R",
+       "relative error tolerance of CVODE (default " RC_CLI_DEFAULT ")"},
+      {"atol", RC_CLI_DOUBLE, &atol, "K",
+       "absolute error tolerance of CVODE, K (default " RC_CLI_DEFAULT ")"},
+      {"max-step", RC_CLI_DOUBLE, &max_step, "S",
+       "largest time step, s (default " RC_CLI_DEFAULT ": unlimited)"},
       {"max-steps", RC_CLI_SIZE, &max_steps, "N",
-       "most time steps between two outputs (default 100000)"},
+       "most time steps between two outputs (default " RC_CLI_DEFAULT ")"},
       {"linear", RC_CLI_STRING, &linear, "METHOD",
        "direct (Newton with KLU on conduction and emission, default) or krylov (GMRES with the "
        "exact J v: fewer steps where radiation couples strongly)"},

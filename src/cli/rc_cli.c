@@ -16,13 +16,80 @@
 /* geometry/cassini.xml, embedded at build time (scripts/embed-text.py) */
 extern const char rc_builtin_cassini_xml[];
 
-static rc_status parse_value(const rc_cli_option *o, const char *cmd, const char *text,
+/* o's help text with RC_CLI_DEFAULT replaced by the value o points to (its
+ * default while nothing has been parsed): integers in decimal, doubles by
+ * rc_cli_format_double. */
+static void help_text(char *buf, size_t n, const rc_cli_option *o) {
+  const char *at = strstr(o->help, RC_CLI_DEFAULT);
+  if (at == NULL) {
+    snprintf(buf, n, "%s", o->help);
+    return;
+  }
+  char v[64];
+  switch (o->kind) {
+  case RC_CLI_SIZE:
+    snprintf(v, sizeof v, "%zu", *(const size_t *)o->value);
+    break;
+  case RC_CLI_U64:
+    snprintf(v, sizeof v, "%llu", (unsigned long long)*(const uint64_t *)o->value);
+    break;
+  case RC_CLI_INT:
+    snprintf(v, sizeof v, "%d", *(const int *)o->value);
+    break;
+  case RC_CLI_DOUBLE:
+    rc_cli_format_double(v, sizeof v, *(const double *)o->value);
+    break;
+  default:
+    snprintf(v, sizeof v, "?");
+    break;
+  }
+  snprintf(buf, n, "%.*s%s%s", (int)(at - o->help), o->help, v, at + strlen(RC_CLI_DEFAULT));
+}
+
+/* Shortest text that reads back as v: the %g form or the exponent form
+ * without '+' and leading exponent zeros (1e-4, not 0.0001 or 1e-04),
+ * whichever is shorter (the %g form on a tie: 0.01, 0.2). */
+void rc_cli_format_double(char *buf, size_t n, double v) {
+  char g[40], e[40];
+  int p = 1;
+  for (; p < 17; p++) {
+    snprintf(g, sizeof g, "%.*g", p, v);
+    if (strtod(g, NULL) == v) {
+      break;
+    }
+  }
+  snprintf(g, sizeof g, "%.*g", p, v);
+  snprintf(e, sizeof e, "%.*e", p - 1, v);
+  /* both forms: drop "+" and leading zeros of the exponent */
+  char *forms[2] = {g, e};
+  for (int k = 0; k < 2; k++) {
+    char *x = strchr(forms[k], 'e');
+    if (x == NULL) {
+      continue;
+    }
+    char *d = x + 1, *r = x + 1;
+    if (*r == '+' || *r == '-') {
+      if (*r == '-') {
+        *d++ = '-';
+      }
+      r++;
+    }
+    while (*r == '0' && r[1] != '\0') {
+      r++;
+    }
+    memmove(d, r, strlen(r) + 1);
+  }
+  snprintf(buf, n, "%s", strlen(e) < strlen(g) ? e : g);
+}
+
+/* Parse text into dst (o->value, or scratch of the same type when only checking). */
+static rc_status parse_value(const rc_cli_option *o, void *dst, const char *cmd, const char *text,
                              rc_error *err) {
   char *end = NULL;
   errno = 0;
   switch (o->kind) {
   case RC_CLI_STRING:
-    *(const char **)o->value = text;
+    *(const char **)dst = text;
     return RC_OK;
   case RC_CLI_SIZE: {
     if (text[0] == '-') {
@@ -32,7 +99,7 @@ static rc_status parse_value(const rc_cli_option *o, const char *cmd, const char
     if (end == text || *end != '\0' || errno == ERANGE) {
       break;
     }
-    *(size_t *)o->value = (size_t)v;
+    *(size_t *)dst = (size_t)v;
     return RC_OK;
   }
   case RC_CLI_U64: {
@@ -43,7 +110,7 @@ static rc_status parse_value(const rc_cli_option *o, const char *cmd, const char
     if (end == text || *end != '\0' || errno == ERANGE) {
       break;
     }
-    *(uint64_t *)o->value = (uint64_t)v;
+    *(uint64_t *)dst = (uint64_t)v;
     return RC_OK;
   }
   case RC_CLI_INT: {
@@ -51,7 +118,7 @@ static rc_status parse_value(const rc_cli_option *o, const char *cmd, const char
     if (end == text || *end != '\0' || errno == ERANGE || v > 2147483647L || v < -2147483647L) {
       break;
     }
-    *(int *)o->value = (int)v;
+    *(int *)dst = (int)v;
     return RC_OK;
   }
   case RC_CLI_DOUBLE: {
@@ -59,11 +126,11 @@ static rc_status parse_value(const rc_cli_option *o, const char *cmd, const char
     if (end == text || *end != '\0' || !isfinite(v) || errno == ERANGE) {
       break;
     }
-    *(double *)o->value = v;
+    *(double *)dst = v;
     return RC_OK;
   }
   case RC_CLI_LIST: {
-    rc_cli_list *l = o->value;
+    rc_cli_list *l = dst;
     if (l->n >= RC_CLI_LIST_MAX) {
       return rc_error_set(err, RC_ERR_USAGE, NULL, 0, "%s: more than %d --%s options", cmd,
                           RC_CLI_LIST_MAX, o->name);
@@ -74,13 +141,27 @@ static rc_status parse_value(const rc_cli_option *o, const char *cmd, const char
   case RC_CLI_FLAG:
     break;
   }
+  char help[512];
+  help_text(help, sizeof help, o);
   return rc_error_set(err, RC_ERR_USAGE, NULL, 0, "%s: invalid value '%s' for --%s (%s)", cmd, text,
-                      o->name, o->help);
+                      o->name, help);
 }
 
-rc_status rc_cli_parse(int argc, char **argv, const rc_cli_option *opts, size_t nopts, char **pos,
-                       size_t maxpos, size_t *npos, int *help, rc_error *err) {
+/* One pass over argv; check_only: write nothing (values go to scratch), so
+ * that a --help after other options still finds the defaults in place. */
+static rc_status parse_pass(int argc, char **argv, const rc_cli_option *opts, size_t nopts,
+                            char **pos, size_t maxpos, size_t *npos, int *help, int check_only,
+                            rc_error *err) {
   const char *cmd = argv[0];
+  union {
+    const char *s;
+    size_t z;
+    uint64_t u;
+    int i;
+    double d;
+  } scratch;
+  rc_cli_list scratch_list;
+  scratch_list.n = 0;
   *npos = 0;
   *help = 0;
   int only_pos = 0;
@@ -94,7 +175,8 @@ rc_status rc_cli_parse(int argc, char **argv, const rc_cli_option *opts, size_t 
       if (*npos >= maxpos) {
         return rc_error_set(err, RC_ERR_USAGE, NULL, 0, "%s: unexpected argument '%s'", cmd, a);
       }
-      pos[(*npos)++] = argv[i];
+      pos[*npos] = argv[i];
+      (*npos)++;
       continue;
     }
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -123,7 +205,9 @@ rc_status rc_cli_parse(int argc, char **argv, const rc_cli_option *opts, size_t 
       if (eq) {
         return rc_error_set(err, RC_ERR_USAGE, NULL, 0, "%s: --%s takes no value", cmd, o->name);
       }
-      *(int *)o->value = 1;
+      if (!check_only) {
+        *(int *)o->value = 1;
+      }
       continue;
     }
     const char *text = eq ? eq + 1 : NULL;
@@ -134,12 +218,23 @@ rc_status rc_cli_parse(int argc, char **argv, const rc_cli_option *opts, size_t 
       }
       text = argv[++i];
     }
-    rc_status st = parse_value(o, cmd, text, err);
+    void *dst = !check_only ? o->value : o->kind == RC_CLI_LIST ? (void *)&scratch_list : &scratch;
+    scratch_list.n = 0;
+    rc_status st = parse_value(o, dst, cmd, text, err);
     if (st != RC_OK) {
       return st;
     }
   }
   return RC_OK;
+}
+
+rc_status rc_cli_parse(int argc, char **argv, const rc_cli_option *opts, size_t nopts, char **pos,
+                       size_t maxpos, size_t *npos, int *help, rc_error *err) {
+  rc_status st = parse_pass(argc, argv, opts, nopts, pos, maxpos, npos, help, 1, err);
+  if (st != RC_OK || *help) {
+    return st;
+  }
+  return parse_pass(argc, argv, opts, nopts, pos, maxpos, npos, help, 0, err);
 }
 
 rc_status rc_cli_parse_scene(int argc, char **argv, const rc_cli_option *opts, size_t nopts,
@@ -208,7 +303,9 @@ void rc_cli_print_help(const rc_cli_command *cmd, const rc_cli_option *opts, siz
     char left[64];
     snprintf(left, sizeof left, "--%s%s%s", opts[k].name, opts[k].arg ? " " : "",
              opts[k].arg ? opts[k].arg : "");
-    printf("  %-24s %s\n", left, opts[k].help);
+    char help[512];
+    help_text(help, sizeof help, &opts[k]);
+    printf("  %-24s %s\n", left, help);
   }
   printf("  %-24s %s\n", "--help", "print this help and exit");
 }

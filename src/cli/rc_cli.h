@@ -39,8 +39,17 @@ typedef struct rc_cli_option {
   rc_cli_kind kind;
   void *value;      /* where the parsed value goes */
   const char *arg;  /* placeholder in the help text, e.g. "FILE" */
-  const char *help; /* one line, including the default */
+  const char *help; /* one line; RC_CLI_DEFAULT in it is replaced by the value
+                       `value` points to before parsing, i.e. the default
+                       of the options struct (rc_cli_print_help) */
 } rc_cli_option;
+
+/* The place of the default in a help text: "rays per face (default {})". */
+#define RC_CLI_DEFAULT "{}"
+
+/* v as the help text prints it: the shorter of the shortest round-trip %g
+ * form and the exponent form without '+' or leading zeros (1e-4, 0.01). */
+void rc_cli_format_double(char *buf, size_t n, double v);
 
 typedef struct rc_cli_command {
   const char *name;
@@ -53,7 +62,9 @@ typedef struct rc_cli_command {
 /*
  * Parse argv[1..argc-1] (argv[0] is the command name) against opts (nopts
  * entries). Positional arguments go to pos[] (at most maxpos; *npos their
- * count). `--help` sets *help = 1 and stops. Failure: RC_ERR_USAGE.
+ * count). `--help` sets *help = 1 and stops, before any value is written
+ * (argv is checked once, then parsed), so the help shows the defaults.
+ * Failure: RC_ERR_USAGE, nothing written.
  */
 rc_status rc_cli_parse(int argc, char **argv, const rc_cli_option *opts, size_t nopts, char **pos,
                        size_t maxpos, size_t *npos, int *help, rc_error *err);
@@ -90,7 +101,7 @@ void rc_cli_scene_options_default(rc_cli_scene_options *so);
        "edge length of every primitive, m (default: the scene's mesh-size)"},                      \
   {                                                                                                \
     "mesh-scale", RC_CLI_DOUBLE, &(so).mesh_scale, "S",                                            \
-        "multiply every primitive's edge length by S (default 1)"                                  \
+        "multiply every primitive's edge length by S (default " RC_CLI_DEFAULT ")"                 \
   }
 
 /* The options of the pointlike reflection steps shared by pointlike and
@@ -102,7 +113,7 @@ void rc_cli_scene_options_default(rc_cli_scene_options *so);
    "docs/theory.md Eq. PL1) or exact (every reflector by the adaptive quadrature; slow)"},         \
   {                                                                                                \
     "far-ratio", RC_CLI_DOUBLE, &(po).far_ratio, "Q",                                              \
-        "farfield: cells of circumradius <= Q x their distance (default 0.2)"                      \
+        "farfield: cells of circumradius <= Q x their distance (default " RC_CLI_DEFAULT ")"       \
   }
 
 /* Parse --reflectors (RC_ERR_USAGE for an unknown mode). */
@@ -147,27 +158,29 @@ int rc_cmd_study(int argc, char **argv);     /* cmd_study.c */
 /* The ray-tracing options shared by viewfactors, solve and the commands
  * built on them; `mo` is an rc_model_options. Defaults in rc_trace.h. */
 #define RC_CLI_MODEL_OPTIONS(mo)                                                                   \
-  {"rays", RC_CLI_SIZE, &(mo).trace.rays, "N", "rays per active face (default 1000)"},             \
+  {"rays", RC_CLI_SIZE, &(mo).trace.rays, "N",                                                     \
+   "rays per active face (default " RC_CLI_DEFAULT ")"},                                           \
       {"seed", RC_CLI_U64, &(mo).trace.seed, "S",                                                  \
-       "seed of the scrambled ray sequences (default 1)"},                                         \
+       "seed of the scrambled ray sequences (default " RC_CLI_DEFAULT ")"},                        \
       {"threads", RC_CLI_INT, &(mo).trace.threads, "N",                                            \
-       "worker threads, 0 = all cores (default 0)"},                                               \
+       "worker threads, 0 = all cores (default " RC_CLI_DEFAULT ")"},                              \
       {"tolerance", RC_CLI_DOUBLE, &(mo).trace.tolerance, "T",                                     \
-       "add rays until the per-part factors have relative standard error <= T (default 0: off)"},  \
+       "add rays until the per-part factors have relative standard error <= T "                    \
+       "(default " RC_CLI_DEFAULT ": off)"},                                                       \
       {"max-bounces", RC_CLI_INT, &(mo).trace.max_bounces, "N",                                    \
-       "most specular reflections per ray path (default 8)"},                                      \
+       "most specular reflections per ray path (default " RC_CLI_DEFAULT ")"},                     \
       {"cutoff", RC_CLI_DOUBLE, &(mo).trace.cutoff, "W",                                           \
-       "specular path weight below which a path stops (default 1e-4)"},                            \
+       "specular path weight below which a path stops (default " RC_CLI_DEFAULT ")"},              \
       {"no-specular", RC_CLI_FLAG, &(mo).no_specular, NULL, "do not trace specular paths"},        \
       {"save", RC_CLI_STRING, &(mo).save, "FILE", "save the facet-level exchange factors"},        \
       {"load", RC_CLI_STRING, &(mo).load, "FILE",                                                  \
        "load exchange factors saved with --save (refused if the scene or options differ)"},        \
-      {"radiosity-memory", RC_CLI_DOUBLE, &(mo).spd.memory_limit, "BYTES",                         \
+      {"radiosity-memory", RC_CLI_DOUBLE, &(mo).spd.radiosity_memory, "BYTES",                     \
        "largest Cholesky factor before the radiosity falls back to conjugate gradients "           \
        "(default: half the physical memory)"},                                                     \
   {                                                                                                \
     "max-facets", RC_CLI_SIZE, &(mo).tess.max_facets, "N",                                         \
-        "refuse scenes with more than N facets (default 10000000)"                                 \
+        "refuse scenes with more than N facets (default " RC_CLI_DEFAULT ")"                       \
   }
 
 /* --mesh-error, --mesh-levels, --mesh-ratio of `solve` in both modes
@@ -184,10 +197,12 @@ void rc_cli_mesherr_default(rc_cli_mesherr *m);
    "also estimate the discretisation error of force, acceleration and part temperatures by "       \
    "Richardson extrapolation from solves at coarser meshes (same seed)"},                          \
       {"mesh-levels", RC_CLI_INT, &(m).opt.levels, "N",                                            \
-       "meshes of --mesh-error: 2 (formal order 2) or 3 (observed order) (default 2)"},            \
+       "meshes of --mesh-error: 2 (formal order 2) or 3 (observed order) (default " RC_CLI_DEFAULT \
+       ")"},                                                                                       \
   {                                                                                                \
     "mesh-ratio", RC_CLI_DOUBLE, &(m).opt.ratio, "R",                                              \
-        "edge-length factor between the meshes of --mesh-error; < 1: finer (default 2)"            \
+        "edge-length factor between the meshes of --mesh-error; < 1: finer "                       \
+        "(default " RC_CLI_DEFAULT ")"                                                             \
   }
 
 /* Before any solve: the options (RC_ERR_USAGE) and, with scene (may be

@@ -46,7 +46,7 @@ static double now_s(void) {
 
 void rc_spd_options_default(rc_spd_options *opt) {
   opt->method = RC_SPD_AUTO;
-  opt->memory_limit = 0.0;
+  opt->radiosity_memory = 0.0;
   opt->pcg_tolerance = 1e-13;
   opt->pcg_max_iterations = 10000;
 }
@@ -130,9 +130,9 @@ rc_status rc_spd_create_like(rc_spd **out, const rc_spd_matrix *a, const rc_spd 
     }
   }
   s->info.nnz_a = (double)nnz;
-  if (s->opt.memory_limit <= 0) {
+  if (s->opt.radiosity_memory <= 0) {
     long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
-    s->opt.memory_limit = pages > 0 && size > 0 ? 0.5 * (double)pages * (double)size : 4e9;
+    s->opt.radiosity_memory = pages > 0 && size > 0 ? 0.5 * (double)pages * (double)size : 4e9;
   }
   if (s->opt.method == RC_SPD_PCG) {
     s->use_pcg = 1;
@@ -147,12 +147,12 @@ rc_status rc_spd_create_like(rc_spd **out, const rc_spd_matrix *a, const rc_spd 
   if (reuse && like->sym == NULL && !(like->use_pcg && like->info.nnz_l > 0)) {
     reuse = 0; /* like has no analysis to give (PCG by request) */
   }
-  if (reuse && s->opt.method == RC_SPD_AUTO && like->info.nnz_l * 8.0 > s->opt.memory_limit) {
+  if (reuse && s->opt.method == RC_SPD_AUTO && like->info.nnz_l * 8.0 > s->opt.radiosity_memory) {
     /* like's predicted factor, which is this one's, exceeds the limit */
     snprintf(s->info.message, sizeof s->info.message,
              "the Cholesky factor would need %.3g GB (nnz(L) = %.3g), more than the limit of "
              "%.3g GB: using preconditioned conjugate gradients",
-             like->info.nnz_l * 8e-9, like->info.nnz_l, s->opt.memory_limit * 1e-9);
+             like->info.nnz_l * 8e-9, like->info.nnz_l, s->opt.radiosity_memory * 1e-9);
     s->info.nnz_l = like->info.nnz_l;
     s->info.flops = like->info.flops;
     s->info.reused_analysis = 1;
@@ -197,11 +197,11 @@ rc_status rc_spd_create_like(rc_spd **out, const rc_spd_matrix *a, const rc_spd 
     s->info.nnz_l = s->cm.lnz;
     s->info.flops = s->cm.fl;
   }
-  if (s->opt.method == RC_SPD_AUTO && s->info.nnz_l * 8.0 > s->opt.memory_limit) {
+  if (s->opt.method == RC_SPD_AUTO && s->info.nnz_l * 8.0 > s->opt.radiosity_memory) {
     snprintf(s->info.message, sizeof s->info.message,
              "the Cholesky factor would need %.3g GB (nnz(L) = %.3g), more than the limit of "
              "%.3g GB: using preconditioned conjugate gradients",
-             s->info.nnz_l * 8e-9, s->info.nnz_l, s->opt.memory_limit * 1e-9);
+             s->info.nnz_l * 8e-9, s->info.nnz_l, s->opt.radiosity_memory * 1e-9);
     s->use_pcg = 1;
     s->info.method = "pcg";
     cholmod_l_free_factor(&s->sym, &s->cm);

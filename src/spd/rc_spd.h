@@ -20,14 +20,15 @@
 #include "../core/rc_error.h"
 
 typedef enum rc_spd_method {
-  RC_SPD_AUTO = 0, /* CHOLMOD, or PCG when the factor exceeds memory_limit */
+  RC_SPD_AUTO = 0, /* CHOLMOD, or PCG when the factor exceeds radiosity_memory */
   RC_SPD_CHOLMOD,  /* always CHOLMOD */
   RC_SPD_PCG       /* always preconditioned conjugate gradients */
 } rc_spd_method;
 
 typedef struct rc_spd_options {
   rc_spd_method method;      /* default RC_SPD_AUTO */
-  double memory_limit;       /* bytes the factor may take; default 0 = half the physical memory */
+  double radiosity_memory;   /* --radiosity-memory: bytes the factor may take; default 0 = half the
+                                physical memory */
   double pcg_tolerance;      /* PCG stops at |r| <= tol |b|; default 1e-13 */
   size_t pcg_max_iterations; /* default 10000 */
 } rc_spd_options;
@@ -59,7 +60,7 @@ typedef struct rc_spd_info {
 /*
  * Analyse and factorise A (CHOLMOD: fill-reducing ordering chosen by
  * CHOLMOD, supernodal or simplicial as it decides). With RC_SPD_AUTO, if the
- * analysis predicts nnz(L) * 8 bytes above memory_limit, the factorisation is
+ * analysis predicts nnz(L) * 8 bytes above radiosity_memory, the factorisation is
  * skipped and solves use PCG (info.message says so).
  * *out is owned by the caller (rc_spd_destroy). Failure: RC_ERR_NUMERIC when
  * A is not positive definite (message gives the failing column),

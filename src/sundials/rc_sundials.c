@@ -212,8 +212,8 @@ struct rc_sundials_steady {
 
 void rc_sundials_steady_options_default(rc_sundials_steady_options *opt) {
   opt->method = RC_SUNDIALS_NEWTON_KRYLOV;
-  opt->ftol = 1e-9;
-  opt->max_iterations = 50;
+  opt->heat_tolerance = 1e-9;
+  opt->max_newton = 50;
   opt->max_linear_iterations = 100;
   opt->krylov_dim = 30;
   opt->line_search = 1;
@@ -369,15 +369,15 @@ rc_status rc_sundials_steady_create(rc_sundials_steady **out,
   if (opt->method != RC_SUNDIALS_NEWTON_KRYLOV && !direct) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "steady solver: unknown method %d", (int)opt->method);
   }
-  if (!(opt->ftol > 0.0) || opt->max_iterations < 1 || opt->krylov_dim < 1 ||
+  if (!(opt->heat_tolerance > 0.0) || opt->max_newton < 1 || opt->krylov_dim < 1 ||
       opt->max_linear_iterations < 1 || opt->setup_interval < 1 || !(opt->x_typical > 0.0) ||
-      !(opt->step_tolerance >= 0.0) || opt->max_iterations > (size_t)LONG_MAX ||
+      !(opt->step_tolerance >= 0.0) || opt->max_newton > (size_t)LONG_MAX ||
       opt->krylov_dim > (size_t)INT_MAX || opt->setup_interval > (size_t)LONG_MAX) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0,
             "steady solver options out of range: ftol %g (> 0), max_iterations %zu, "
             "max_linear_iterations %zu, krylov_dim %zu, setup_interval %zu (all >= 1), "
             "x_typical %g (> 0), step_tolerance %g (>= 0)",
-            opt->ftol, opt->max_iterations, opt->max_linear_iterations, opt->krylov_dim,
+            opt->heat_tolerance, opt->max_newton, opt->max_linear_iterations, opt->krylov_dim,
             opt->setup_interval, opt->x_typical, opt->step_tolerance);
   }
   s = rc_calloc(1, sizeof *s);
@@ -408,9 +408,9 @@ rc_status rc_sundials_steady_create(rc_sundials_steady **out,
            KINGetReturnFlagName, &s->cb);
   SUN_CALL(KINInit(s->kin, kin_residual, s->u), "KINInit", KINGetReturnFlagName, &s->cb);
   SUN_CALL(KINSetUserData(s->kin, s), "KINSetUserData", KINGetReturnFlagName, &s->cb);
-  SUN_CALL(KINSetNumMaxIters(s->kin, (long)opt->max_iterations), "KINSetNumMaxIters",
+  SUN_CALL(KINSetNumMaxIters(s->kin, (long)opt->max_newton), "KINSetNumMaxIters",
            KINGetReturnFlagName, &s->cb);
-  SUN_CALL(KINSetFuncNormTol(s->kin, opt->ftol), "KINSetFuncNormTol", KINGetReturnFlagName, &s->cb);
+  SUN_CALL(KINSetFuncNormTol(s->kin, opt->heat_tolerance), "KINSetFuncNormTol", KINGetReturnFlagName, &s->cb);
   SUN_CALL(KINSetMaxSetupCalls(s->kin, (long)opt->setup_interval), "KINSetMaxSetupCalls",
            KINGetReturnFlagName, &s->cb);
   if (opt->step_tolerance > 0.0) {
@@ -496,7 +496,7 @@ rc_status rc_sundials_steady_solve(rc_sundials_steady *s, double *x, double scal
   if (!(scale > 0.0) || !isfinite(scale)) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "steady solve: residual scale %g must be finite and > 0", scale);
   }
-  rep.tolerance = s->opt.ftol * scale;
+  rep.tolerance = s->opt.heat_tolerance * scale;
   cb_reset(&s->cb);
   s->have_last = 0;
   s->nres = s->njvp = s->nmat = 0;
@@ -559,7 +559,7 @@ rc_status rc_sundials_steady_solve(rc_sundials_steady *s, double *x, double scal
             "unknown %zu exceeds the tolerance %g (ftol %g * scale %g)%s",
             flag < 0 ? "failed" : "stopped without converging", rep.flag, rep.iterations,
             rep.iterations == 1 ? "" : "s", rep.linear_iterations, rep.max_residual,
-            rep.worst_index, rep.tolerance, s->opt.ftol, scale, det);
+            rep.worst_index, rep.tolerance, s->opt.heat_tolerance, scale, det);
   }
 cleanup:
   if (report != NULL) {

@@ -97,8 +97,8 @@ typedef enum rc_sundials_steady_method {
 
 typedef struct rc_sundials_steady_options {
   rc_sundials_steady_method method; /* default RC_SUNDIALS_NEWTON_KRYLOV */
-  double ftol;                      /* (T6) relative to scale; default 1e-9 */
-  size_t max_iterations;            /* Newton iterations; default 50 */
+  double heat_tolerance;            /* (T6) relative to scale (--heat-tolerance); default 1e-9 */
+  size_t max_newton;                /* Newton iterations (--max-newton); default 50 */
   size_t max_linear_iterations;     /* GMRES iterations per Newton step, restarts included,
                                        rounded up to a multiple of krylov_dim; default 100 */
   size_t krylov_dim;                /* GMRES restart length; default 30 */

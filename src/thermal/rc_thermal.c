@@ -35,12 +35,12 @@ void rc_thermal_options_default(rc_thermal_options *opt) {
   rc_conduct_options_default(&opt->conduct);
   rc_sundials_steady_options_default(&opt->steady);
   opt->steady.method = RC_SUNDIALS_NEWTON_KRYLOV;
-  opt->steady.ftol = 1e-9;
+  opt->steady.heat_tolerance = 1e-9;
   opt->steady.x_typical = 300.0;
   opt->steady.positive = 1;
   rc_sundials_transient_options_default(&opt->transient);
   opt->transient.method = RC_SUNDIALS_BDF_DIRECT;
-  opt->solar_subdivision = 4;
+  opt->sun_points = 4;
   opt->specular_sun = 1;
   opt->guess = 0.0;
   opt->exact_jvp = 1;
@@ -317,7 +317,7 @@ static rc_status sun_trace(rc_thermal *th, rc_ksum *pf, rc_ksum *fesc, rc_ksum *
   }
   rc_vec3 s = rc_v3_normalize(sc->sun_direction);
   double S = sc->sun_flux, c = RC_SPEED_OF_LIGHT;
-  int msub = th->opt.solar_subdivision;
+  int msub = th->opt.sun_points;
   size_t npt = (size_t)msub * (size_t)msub;
   double off = th->model->opt.trace.offset_epsilon * scene_size(m);
   RC_TRY(rc_embree_create(&bvh, m, th->model->opt.trace.threads, err));
@@ -580,9 +580,9 @@ rc_status rc_thermal_create(rc_thermal **out, rc_model *model, const rc_thermal_
   } else {
     rc_thermal_options_default(&th->opt);
   }
-  if (th->opt.solar_subdivision < 1 || th->opt.solar_subdivision > 64) {
+  if (th->opt.sun_points < 1 || th->opt.sun_points > 64) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "thermal: solar subdivision %d out of range [1, 64]",
-            th->opt.solar_subdivision);
+            th->opt.sun_points);
   }
   if (!(th->opt.guess >= 0.0) || !isfinite(th->opt.guess)) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "thermal: initial guess %g K must be >= 0 (0: automatic)",

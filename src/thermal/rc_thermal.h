@@ -43,7 +43,7 @@
  *                 along s hits nothing],
  *          x_p the centroids of the m^2 congruent sub-triangles of the
  *          facet's m-fold subdivision (deterministic, equal weights; m =
- *          solar_subdivision), delta = trace.offset_epsilon x scene size.
+ *          sun_points), delta = trace.offset_epsilon x scene size.
  *   (H4) single-band optics of the sunlit face: alpha = solar absorptance;
  *          rho_d,sun = (1 - alpha) rho_d / (rho_d + rho_s),
  *          rho_s,sun = (1 - alpha) rho_s / (rho_d + rho_s)
@@ -162,7 +162,8 @@ typedef struct rc_thermal_options {
                                               of (H9) (RC_SUNDIALS_BDF_DIRECT: measured faster
                                               than GMRES with the exact J v on the benchmark),
                                               rtol 1e-6, atol 1e-6 K */
-  int solar_subdivision;                   /* m in (H3): m^2 shadow rays per facet; default 4 */
+  int sun_points;                          /* m in (H3): m^2 shadow rays per facet (--sun-points);
+                                              default 4 */
   int specular_sun;                        /* 1: trace the first specular bounce (H5)
                                               (default); 0: fold it into the diffuse part */
   double guess;                            /* initial Newton temperature of every unknown, K;

@@ -297,7 +297,7 @@ static rc_status newton(rc_thermal *th, double *x, double *r, rc_thermal_steady_
     double s1 = rc_thermal_total_power(th, x), rmax, rsum, r2;
     size_t wi;
     RC_TRY(residual_norms(th, x, r, &rmax, &wi, &rsum, &r2, err));
-    double tol = th->opt.steady.ftol * s1;
+    double tol = th->opt.steady.heat_tolerance * s1;
     rp->total_power = s1;
     rp->newton.max_residual = rmax;
     rp->newton.worst_index = wi;
@@ -376,8 +376,8 @@ static rc_status make_solvers(rc_thermal *th, int ptc, rc_error *err) {
   }
   if (ptc && th->ptc == NULL) {
     rc_sundials_steady_options o = th->opt.steady;
-    o.ftol = PTC_STEP_FTOL;
-    o.max_iterations = PTC_STEP_ITERATIONS;
+    o.heat_tolerance = PTC_STEP_FTOL;
+    o.max_newton = PTC_STEP_ITERATIONS;
     prob.residual = ptc_residual;
     prob.jvp = th->opt.exact_jvp ? ptc_jvp : NULL;
     prob.matrix = ptc_matrix;
@@ -438,7 +438,7 @@ static rc_status ptc_round(rc_thermal *th, double *x, double *r, double delta, i
     rc_sundials_steady_report one;
     rc_error e;
     rc_error_clear(&e);
-    double scale = fmax(rmax, th->opt.steady.ftol * Ptot / PTC_STEP_FTOL);
+    double scale = fmax(rmax, th->opt.steady.heat_tolerance * Ptot / PTC_STEP_FTOL);
     status = rc_sundials_steady_solve(th->ptc, x, scale, &one, &e);
     ps->iterations += one.iterations;
     if (status == RC_ERR_NUMERIC) {
@@ -491,7 +491,7 @@ static rc_status continuation(rc_thermal *th, double *x, const double *x0, doubl
   for (int round = 0; round < PTC_ROUNDS && status == RC_ERR_NUMERIC; round++) {
     int last = round == PTC_ROUNDS - 1;
     if (last) {
-      delta = th->opt.steady.ftol;
+      delta = th->opt.steady.heat_tolerance;
     }
     status = ptc_round(th, xc, r, delta, last, &ps, err);
     rp->continuation_steps = ps.steps;
@@ -535,7 +535,7 @@ static rc_status not_converged(rc_thermal *th, const double *x, const rc_thermal
           "power %g W); try %s--max-newton, --guess or check that every part can lose its heat",
           rp->newton.flag, how, rp->newton.iterations, rp->newton.linear_iterations,
           rp->newton.max_residual, fl, x[wi], rp->sum_residual, rp->newton.tolerance,
-          th->opt.steady.ftol, rp->total_power,
+          th->opt.steady.heat_tolerance, rp->total_power,
           th->opt.continuation ? "" : "without --no-continuation, ");
 cleanup:
   return status;

@@ -129,7 +129,7 @@ static void auto_fallback(void) {
   rc_spd_matrix a = {L.n, L.colptr, L.row, L.val};
   rc_spd_options opt;
   rc_spd_options_default(&opt);
-  opt.memory_limit = 1;
+  opt.radiosity_memory = 1;
   rc_spd *s = NULL;
   rc_error err;
   rc_error_clear(&err);

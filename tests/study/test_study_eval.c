@@ -95,7 +95,7 @@ static void model_options(rc_model_options *mo) {
 
 static void thermal_options(rc_thermal_options *to) {
   rc_thermal_options_default(to);
-  to->steady.ftol = 1e-12;
+  to->steady.heat_tolerance = 1e-12;
 }
 
 static void parse_targets(rc_target *t, const rc_scene *sc, const char *const *text, size_t n) {

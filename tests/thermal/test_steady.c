@@ -365,7 +365,7 @@ static void test_bad_input(void) {
   st = rc_sundials_steady_create(&s, &prob, &opt, &err);
   RC_CHECK(st == RC_ERR_INPUT && s == NULL, "direct without matrix: %d %s", (int)st, err.message);
   opt.method = RC_SUNDIALS_NEWTON_KRYLOV;
-  opt.ftol = -1.0;
+  opt.heat_tolerance = -1.0;
   rc_error_clear(&err);
   st = rc_sundials_steady_create(&s, &prob, &opt, &err);
   RC_CHECK(st == RC_ERR_INPUT && strstr(err.message, "ftol -1"), "negative ftol: %s", err.message);

@@ -404,7 +404,7 @@ static void test_continuation(void) {
     rc_thermal_options to;
     rc_thermal_options_default(&to);
     to.guess = 1e4;
-    to.steady.max_iterations = 8;
+    to.steady.max_newton = 8;
     to.continuation = cont;
     fixture fx;
     rc_status st = fixture_open(&fx, "ball.xml", xml, 64, &to, &err);
@@ -494,7 +494,7 @@ static void test_failures(void) {
   fixture fx;
   rc_thermal_options to;
   rc_thermal_options_default(&to);
-  to.steady.max_iterations = 1;
+  to.steady.max_newton = 1;
   to.guess = 40.0;
   to.continuation = 0;
   rc_status st = fixture_open(&fx, "concave.xml", CONCAVE, 64, &to, &err);
