@@ -410,7 +410,8 @@ rc_status rc_sundials_steady_create(rc_sundials_steady **out,
   SUN_CALL(KINSetUserData(s->kin, s), "KINSetUserData", KINGetReturnFlagName, &s->cb);
   SUN_CALL(KINSetNumMaxIters(s->kin, (long)opt->max_newton), "KINSetNumMaxIters",
            KINGetReturnFlagName, &s->cb);
-  SUN_CALL(KINSetFuncNormTol(s->kin, opt->heat_tolerance), "KINSetFuncNormTol", KINGetReturnFlagName, &s->cb);
+  SUN_CALL(KINSetFuncNormTol(s->kin, opt->heat_tolerance), "KINSetFuncNormTol",
+           KINGetReturnFlagName, &s->cb);
   SUN_CALL(KINSetMaxSetupCalls(s->kin, (long)opt->setup_interval), "KINSetMaxSetupCalls",
            KINGetReturnFlagName, &s->cb);
   if (opt->step_tolerance > 0.0) {
