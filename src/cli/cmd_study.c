@@ -1345,8 +1345,10 @@ int rc_cmd_study(int argc, char **argv) {
     return 1;
   }
   c->bins = 50;
-  c->max_attempts = 1000;
-  c->ckpt_interval = 5.0;
+  rc_study_options sd; /* the library's defaults of --max-attempts, --checkpoint-interval */
+  rc_study_options_default(&sd);
+  c->max_attempts = sd.max_attempts;
+  c->ckpt_interval = sd.checkpoint_interval;
   rc_model_options_default(&c->mo);
   rc_thermal_options_default(&c->to);
   rc_cli_scene_options_default(&c->so);

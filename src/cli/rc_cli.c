@@ -48,8 +48,13 @@ static void help_text(char *buf, size_t n, const rc_cli_option *o) {
 
 /* Shortest text that reads back as v: the %g form or the exponent form
  * without '+' and leading exponent zeros (1e-4, not 0.0001 or 1e-04),
- * whichever is shorter (the %g form on a tie: 0.01, 0.2). */
+ * whichever is shorter (the %g form on a tie: 0.01, 0.2); integers below
+ * 1e15 in full (1000). */
 void rc_cli_format_double(char *buf, size_t n, double v) {
+  if (v == floor(v) && fabs(v) < 1e15) {
+    snprintf(buf, n, "%.0f", v); /* integers in full: 1000, not 1e3 */
+    return;
+  }
   char g[40], e[40];
   int p = 1;
   for (; p < 17; p++) {

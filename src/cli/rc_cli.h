@@ -47,8 +47,9 @@ typedef struct rc_cli_option {
 /* The place of the default in a help text: "rays per face (default {})". */
 #define RC_CLI_DEFAULT "{}"
 
-/* v as the help text prints it: the shorter of the shortest round-trip %g
- * form and the exponent form without '+' or leading zeros (1e-4, 0.01). */
+/* v as the help text prints it: an integer below 1e15 in full (1000), else
+ * the shorter of the shortest round-trip %g form and the exponent form
+ * without '+' or leading zeros (1e-4, 0.01); it reads back as v. */
 void rc_cli_format_double(char *buf, size_t n, double v);
 
 typedef struct rc_cli_command {

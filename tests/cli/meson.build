@@ -119,3 +119,11 @@ test('thermal-start', python, args : [files('steady_start.py'), recoil_exe,
 test('solve-mesh-error', python, args : [files('mesh_error.py'), recoil_exe,
   files('../scenes/mesherr-cone.xml'), files('../scenes/mesherr-sphere.xml')],
   suite : ['cli'], timeout : 300)
+
+# The CLI helpers in C: rc_cli parsing and its refusals, rc_json, and every
+# default printed by `recoil CMD --help` against the options structs.
+test_cli_exe = executable('test_cli', files('test_cli.c', '../../src/cli/rc_cli.c',
+  '../../src/cli/rc_json.c') + [builtin_scene_c], dependencies : recoil_dep,
+  include_directories : [recoil_inc, include_directories('..'), include_directories('../../src')])
+test('cli-helpers', test_cli_exe, args : [meson.project_source_root(), recoil_exe],
+  suite : ['unit', 'sanitize', 'cli'], timeout : 300)
