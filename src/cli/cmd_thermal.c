@@ -683,15 +683,12 @@ int rc_cmd_transient(int argc, char **argv) {
   rc_error stop; /* the interruption, when a signal stopped the run */
   rc_error_clear(&stop);
   int help = 0, exit_code = 0;
-  double duration = (double)NAN, interval = (double)NAN, t0 = (double)NAN, rtol = (double)NAN,
-         atol = (double)NAN, max_step = 0.0;
+  double duration = (double)NAN, interval = (double)NAN, t0 = (double)NAN;
   size_t max_steps = 0;
   const char *initial = "steady", *output = NULL, *vtu_prefix = NULL, *linear = "direct";
   thermal_cli c;
   thermal_cli_default(&c);
-  rtol = c.to.transient.rtol; /* the defaults, for the help text */
-  atol = c.to.transient.atol;
-  max_steps = c.to.transient.max_steps;
+  max_steps = c.to.transient.max_steps; /* the default, for the help text */
   rc_cli_scene_options so;
   rc_cli_scene_options_default(&so);
   const rc_cli_option opts[] = {
@@ -709,11 +706,11 @@ int rc_cmd_transient(int argc, char **argv) {
       {"vtu-prefix", RC_CLI_STRING, &vtu_prefix, "PREFIX",
        "write PREFIX_NNNNNN.vtu (temperatures) at every output time and the ParaView "
        "collection PREFIX.pvd"},
-      {"rtol", RC_CLI_DOUBLE, &rtol, "R",
+      {"rtol", RC_CLI_DOUBLE, &c.to.transient.rtol, "R",
        "relative error tolerance of CVODE (default " RC_CLI_DEFAULT ")"},
-      {"atol", RC_CLI_DOUBLE, &atol, "K",
+      {"atol", RC_CLI_DOUBLE, &c.to.transient.atol, "K",
        "absolute error tolerance of CVODE, K (default " RC_CLI_DEFAULT ")"},
-      {"max-step", RC_CLI_DOUBLE, &max_step, "S",
+      {"max-step", RC_CLI_DOUBLE, &c.to.transient.max_step, "S",
        "largest time step, s (default " RC_CLI_DEFAULT ": unlimited)"},
       {"max-steps", RC_CLI_SIZE, &max_steps, "N",
        "most time steps between two outputs (default " RC_CLI_DEFAULT ")"},
@@ -742,22 +739,17 @@ int rc_cmd_transient(int argc, char **argv) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: --linear must be krylov or direct, got '%s'",
             linear);
   }
-  if (!isnan(rtol)) {
-    if (!(rtol > 0.0 && rtol < 1.0)) {
-      RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: --rtol must be in (0, 1), got %g", rtol);
-    }
-    c.to.transient.rtol = rtol;
+  if (!(c.to.transient.rtol > 0.0 && c.to.transient.rtol < 1.0)) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: --rtol must be in (0, 1), got %g",
+            c.to.transient.rtol);
   }
-  if (!isnan(atol)) {
-    if (!(atol > 0.0)) {
-      RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: --atol must be > 0, got %g", atol);
-    }
-    c.to.transient.atol = atol;
+  if (!(c.to.transient.atol > 0.0)) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: --atol must be > 0, got %g", c.to.transient.atol);
   }
-  if (!(max_step >= 0.0)) {
-    RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: --max-step must be >= 0, got %g", max_step);
+  if (!(c.to.transient.max_step >= 0.0)) {
+    RC_FAIL(RC_ERR_USAGE, NULL, 0, "transient: --max-step must be >= 0, got %g",
+            c.to.transient.max_step);
   }
-  c.to.transient.max_step = max_step;
   if (max_steps > 0) {
     c.to.transient.max_steps = max_steps;
   }

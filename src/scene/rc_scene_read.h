@@ -1,0 +1,76 @@
+/*
+ * rc_scene_read.h -- the scene reader's private interface, shared by its
+ * three files (not installed, not included outside src/scene):
+ *   rc_scene.c        documents, materials, conductors, pointlike sources,
+ *                     the reading passes (rc_scene_read) and the scene's lifetime;
+ *   rc_scene_values.c attribute values: numbers with their constraints,
+ *                     resolution counts, placements, growable arrays;
+ *   rc_scene_part.c   parts: primitives, power schedules, blankets.
+ *
+ * Data: one `reader` per rc_scene_read call holds the scene being built
+ * (owned by the caller until it is returned), the file being read, the
+ * error, the shared schema and the name indices; every function reports
+ * the first problem as FILE:LINE through r->err and returns its status.
+ */
+#ifndef RC_SCENE_READ_H
+#define RC_SCENE_READ_H
+
+#include <stddef.h>
+
+#include "rc_names.h"
+#include "rc_scene.h"
+#include "rc_xml.h"
+
+typedef struct reader {
+  rc_scene *scene;
+  const char *file; /* file being read (scene or library) */
+  rc_error *err;
+  const rc_xml_schema *schema; /* the embedded scene schema (rc_xml_schema_shared) */
+  int depth;                   /* library nesting */
+  rc_names part_index;         /* part name -> index (borrowed keys: the parts' names) */
+  rc_names mat_index;          /* material name -> index */
+  rc_names src_index;          /* pointlike source name -> index */
+} reader;
+
+/* Constraints of get_numbers, get_double: any, > 0, >= 0, in [0, 1]. */
+enum { ANY = 0, POSITIVE = 1, NONNEG = 2, UNIT = 3 };
+
+/* Material names of parts are resolved after the whole scene is read (a
+ * part may name a material defined further down). */
+typedef struct pending_refs {
+  char **material;
+  char **back;
+  size_t n; /* entries filled */
+} pending_refs;
+
+/* Append one element of `size` bytes (copied from elem) to the array *arr
+ * of *n elements (rc_array_reserve: amortised O(1)). 0 on allocation
+ * failure (unchanged). */
+int rc_scene_append(void *arr, size_t *n, const void *elem, size_t size);
+
+/* Parse up to `max` finite numbers from the attribute text. Returns count in
+ * *n. Any non-number or non-finite token is an error naming the attribute. */
+rc_status rc_scene_parse_numbers(reader *r, const xmlNode *node, const char *attr, const char *text,
+                                 double *out, size_t max, size_t *n);
+
+/* Read `count` numbers (exactly) from attribute attr, each satisfying
+ * constraint c. *present = 0 (values untouched) when the attribute is absent
+ * and not required. */
+rc_status rc_scene_get_numbers(reader *r, const xmlNode *node, const char *attr, double *out,
+                               size_t count, int c, int required, int *present);
+
+rc_status rc_scene_get_double(reader *r, const xmlNode *node, const char *attr, double *out, int c,
+                              int required);
+
+/* Resolution counts: integers in [lo, RC_SCENE_MAX_COUNT]; 1 to `max` of them. */
+rc_status rc_scene_get_counts(reader *r, const xmlNode *node, const char *attr, int *out,
+                              size_t min, size_t max, int lo);
+
+/* rotate="ax ay az deg" then translate="x y z", composed as T * R. */
+rc_status rc_scene_get_placement(reader *r, const xmlNode *node, rc_xform *x);
+
+/* <part>: append it to r->scene, its material names to refs (resolved
+ * when the whole scene is read). */
+rc_status rc_scene_read_part(reader *r, const xmlNode *node, pending_refs *refs);
+
+#endif /* RC_SCENE_READ_H */
