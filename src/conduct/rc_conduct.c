@@ -13,6 +13,7 @@
  * allocated once.
  */
 #include "rc_conduct.h"
+#include "../core/rc_uf.h"
 #include "../core/rc_alloc.h"
 
 #include <math.h>
@@ -152,14 +153,6 @@ static size_t lower_bound_key(const ckey *keys, size_t n, const int64_t *k) {
     }
   }
   return lo;
-}
-
-static size_t uf_find(size_t *parent, size_t i) {
-  while (parent[i] != i) {
-    parent[i] = parent[parent[i]];
-    i = parent[i];
-  }
-  return i;
 }
 
 /* Edge record: welded endpoint ids a < b, the facet and its local edge. */
@@ -358,7 +351,7 @@ static rc_status part_network(const rc_mesh *m, size_t p, const double *kappa,
         size_t e = w->keys[t].idx;
         rc_vec3 dd = rc_v3_sub(w->pos[e], w->pos[c]);
         if (rc_v3_dot(dd, dd) <= tol2) {
-          size_t rc = uf_find(w->parent, c), re = uf_find(w->parent, e);
+          size_t rc = rc_uf_find(w->parent, c), re = rc_uf_find(w->parent, e);
           if (rc != re) {
             w->parent[re > rc ? re : rc] = re > rc ? rc : re;
           }
@@ -368,7 +361,7 @@ static rc_status part_network(const rc_mesh *m, size_t p, const double *kappa,
   }
   /* welded vertices: distinct vertex indices per class, minus one */
   for (size_t c = 0; c < nc; c++) {
-    w->vp[c].root = uf_find(w->parent, c);
+    w->vp[c].root = rc_uf_find(w->parent, c);
     w->vp[c].v = m->tri[3 * w->facets[c / 3] + c % 3];
   }
   qsort(w->vp, nc, sizeof *w->vp, cmp_vpair);
@@ -380,8 +373,8 @@ static rc_status part_network(const rc_mesh *m, size_t p, const double *kappa,
   size_t ne = 0;
   for (size_t i = 0; i < nf; i++) {
     for (int k = 0; k < 3; k++) {
-      size_t a = uf_find(w->parent, 3 * i + (size_t)k);
-      size_t b = uf_find(w->parent, 3 * i + (size_t)((k + 1) % 3));
+      size_t a = rc_uf_find(w->parent, 3 * i + (size_t)k);
+      size_t b = rc_uf_find(w->parent, 3 * i + (size_t)((k + 1) % 3));
       if (a == b) {
         continue; /* edge collapsed by the weld */
       }
@@ -474,7 +467,7 @@ static rc_status merge_cocircular(const rc_mesh *m, pairbuf *links, const pairbu
   }
   for (size_t i = 0; i < cocirc->n; i++) {
     size_t f = cocirc->p[i].f, g = cocirc->p[i].g;
-    size_t rf = uf_find(parent, f), rg = uf_find(parent, g);
+    size_t rf = rc_uf_find(parent, f), rg = rc_uf_find(parent, g);
     if (rf != rg && size[rf] + size[rg] > opt->cluster_max) {
       st->unmerged++;
     } else if (rf != rg) {
@@ -493,7 +486,7 @@ static rc_status merge_cocircular(const rc_mesh *m, pairbuf *links, const pairbu
     asum[f] = 0.0;
   }
   for (size_t f = 0; f < n; f++) {
-    size_t r = uf_find(parent, f);
+    size_t r = rc_uf_find(parent, f);
     first[r + 1]++;
     asum[r] += m->area[f];
   }
@@ -501,23 +494,23 @@ static rc_status merge_cocircular(const rc_mesh *m, pairbuf *links, const pairbu
     first[r + 1] += first[r];
   }
   for (size_t f = 0; f < n; f++) {
-    size_t r = uf_find(parent, f);
+    size_t r = rc_uf_find(parent, f);
     member[first[r] + fill[r]++] = f;
   }
   for (size_t f = n; f-- > 0;) { /* roots last: their area sum is still needed */
-    size_t r = uf_find(parent, f);
+    size_t r = rc_uf_find(parent, f);
     if (r != f) {
       cw[f] = m->area[f] / asum[r];
     }
   }
   for (size_t f = 0; f < n; f++) {
-    if (uf_find(parent, f) == f) {
+    if (rc_uf_find(parent, f) == f) {
       cw[f] = asum[f] > 0.0 ? m->area[f] / asum[f] : 1.0;
     }
   }
   for (size_t i = 0; i < links->n; i++) {
     gpair l = links->p[i];
-    size_t rf = uf_find(parent, l.f), rg = uf_find(parent, l.g);
+    size_t rf = rc_uf_find(parent, l.f), rg = rc_uf_find(parent, l.g);
     size_t nf = first[rf + 1] - first[rf], ng = first[rg + 1] - first[rg];
     if (rf == rg || (nf == 1 && ng == 1)) {
       if (!pairbuf_push(&out, l.f, l.g, l.G)) {

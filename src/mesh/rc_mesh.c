@@ -1,11 +1,15 @@
 /*
  * rc_mesh.c -- building the facet mesh (see rc_mesh.h for the layout).
- * Arrays grow by doubling; every facet's normal, area and centroid are
- * computed when it is added, so the derived arrays never go stale.
+ * Arrays grow by doubling from 64 (rc_mesh_reserve keeps the capacities:
+ * powers of two, so rc_array_reserve from 0 reallocates to exactly that
+ * many elements); every facet's normal, area and centroid are computed
+ * when it is added, so the derived arrays never go stale.
  */
 #include "rc_mesh.h"
 #include "../core/rc_alloc.h"
+#include "../core/rc_array.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -42,16 +46,6 @@ void rc_mesh_destroy(rc_mesh **mesh) {
   *mesh = NULL;
 }
 
-/* Grow *p to hold n elements of `size` bytes; NULL-safe realloc wrapper. */
-static int grow(void **p, size_t n, size_t size) {
-  void *q = rc_realloc(*p, n * size);
-  if (q == NULL) {
-    return 0;
-  }
-  *p = q;
-  return 1;
-}
-
 rc_status rc_mesh_reserve(rc_mesh *m, size_t nvert, size_t nfacet, rc_error *err) {
   rc_status status = RC_OK;
   if (m->nvert + nvert > m->cap_vert) {
@@ -63,7 +57,7 @@ rc_status rc_mesh_reserve(rc_mesh *m, size_t nvert, size_t nfacet, rc_error *err
       RC_FAIL(RC_ERR_LIMIT, NULL, 0, "mesh would need %zu vertices (limit %u)", cap,
               (unsigned)UINT32_MAX);
     }
-    if (!grow((void **)&m->vert, 3 * cap, sizeof(double))) {
+    if (!rc_array_reserve((void **)&m->vert, 0, cap, 3 * sizeof(double))) {
       RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for %zu vertices", cap);
     }
     m->cap_vert = cap;
@@ -73,14 +67,14 @@ rc_status rc_mesh_reserve(rc_mesh *m, size_t nvert, size_t nfacet, rc_error *err
     while (cap < m->nfacet + nfacet) {
       cap *= 2;
     }
-    if (!grow((void **)&m->tri, 3 * cap, sizeof(uint32_t)) ||
-        !grow((void **)&m->part, cap, sizeof(uint32_t)) ||
-        !grow((void **)&m->mat_front, cap, sizeof(uint32_t)) ||
-        !grow((void **)&m->mat_back, cap, sizeof(uint32_t)) ||
-        !grow((void **)&m->sides, cap, sizeof(uint8_t)) ||
-        !grow((void **)&m->normal, 3 * cap, sizeof(double)) ||
-        !grow((void **)&m->area, cap, sizeof(double)) ||
-        !grow((void **)&m->centroid, 3 * cap, sizeof(double))) {
+    if (!rc_array_reserve((void **)&m->tri, 0, cap, 3 * sizeof(uint32_t)) ||
+        !rc_array_reserve((void **)&m->part, 0, cap, sizeof(uint32_t)) ||
+        !rc_array_reserve((void **)&m->mat_front, 0, cap, sizeof(uint32_t)) ||
+        !rc_array_reserve((void **)&m->mat_back, 0, cap, sizeof(uint32_t)) ||
+        !rc_array_reserve((void **)&m->sides, 0, cap, sizeof(uint8_t)) ||
+        !rc_array_reserve((void **)&m->normal, 0, cap, 3 * sizeof(double)) ||
+        !rc_array_reserve((void **)&m->area, 0, cap, sizeof(double)) ||
+        !rc_array_reserve((void **)&m->centroid, 0, cap, 3 * sizeof(double))) {
       RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for %zu facets", cap);
     }
     m->cap_facet = cap;
@@ -207,4 +201,14 @@ void rc_mesh_bbox(const rc_mesh *m, size_t first, size_t count, rc_vec3 *lo, rc_
   }
   *lo = rc_v3(l[0], l[1], l[2]);
   *hi = rc_v3(h[0], h[1], h[2]);
+}
+
+double rc_mesh_size(const rc_mesh *m) {
+  rc_vec3 lo, hi;
+  rc_mesh_bbox(m, 0, m->nfacet, &lo, &hi);
+  double l = rc_v3_norm(rc_v3_sub(hi, lo));
+  for (size_t i = 0; i < 3 * m->nvert; i++) {
+    l = fabs(m->vert[i]) > l ? fabs(m->vert[i]) : l;
+  }
+  return l > 0.0 ? l : 1.0;
 }

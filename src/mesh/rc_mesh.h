@@ -86,4 +86,10 @@ double rc_mesh_area(const rc_mesh *m, size_t first, size_t count);
 /* Axis-aligned bounding box of the vertices of facets [first, first+count). */
 void rc_mesh_bbox(const rc_mesh *m, size_t first, size_t count, rc_vec3 *lo, rc_vec3 *hi);
 
+/* Scene size L, m: the largest of the bounding-box diagonal of all facets
+ * and the largest coordinate magnitude (float rounding of the geometry
+ * scales with both); 1 for an empty or degenerate mesh.  The ray offsets of
+ * the tracer and the thermal model's shadow rays are relative to it. */
+double rc_mesh_size(const rc_mesh *m);
+
 #endif /* RC_MESH_H */

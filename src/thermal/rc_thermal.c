@@ -12,6 +12,7 @@
  * compensation, so that closures measure the model, not the summation.
  */
 #include "rc_thermal_blanket.h"
+#include "../core/rc_uf.h"
 #include "../core/rc_alloc.h"
 
 #include <errno.h>
@@ -98,15 +99,6 @@ void rc_thermal_emission(const rc_thermal *th, const double *T, double *E) {
 
 /* ------------------------------------------------------------- create */
 
-/* Union-find (path halving). */
-static size_t uf_find(size_t *parent, size_t i) {
-  while (parent[i] != i) {
-    parent[i] = parent[parent[i]];
-    i = parent[i];
-  }
-  return i;
-}
-
 /* A part that is given a power (attribute, schedule or decay terms, at any
  * time) must have a facet of positive area to put it in: otherwise the
  * power would be dropped (0 W reported) and the part's temperature
@@ -158,7 +150,7 @@ static rc_status check_heat_paths(const rc_thermal *th, rc_error *err) {
     for (int64_t p = G->rowptr[f]; p < G->rowptr[f + 1]; p++) {
       size_t g = (size_t)G->col[p];
       if (th->unknown[g] >= 0 && G->val[p] > 0.0) {
-        size_t a = uf_find(parent, f), b = uf_find(parent, g);
+        size_t a = rc_uf_find(parent, f), b = rc_uf_find(parent, g);
         if (a != b) {
           parent[a > b ? a : b] = a > b ? b : a;
         }
@@ -174,11 +166,11 @@ static rc_status check_heat_paths(const rc_thermal *th, rc_error *err) {
       anchor = th->unknown[G->col[p]] < 0 && th->mesh->area[G->col[p]] > 0.0 && G->val[p] > 0.0;
     }
     if (anchor) {
-      anchored[uf_find(parent, f)] = 1;
+      anchored[rc_uf_find(parent, f)] = 1;
     }
   }
   for (size_t f = 0; f < n; f++) {
-    if (th->unknown[f] >= 0 && !anchored[uf_find(parent, f)]) {
+    if (th->unknown[f] >= 0 && !anchored[rc_uf_find(parent, f)]) {
       char fl[400];
       rc_thermal_facet_label(fl, sizeof fl, th, f);
       RC_FAIL(RC_ERR_INPUT, th->scene->file, rc_thermal_part_line(th, f),
@@ -230,18 +222,6 @@ static void sun_optics(const rc_thermal *th, size_t k, double *alpha, double *rd
     *rd = 1.0 - a;
     *rs = 0.0;
   }
-}
-
-/* Scene size L as the tracer defines it (rc_trace.c): the largest of the
- * bounding-box diagonal and the largest coordinate magnitude. */
-static double scene_size(const rc_mesh *m) {
-  rc_vec3 lo, hi;
-  rc_mesh_bbox(m, 0, m->nfacet, &lo, &hi);
-  double l = rc_v3_norm(rc_v3_sub(hi, lo));
-  for (size_t i = 0; i < 3 * m->nvert; i++) {
-    l = fabs(m->vert[i]) > l ? fabs(m->vert[i]) : l;
-  }
-  return l > 0.0 ? l : 1.0;
 }
 
 /* Sub-triangle centroid p (0 <= p < m^2) of the m-fold subdivision, in
@@ -319,7 +299,7 @@ static rc_status sun_trace(rc_thermal *th, rc_ksum *pf, rc_ksum *fesc, rc_ksum *
   double S = sc->sun_flux, c = RC_SPEED_OF_LIGHT;
   int msub = th->opt.sun_points;
   size_t npt = (size_t)msub * (size_t)msub;
-  double off = th->model->opt.trace.offset_epsilon * scene_size(m);
+  double off = th->model->opt.trace.offset_epsilon * rc_mesh_size(m);
   RC_TRY(rc_embree_create(&bvh, m, th->model->opt.trace.threads, err));
   rays = rc_malloc(SUN_CHUNK * sizeof *rays);
   info = rc_malloc(SUN_CHUNK * sizeof *info);

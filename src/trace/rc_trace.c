@@ -276,18 +276,6 @@ static size_t rays_per_batch(const rc_trace_options *o) {
   return (o->rays + (size_t)o->batches - 1) / (size_t)o->batches;
 }
 
-/* Scene size L: the largest of the bounding-box diagonal and the largest
- * coordinate magnitude (float rounding of the geometry scales with both). */
-static double scene_size(const rc_mesh *m) {
-  rc_vec3 lo, hi;
-  rc_mesh_bbox(m, 0, m->nfacet, &lo, &hi);
-  double l = rc_v3_norm(rc_v3_sub(hi, lo));
-  for (size_t i = 0; i < 3 * m->nvert; i++) {
-    l = fabs(m->vert[i]) > l ? fabs(m->vert[i]) : l;
-  }
-  return l > 0.0 ? l : 1.0;
-}
-
 int rc_trace__face_active(const rc_mesh *m, size_t face) {
   size_t f = face >> 1;
   int bit = (face & 1) ? RC_SIDE_BACK : RC_SIDE_FRONT;
@@ -1325,7 +1313,7 @@ static rc_status run_round(rc_trace_result **out, const rc_mesh *m, const rc_emb
   x.record = o->record_paths && nchan > 1;
   x.nface = r->nface;
   x.npart = r->npart;
-  x.offset = o->offset_epsilon * scene_size(m);
+  x.offset = o->offset_epsilon * rc_mesh_size(m);
   x.b0 = b0;
   x.nb = nb;
   x.ng = r->groups;
@@ -1782,7 +1770,7 @@ rc_status rc_trace_primary_rays(const rc_mesh *m, const rc_trace_options *opt, s
   }
   *nrays = 0;
   RC_TRY(check_options(&o, err));
-  double offset = o.offset_epsilon * scene_size(m);
+  double offset = o.offset_epsilon * rc_mesh_size(m);
   size_t n = rays_per_batch(&o), w = 0;
   face_end = face_end < 2 * m->nfacet ? face_end : 2 * m->nfacet;
   for (size_t face = face_begin; face < face_end && w < cap; face++) {
