@@ -1,6 +1,7 @@
 # tests/mesh: unit tests of src/mesh (one program each; references computed in the test)
 mesh_tests = {
   'tessellate' : files('test_tessellate.c'),
+  'tess_input' : files('test_tess_input.c'),
   'meshio' : files('test_meshio.c'),
   'quality' : files('test_quality.c'),
 }
