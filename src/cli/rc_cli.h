@@ -5,7 +5,12 @@
  * fills the pointed-to variables, collects positional arguments, and prints
  * the generated --help text.  Option names are the CLI spelling of the
  * option-struct fields and XML attributes they set (e.g. --max-facets sets
- * rc_tess_options.max_facets).  Failures are RC_ERR_USAGE (exit status 2).
+ * rc_tess_options.max_facets, --heat-tolerance rc_thermal_options
+ * .steady.heat_tolerance); the one exception is study's --ray-seed, which
+ * sets rc_trace_options.seed (--seed of the other commands) because
+ * study's --seed is the seed of its samples.  Each help text takes its
+ * default from the options struct (RC_CLI_DEFAULT, tests/cli/test_cli.c
+ * compares).  Failures are RC_ERR_USAGE (exit status 2).
  */
 #ifndef RC_CLI_H
 #define RC_CLI_H
@@ -65,7 +70,8 @@ typedef struct rc_cli_command {
  * entries). Positional arguments go to pos[] (at most maxpos; *npos their
  * count). `--help` sets *help = 1 and stops, before any value is written
  * (argv is checked once, then parsed), so the help shows the defaults.
- * Failure: RC_ERR_USAGE, nothing written.
+ * Failure: RC_ERR_USAGE, nothing written (but for more than RC_CLI_LIST_MAX
+ * values of one list, found while writing).
  */
 rc_status rc_cli_parse(int argc, char **argv, const rc_cli_option *opts, size_t nopts, char **pos,
                        size_t maxpos, size_t *npos, int *help, rc_error *err);

@@ -1,5 +1,8 @@
 /*
- * rc_tess.c -- tessellation of scene primitives into facets (see rc_tess.h).
+ * rc_tess.c -- tessellation of scene primitives into facets (see rc_tess.h):
+ * the resolution rules, the parameter checks, mesh files and the entry
+ * points; the profile sweep is rc_tess_round.c, the grids and polygons
+ * rc_tess_flat.c (shared declarations: rc_tess_priv.h).
  *
  * Data structure.  Every round primitive (disk, cylinder, cone, prism,
  * sphere, paraboloid) is a surface swept by a closed "loop" of S points in

@@ -11,7 +11,9 @@
  *   3. RELAX NG validation against the same schema (structure);
  *   4. values: numbers, ranges, references between materials and parts.
  * Passes 1 to 3 are the shared libxml2 plumbing of src/scene (rc_xml.h, also
- * used by the study reader); pass 4 is this file.  Material libraries named
+ * used by the study reader); pass 4 is this file (documents, materials,
+ * conductors, pointlike sources) with rc_scene_values.c (attribute values)
+ * and rc_scene_part.c (parts), sharing rc_scene_read.h.  Material libraries named
  * by <materials file=...> go through the same passes.  The schema (table
  * and compiled RELAX NG) is built once per process (rc_xml_schema_shared);
  * the only other global state is libxml2's error hook, which is set and
