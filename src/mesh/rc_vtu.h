@@ -43,7 +43,7 @@ void rc_vtu_frame_name(char *buf, size_t n, const char *prefix, size_t i);
  * times[i] (s), to PREFIX.pvd, atomically (rc_outfile); its path into pvd_path
  * (n bytes) when not NULL.  Failure: RC_ERR_IO (RC_ERR_INPUT for a target that is
  * not a regular file, as rc_outfile_open). */
-RC_NODISCARD rc_status rc_vtu_write_pvd(const char *prefix, const double *times, size_t nframe, char *pvd_path,
-                           size_t n, rc_error *err);
+RC_NODISCARD rc_status rc_vtu_write_pvd(const char *prefix, const double *times, size_t nframe,
+                                        char *pvd_path, size_t n, rc_error *err);
 
 #endif /* RC_VTU_H */

@@ -224,7 +224,8 @@ static uint64_t options_hash(const rc_study_problem *p, const rc_study_problem_o
            "max-facets=%zu max-newton=%zu heat-tolerance=%.17g load=%s",
            mo->trace.rays, (unsigned long long)mo->trace.seed, mo->trace.max_bounces,
            mo->trace.cutoff, mo->trace.tolerance, mo->no_specular, mo->tess.max_facets,
-           opt->thermal.steady.max_iterations, opt->thermal.steady.ftol, mo->load ? mo->load : "");
+           opt->thermal.steady.max_newton, opt->thermal.steady.heat_tolerance,
+           mo->load ? mo->load : "");
   uint64_t oh = rc_study_fnv1a(RC_STUDY_FNV_OFFSET, opt_text, strlen(opt_text));
   oh = rc_study_fnv1a(oh, &opt->max_edge, sizeof opt->max_edge);
   oh = rc_study_fnv1a(oh, &opt->mesh_scale, sizeof opt->mesh_scale);

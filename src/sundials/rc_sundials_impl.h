@@ -54,8 +54,8 @@ void rc_sundials_pattern_free(rc_sundials_csr *p);
 
 /* Validate src (n rows: rowptr[0] = 0, columns strictly increasing in 0 .. n-1, every
  * diagonal present) and copy it into p.  Failure: RC_ERR_INPUT, RC_ERR_NOMEM. */
-RC_NODISCARD rc_status rc_sundials_pattern_copy(rc_sundials_csr *p, size_t n, const rc_sundials_pattern *src,
-                                   rc_error *err);
+RC_NODISCARD rc_status rc_sundials_pattern_copy(rc_sundials_csr *p, size_t n,
+                                                const rc_sundials_pattern *src, rc_error *err);
 
 /* Write the pattern into A and zero its values. */
 void rc_sundials_pattern_load(const rc_sundials_csr *p, SUNMatrix A);
@@ -86,7 +86,8 @@ void rc_sundials_details(char *buf, size_t n, const rc_sundials_cb *c);
 typedef char *(*rc_sundials_flag_name_fn)(long int flag);
 char *rc_sundials_sunls_flag_name(long int flag);
 RC_NODISCARD rc_status rc_sundials_setup_failed(rc_error *err, int flag, const char *what,
-                                   rc_sundials_flag_name_fn fn, const rc_sundials_cb *cb);
+                                                rc_sundials_flag_name_fn fn,
+                                                const rc_sundials_cb *cb);
 
 #define SUN_CALL(call, what, fn, cb)                                                               \
   do {                                                                                             \

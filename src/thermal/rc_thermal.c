@@ -33,12 +33,12 @@ void rc_thermal_options_default(rc_thermal_options *opt) {
   rc_conduct_options_default(&opt->conduct);
   rc_sundials_steady_options_default(&opt->steady);
   opt->steady.method = RC_SUNDIALS_NEWTON_KRYLOV;
-  opt->steady.ftol = 1e-9;
+  opt->steady.heat_tolerance = 1e-9;
   opt->steady.x_typical = 300.0;
   opt->steady.positive = 1;
   rc_sundials_transient_options_default(&opt->transient);
   opt->transient.method = RC_SUNDIALS_BDF_DIRECT;
-  opt->solar_subdivision = 4;
+  opt->sun_points = 4;
   opt->specular_sun = 1;
   opt->guess = 0.0;
   opt->exact_jvp = 1;
@@ -100,9 +100,9 @@ rc_status rc_thermal_create(rc_thermal **out, rc_model *model, const rc_thermal_
   } else {
     rc_thermal_options_default(&th->opt);
   }
-  if (th->opt.solar_subdivision < 1 || th->opt.solar_subdivision > 64) {
+  if (th->opt.sun_points < 1 || th->opt.sun_points > 64) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "thermal: solar subdivision %d out of range [1, 64]",
-            th->opt.solar_subdivision);
+            th->opt.sun_points);
   }
   if (!(th->opt.guess >= 0.0) || !isfinite(th->opt.guess)) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "thermal: initial guess %g K must be >= 0 (0: automatic)",

@@ -44,7 +44,7 @@
  *                 along s hits nothing],
  *          x_p the centroids of the m^2 congruent sub-triangles of the
  *          facet's m-fold subdivision (deterministic, equal weights; m =
- *          solar_subdivision), delta = trace.offset_epsilon x scene size.
+ *          sun_points), delta = trace.offset_epsilon x scene size.
  *   (H4) single-band optics of the sunlit face: alpha = solar absorptance;
  *          rho_d,sun = (1 - alpha) rho_d / (rho_d + rho_s),
  *          rho_s,sun = (1 - alpha) rho_s / (rho_d + rho_s)
@@ -163,7 +163,8 @@ typedef struct rc_thermal_options {
                                               of (H9) (RC_SUNDIALS_BDF_DIRECT: measured faster
                                               than GMRES with the exact J v on the benchmark),
                                               rtol 1e-6, atol 1e-6 K */
-  int solar_subdivision;                   /* m in (H3): m^2 shadow rays per facet; default 4 */
+  int sun_points;                          /* m in (H3): m^2 shadow rays per facet (--sun-points);
+                                              default 4 */
   int specular_sun;                        /* 1: trace the first specular bounce (H5)
                                               (default); 0: fold it into the diffuse part */
   double guess;                            /* initial Newton temperature of every unknown, K;
@@ -427,8 +428,8 @@ RC_NODISCARD rc_status rc_thermal_transient(rc_thermal *th, double *T, double t0
  * caller.  Failure: RC_ERR_USAGE beyond RC_THERMAL_MAX_OUTPUTS (the message
  * names --duration and --output-interval), RC_ERR_NOMEM.
  */
-RC_NODISCARD rc_status rc_thermal_output_times(double t0, double duration, double dt, double **times, size_t *n,
-                                  rc_error *err);
+RC_NODISCARD rc_status rc_thermal_output_times(double t0, double duration, double dt,
+                                               double **times, size_t *n, rc_error *err);
 
 /*
  * The heat capacity a transient needs (T5), from the scene alone (so that a
@@ -448,8 +449,8 @@ RC_NODISCARD rc_status rc_thermal_check_capacity(const rc_scene *scene, rc_error
  * first guess (rc_thermal_steady; rep may be NULL).  Failure: as those.
  */
 RC_NODISCARD rc_status rc_thermal_initial_state(rc_thermal *th, double t0, double T_uniform,
-                                   const char *state_file, double *T, rc_thermal_steady_report *rep,
-                                   rc_error *err);
+                                                const char *state_file, double *T,
+                                                rc_thermal_steady_report *rep, rc_error *err);
 
 /*
  * The books of temperatures T (nfacet, K) at the current time: the thermal

@@ -17,20 +17,12 @@
 #include <string.h>
 
 #include "../core/rc_alloc.h"
+#include "../core/rc_uf.h"
 #include "../core/rc_ksum.h"
 #include "rc_thermal_blanket.h"
 
 /* Least emissivity-weighted mean escape fraction of a scene without fixed parts. */
 #define RC_THERMAL_MIN_ESCAPE 1e-9
-
-/* Union-find (path halving). */
-static size_t uf_find(size_t *parent, size_t i) {
-  while (parent[i] != i) {
-    parent[i] = parent[parent[i]];
-    i = parent[i];
-  }
-  return i;
-}
 
 /* A part that is given a power (attribute, schedule or decay terms, at any
  * time) must have a facet of positive area to put it in: otherwise the
@@ -83,7 +75,7 @@ rc_status rc_thermal_check_heat_paths(const rc_thermal *th, rc_error *err) {
     for (int64_t p = G->rowptr[f]; p < G->rowptr[f + 1]; p++) {
       size_t g = (size_t)G->col[p];
       if (th->unknown[g] >= 0 && G->val[p] > 0.0) {
-        size_t a = uf_find(parent, f), b = uf_find(parent, g);
+        size_t a = rc_uf_find(parent, f), b = rc_uf_find(parent, g);
         if (a != b) {
           parent[a > b ? a : b] = a > b ? b : a;
         }
@@ -99,11 +91,11 @@ rc_status rc_thermal_check_heat_paths(const rc_thermal *th, rc_error *err) {
       anchor = th->unknown[G->col[p]] < 0 && th->mesh->area[G->col[p]] > 0.0 && G->val[p] > 0.0;
     }
     if (anchor) {
-      anchored[uf_find(parent, f)] = 1;
+      anchored[rc_uf_find(parent, f)] = 1;
     }
   }
   for (size_t f = 0; f < n; f++) {
-    if (th->unknown[f] >= 0 && !anchored[uf_find(parent, f)]) {
+    if (th->unknown[f] >= 0 && !anchored[rc_uf_find(parent, f)]) {
       char fl[400];
       rc_thermal_facet_label(fl, sizeof fl, th, f);
       RC_FAIL(RC_ERR_INPUT, th->scene->file, rc_thermal_part_line(th, f),

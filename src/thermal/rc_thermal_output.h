@@ -49,16 +49,18 @@ typedef struct rc_thermal_series {
  * the absorbed sunlight sol_abs / A_f (0 on a facet of zero area), W/m^2.
  * Failure: RC_ERR_IO, RC_ERR_NOMEM.
  */
-RC_NODISCARD rc_status rc_thermal_write_vtu(const rc_thermal *th, const rc_thermal_books *b, const char *path,
-                               rc_error *err);
+RC_NODISCARD rc_status rc_thermal_write_vtu(const rc_thermal *th, const rc_thermal_books *b,
+                                            const char *path, rc_error *err);
 
 /* An empty series of at most cap rows.  Failure: RC_ERR_NOMEM. */
-RC_NODISCARD rc_status rc_thermal_series_init(rc_thermal_series *s, rc_thermal *th, const rc_scene *scene,
-                                 int force_only, size_t cap, const char *vtu_prefix, rc_error *err);
+RC_NODISCARD rc_status rc_thermal_series_init(rc_thermal_series *s, rc_thermal *th,
+                                              const rc_scene *scene, int force_only, size_t cap,
+                                              const char *vtu_prefix, rc_error *err);
 
 /* rc_thermal_output_fn (ctx: the series): the books, the row and the frame of time t.
  * Failure: RC_ERR_IO (frame), the books' status, RC_ERR_INTERNAL beyond cap rows. */
-RC_NODISCARD rc_status rc_thermal_series_output(void *ctx, double t, const double *T, rc_error *err);
+RC_NODISCARD rc_status rc_thermal_series_output(void *ctx, double t, const double *T,
+                                                rc_error *err);
 
 /* Name of column c (the CSV header and the JSON "columns"), e.g. "temperature_K:box". */
 void rc_thermal_series_column_name(const rc_thermal_series *s, size_t c, char *buf, size_t n);
@@ -69,8 +71,8 @@ void rc_thermal_series_csv(FILE *fp, const rc_thermal_series *s);
 /* PREFIX.pvd (with --vtu-prefix), the CSV at csv and the state at save_state (each NULL:
  * none) for the rows done; nothing when no row is done.  Failure: RC_ERR_IO (what was
  * written before stays; rc_thermal_series_remove deletes it). */
-RC_NODISCARD rc_status rc_thermal_series_write(rc_thermal_series *s, const char *csv, const char *save_state,
-                                  rc_error *err);
+RC_NODISCARD rc_status rc_thermal_series_write(rc_thermal_series *s, const char *csv,
+                                               const char *save_state, rc_error *err);
 
 /* Delete every frame and file this series wrote (best effort). */
 void rc_thermal_series_remove(rc_thermal_series *s);

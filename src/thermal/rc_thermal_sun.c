@@ -37,18 +37,6 @@ static void sun_optics(const rc_thermal *th, size_t k, double *alpha, double *rd
   }
 }
 
-/* Scene size L as the tracer defines it (rc_trace.c): the largest of the
- * bounding-box diagonal and the largest coordinate magnitude. */
-static double scene_size(const rc_mesh *m) {
-  rc_vec3 lo, hi;
-  rc_mesh_bbox(m, 0, m->nfacet, &lo, &hi);
-  double l = rc_v3_norm(rc_v3_sub(hi, lo));
-  for (size_t i = 0; i < 3 * m->nvert; i++) {
-    l = fabs(m->vert[i]) > l ? fabs(m->vert[i]) : l;
-  }
-  return l > 0.0 ? l : 1.0;
-}
-
 /* Sub-triangle centroid p (0 <= p < m^2) of the m-fold subdivision, in
  * barycentric (u, v) of (v1 - v0, v2 - v0): first the m(m+1)/2 upright
  * sub-triangles, then the m(m-1)/2 inverted ones. */
@@ -166,9 +154,9 @@ static rc_status sun_trace(rc_thermal *th, rc_ksum *pf, rc_ksum *fesc, rc_ksum *
   }
   rc_vec3 s = rc_v3_normalize(sc->sun_direction);
   double S = sc->sun_flux, c = RC_SPEED_OF_LIGHT;
-  int msub = th->opt.solar_subdivision;
+  int msub = th->opt.sun_points;
   size_t npt = (size_t)msub * (size_t)msub;
-  double off = th->model->opt.trace.offset_epsilon * scene_size(m);
+  double off = th->model->opt.trace.offset_epsilon * rc_mesh_size(m);
   RC_TRY(rc_embree_create(&bvh, m, th->model->opt.trace.threads, err));
   rays = rc_malloc(SUN_CHUNK * sizeof *rays);
   info = rc_malloc(SUN_CHUNK * sizeof *info);

@@ -81,9 +81,6 @@ void rc_trace__paths_free(rc_trace_paths *p);
 int rc_trace__group_count(const rc_trace_options *o);
 /* Rays per batch: ceil(rays / batches). */
 size_t rc_trace__rays_per_batch(const rc_trace_options *o);
-/* Scene size L: the largest of the bounding-box diagonal and the largest
- * coordinate magnitude (float rounding of the geometry scales with both). */
-double rc_trace__scene_size(const rc_mesh *m);
 
 /* Geometry of one emitting face. */
 typedef struct emitter {

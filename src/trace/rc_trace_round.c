@@ -351,7 +351,7 @@ rc_status rc_trace__run_round(rc_trace_result **out, const rc_mesh *m, const rc_
   x.record = o->record_paths && nchan > 1;
   x.nface = r->nface;
   x.npart = r->npart;
-  x.offset = o->offset_epsilon * rc_trace__scene_size(m);
+  x.offset = o->offset_epsilon * rc_mesh_size(m);
   x.b0 = b0;
   x.nb = nb;
   x.ng = r->groups;
