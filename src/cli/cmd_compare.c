@@ -22,9 +22,9 @@
  *                   replaced by these constants, 0 on parts without
  *                   sources, in a copy of the scene; fixed-temperature
  *                   parts keep their
- *                   temperature), the steady state (H8) = 0, and its
- *                   infrared recoil force (H11) and force per emitted watt
- *                   of each part.  The solar pressure (H12) is left out.
+ *                   temperature), the steady state (Eq. H8) = 0, and its
+ *                   infrared recoil force (Eq. H11) and force per emitted watt
+ *                   of each part.  The solar pressure (Eq. H12) is left out.
  *                   The thermal mode re-emits what the parts absorb
  *                   (infrared, sunlight, the sink), so it differs from the
  *                   other columns by design.  When the thermal model cannot

@@ -274,7 +274,7 @@ static void print_steady_table(const rc_scene *scene, const rc_thermal *th,
          "(tolerance %.3e W)\n\n",
          rep->newton.iterations, rep->newton.linear_iterations, b->max_residual,
          th->opt.steady.heat_tolerance * b->total_power);
-  /* with blankets (H17), the heat through each and its outer-face temperature */
+  /* with blankets (Eq. H17), the heat through each and its outer-face temperature */
   int bl = th->nblanket > 0;
   printf("%-16s %10s %10s %10s %10s %10s %10s %10s %10s", "part", "T_K", "T_min_K", "T_max_K",
          "power_W", "solar_W", "emitted_W", "absorbed_W", "supply_W");

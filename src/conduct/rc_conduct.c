@@ -1,11 +1,11 @@
 /*
  * rc_conduct.c -- the conduction network (see rc_conduct.h for the
- * equations (T0)-(T5) and the data layout).
+ * equations (Eqs. T0–T5) and the data layout).
  *
  * Building goes through one list of facet pairs (f, g, G), f != g: the
- * in-plane pairs part by part (weld corners, sort edge records, apply (T2)
- * or (T1) per shared edge, (T3) at junctions), the merge of cocircular
- * pairs (T2b) over all of them, then the user couplings (T4).
+ * in-plane pairs part by part (weld corners, sort edge records, apply (Eq. T2)
+ * or (Eq. T1) per shared edge, (Eq. T3) at junctions), the merge of cocircular
+ * pairs (Eq. T2b) over all of them, then the user couplings (Eq. T4).
  * The list becomes the symmetric CSR matrix by counting, scattering both
  * (f, g) and (g, f), sorting each row by (column, pair index) and summing
  * duplicates; the pair index makes both triangles sum in the same order, so
@@ -13,7 +13,7 @@
  * allocated once.
  * This file: options, labels, the pair list, the assembly, rc_conduct_build
  * and the operations on the built matrix (get, flow, the Jacobian pattern
- * and Laplacian over the unknowns, the capacities (T5)).  The in-plane
+ * and Laplacian over the unknowns, the capacities (Eq. T5)).  The in-plane
  * network is in rc_conduct_network.c, the couplings in rc_conduct_couple.c.
  */
 #include "rc_conduct_impl.h"

@@ -1,6 +1,6 @@
 /*
  * rc_conduct_couple.c -- the <conductor> couplings of the conduction
- * network (rc_conduct.h (T4)): a total conductance G_AB between two parts
+ * network (rc_conduct.h (Eq. T4)): a total conductance G_AB between two parts
  * spread over the facets of each that lie nearest the other, paired with
  * their nearest partner (all pairs below brute_force_pairs, else a k-d tree
  * over the centroids), in proportion to the area products.  Contract:
@@ -185,7 +185,7 @@ static int cmp_gpair(const void *pa, const void *pb) {
   return a->g < b->g ? -1 : (a->g > b->g ? 1 : 0);
 }
 
-/* Rule (T4): every facet of A whose nearest facet of B lies within
+/* Rule (Eq. T4): every facet of A whose nearest facet of B lies within
  * d_min + beta l_a is paired with that facet, and likewise from B; the
  * union of these pairs (at most nA + nB) shares G_AB by area product. */
 rc_status rc_conduct_coupling_pairs(const rc_mesh *m, const rc_conduct_coupling *cp, size_t ci,

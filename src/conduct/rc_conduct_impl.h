@@ -2,8 +2,8 @@
  * rc_conduct_impl.h -- internals shared by the files of src/conduct:
  * rc_conduct.c (options, labels, assembly of the pair list into the CSR
  * matrix, rc_conduct_build, the matrix operations), rc_conduct_network.c
- * (the in-plane pairs of each part, (T0)-(T3), and the cocircular merge
- * (T2b)) and rc_conduct_couple.c (the <conductor> couplings (T4)).  Not part
+ * (the in-plane pairs of each part, (Eqs. T0–T3), and the cocircular merge
+ * (Eq. T2b)) and rc_conduct_couple.c (the <conductor> couplings (Eq. T4)).  Not part
  * of the API (rc_conduct.h).
  *
  * Data: the pair list, pairs (f, g, G) with f != g and G in W/K, grown by
@@ -43,13 +43,13 @@ static inline rc_vec3 rc_conduct_corner(const rc_mesh *m, size_t f, int k) {
   return rc_v3_load(m->vert + 3 * (size_t)m->tri[3 * f + (size_t)k]);
 }
 
-/* The in-plane pairs of every part (T0)-(T3) into pb, then the cocircular merge (T2b);
+/* The in-plane pairs of every part (Eqs. T0–T3) into pb, then the cocircular merge (Eq. T2b);
  * the workspace is sized for the largest part and allocated once. */
 RC_NODISCARD rc_status rc_conduct_inplane(const rc_mesh *mesh, const double *kappa,
                                           const rc_conduct_options *opt, rc_conduct_stats *st,
                                           pairbuf *pb, rc_error *err);
 
-/* Rule (T4): the pairs of coupling ci (cp) appended to out; longest: the longest edge of
+/* Rule (Eq. T4): the pairs of coupling ci (cp) appended to out; longest: the longest edge of
  * every facet, m.  RC_ERR_INPUT (a part without facets of positive area), RC_ERR_NOMEM. */
 RC_NODISCARD rc_status rc_conduct_coupling_pairs(const rc_mesh *m, const rc_conduct_coupling *cp,
                                                  size_t ci, const char *const *names,

@@ -1,12 +1,12 @@
 /*
  * rc_conduct_network.c -- the in-plane conduction network of each part
- * (rc_conduct.h (T0)-(T3)) and the merge of cocircular pairs (T2b).
+ * (rc_conduct.h (Eqs. T0–T3)) and the merge of cocircular pairs (Eq. T2b).
  * Contract: rc_conduct_inplane appends to the pair list, part by part: the
  * corners of the part's conducting facets are welded within weld_tolerance
  * (hash grid, union-find), edge records sorted so that facets sharing an
- * edge are adjacent, and each shared edge gets (T2) or (T1) (two facets) or
- * the star-mesh transform (T3) (a junction); then the cocircular pairs are
- * clustered and their outside links spread by area (T2b).  The workspace
+ * edge are adjacent, and each shared edge gets (Eq. T2) or (Eq. T1) (two facets) or
+ * the star-mesh transform (Eq. T3) (a junction); then the cocircular pairs are
+ * clustered and their outside links spread by area (Eq. T2b).  The workspace
  * (struct workspace) is sized for the largest part and allocated once.
  */
 #include "rc_conduct_impl.h"
@@ -21,7 +21,7 @@
 /* ------------------------------------------------------------- geometry */
 
 /* The geometry of facet f seen from its edge k (corners k, k+1): length L,
- * d = |c_f - midpoint| (T1a), s = signed circumcentre distance (T2a). */
+ * d = |c_f - midpoint| (Eq. T1a), s = signed circumcentre distance (Eq. T2a). */
 typedef struct side {
   double L, d, s;
 } side;
@@ -138,7 +138,7 @@ static void workspace_free(workspace *w) {
   rc_free(w->gfac);
 }
 
-/* (T2)/(T1) branch distance for a junction branch. */
+/* (Eq. T2)/(Eq. T1) branch distance for a junction branch. */
 static double branch_distance(const side *sd, const rc_conduct_options *opt, rc_conduct_stats *st) {
   if (opt->method == RC_CONDUCT_CENTROID) {
     return sd->d;
@@ -177,7 +177,7 @@ static int edge_group(const workspace *w, size_t m, const rc_conduct_options *op
     st->edges++;
     return rc_conduct_pairbuf_push(dest, w->gfac[0], w->gfac[1], L / R);
   }
-  /* star-mesh transform (T3) */
+  /* star-mesh transform (Eq. T3) */
   double gsum = 0.0;
   double gb[64];
   double *g = m <= 64 ? gb : rc_malloc(m * sizeof *g);
@@ -362,9 +362,9 @@ cleanup:
  * Pairs with coincident circumcentres (R_s ~ 0: the two triangles of a
  * rectangle) are one node for the two-point flux.  They are joined into
  * clusters (union-find over the pairs, at most cluster_max facets each;
- * a pair that would exceed it stays a plain (T1) link) linked inside by
- * their (T1) conductances, and every in-plane link between two clusters
- * C, D is spread over the member pairs (T2b):
+ * a pair that would exceed it stays a plain (Eq. T1) link) linked inside by
+ * their (Eq. T1) conductances, and every in-plane link between two clusters
+ * C, D is spread over the member pairs (Eq. T2b):
  *   G_f'g' = G_fg w_f' w_g',  w_f' = A_f' / sum_{h in C} A_h,
  * so each member carries its area share of the cluster's flows.
  */
@@ -401,7 +401,7 @@ static rc_status merge_cocircular(const rc_mesh *m, pairbuf *links, const pairbu
       parent[hi] = lo;
       size[lo] += size[hi];
     }
-    /* the pair's own link, (T1), inside a cluster or plain */
+    /* the pair's own link, (Eq. T1), inside a cluster or plain */
     if (!rc_conduct_pairbuf_push(links, f, g, cocirc->p[i].G)) {
       RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for %zu conductance pairs (%zu bytes)",
               links->n, rc_conduct_pairbuf_grow_bytes(links));
@@ -470,7 +470,7 @@ cleanup:
   return status;
 }
 
-/* The in-plane pairs of every part (T0)-(T3) into pb, then the cocircular merge (T2b);
+/* The in-plane pairs of every part (Eqs. T0–T3) into pb, then the cocircular merge (Eq. T2b);
  * the workspace is sized for the largest part and allocated once. */
 rc_status rc_conduct_inplane(const rc_mesh *mesh, const double *kappa,
                              const rc_conduct_options *opt, rc_conduct_stats *st, pairbuf *pb,

@@ -37,7 +37,7 @@ static double diff_sigma(double s1, double s2) {
   return sqrt(a * a + b * b);
 }
 
-/* Observed order (R3): p with r^p = d32 / d21, if that p lies in
+/* Observed order (Eq. R3): p with r^p = d32 / d21, if that p lies in
  * [RC_MESHERR_MIN_ORDER, RC_MESHERR_MAX_ORDER]; NAN otherwise. */
 static double observed_order(double d21, double d32, double r) {
   double q = d32 / d21;
@@ -60,7 +60,7 @@ void rc_mesherr_richardson(const double *f, const double *sigma, int nlevels, do
   double p = RC_MESHERR_FORMAL_ORDER;
   double d21 = f[1] - f[0], s21 = diff_sigma(sigma[0], sigma[1]);
   if (fabs(d21) < RC_MESHERR_RESOLVE_SIGMAS * s21) {
-    /* (R4): the difference is ray noise; only a bound */
+    /* (Eq. R4): the difference is ray noise; only a bound */
     out->kind = RC_MESHERR_UNRESOLVED;
     out->order = p;
     out->bound = (fabs(d21) + RC_MESHERR_RESOLVE_SIGMAS * s21) / fabs(pow(ratio, p) - 1.0);
@@ -79,9 +79,9 @@ void rc_mesherr_richardson(const double *f, const double *sigma, int nlevels, do
     }
   }
   out->order = p;
-  out->error = d21 / (pow(ratio, p) - 1.0); /* (R2) */
+  out->error = d21 / (pow(ratio, p) - 1.0); /* (Eq. R2) */
   out->bound = fabs(out->error);
-  out->extrapolated = f[0] - out->error; /* (R5) */
+  out->extrapolated = f[0] - out->error; /* (Eq. R5) */
 }
 
 rc_status rc_mesherr_check_scene(const rc_scene *scene, rc_error *err) {

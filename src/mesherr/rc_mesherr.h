@@ -9,17 +9,17 @@
  * divided by it, rc_mesherr_scale_scene), r = ratio (2: coarser, 1/2:
  * finer), solved with the same options and seed.  For each quantity f
  * (force and acceleration components, part temperatures) with f_k its value
- * at level k, the error of f_1 is, for an error C h^p (R1),
- *   e = f_1 - f_* = (f_2 - f_1) / (r^p - 1)                         (R2)
+ * at level k, the error of f_1 is, for an error C h^p (Eq. R1),
+ *   e = f_1 - f_* = (f_2 - f_1) / (r^p - 1)                         (Eq. R2)
  * with the observed order p of three levels, the root of
- *   (f_3 - f_2) / (f_2 - f_1) = r^p                                   (R3)
+ *   (f_3 - f_2) / (f_2 - f_1) = r^p                                   (Eq. R3)
  * (p = ln((f_3 - f_2)/(f_2 - f_1)) / ln r), or with two levels the formal
  * order p = 2 of inscribed flat facets (section 2).  The ray noise of the
  * levels enters the differences: with sigma_12 = sqrt(s_1^2 + s_2^2) (the
  * levels' ray standard errors), a difference |f_2 - f_1| < 2 sigma_12 does
  * not resolve the mesh error, and only the bound
- *   |e| < (|f_2 - f_1| + 2 sigma_12) / |r^p - 1|                      (R4)
- * is reported (p = 2).  The extrapolated value is f_* = f_1 - e        (R5).
+ *   |e| < (|f_2 - f_1| + 2 sigma_12) / |r^p - 1|                      (Eq. R4)
+ * is reported (p = 2).  The extrapolated value is f_* = f_1 - e        (Eq. R5).
  * Units: those of each quantity (N, m/s^2, K).
  */
 #ifndef RC_MESHERR_H
@@ -34,8 +34,9 @@
 #include "../model/rc_model_force.h"
 #include "../thermal/rc_thermal.h"
 
-#define RC_MESHERR_FORMAL_ORDER 2.0   /* p of two levels (R2) */
-#define RC_MESHERR_RESOLVE_SIGMAS 2.0 /* a difference below this many sigma_12 is noise (R4) */
+#define RC_MESHERR_FORMAL_ORDER 2.0   /* p of two levels (Eq. R2) */
+#define RC_MESHERR_RESOLVE_SIGMAS 2.0 /* a difference below this many sigma_12 is noise (Eq. R4)   \
+                                       */
 #define RC_MESHERR_MIN_ORDER 0.5      /* an observed order outside [MIN, MAX] is not used */
 #define RC_MESHERR_MAX_ORDER 4.0
 #define RC_MESHERR_MAX_LEVELS 3
@@ -53,12 +54,12 @@ RC_NODISCARD rc_status rc_mesherr_options_check(const rc_mesherr_options *opt, r
 
 /* How the estimate of one quantity was made. */
 typedef enum rc_mesherr_kind {
-  RC_MESHERR_FORMAL,     /* two levels, the formal order 2 (R2) */
-  RC_MESHERR_OBSERVED,   /* three levels, the observed order (R3) */
+  RC_MESHERR_FORMAL,     /* two levels, the formal order 2 (Eq. R2) */
+  RC_MESHERR_OBSERVED,   /* three levels, the observed order (Eq. R3) */
   RC_MESHERR_FALLBACK,   /* three levels, but the order is not observable (f_3 - f_2
                             unresolved or of the other sign than f_2 - f_1, or p outside
                             [MIN, MAX]): the formal order */
-  RC_MESHERR_UNRESOLVED, /* |f_2 - f_1| < 2 sigma_12: only the bound (R4) */
+  RC_MESHERR_UNRESOLVED, /* |f_2 - f_1| < 2 sigma_12: only the bound (Eq. R4) */
   RC_MESHERR_NONE        /* a value is not finite (e.g. no acceleration) */
 } rc_mesherr_kind;
 
@@ -67,9 +68,9 @@ typedef enum rc_mesherr_kind {
 const char *rc_mesherr_kind_name(rc_mesherr_kind kind);
 
 typedef struct rc_mesherr_estimate {
-  double error;        /* e = f_1 - f_* (R2), unit of f; NAN when unresolved or none */
-  double bound;        /* |e|, or the bound (R4) when unresolved; NAN when none */
-  double extrapolated; /* f_* = f_1 - e (R5); NAN when unresolved or none */
+  double error;        /* e = f_1 - f_* (Eq. R2), unit of f; NAN when unresolved or none */
+  double bound;        /* |e|, or the bound (Eq. R4) when unresolved; NAN when none */
+  double extrapolated; /* f_* = f_1 - e (Eq. R5); NAN when unresolved or none */
   double order;        /* p used; NAN when none */
   rc_mesherr_kind kind;
 } rc_mesherr_estimate;

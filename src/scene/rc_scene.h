@@ -124,9 +124,9 @@ typedef struct rc_part {
   /* <blanket> child: the part is a multilayer insulation blanket, two faces
    * with their own temperatures coupled per unit area by
    * q = sigma eps* (T_in^4 - T_out^4) + h (T_in - T_out) (docs/theory.md,
-   * (H17)); the inner face's optics are its material's (front or back). */
+   * (Eq. H17)); the inner face's optics are its material's (front or back). */
   int blanket_inner;      /* 0: not a blanket; RC_SIDE_FRONT or RC_SIDE_BACK: the inner face */
-  double blanket_epsilon; /* eps*, (0, 1] (given, or from layers by (H18)) */
+  double blanket_epsilon; /* eps*, (0, 1] (given, or from layers by (Eq. H18)) */
   int blanket_layers;     /* N shields between the inner and outer layers, 0 if not given */
   double blanket_layer_emissivity; /* e of the shields, NAN if not given */
   double blanket_conductance;      /* h, W/(m^2 K), >= 0 (default 0) */

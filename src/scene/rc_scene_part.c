@@ -271,7 +271,7 @@ double rc_part_power_at(const rc_part *part, double t) {
  * <blanket inner="front|back" epsilon-star | layers + layer-emissivity
  * conductance areal-capacity>: eps* given, or from N shields of emissivity e
  * between the inner and outer layers, all N + 1 gaps between surfaces of
- * emissivity e (docs/theory.md 9.8, (H18)):
+ * emissivity e (docs/theory.md 9.8, (Eq. H18)):
  *   eps* = 1 / ((N + 1) (2 / e - 1)).
  */
 static rc_status read_blanket(reader *r, rc_part *part, const rc_xml_node *node) {
@@ -311,7 +311,7 @@ static rc_status read_blanket(reader *r, rc_part *part, const rc_xml_node *node)
     }
     part->blanket_layers = (int)n;
     part->blanket_layer_emissivity = e;
-    eps = 1.0 / ((n + 1.0) * (2.0 / e - 1.0)); /* (H18) */
+    eps = 1.0 / ((n + 1.0) * (2.0 / e - 1.0)); /* (Eq. H18) */
   }
   part->blanket_epsilon = eps;
   part->blanket_conductance = part->blanket_capacity = 0.0;

@@ -36,7 +36,7 @@
  * paths carry).  closure_energy: emission mode, the radiative books of the
  * sample's own channel, |emitted - absorbed - escaped| / emitted (Eqs.
  * 13-15; absorbed = sum_k beta_k D_k); thermal mode, the heat closure of the
- * steady state (H13).  closure_momentum: |F - sum_q F_q| / gross (rc_force.h)
+ * steady state (Eq. H13).  closure_momentum: |F - sum_q F_q| / gross (rc_force.h)
  * needs the momentum each part receives, which a reweighted channel does
  * not have (rc_model_derive): it is therefore refused at setup in a study
  * with a specular target; otherwise it is the base channel's, by
@@ -663,12 +663,12 @@ static int is_closure(out_kind k) {
   return k == OUT_CLOSURE_ENERGY || k == OUT_CLOSURE_MOMENTUM;
 }
 
-/* Number of design points of (S2): 1 + 2n, plus 4 n(n - 1)/2 corners for order 2. */
+/* Number of design points of (Eq. S2): 1 + 2n, plus 4 n(n - 1)/2 corners for order 2. */
 static size_t design_size(size_t n, int order) {
   return 1 + 2 * n + (order == 2 ? 2 * n * (n - 1) : 0);
 }
 
-/* Design point r of (S2) into x: 0 the centre, 1 + 2k / 2 + 2k the points
+/* Design point r of (Eq. S2) into x: 0 the centre, 1 + 2k / 2 + 2k the points
  * x0 +- h_k e_k, then per pair k < l the corners (+,+), (-,+), (+,-), (-,-). */
 static void design_point(double *x, size_t r, size_t n, const double *c, const double *h) {
   memcpy(x, c, n * sizeof *x);
@@ -719,7 +719,7 @@ rc_status rc_study_surrogate_design(rc_study_setup *s, int order, const double *
   memcpy(s->sur_step, step, n * sizeof(double));
   RC_TRY(rc_study_eval_create(&ev, s, err));
   /* the centre must be physical; steps are halved (at most 30 times) until
-   * every design point is (S2) */
+   * every design point is (Eq. S2) */
   memcpy(x, center, n * sizeof *x);
   if (!physical(ev, x)) {
     RC_TRY(apply_values(ev, x, err)); /* reports which value */
@@ -789,7 +789,7 @@ rc_status rc_study_surrogate_fit(rc_study_setup *s, int order, const double *y, 
   s->sur_c = rc_calloc(n * n * no, sizeof(double));
   RC_CHECK_ALLOC(s->sur_f0 && s->sur_g && s->sur_c ? s->sur_f0 : NULL, (n * n + n + 1) * no * 8);
   memcpy(s->sur_f0, y, no * sizeof(double));
-  /* (S1) centre value, gradient and Hessian by central differences */
+  /* (Eq. S1) centre value, gradient and Hessian by central differences */
   for (size_t k = 0; k < n; k++) {
     double h = s->sur_step[k];
     const double *fp = y + (1 + 2 * k) * no, *fm = y + (2 + 2 * k) * no;
@@ -874,7 +874,7 @@ rc_status rc_study_eval_run(rc_study_eval *ev, const double *values, double *out
   size_t n = s->ntarget, no = s->noutput;
   /* the sample must still be physical (the study's invalid policy applies) */
   RC_TRY(apply_values(ev, values, err));
-  /* (S1): f(x) = f0 + sum_k g_k d_k + (1/2) sum_kl C_kl d_k d_l, d = x - x0 */
+  /* (Eq. S1): f(x) = f0 + sum_k g_k d_k + (1/2) sum_kl C_kl d_k d_l, d = x - x0 */
   for (size_t o = 0; o < no; o++) {
     double f = s->sur_f0[o];
     for (size_t k = 0; k < n; k++) {

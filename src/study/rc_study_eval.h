@@ -16,7 +16,7 @@
  * channel is recomputed from the recorded paths (rc_trace_reweight) and
  * symmetrised again; the radiosity system is refactorised when any
  * reflectance changed, and only re-solved when only powers or temperatures
- * changed; then emission (Eq. 16) or thermal (H8) as the mode says.  The
+ * changed; then emission (Eq. 16) or thermal (Eq. H8) as the mode says.  The
  * result equals a fresh rc_model_create + solve of the modified scene with
  * the same options and seed to 1e-9 relative (tested), for a trace with
  * cutoff 0 (with a cutoff > 0 the fresh trace would stop paths at other
@@ -101,7 +101,7 @@ RC_NODISCARD rc_status rc_study_eval_run_exact(rc_study_eval *ev, const double *
  * later rc_study_eval_run evaluates, instead of the exact solve, the Taylor
  * polynomial of each output about the centre x0 (ntarget values, e.g. the
  * distributions' means)
- *   (S1)  f(x) ~ f0 + sum_k g_k d_k + (1/2) sum_{k,l} C_kl d_k d_l,  d = x - x0,
+ *   (Eq. S1)  f(x) ~ f0 + sum_k g_k d_k + (1/2) sum_{k,l} C_kl d_k d_l,  d = x - x0,
  * with f0, g and C (order 2 only; C = 0 for order 1) from exact
  * evaluations on a central-difference design with steps h_k (`step`, e.g.
  * the distributions' standard deviations):
@@ -109,7 +109,7 @@ RC_NODISCARD rc_status rc_study_eval_run_exact(rc_study_eval *ev, const double *
  *   C_kk = (f(x0 + h_k e_k) - 2 f0 + f(x0 - h_k e_k)) / h_k^2,
  *   C_kl = (f(++) - f(-+) - f(+-) + f(--)) / (4 h_k h_l)   (corners x0 +- h_k e_k +- h_l e_l),
  * 1 + 2n (linear) or 1 + 2n + 2n(n - 1) (quadratic) exact evaluations.
- * (S2) a step is halved (at most 30 times) until every design point is
+ * (Eq. S2) a step is halved (at most 30 times) until every design point is
  * physical (rc_target_check).  The polynomial is exact for a response that
  * is polynomial of that order (emission-mode force in the powers: linear;
  * reflectances enter through inter-reflections, so there it is an
@@ -126,7 +126,7 @@ RC_NODISCARD rc_status rc_study_setup_surrogate(rc_study_setup *s, int order, co
 /*
  * The same in two steps, so that the exact evaluations of the design can run
  * in parallel (rc_study_evaluate_rows): rc_study_surrogate_design fixes the
- * steps (S2) and returns the *npoints design points (npoints x ntarget,
+ * steps (Eq. S2) and returns the *npoints design points (npoints x ntarget,
  * row-major, owned by the caller: free): 0 the centre, 1 + 2k and 2 + 2k the
  * points x0 + h_k e_k and x0 - h_k e_k, then for each pair k < l (in order)
  * the corners (+,+), (-,+), (+,-), (-,-); rc_study_surrogate_fit takes the

@@ -157,7 +157,7 @@ cleanup:
   return status;
 }
 
-/* (S1)-(S2): the design's exact solves, this process's rows on `threads`
+/* (Eqs. S1–S2): the design's exact solves, this process's rows on `threads`
  * threads, all rows gathered, the fit.  Errors without a location get the
  * study file's. */
 static rc_status make_surrogate(rc_study_problem *p, const rc_mpi *mpi, int threads,

@@ -1,6 +1,6 @@
 /*
  * rc_sundials.c -- KINSOL and CVODE behind plain-array callbacks (see
- * rc_sundials.h for the equations (T6)-(T8) and the API): the helpers both
+ * rc_sundials.h for the equations (Eqs. T6–T8) and the API): the helpers both
  * solvers share (rc_sundials_impl.h).  KINSOL is in rc_sundials_steady.c,
  * CVODE in rc_sundials_transient.c.
  *

@@ -16,23 +16,23 @@
  *
  * Equations (symbols and units; numbered for docs/theory.md):
  *   Steady: find x in R^n with R(x) = 0, stopped when
- *     max_i |R_i(x)| <= ftol * scale                               (T6)
+ *     max_i |R_i(x)| <= ftol * scale                               (Eq. T6)
  *   (R_i in the caller's units, e.g. W; scale e.g. the total power, W).
  *   Inexact Newton (KINSOL): J(x_k) p_k = -R(x_k) solved by GMRES to the
  *   forcing tolerance eta_k (Eisenstat-Walker choice 1), with right
  *   preconditioning by P ~ J = dR/dx factorised by KLU:
- *     (J P^-1) (P p_k) = -R(x_k)                                   (T7)
+ *     (J P^-1) (P p_k) = -R(x_k)                                   (Eq. T7)
  *   x_{k+1} = x_k + lambda p_k, lambda from a backtracking line search
  *   (lambda = 1 without it).  Direct mode: J p_k = -R(x_k) with J the
  *   sparse matrix of the callback, factorised by KLU.
  *   Transient: dx/dt = f(t, x), x(t0) = x0, by BDF of order <= 5 with
  *   local error control  ||e||_WRMS <= 1, w_i = 1 / (rtol |x_i| + atol)
- *                                                                  (T8)
+ *                                                                  (Eq. T8)
  *   and a Newton iteration on  (I - gamma J) dx = -G(x)  per step
  *   (gamma = h beta_0), J ~ df/dx from the callback.  Where f(t, .) is
  *   not smooth in t (the breakpoints b_j of a power schedule) the
  *   integration stops exactly at each b_j and restarts there from x(b_j):
- *     [t0, b_1], [b_1, b_2], ..., [b_m, t_end], no step across a b_j  (T8b)
+ *     [t0, b_1], [b_1, b_2], ..., [b_m, t_end], no step across a b_j  (Eq. T8b)
  *   (the error estimate of a step assumes a smooth f: one that spans a
  *   kink is accepted with an error the test does not see, and one that
  *   steps over a pulse never sees it).  An approximate J
@@ -97,19 +97,19 @@ typedef enum rc_sundials_steady_method {
 
 typedef struct rc_sundials_steady_options {
   rc_sundials_steady_method method; /* default RC_SUNDIALS_NEWTON_KRYLOV */
-  double heat_tolerance;            /* (T6) relative to scale (--heat-tolerance); default 1e-9 */
-  size_t max_newton;                /* Newton iterations (--max-newton); default 50 */
-  size_t max_linear_iterations;     /* GMRES iterations per Newton step, restarts included,
-                                       rounded up to a multiple of krylov_dim; default 100 */
-  size_t krylov_dim;                /* GMRES restart length; default 30 */
-  int line_search;                  /* 1: backtracking line search (default); 0: full steps */
-  size_t setup_interval;            /* Newton iterations between preconditioner (Krylov) or
-                                       Jacobian (direct) evaluations; default 1 */
-  double x_typical;                 /* typical |x_i| for KINSOL's step scaling and step
-                                       tests (u_scale = 1 / x_typical); default 1 */
-  double step_tolerance;            /* stop (and check (T6)) when the scaled step is below
-                                       this; 0 = KINSOL's default, unit roundoff^(2/3) */
-  int positive;                     /* 1: keep every x_i > 0 (KINSOL constraints); default 0 */
+  double heat_tolerance;        /* (Eq. T6) relative to scale (--heat-tolerance); default 1e-9 */
+  size_t max_newton;            /* Newton iterations (--max-newton); default 50 */
+  size_t max_linear_iterations; /* GMRES iterations per Newton step, restarts included,
+                                   rounded up to a multiple of krylov_dim; default 100 */
+  size_t krylov_dim;            /* GMRES restart length; default 30 */
+  int line_search;              /* 1: backtracking line search (default); 0: full steps */
+  size_t setup_interval;        /* Newton iterations between preconditioner (Krylov) or
+                                   Jacobian (direct) evaluations; default 1 */
+  double x_typical;             /* typical |x_i| for KINSOL's step scaling and step
+                                   tests (u_scale = 1 / x_typical); default 1 */
+  double step_tolerance;        /* stop (and check (Eq. T6)) when the scaled step is below
+                                   this; 0 = KINSOL's default, unit roundoff^(2/3) */
+  int positive;                 /* 1: keep every x_i > 0 (KINSOL constraints); default 0 */
 } rc_sundials_steady_options;
 
 void rc_sundials_steady_options_default(rc_sundials_steady_options *opt);
@@ -125,7 +125,7 @@ typedef struct rc_sundials_steady_problem {
 } rc_sundials_steady_problem;
 
 typedef struct rc_sundials_steady_report {
-  int converged;               /* 1 when (T6) holds at the returned x */
+  int converged;               /* 1 when (Eq. T6) holds at the returned x */
   size_t iterations;           /* Newton iterations */
   size_t linear_iterations;    /* GMRES iterations (0 in direct mode) */
   size_t residual_evaluations; /* calls of the residual callback, difference quotients too */
@@ -154,7 +154,7 @@ RC_NODISCARD rc_status rc_sundials_steady_create(rc_sundials_steady **out,
                                                  rc_error *err);
 
 /*
- * Solve R(x) = 0 from the guess in x (n values), stopping by (T6) with
+ * Solve R(x) = 0 from the guess in x (n values), stopping by (Eq. T6) with
  * the caller's scale > 0.  On return x holds the last iterate (the solution
  * on success) and *report (may be NULL) is filled in every case.
  * Failure: RC_ERR_NUMERIC when Newton did not converge (too many
@@ -193,8 +193,8 @@ typedef enum rc_sundials_transient_method {
 
 typedef struct rc_sundials_transient_options {
   rc_sundials_transient_method method; /* default RC_SUNDIALS_BDF_DIRECT */
-  double rtol;                         /* (T8) relative tolerance; default 1e-6 */
-  double atol;                         /* (T8) absolute tolerance, units of x; default 1e-6 */
+  double rtol;                         /* (Eq. T8) relative tolerance; default 1e-6 */
+  double atol;                         /* (Eq. T8) absolute tolerance, units of x; default 1e-6 */
   int max_order;                       /* BDF order limit 1..5; default 5 */
   size_t max_steps;                    /* steps allowed between two output times; default 100000 */
   size_t krylov_dim;                   /* GMRES dimension (Krylov); default 30 */
@@ -220,10 +220,10 @@ typedef struct rc_sundials_transient_report {
   size_t jvp_evaluations;      /* calls of the jvp callback */
   size_t nonlinear_iterations; /* Newton iterations */
   size_t nonlinear_failures;   /* Newton convergence failures */
-  size_t error_test_failures;  /* steps rejected by (T8) */
+  size_t error_test_failures;  /* steps rejected by (Eq. T8) */
   size_t linear_iterations;    /* GMRES iterations (Krylov) */
   size_t outputs;              /* output callbacks made */
-  size_t breakpoints;          /* restarts of CVODE at breakpoints (T8b) */
+  size_t breakpoints;          /* restarts of CVODE at breakpoints (Eq. T8b) */
   double segment_start;        /* time of the last (re)start of CVODE, s */
   double t_reached;            /* time of the state in x on return, s */
   double last_step;            /* last step size used, s */
@@ -247,7 +247,7 @@ RC_NODISCARD rc_status rc_sundials_transient_create(rc_sundials_transient **out,
  * the times where f is not smooth in t (a kink or jump of a power
  * schedule): each one in (t0, t_last) is a stop time of CVODE, which
  * integrates exactly to it and is re-initialised there (order 1, a new
- * step estimate), so no step spans it (T8b); those outside are ignored.
+ * step estimate), so no step spans it (Eq. T8b); those outside are ignored.
  * The last output time is the final stop time: f is never evaluated
  * beyond it.  Times closer than 1e3 unit roundoffs are one instant.  On
  * return x holds the state at report->t_reached (the last output time on

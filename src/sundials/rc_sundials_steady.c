@@ -1,7 +1,7 @@
 /*
  * rc_sundials_steady.c -- the steady solver: KINSOL (Newton with KLU, or
  * Newton-Krylov with GMRES and a KLU preconditioner) on F(x) = 0 (rc_sundials.h
- * (T6)).  Data: struct rc_sundials_steady owns its SUNContext, N_Vectors, the
+ * (Eq. T6)).  Data: struct rc_sundials_steady owns its SUNContext, N_Vectors, the
  * sparse matrix of the copied pattern, the linear solvers and the
  * problem's callbacks (borrowed context); a solve records the first callback
  * failure (rc_sundials_cb) and reports it before KINSOL's flag.

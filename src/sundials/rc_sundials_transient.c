@@ -1,7 +1,7 @@
 /*
  * rc_sundials_transient.c -- the transient solver: CVODE (BDF, Newton with
  * KLU or GMRES with a KLU preconditioner) on dx/dt = f(t, x) (rc_sundials.h
- * (T7), (T8), (T8b)).  Data: struct rc_sundials_transient owns its
+ * (Eq. T7), (Eq. T8), (Eq. T8b)).  Data: struct rc_sundials_transient owns its
  * SUNContext, N_Vectors, the sparse matrix of the copied pattern and the
  * linear solvers; a run steps segment by segment between breakpoints
  * (restarting CVODE at each), calls the output function at the output
@@ -444,7 +444,7 @@ rc_status rc_sundials_transient_run(rc_sundials_transient *tr, double t0, double
       if (tout < stop || !is_break) {
         break;
       }
-      /* a breakpoint: restart there, so that no step spans it (T8b) */
+      /* a breakpoint: restart there, so that no step spans it (Eq. T8b) */
       transient_stats_add(tr, &rep);
       tseg = stop;
       k++;

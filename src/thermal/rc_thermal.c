@@ -1,18 +1,18 @@
 /*
  * rc_thermal.c -- the thermal mode (see rc_thermal.h for the equations
- * (H1)-(H16), the node model and ownership; the steady state, (H10),
- * (H15), (H16), is in rc_thermal_steady.c).
+ * (Eqs. H1–H16), the node model and ownership; the steady state, (Eq. H10),
+ * (Eq. H15), (Eq. H16), is in rc_thermal_steady.c).
  *
  * Layout: per-facet arrays (nfacet), per-face arrays (nface = 2 nfacet,
  * face 2f + s) and the unknowns (nu, facet_of / unknown maps).  The
  * radiosity factor is the model's: every residual costs one solve with the
- * current emissions (H1), every Jacobian-vector product one more (H9).
+ * current emissions (Eq. H1), every Jacobian-vector product one more (Eq. H9).
  * The constant loads (sunlight, sink) are traced and solved once at create.
  * Sums that are compared against each other (books, closures) use Neumaier
  * compensation, so that closures measure the model, not the summation.
  * This file: options, create (the per-facet properties, the unknowns and the
- * conduction network), the residual (H8), its Jacobian-vector product (H9)
- * and KLU matrix, and P_tot (H10).  Elsewhere: the checks
+ * conduction network), the residual (Eq. H8), its Jacobian-vector product (Eq. H9)
+ * and KLU matrix, and P_tot (Eq. H10).  Elsewhere: the checks
  * (rc_thermal_checks.c), the constant loads (rc_thermal_sun.c), the steady
  * state (rc_thermal_steady.c), the transient (rc_thermal_transient.c), the
  * books (rc_thermal_books.c), the state files (rc_thermal_state.c), the
@@ -74,17 +74,17 @@ void rc_thermal_deposits(const rc_thermal *th, const double *J, double *dep) {
   }
 }
 
-/* Absorbed infrared of facet f from the deposits (H2). */
+/* Absorbed infrared of facet f from the deposits (Eq. H2). */
 double rc_thermal_absorbed_ir(const rc_thermal *th, const double *dep, size_t f) {
   return th->beta[2 * f] * dep[2 * f] + th->beta[2 * f + 1] * dep[2 * f + 1];
 }
 
-/* E (nface) of (H1) for temperatures T (nfacet). */
+/* E (nface) of (Eq. H1) for temperatures T (nfacet). */
 void rc_thermal_emission(const rc_thermal *th, const double *T, double *E) {
   for (size_t k = 0; k < th->nface; k++) {
     E[k] = th->emis[k] > 0.0 ? th->emis[k] * SIGMA * pow4(T[k / 2]) : 0.0;
   }
-  rc_thermal_blanket_emission(th, E); /* the outer faces of blankets (H17) */
+  rc_thermal_blanket_emission(th, E); /* the outer faces of blankets (Eq. H17) */
 }
 
 rc_status rc_thermal_create(rc_thermal **out, rc_model *model, const rc_thermal_options *opt,
@@ -196,7 +196,7 @@ rc_status rc_thermal_create(rc_thermal **out, rc_model *model, const rc_thermal_
   RC_TRY(rc_conduct_capacitance(m, th->thickness, th->density, th->specific_heat, th->part_names,
                                 th->cap, err));
   RC_TRY(rc_thermal_blanket_setup(th, err));
-  /* conduction network, <conductor>s as couplings (T4) */
+  /* conduction network, <conductor>s as couplings (Eq. T4) */
   if (sc->nconductors > 0) {
     cp = rc_malloc(sc->nconductors * sizeof *cp);
     RC_CHECK_ALLOC(cp, sc->nconductors * sizeof *cp);

@@ -8,7 +8,7 @@
  *
  * Data.  One thermal node per facet: a thin shell whose two faces share the
  * facet's temperature T_f (K); a facet of a blanket part has a second node,
- * its outer face (H17), unknown nuf + b after the nuf facet unknowns.
+ * its outer face (Eq. H17), unknown nuf + b after the nuf facet unknowns.
  * Node f is an *unknown* when its part has no fixed `temperature` and the
  * facet has a positive area; facets of a fixed-temperature part keep that
  * temperature; degenerate facets (area 0) take no part in anything and are
@@ -32,25 +32,25 @@
  * Stefan-Boltzmann constant, c the speed of light, s the unit vector
  * towards the Sun, S the solar flux W/m^2):
  *
- *   (H1) emission of active face k of facet f, W/m^2:
+ *   (Eq. H1) emission of active face k of facet f, W/m^2:
  *          E_k = eps_k sigma T_f^4,   a_f = sum_{k of f, active} eps_k A_f  (m^2)
- *   (H2) absorbed infrared, W: Q_k = beta_k D_k (Eqs. 13-14), D_k the
+ *   (Eq. H2) absorbed infrared, W: Q_k = beta_k D_k (Eqs. 13-14), D_k the
  *          deposit of J = radiosity(E) (Eq. 12), beta_k = eps_k / w_k on an
  *          active face with w_k = 1 - rho_s,k > 0, beta_k = 1 otherwise
  *          (inactive faces and perfect mirrors absorb what is deposited).
- *   (H3) sunlight on the face of f that faces the Sun (n_k . s > 0):
+ *   (Eq. H3) sunlight on the face of f that faces the Sun (n_k . s > 0):
  *          Phi_k = S (n_k . s) A_f u_f,
  *          u_f = (1/m^2) sum_{p=1}^{m^2} [shadow ray from x_p + delta n_k
  *                 along s hits nothing],
  *          x_p the centroids of the m^2 congruent sub-triangles of the
  *          facet's m-fold subdivision (deterministic, equal weights; m =
  *          sun_points), delta = trace.offset_epsilon x scene size.
- *   (H4) single-band optics of the sunlit face: alpha = solar absorptance;
+ *   (Eq. H4) single-band optics of the sunlit face: alpha = solar absorptance;
  *          rho_d,sun = (1 - alpha) rho_d / (rho_d + rho_s),
  *          rho_s,sun = (1 - alpha) rho_s / (rho_d + rho_s)
  *          (all diffuse when rho_d + rho_s = 0): the infrared split of the
  *          reflected part.  An inactive face absorbs all of Phi_k.
- *   (H5) first specular bounce: from each lit point, rho_s,sun Phi_k / m^2
+ *   (Eq. H5) first specular bounce: from each lit point, rho_s,sun Phi_k / m^2
  *          leaves along the exact mirror direction r = -s + 2 (n_k . s) n_k
  *          (the Phong lobe is not sampled for sunlight); where it arrives at face j
  *          (the first hit) alpha_j of it is absorbed and (1 - alpha_j) is
@@ -58,11 +58,11 @@
  *          diffuse part; an inactive j absorbs all); if it hits nothing it
  *          escapes.  With specular_sun = 0 the whole reflected part
  *          (1 - alpha) Phi_k is diffuse.
- *   (H6) the diffusely reflected sunlight enters the radiosity system as an
+ *   (Eq. H6) the diffusely reflected sunlight enters the radiosity system as an
  *          emission  E^sun_k = [rho_d,sun,k Phi_k + (1 - alpha_k) R_k] / A_f
  *          (R_k the specular arrivals at k), traced and absorbed with the
- *          infrared exchange factors and absorptances (Eq. 12, (H2)).
- *   (H7) sink: a black environment at T_s returns, by reciprocity
+ *          infrared exchange factors and absorptances (Eq. 12, (Eq. H2)).
+ *   (Eq. H7) sink: a black environment at T_s returns, by reciprocity
  *          (A_sink F_sink,k = w_k A_k E^esc_k), the deposit
  *          D^sink_k = w_k sigma T_s^4 A_f E^esc_k on every active face
  *          (E^esc_k its escape fraction, Eq. 10b): absorbed directly
@@ -70,21 +70,21 @@
  *          emission E^sink_k = rho_d,k sigma T_s^4 E^esc_k.  An isothermal
  *          scene at T_s is then in exact equilibrium.  Inactive faces
  *          exchange nothing with the sink.
- *   (H8) balance of node f (W):
+ *   (Eq. H8) balance of node f (W):
  *          R_f = P_f(t) + Q^c_f + sum_{k of f} beta_k D_k[T] - sigma a_f T_f^4
  *                + sum_g G_fg (T_g - T_f)
  *          P_f(t) = W_p(t) A_f / A_p (rc_part_power_at, spread by area over
  *          p's facets of positive area A_p; 0 on fixed parts),
- *          Q^c_f the constant absorbed power (solar (H3)-(H6), sink (H7)),
- *          G from rc_conduct (T0)-(T4), <conductor> elements as couplings.
+ *          Q^c_f the constant absorbed power (solar (Eqs. H3–H6), sink (Eq. H7)),
+ *          G from rc_conduct (Eqs. T0–T4), <conductor> elements as couplings.
  *          Steady: R_f = 0 for every unknown; transient: C_f dT_f/dt = R_f,
- *          C_f = rho_f c_f t_f A_f (T5).
- *   (H9) exact Jacobian-vector product (one more radiosity solve):
+ *          C_f = rho_f c_f t_f A_f (Eq. T5).
+ *   (Eq. H9) exact Jacobian-vector product (one more radiosity solve):
  *          (dR v)_f = sum_k beta_k D_k[J(dE)] - 4 sigma a_f T_f^3 v_f
  *                     + sum_g G_fg (v_g - v_f),  dE_k = 4 eps_k sigma T_f^3 v_f
  *          (v = 0 on fixed nodes); the KLU preconditioner is its sparse part
  *          -L - diag(4 sigma a_f T_f^3) (L the conduction Laplacian).
- *   (H10) convergence: max_f |R_f| <= ftol P_tot (rc_sundials (T6)) and
+ *   (Eq. H10) convergence: max_f |R_f| <= ftol P_tot (rc_sundials (Eq. T6)) and
  *          |sum_f R_f| <= ftol P_tot (the global balance), with
  *          the total power
  *          P_tot = sum_free (P_f + Q^c_f) + sum_fixed sigma a_f T_f^4
@@ -93,20 +93,20 @@
  *          nodes radiate and conduct, taken at the solution (the solve is
  *          repeated from there while the scale grew: at the guess, the heat
  *          that fixed parts conduct is not yet seen).
- *   (H11) thermal recoil: Eqs. 13-18 (rc_force_compute) with E of (H1);
+ *   (Eq. H11) thermal recoil: Eqs. 13-18 (rc_force_compute) with E of (Eq. H1);
  *          force per watt of part p: the same with E restricted to p's
  *          faces, divided by p's emitted power.
- *   (H12) solar pressure: F_sun = sum_lit points (Phi_p / c)(-s)
+ *   (Eq. H12) solar pressure: F_sun = sum_lit points (Phi_p / c)(-s)
  *          - sum_escaping bounces (Phi^s_p / c) r + F[E^sun] (Eq. 16 of the
  *          diffuse solar radiosity); per part, the incident momentum and the
  *          specular recoil on the lit part, the arriving bounce on the part
  *          hit, and Eq. 17 of the diffuse part.  For an unshadowed plate
  *          this is F = -(S A cos th / c)[(alpha + rho_d)s + 2(rho_s cos th
  *          + rho_d / 3) n].
- *   (H13) heat closure: |sum_free (P_f + Q^c_f + Q^IR_f + q_f) -
+ *   (Eq. H13) heat closure: |sum_free (P_f + Q^c_f + Q^IR_f + q_f) -
  *          sum_free sigma a_f T_f^4| / P_tot, q_f the conduction into f
  *          (over all free nodes only the exchange with fixed nodes remains).
- *   (H15) first guess (docs/theory.md 9.6): one temperature T_p per part,
+ *   (Eq. H15) first guess (docs/theory.md 9.6): one temperature T_p per part,
  *          the per-part radiative balance
  *            sigma (a_q - X_qq) T_q^4 + sum_{p!=q} G_qp (T_q - T_p)
  *              = S_q + sum_{p!=q} X_qp sigma T_p^4
@@ -117,29 +117,29 @@
  *          (one radiosity solve per emitting part), G_qp the conduction
  *          between the parts (W/K); solved by Gauss-Seidel sweeps from 0 K
  *          (monotone: every coupling >= 0), each part's quartic by Newton.
- *   (H16) pseudo-transient continuation when Newton from the guess fails:
+ *   (Eq. H16) pseudo-transient continuation when Newton from the guess fails:
  *          implicit Euler steps of C_f dT_f/dt = R_f,
  *            R(T_{k+1}) - (C / dt_k)(T_{k+1} - T_k) = 0
- *          (KINSOL, the Jacobian (H9) less diag(C / dt_k)), with the
+ *          (KINSOL, the Jacobian (Eq. H9) less diag(C / dt_k)), with the
  *          fictitious capacity C_f = c_A A_f (c_A = 1000 J/(m^2 K)),
  *          dt_0 = tau / 2, tau = sum C_f / (4 sigma sum a_f T_f^3) at the
  *          guess, and the SER rule dt_{k+1} = dt_k ||R_{k-1}||_2 / ||R_k||_2
  *          (growth within [0.1, 10]); Newton again once max_f |R_f| <=
- *          1e-3 P_tot (then 1e-6, then (H10) itself).
- *   (H17) blanket (docs/theory.md 9.8; eps* of N shields (H18)): a facet f of a part with
+ *          1e-3 P_tot (then 1e-6, then (Eq. H10) itself).
+ *   (Eq. H17) blanket (docs/theory.md 9.8; eps* of N shields (Eq. H18)): a facet f of a part with
  *          a <blanket> has an inner node T_f (the facet's: its inner face,
- *          in-plane conduction, internal power, (H8)) and an outer node
+ *          in-plane conduction, internal power, (Eq. H8)) and an outer node
  *          T^o_b (its outer face k_o), each with the emission, absorbed
  *          infrared and constant loads of its own face; the heat through
  *          the blanket, inner to outer,
  *            Q^b = A_f [sigma eps* (T_f^4 - (T^o_b)^4) + h (T_f - T^o_b)],
  *          leaves R_f and enters R^o_b = Q^c_o + beta D_o - sigma eps_o A_f
- *          (T^o_b)^4 + Q^b, with its exact derivatives in (H9) and the KLU
+ *          (T^o_b)^4 + Q^b, with its exact derivatives in (Eq. H9) and the KLU
  *          matrix.  Transient capacities: C_f + c_b A_f / 2 inside,
  *          c_b A_f / 2 outside.  The outer nodes start from the last state
  *          solved (Tout), else from T_f.  A blanket part may not be fixed;
  *          both its faces must be active and the outer one must radiate.
- *   (H14) per part: T_mean = sum A_f T_f / sum A_f, T_min, T_max over its
+ *   (Eq. H14) per part: T_mean = sum A_f T_f / sum A_f, T_min, T_max over its
  *          facets of positive area; a part's supply = emitted - internal
  *          - absorbed (IR, solar, sink) - conducted in, W: the heat that
  *          holds a fixed part, ~0 on a free one.
@@ -160,26 +160,26 @@ typedef struct rc_thermal_options {
   rc_sundials_steady_options steady;       /* defaults: Newton-Krylov, ftol 1e-9, 50 iterations,
                                               x_typical 300 K, positive 1 */
   rc_sundials_transient_options transient; /* defaults: BDF, Newton with KLU on the sparse part
-                                              of (H9) (RC_SUNDIALS_BDF_DIRECT: measured faster
+                                              of (Eq. H9) (RC_SUNDIALS_BDF_DIRECT: measured faster
                                               than GMRES with the exact J v on the benchmark),
                                               rtol 1e-6, atol 1e-6 K */
-  int sun_points;                          /* m in (H3): m^2 shadow rays per facet (--sun-points);
-                                              default 4 */
-  int specular_sun;                        /* 1: trace the first specular bounce (H5)
-                                              (default); 0: fold it into the diffuse part */
-  double guess;                            /* initial Newton temperature of every unknown, K;
-                                              0 = automatic (rc_thermal_guess); default 0 */
-  int exact_jvp;                           /* 1: (H9) by one radiosity solve (default);
-                                              0: KINSOL/CVODE difference quotients */
-  int continuation;                        /* 1: when Newton from the first guess does not
-                                              converge, pseudo-transient continuation (H16)
-                                              and Newton again (default); 0: fail at once
-                                              (--no-continuation) */
+  int sun_points;   /* m in (Eq. H3): m^2 shadow rays per facet (--sun-points);
+                       default 4 */
+  int specular_sun; /* 1: trace the first specular bounce (Eq. H5)
+                       (default); 0: fold it into the diffuse part */
+  double guess;     /* initial Newton temperature of every unknown, K;
+                       0 = automatic (rc_thermal_guess); default 0 */
+  int exact_jvp;    /* 1: (Eq. H9) by one radiosity solve (default);
+                       0: KINSOL/CVODE difference quotients */
+  int continuation; /* 1: when Newton from the first guess does not
+                       converge, pseudo-transient continuation (Eq. H16)
+                       and Newton again (default); 0: fail at once
+                       (--no-continuation) */
 } rc_thermal_options;
 
 void rc_thermal_options_default(rc_thermal_options *opt);
 
-/* Books of the sunlight (H3)-(H6), (H12); W, N, N m about the centre of mass. */
+/* Books of the sunlight (Eqs. H3–H6), (Eq. H12); W, N, N m about the centre of mass. */
 typedef struct rc_thermal_solar {
   double incident;         /* sum Phi_k */
   double absorbed;         /* absorbed anywhere: directly, after the bounce, diffusely */
@@ -199,7 +199,7 @@ typedef struct rc_thermal_solar {
 typedef struct rc_thermal_part {
   int fixed;                   /* 1: a fixed-temperature part */
   double area;                 /* facets of positive area, one face, m^2 */
-  double T_mean, T_min, T_max; /* (H14), K */
+  double T_mean, T_min, T_max; /* (Eq. H14), K */
   double internal;             /* P (W), 0 on fixed parts */
   double emitted;              /* infrared emitted, W */
   double ir_absorbed;          /* W */
@@ -207,23 +207,23 @@ typedef struct rc_thermal_part {
   double sink_absorbed;        /* W */
   double conducted_in;         /* net conduction into the part, W */
   double supply;               /* emitted - internal - absorbed (IR, solar, sink) - conducted_in:
-                                  the heat that holds a fixed part (H14); ~0 on a free one */
-  double force_per_W[3];       /* (H11); NAN when the part emits nothing or it was not asked */
+                                  the heat that holds a fixed part (Eq. H14); ~0 on a free one */
+  double force_per_W[3];       /* (Eq. H11); NAN when the part emits nothing or it was not asked */
   double torque_per_W[3];
-  double blanket_W;    /* (H17): sum Q^b over a blanket part's facets, W; 0 on others */
+  double blanket_W;    /* (Eq. H17): sum Q^b over a blanket part's facets, W; 0 on others */
   double T_outer_mean; /* area-weighted mean outer-face temperature of a blanket, K; NAN else */
 } rc_thermal_part;
 
 typedef struct rc_thermal_books {
-  rc_force_result ir; /* thermal recoil: Eqs. 13-18 on the infrared emission (H11) */
+  rc_force_result ir; /* thermal recoil: Eqs. 13-18 on the infrared emission (Eq. H11) */
   size_t npart;
   rc_thermal_part *parts; /* npart, owned */
-  /* heat balance of the free nodes (H13), W */
+  /* heat balance of the free nodes (Eq. H13), W */
   double internal, solar_absorbed, ir_absorbed, sink_absorbed, conducted_from_fixed, emitted;
-  double total_power;  /* P_tot of (H10) */
+  double total_power;  /* P_tot of (Eq. H10) */
   double max_residual; /* max_f |R_f| over the unknowns, W */
   size_t worst_facet;  /* where (SIZE_MAX if no unknown) */
-  double closure_heat; /* (H13) */
+  double closure_heat; /* (Eq. H13) */
   double *temperature; /* nfacet, K (degenerate facets: their part's mean), owned */
 } rc_thermal_books;
 
@@ -238,23 +238,23 @@ typedef struct rc_thermal {
   const rc_trace_channel *ch;
   rc_radiosity *rad; /* the model's factor (borrowed) */
   size_t nfacet, nface, npart;
-  size_t nu;         /* unknowns: nuf facets, then nblanket outer faces (H17) */
+  size_t nu;         /* unknowns: nuf facets, then nblanket outer faces (Eq. H17) */
   int64_t *unknown;  /* nfacet: index among the unknowns, or -1 */
   size_t *facet_of;  /* nu: facet of each unknown (of an outer face: its facet) */
   double *T;         /* nfacet: the current temperatures (fixed ones held), K */
   double *emis;      /* nface: eps_k on active faces, 0 else */
-  double *beta;      /* nface: (H2) */
-  double *a;         /* nfacet: (H1), m^2 */
-  double *part_area; /* npart: A_p of (H8) */
+  double *beta;      /* nface: (Eq. H2) */
+  double *a;         /* nfacet: (Eq. H1), m^2 */
+  double *part_area; /* npart: A_p of (Eq. H8) */
   double *thickness, *conductivity, *density, *specific_heat, *cap; /* nfacet */
   rc_conduct_matrix *G;
   int64_t *rowptr, *col; /* Jacobian pattern over the unknowns */
   size_t nnz;
   /* constant loads, W per face */
-  double *sol_abs;  /* nface: absorbed sunlight (H3)-(H6) */
-  double *sink_abs; /* nface: absorbed sink radiation (H7) */
-  double *E_sun;    /* nface: (H6), W/m^2 */
-  double *E_sink;   /* nface: (H7), W/m^2 */
+  double *sol_abs;  /* nface: absorbed sunlight (Eqs. H3–H6) */
+  double *sink_abs; /* nface: absorbed sink radiation (Eq. H7) */
+  double *E_sun;    /* nface: (Eq. H6), W/m^2 */
+  double *E_sink;   /* nface: (Eq. H7), W/m^2 */
   double *Qc;       /* nfacet: Q^c_f */
   rc_thermal_solar solar;
   size_t shadow_rays; /* rays traced for the sunlight (shadow and bounce) */
@@ -266,19 +266,19 @@ typedef struct rc_thermal {
   const char **part_names;
   rc_sundials_steady *steady;
   rc_sundials_transient *transient;
-  /* pseudo-transient continuation (H16), created at its first use */
+  /* pseudo-transient continuation (Eq. H16), created at its first use */
   rc_sundials_steady *ptc;
   double *ptc_cap;  /* nu: the fictitious capacities C_f, J/K */
   double *ptc_prev; /* nu: T at the start of the pseudo-time step, K */
   double ptc_dt;    /* the pseudo-time step, s */
-  /* blankets (H17): the outer faces of the facets of blanket parts are nodes of
+  /* blankets (Eq. H17): the outer faces of the facets of blanket parts are nodes of
    * their own, unknowns nuf + b (b < nblanket); the inner node is the facet's */
   size_t nuf;          /* unknowns of facets; nu = nuf + nblanket */
   size_t nblanket;     /* facets of blanket parts with positive area */
   int64_t *blanket_of; /* nfacet: b of facet f, or -1; NULL when nblanket = 0 */
   size_t *bl_facet;    /* nblanket: the facet */
   size_t *bl_face;     /* nblanket: its outer face k = 2f + s */
-  double *bl_eps;      /* nblanket: eps* of (H17) */
+  double *bl_eps;      /* nblanket: eps* of (Eq. H17) */
   double *bl_h;        /* nblanket: h, W/(m^2 K) */
   double *bl_a;        /* nblanket: eps_out A_f, m^2 */
   double *bl_Qc;       /* nblanket: constant load of the outer face (solar, sink), W */
@@ -289,8 +289,8 @@ typedef struct rc_thermal {
 /*
  * Build the thermal model of `model` (its radiosity is factorised here if it
  * was not): per-facet properties, the conduction network with the scene's
- * <conductor>s as couplings (T4), the unknowns, the sunlight (shadow rays
- * through rc_embree, (H3)-(H6)) and the sink (H7), and the power at t = 0.
+ * <conductor>s as couplings (Eq. T4), the unknowns, the sunlight (shadow rays
+ * through rc_embree, (Eqs. H3–H6)) and the sink (Eq. H7), and the power at t = 0.
  * opt NULL: defaults.  *out owned by the caller (rc_thermal_destroy).
  * Failure: RC_ERR_INPUT with FILE:LINE of the part for a set of free facets
  * that can lose no heat (they neither radiate nor conduct, directly or
@@ -303,34 +303,34 @@ RC_NODISCARD rc_status rc_thermal_create(rc_thermal **out, rc_model *model,
 
 void rc_thermal_destroy(rc_thermal **th);
 
-/* Set the time (s) of the internal powers: P_f = W_p(t) A_f / A_p (H8). */
+/* Set the time (s) of the internal powers: P_f = W_p(t) A_f / A_p (Eq. H8). */
 void rc_thermal_set_time(rc_thermal *th, double t);
 
 /*
- * (H8): r[i] = R_f for the unknowns x (K, nu values; f = facet_of[i]) at the
+ * (Eq. H8): r[i] = R_f for the unknowns x (K, nu values; f = facet_of[i]) at the
  * current time; th->T receives x.  Costs one radiosity solve.  Failure: the
  * radiosity solver's status.
  */
 RC_NODISCARD rc_status rc_thermal_residual(rc_thermal *th, const double *x, double *r,
                                            rc_error *err);
 
-/* (H9): jv = dR/dx (x) v, one radiosity solve. */
+/* (Eq. H9): jv = dR/dx (x) v, one radiosity solve. */
 RC_NODISCARD rc_status rc_thermal_jvp(rc_thermal *th, const double *x, const double *v, double *jv,
                                       rc_error *err);
 
-/* The preconditioner of (H9) in the pattern (th->rowptr, th->col); val
+/* The preconditioner of (Eq. H9) in the pattern (th->rowptr, th->col); val
  * (th->nnz values) must be zeroed by the caller; entries are added. */
 RC_NODISCARD rc_status rc_thermal_matrix(rc_thermal *th, const double *x, double *val,
                                          rc_error *err);
 
-/* P_tot of (H10) at the unknowns x (th->T is updated). */
+/* P_tot of (Eq. H10) at the unknowns x (th->T is updated). */
 double rc_thermal_total_power(rc_thermal *th, const double *x);
 
 /*
  * Initial guess (K) for every unknown i: opt.guess when it is > 0, else the
- * temperature of its part from the per-part radiative balance (H15) (one
+ * temperature of its part from the per-part radiative balance (Eq. H15) (one
  * radiosity solve with a right-hand side per emitting part).  A part that
- * (H15) leaves at 0 K (no heat reaches it) gets the global mean
+ * (Eq. H15) leaves at 0 K (no heat reaches it) gets the global mean
  * T_g = ((sum_free (P_f + Q^c_f) + sum_fixed sigma a_f T_f^4) /
  * (sigma sum_all a_f))^(1/4), at least the mean fixed temperature and
  * T_sink (300 K without any heat).  Failure: radiosity, RC_ERR_NOMEM.
@@ -340,7 +340,8 @@ RC_NODISCARD rc_status rc_thermal_guess(rc_thermal *th, double *x, rc_error *err
 /* How the steady state was reached. */
 typedef enum rc_thermal_start {
   RC_THERMAL_START_GUESS = 0,   /* Newton from the first guess converged */
-  RC_THERMAL_START_CONTINUATION /* it did not: pseudo-transient continuation (H16), then Newton */
+  RC_THERMAL_START_CONTINUATION /* it did not: pseudo-transient continuation (Eq. H16), then Newton
+                                 */
 } rc_thermal_start;
 
 typedef struct rc_thermal_steady_report {
@@ -351,20 +352,20 @@ typedef struct rc_thermal_steady_report {
   double total_power;               /* P_tot at the solution, W */
   double sum_residual;              /* |sum_f R_f| at the solution, W */
   rc_thermal_start start;           /* which path converged */
-  const char *guess;                /* the first guess: "part-balance" (H15), "uniform"
+  const char *guess;                /* the first guess: "part-balance" (Eq. H15), "uniform"
                                        (opt.guess) or "given" (use_T); static */
   char guess_flag[32];              /* KINSOL's flag of the Newton runs from the guess */
-  size_t continuation_steps;        /* accepted pseudo-time steps (H16), 0 without */
+  size_t continuation_steps;        /* accepted pseudo-time steps (Eq. H16), 0 without */
   size_t continuation_rejected;     /* steps retried with dt / 4 */
   size_t continuation_iterations;   /* Newton iterations inside the steps */
   size_t continuation_rounds;       /* handovers to Newton */
 } rc_thermal_steady_report;
 
 /*
- * Steady state (H8) = 0 at the current time by KINSOL (opt.steady, (H9)),
+ * Steady state (Eq. H8) = 0 at the current time by KINSOL (opt.steady, (Eq. H9)),
  * converged when max_f |R_f| <= ftol P_tot and |sum_f R_f| <= ftol P_tot
- * (H10), (H13); when Newton from the start does not converge and
- * opt.continuation is set, by pseudo-transient continuation (H16) and
+ * (Eq. H10), (Eq. H13); when Newton from the start does not converge and
+ * opt.continuation is set, by pseudo-transient continuation (Eq. H16) and
  * Newton from its result (rep->start says which).
  * T (nfacet): in, the start on the unknowns when use_T != 0 (else
  * rc_thermal_guess); out, the solution (fixed facets at their temperature,
@@ -383,18 +384,18 @@ typedef rc_status (*rc_thermal_output_fn)(void *ctx, double t, const double *T, 
 
 /*
  * The breakpoints of the transient over (t0, t1]: the sorted, distinct
- * times at which (H8) is not smooth in t -- every point of every <power>
- * schedule (Eq. 19) of a part whose power enters (H8) (free, with facets
+ * times at which (Eq. H8) is not smooth in t -- every point of every <power>
+ * schedule (Eq. 19) of a part whose power enters (Eq. H8) (free, with facets
  * of positive area); later events that switch the balance (heaters,
  * louvers) add theirs here.  rc_thermal_transient stops and restarts
- * CVODE at each (T8b).  *out (NULL when *n = 0) owned by the caller.
+ * CVODE at each (Eq. T8b).  *out (NULL when *n = 0) owned by the caller.
  * Failure: RC_ERR_NOMEM.
  */
 RC_NODISCARD rc_status rc_thermal_breakpoints(const rc_thermal *th, double t0, double t1,
                                               double **out, size_t *n, rc_error *err);
 
 /*
- * Transient C_f dT_f/dt = R_f(t, T) (H8) by CVODE (opt.transient) from
+ * Transient C_f dT_f/dt = R_f(t, T) (Eq. H8) by CVODE (opt.transient) from
  * (t0, T) (nfacet values; fixed facets are held) through the ntimes output
  * times (increasing, times[0] >= t0), calling output at each, and stopping
  * and restarting CVODE at every breakpoint in (t0, t_last)
@@ -432,7 +433,7 @@ RC_NODISCARD rc_status rc_thermal_output_times(double t0, double duration, doubl
                                                double **times, size_t *n, rc_error *err);
 
 /*
- * The heat capacity a transient needs (T5), from the scene alone (so that a
+ * The heat capacity a transient needs (Eq. T5), from the scene alone (so that a
  * command can refuse before tracing): every part without a fixed
  * temperature has thickness t (the part's, else its material's), density
  * rho and specific heat c all > 0.  The one copy of this check
@@ -454,9 +455,9 @@ RC_NODISCARD rc_status rc_thermal_initial_state(rc_thermal *th, double t0, doubl
 
 /*
  * The books of temperatures T (nfacet, K) at the current time: the thermal
- * recoil (rc_force_compute on (H1); per_face fills its irradiation and
- * absorbed_flux), per part (H14) and the heat balance (H13).
- * force_per_W: 1 to compute (H11) for every part that emits (one more
+ * recoil (rc_force_compute on (Eq. H1); per_face fills its irradiation and
+ * absorbed_flux), per part (Eq. H14) and the heat balance (Eq. H13).
+ * force_per_W: 1 to compute (Eq. H11) for every part that emits (one more
  * radiosity solve with one right-hand side per such part).  *out owned by
  * the caller (rc_thermal_books_free).  Failure: radiosity, RC_ERR_NOMEM.
  */

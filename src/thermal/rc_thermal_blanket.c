@@ -1,15 +1,15 @@
 /*
  * rc_thermal_blanket.c -- multilayer insulation blankets in the thermal mode
- * (rc_thermal.h (H17), docs/theory.md section 9.8).
+ * (rc_thermal.h (Eq. H17), docs/theory.md section 9.8).
  *
  * A facet f of a blanket part has two nodes: the inner node is the facet's
  * (unknown unknown[f] < nuf, as without blankets) and the outer node is
  * unknown nuf + b.  The facet arrays keep their meaning of "both faces of f":
- * a_f = (eps_in + eps_out) A_f (H1) and Q^c_f = the constant loads of both
+ * a_f = (eps_in + eps_out) A_f (Eq. H1) and Q^c_f = the constant loads of both
  * faces; the functions here move the outer face's share -- its emission,
  * absorbed infrared and constant load -- from the inner node's balance to
  * the outer node's, and add the heat through the blanket
- *   Q^b = A_f [sigma eps* (T_f^4 - T_o^4) + h (T_f - T_o)]      (H17)
+ *   Q^b = A_f [sigma eps* (T_f^4 - T_o^4) + h (T_f - T_o)]      (Eq. H17)
  * to both.  Scenes without blankets never reach this file (nblanket = 0),
  * so their arithmetic is unchanged.
  */
@@ -189,7 +189,7 @@ void rc_thermal_blanket_residual(const rc_thermal *th, const double *x, double *
   for (size_t b = 0; b < th->nblanket; b++) {
     size_t f = th->bl_facet[b], k = th->bl_face[b], i = (size_t)th->unknown[f], o = th->nuf + b;
     double Ti = x[i], To = x[o];
-    /* the outer face's share of (H8) moves from the inner node to the outer one */
+    /* the outer face's share of (Eq. H8) moves from the inner node to the outer one */
     double own = th->bl_Qc[b] + th->beta[k] * th->dep[k];
     double Q = rc_thermal_blanket_flow(th, b, Ti, To);
     r[i] += -own + SIGMA * th->bl_a[b] * pow4(Ti) - Q;

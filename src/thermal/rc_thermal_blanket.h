@@ -1,8 +1,8 @@
 /*
  * rc_thermal_blanket.h -- multilayer insulation blankets of the thermal mode
- * (rc_thermal.h (H17); docs/theory.md 9.8, (H17)-(H18)).  Internal to
+ * (rc_thermal.h (Eq. H17); docs/theory.md 9.8, (Eqs. H17–H18)).  Internal to
  * src/thermal: the outer-face nodes of blanket facets, their pattern entries
- * and their terms of the residual (H8), the Jacobian (H9) and the KLU matrix.
+ * and their terms of the residual (Eq. H8), the Jacobian (Eq. H9) and the KLU matrix.
  * Every function does nothing when th->nblanket = 0.
  */
 #ifndef RC_THERMAL_BLANKET_H
@@ -26,15 +26,15 @@ void rc_thermal_blanket_loads(rc_thermal *th);
 /* E[k_o] = eps_o sigma T_o^4 from th->Tout (after rc_thermal_emission). */
 void rc_thermal_blanket_emission(const rc_thermal *th, double *E);
 
-/* The blanket terms of (H8) at x, given th->dep of the current emission:
+/* The blanket terms of (Eq. H8) at x, given th->dep of the current emission:
  * corrects r of the inner nodes and sets r of the outer nodes. */
 void rc_thermal_blanket_residual(const rc_thermal *th, const double *x, double *r);
 
-/* The outer faces' dE_k = 4 eps_o sigma T_o^3 v_o of (H9). */
+/* The outer faces' dE_k = 4 eps_o sigma T_o^3 v_o of (Eq. H9). */
 void rc_thermal_blanket_jvp_emission(const rc_thermal *th, const double *x, const double *v,
                                      double *dE);
 
-/* The blanket terms of (H9) given th->dep of dE. */
+/* The blanket terms of (Eq. H9) given th->dep of dE. */
 void rc_thermal_blanket_jvp(const rc_thermal *th, const double *x, const double *v, double *jv);
 
 /* The blanket terms of the KLU matrix, added to val in th's pattern. */

@@ -1,8 +1,8 @@
 /*
- * rc_thermal_books.c -- the books of a thermal state (rc_thermal.h (H10)-(H14)):
- * the thermal recoil (Eqs. 13-18 on the emission (H1)), per part
+ * rc_thermal_books.c -- the books of a thermal state (rc_thermal.h (Eqs. H10–H14)):
+ * the thermal recoil (Eqs. 13-18 on the emission (Eq. H1)), per part
  * temperatures and heat flows, the heat balance of the free nodes and its
- * closure, force per watt (H11) and the ray-noise errors.  Contract:
+ * closure, force per watt (Eq. H11) and the ray-noise errors.  Contract:
  * rc_thermal_books owns its arrays (rc_thermal_books_free); computing them
  * uses th's workspaces (E, J, dep, q, T), so it is not thread-safe, and
  * leaves th's radiosity solution for rc_thermal_books_errors.
@@ -29,7 +29,7 @@ void rc_thermal_books_free(rc_thermal_books *b) {
 
 /* Emission (W) of facet f at its temperatures and the residual of its node(s):
  * *r the inner node's (or the facet's), *ro the outer node's (0 without a blanket),
- * *Qb the heat through its blanket (H17). */
+ * *Qb the heat through its blanket (Eq. H17). */
 static double facet_balance(const rc_thermal *th, size_t f, double qi, double qc, double *r,
                             double *ro, double *Qb) {
   double Tf = th->T[f], e = SIGMA * th->a[f] * pow4(Tf);
@@ -48,7 +48,7 @@ static double facet_balance(const rc_thermal *th, size_t f, double qi, double qc
   return e;
 }
 
-/* Force and torque per watt of every part that emits (H11): one radiosity solve with a
+/* Force and torque per watt of every part that emits (Eq. H11): one radiosity solve with a
  * right-hand side per such part, E restricted to its faces (th->E of the books). */
 static rc_status books_force_per_W(rc_thermal_books *out, rc_thermal *th, rc_error *err) {
   rc_status status = RC_OK;
@@ -202,7 +202,7 @@ rc_status rc_thermal_books_compute(rc_thermal_books *out, rc_thermal *th, const 
   out->conducted_from_fixed = rc_ksum_value(&cond);
   out->emitted = rc_ksum_value(&em);
   out->max_residual = worst >= 0.0 ? worst : 0.0;
-  out->total_power = rc_thermal_total_power_at(th); /* (H10) at T */
+  out->total_power = rc_thermal_total_power_at(th); /* (Eq. H10) at T */
   double lhs = out->internal + out->solar_absorbed + out->ir_absorbed + out->sink_absorbed +
                out->conducted_from_fixed;
   out->closure_heat = out->total_power > 0.0 ? fabs(lhs - out->emitted) / out->total_power : 0.0;

@@ -1,6 +1,6 @@
 /*
  * rc_thermal_breaks.c -- the breakpoints of a transient: the times at which
- * the heat balance (H8) is not smooth in t (see rc_thermal_breakpoints in
+ * the heat balance (Eq. H8) is not smooth in t (see rc_thermal_breakpoints in
  * rc_thermal.h and docs/theory.md, Eq. T8b).
  *
  * Sources today: the points of the piecewise-linear <power> schedules

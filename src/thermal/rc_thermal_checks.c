@@ -4,7 +4,7 @@
  * rc_thermal and changes nothing; it returns RC_OK or RC_ERR_INPUT with
  * FILE:LINE of the offending part (bad input: exit status 2).
  *   - rc_thermal_check_capacity: the heat capacity rho c t of every free
- *     part (a transient needs it > 0, (T5)), from the scene alone, so that
+ *     part (a transient needs it > 0, (Eq. T5)), from the scene alone, so that
  *     a command can refuse before tracing; the one copy of this check.
  *   - rc_thermal_check_powered_areas: a powered part has a facet of
  *     positive area (at create).

@@ -3,7 +3,7 @@
  * rc_thermal.c (model, residual, Jacobian), rc_thermal_checks.c (refusals
  * at create), rc_thermal_sun.c (constant loads), rc_thermal_steady.c (first
  * guess, Newton, continuation), rc_thermal_transient.c, rc_thermal_books.c,
- * rc_thermal_state.c, rc_thermal_blanket.c (H17).  Not part of the API; the
+ * rc_thermal_state.c, rc_thermal_blanket.c (Eq. H17).  Not part of the API; the
  * equations are those of rc_thermal.h, the data the rc_thermal struct.
  */
 #ifndef RC_THERMAL_IMPL_H
@@ -27,23 +27,23 @@ long rc_thermal_part_line(const rc_thermal *th, size_t f);
 /* D_k = sum_i A_i J_i F_ik over the active rows (Eq. 13) into dep (nface). */
 void rc_thermal_deposits(const rc_thermal *th, const double *J, double *dep);
 
-/* Absorbed infrared of facet f (both faces) from the deposits (H2), W. */
+/* Absorbed infrared of facet f (both faces) from the deposits (Eq. H2), W. */
 double rc_thermal_absorbed_ir(const rc_thermal *th, const double *dep, size_t f);
 
-/* E (nface) of (H1) for temperatures T (nfacet). */
+/* E (nface) of (Eq. H1) for temperatures T (nfacet). */
 void rc_thermal_emission(const rc_thermal *th, const double *T, double *E);
 
 /* th->T[facet_of[i]] = x[i] for the facet unknowns, th->Tout[b] = x[nuf + b]. */
 void rc_thermal_scatter(rc_thermal *th, const double *x);
 
 /* x[i] = T[facet_of[i]] (T: nfacet); the outer nodes from th->Tout where set (> 0),
- * else from their facet's temperature (H17). */
+ * else from their facet's temperature (Eq. H17). */
 void rc_thermal_gather(const rc_thermal *th, const double *T, double *x);
 
-/* The radiating area of unknown i: a_f, or eps_out A_f of an outer node (H17), m^2. */
+/* The radiating area of unknown i: a_f, or eps_out A_f of an outer node (Eq. H17), m^2. */
 double rc_thermal_node_a(const rc_thermal *th, size_t i);
 
-/* Heat through blanket b, inner to outer, at Ti, To (H17), W. */
+/* Heat through blanket b, inner to outer, at Ti, To (Eq. H17), W. */
 static inline double rc_thermal_blanket_flow(const rc_thermal *th, size_t b, double Ti, double To) {
   double A = th->mesh->area[th->bl_facet[b]];
   return A * (SIGMA * th->bl_eps[b] * (pow4(Ti) - pow4(To)) + th->bl_h[b] * (Ti - To));
@@ -56,11 +56,11 @@ static inline double rc_thermal_blanket_flow(const rc_thermal *th, size_t b, dou
 RC_NODISCARD rc_status rc_thermal_check_powered_areas(const rc_thermal *th, rc_error *err);
 RC_NODISCARD rc_status rc_thermal_check_heat_paths(const rc_thermal *th, rc_error *err);
 
-/* The constant loads (H3)-(H7) and the solar books (H12) (rc_thermal_sun.c).
+/* The constant loads (Eqs. H3–H7) and the solar books (Eq. H12) (rc_thermal_sun.c).
  * RC_ERR_LIBRARY (Embree), the radiosity's status, RC_ERR_NOMEM. */
 RC_NODISCARD rc_status rc_thermal_constant_loads(rc_thermal *th, rc_error *err);
 
-/* P_tot of (H10) at the current temperatures th->T. */
+/* P_tot of (Eq. H10) at the current temperatures th->T. */
 double rc_thermal_total_power_at(const rc_thermal *th);
 
 /* Degenerate facets of T (nfacet) at their part's area-weighted mean. */

@@ -1,8 +1,8 @@
 /*
  * rc_thermal_steady.c -- the steady state of the thermal mode (rc_thermal.h):
- * the automatic first guess, a per-part radiative balance (H15); Newton-Krylov
- * from it (KINSOL, (H10)); and, when Newton stalls, pseudo-transient
- * continuation (H16) with the same KINSOL machinery, handing back to Newton
+ * the automatic first guess, a per-part radiative balance (Eq. H15); Newton-Krylov
+ * from it (KINSOL, (Eq. H10)); and, when Newton stalls, pseudo-transient
+ * continuation (Eq. H16) with the same KINSOL machinery, handing back to Newton
  * once the residual is small.  docs/theory.md, section 9.6.
  */
 #include <math.h>
@@ -14,7 +14,7 @@
 #include "../core/rc_alloc.h"
 #include "rc_thermal_impl.h"
 
-/* (H16) constants: areal capacity of the fictitious heat capacity, the first
+/* (Eq. H16) constants: areal capacity of the fictitious heat capacity, the first
  * step as a fraction of the radiative time scale, the SER growth limits, the
  * handover thresholds of the rounds and the step limits. */
 #define PTC_AREAL_CAPACITY 1000.0 /* c_A, J/(m^2 K): ~0.4 mm of aluminium */
@@ -27,7 +27,7 @@
 #define PTC_STEP_FTOL 1e-2        /* each step solved to 1 % of the current max |R| */
 #define PTC_STEP_ITERATIONS 10    /* Newton iterations per step */
 
-/* ------------------------------------------------------- (H15) first guess */
+/* ------------------------------------------------------- (Eq. H15) first guess */
 
 /* The root T >= 0 of c4 T^4 + c1 T = rhs (c4, c1 >= 0, not both 0, rhs >= 0):
  * Newton from the upper bound min((rhs/c4)^(1/4), rhs/c1), monotone (convex). */
@@ -102,7 +102,7 @@ cleanup:
 /* The global mean of the former guess: T_g = ((sum_free (P_f + Q^c_f) +
  * sum_fixed sigma a_f T_f^4) / (sigma sum a_f))^(1/4), at least the
  * area-weighted mean fixed temperature and T_s; 300 K without any heat.
- * The fallback of a part that (H15) leaves at 0 K. */
+ * The fallback of a part that (Eq. H15) leaves at 0 K. */
 static double global_guess(const rc_thermal *th) {
   rc_ksum heat = {0, 0}, asum = {0, 0}, fixA = {0, 0}, fixAT = {0, 0};
   for (size_t f = 0; f < th->nfacet; f++) {
@@ -128,7 +128,7 @@ static double global_guess(const rc_thermal *th) {
   return Tg > 0.0 && isfinite(Tg) ? Tg : 300.0;
 }
 
-/* Gauss-Seidel sweeps of (H15) over the free parts (free[p] != 0), from 0 K:
+/* Gauss-Seidel sweeps of (Eq. H15) over the free parts (free[p] != 0), from 0 K:
  * every coupling is >= 0, so the sweeps increase monotonically to the root. */
 static void balance_sweeps(const rc_thermal *th, const int *free, const double *apart,
                            const double *S, const double *X, const double *Gp, double *Tp) {
@@ -163,7 +163,7 @@ static void balance_sweeps(const rc_thermal *th, const int *free, const double *
   }
 }
 
-/* (H15): per part, X the exchange factors, Gp the conduction between parts. */
+/* (Eq. H15): per part, X the exchange factors, Gp the conduction between parts. */
 static rc_status part_balance(rc_thermal *th, double *x, rc_error *err) {
   rc_status status = RC_OK;
   const rc_mesh *m = th->mesh;
@@ -223,7 +223,7 @@ rc_status rc_thermal_guess(rc_thermal *th, double *x, rc_error *err) {
   return part_balance(th, x, err);
 }
 
-/* ------------------------------------------------------- Newton (H10) */
+/* ------------------------------------------------------- Newton (Eq. H10) */
 
 static rc_status cb_residual(void *ctx, const double *x, double *r, rc_error *err) {
   return rc_thermal_residual(ctx, x, r, err);
@@ -268,7 +268,7 @@ static void add_counts(rc_sundials_steady_report *sum, const rc_sundials_steady_
 }
 
 /*
- * KINSOL runs from x until (H10) holds.  The scale at the start can be far
+ * KINSOL runs from x until (Eq. H10) holds.  The scale at the start can be far
  * from the solution's (heat that fixed parts conduct appears only as the
  * temperatures separate): after each run the total power is re-taken at the
  * returned x and the run repeated from there with that scale while it grew;
@@ -323,7 +323,7 @@ cleanup:
   return status;
 }
 
-/* ------------------------------------------ (H16) pseudo-transient continuation */
+/* ------------------------------------------ (Eq. H16) pseudo-transient continuation */
 
 /* F(T) = R(T) - (C / dt)(T - T_prev) and its derivatives. */
 static rc_status ptc_residual(void *ctx, const double *x, double *r, rc_error *err) {
@@ -393,12 +393,12 @@ cleanup:
 
 /* State of the continuation across its rounds. */
 typedef struct ptc_state {
-  double dt, tau; /* step and radiative time scale (H16), s */
+  double dt, tau; /* step and radiative time scale (Eq. H16), s */
   double r2;      /* ||R||_2 at x, W */
   size_t steps, rejected, iterations;
 } ptc_state;
 
-/* C_f = c_A A_f; tau = sum C_f / (4 sigma sum a_f T_f^3); dt_0 = tau / 2 (H16). */
+/* C_f = c_A A_f; tau = sum C_f / (4 sigma sum a_f T_f^3); dt_0 = tau / 2 (Eq. H16). */
 static void ptc_start(rc_thermal *th, const double *x, ptc_state *ps) {
   rc_ksum cap = {0, 0}, rad = {0, 0};
   for (size_t i = 0; i < th->nu; i++) {
@@ -413,7 +413,7 @@ static void ptc_start(rc_thermal *th, const double *x, ptc_state *ps) {
 }
 
 /*
- * Pseudo-time steps (H16) from x until max |R| <= delta P_tot (and, in the
+ * Pseudo-time steps (Eq. H16) from x until max |R| <= delta P_tot (and, in the
  * last round, |sum R| too): each an implicit Euler step solved by KINSOL
  * (PTC_STEP_ITERATIONS, to PTC_STEP_FTOL of the current max |R|), a failed
  * one retried from the step's start with dt / 4, the accepted ones followed

@@ -1,6 +1,6 @@
 /*
  * rc_thermal_sun.c -- the constant loads of the thermal mode (rc_thermal.h
- * (H3)-(H7), (H12)): the sunlight traced once at create through shadow rays
+ * (Eqs. H3–H7), (Eq. H12)): the sunlight traced once at create through shadow rays
  * (rc_embree) from the m^2 sub-triangle centroids of every sunlit facet,
  * with its first specular bounce, and the sink.  Contract:
  * rc_thermal_constant_loads fills th->sol_abs, sink_abs, E_sun, E_sink, Qc
@@ -19,7 +19,7 @@
 #include "rc_thermal_blanket.h"
 #include "../trace/rc_embree.h"
 
-/* Solar optics of face k (H4): absorptance, diffuse and specular solar
+/* Solar optics of face k (Eq. H4): absorptance, diffuse and specular solar
  * reflectance. */
 static void sun_optics(const rc_thermal *th, size_t k, double *alpha, double *rd, double *rs) {
   const rc_mesh *m = th->mesh;
@@ -70,7 +70,7 @@ typedef struct sunray {
 
 #define SUN_CHUNK 65536
 
-/* Mirror direction of the beam at a lit point: r = -s + 2 (n_k . s) n_k (H5). */
+/* Mirror direction of the beam at a lit point: r = -s + 2 (n_k . s) n_k (Eq. H5). */
 static rc_vec3 bounce_dir(const rc_mesh *m, const sunray *si, rc_vec3 s) {
   rc_vec3 n = rc_v3_load(m->normal + 3 * si->facet);
   rc_vec3 nk = (si->face & 1) ? rc_v3_scale(n, -1.0) : n;
@@ -88,7 +88,7 @@ static void sun_push(size_t q, const double *x, rc_vec3 f, rc_ksum *pf) {
   rc_ksum_add(&pf[6 * q + 5], mo.z);
 }
 
-/* Fill rays and info with the sample points (H3) of whole facets from *fp on, at most
+/* Fill rays and info with the sample points (Eq. H3) of whole facets from *fp on, at most
  * SUN_CHUNK; *fp moves past them.  Returns the number of rays. */
 static size_t sun_fill(const rc_mesh *m, rc_vec3 s, double S, int msub, size_t npt, double off,
                        size_t *fp, rc_embree_ray *rays, sunray *info) {
@@ -133,7 +133,7 @@ static size_t sun_fill(const rc_mesh *m, rc_vec3 s, double S, int msub, size_t n
 }
 
 /*
- * Trace the sunlight (H3)-(H5): fills sol_abs with what is absorbed directly
+ * Trace the sunlight (Eqs. H3–H5): fills sol_abs with what is absorbed directly
  * or after the specular bounce, E_sun with the diffuse reflection (W per
  * face for now), the incident power per part, and the momentum of the
  * beam (pf: 6 per part, force and moment about the origin; fesc: the
@@ -185,7 +185,7 @@ static rc_status sun_trace(rc_thermal *th, rc_ksum *pf, rc_ksum *fesc, rc_ksum *
       rc_ksum_add(&inc[q], P);
       sun_push(q, si->x, rc_v3_scale(s, -P / c), pf);
       if (!active[k]) {
-        th->sol_abs[k] += P; /* inactive faces absorb everything (H4) */
+        th->sol_abs[k] += P; /* inactive faces absorb everything (Eq. H4) */
         continue;
       }
       double alpha, rd, rs;
@@ -198,7 +198,7 @@ static rc_status sun_trace(rc_thermal *th, rc_ksum *pf, rc_ksum *fesc, rc_ksum *
         th->E_sun[k] += (rd + rs) * P;
       }
     }
-    /* the first specular bounce (H5) */
+    /* the first specular bounce (Eq. H5) */
     for (size_t b = 0; b < nb; b++) {
       const sunray *si = &info[bounce[b]];
       rc_vec3 r = bounce_dir(m, si, s);
@@ -261,8 +261,8 @@ cleanup:
 }
 
 /*
- * The constant loads: sunlight (traced), sink (H7), one radiosity solve of
- * their diffuse parts, and the solar books (H12).
+ * The constant loads: sunlight (traced), sink (Eq. H7), one radiosity solve of
+ * their diffuse parts, and the solar books (Eq. H12).
  */
 rc_status rc_thermal_constant_loads(rc_thermal *th, rc_error *err) {
   rc_status status = RC_OK;
@@ -284,7 +284,7 @@ rc_status rc_thermal_constant_loads(rc_thermal *th, rc_error *err) {
   for (size_t k = 0; k < nface; k++) {
     th->E_sun[k] = th->E_sun[k] > 0.0 ? th->E_sun[k] / m->area[k / 2] : 0.0;
   }
-  /* sink (H7) */
+  /* sink (Eq. H7) */
   double Ts4 = SIGMA * pow4(th->scene->sink_temperature);
   const uint8_t *active = th->model->trace->active;
   for (size_t k = 0; k < nface; k++) {

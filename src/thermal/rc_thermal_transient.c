@@ -1,6 +1,6 @@
 /*
- * rc_thermal_transient.c -- the thermal transient (rc_thermal.h (H8), (T5),
- * (T8b)): C dT/dt = R(t, T) by CVODE through rc_sundials, the right-hand
+ * rc_thermal_transient.c -- the thermal transient (rc_thermal.h (Eq. H8), (Eq. T5),
+ * (Eq. T8b)): C dT/dt = R(t, T) by CVODE through rc_sundials, the right-hand
  * side, its KLU matrix and exact J v scaled by the node capacities, the
  * output callback, and the output time grid of a run.  Contract: a run
  * borrows th (its CVODE object is created at the first run and kept), reads
@@ -28,7 +28,7 @@ static rc_status check_interrupt(double t, rc_error *err) {
                       rc_interrupt_name(sig), t);
 }
 
-/* The heat capacity of unknown i (T5), (H17), J/K. */
+/* The heat capacity of unknown i (Eq. T5), (Eq. H17), J/K. */
 static double node_cap(const rc_thermal *th, size_t i) {
   return i < th->nuf ? th->cap[th->facet_of[i]] : th->bl_cap[i - th->nuf];
 }
@@ -98,7 +98,7 @@ rc_status rc_thermal_transient(rc_thermal *th, double *T, double t0, const doubl
   rc_status status = RC_OK;
   double *x = NULL, *breaks = NULL;
   size_t nbreak = 0;
-  RC_TRY(rc_thermal_check_capacity(th->scene, err)); /* rho c t (T5) */
+  RC_TRY(rc_thermal_check_capacity(th->scene, err)); /* rho c t (Eq. T5) */
   RC_TRY(rc_thermal_blanket_check_transient(th, err));
   size_t nu = th->nu;
   for (size_t f = 0; f < th->nfacet; f++) {

@@ -2,7 +2,7 @@
 """Thermal mode starts by itself: every scene of geometry/ (and the Pioneer 10
 case with all electrical heat through the louvers, which stalled Newton from
 the former guess) converges from the automatic first guess (the per-part
-radiative balance, theory (H15)) on a coarse mesh, without continuation, and
+radiative balance, theory (Eq. H15)) on a coarse mesh, without continuation, and
 the result balances its books: the residuals within the reported tolerance,
 heat closure <= 1e-9, and, with no fixed part, the heat that enters
 (internal + absorbed solar + sink) = the infrared that escapes, re-added here.

@@ -6,14 +6,20 @@ test('fences-refuse', python,
   args : [files('fences_refuse.py'), check_fences, meson.project_source_root()],
   suite : ['lint'], timeout : 120)
 # equations: every label cited exists in docs/theory.md, every label there is
-# cited or listed as reference only.  --style-warn: the citations of the old
-# parenthesised style "(H15)" outside docs/ are warnings until
-# `tests/lint/equations.py . --fix-style` has rewritten them (docs/theory.md).
-test('equations', python, args : [files('equations.py'), meson.project_source_root(), '--style-warn'],
+# cited or listed as reference only, and every citation in the one style
+# "Eq. N" / "Eqs. N–M" (`tests/lint/equations.py . --fix-style` rewrites
+# the old parenthesised "(H15)").
+test('equations', python, args : [files('equations.py'), meson.project_source_root()],
   suite : ['lint'])
 # nodiscard: every rc_status function of src/**/*.h is RC_NODISCARD (--fix adds it)
 test('nodiscard', python, args : [files('nodiscard.py'), meson.project_source_root()],
   suite : ['lint'])
 # equations-refuse: equations.py refuses each kind of mismatch on a small tree
 test('equations-refuse', python, args : [files('equations_refuse.py'), files('equations.py')],
+  suite : ['lint'])
+
+# House style (docs/architecture.md): no file in src/ over 900 lines, no
+# function over 150 (scripts/check-sizes).
+test('sizes', python, args : [files('../../scripts/check-sizes'), meson.project_source_root() / 'src',
+  meson.project_source_root() / 'tests', meson.project_source_root() / 'bench'],
   suite : ['lint'])

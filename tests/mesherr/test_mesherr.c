@@ -47,12 +47,12 @@ static void synthetic(void) {
   double osc[3] = {1.0, 1.1, 1.05};
   rc_mesherr_richardson(osc, sig0, 3, 2.0, &e);
   RC_CHECK(e.kind == RC_MESHERR_FALLBACK, "oscillating: kind %d", (int)e.kind);
-  /* a difference below 2 sigma_12: the bound (R4), no error */
+  /* a difference below 2 sigma_12: the bound (Eq. R4), no error */
   double g[2] = {1.0, 1.0 + 0.5e-3}, sg[2] = {0.3e-3, 0.4e-3};
   rc_mesherr_richardson(g, sg, 2, 2.0, &e);
   RC_CHECK(e.kind == RC_MESHERR_UNRESOLVED && isnan(e.error) && isnan(e.extrapolated),
            "unresolved: kind %d", (int)e.kind);
-  RC_CHECK_CLOSE(e.bound, (0.5e-3 + 2.0 * 0.5e-3) / 3.0, 1e-12, 0, "bound (R4)");
+  RC_CHECK_CLOSE(e.bound, (0.5e-3 + 2.0 * 0.5e-3) / 3.0, 1e-12, 0, "bound (Eq. R4)");
   /* the same difference with unknown sigma (NAN) is resolved */
   double sn[2] = {NAN, NAN};
   rc_mesherr_richardson(g, sn, 2, 2.0, &e);

@@ -9,7 +9,7 @@
       thread count, ends identical to an uninterrupted run;
   (d) --resume with another study's checkpoint, or a truncated one: exit 2,
       one FILE:0: line;
-  (e) paper mode against the paper's formulas (P1)-(P7) of rc_paper.h
+  (e) paper mode against the paper's formulas (Eqs. P1–P7) of rc_paper.h
       written again here: every CSV row's output recomputed from its
       parameter values; the mean and standard deviation against the exact
       moments of the formula (it is bilinear: W_top multiplies kd5 and ks5;
@@ -71,7 +71,7 @@ def strip(js):
 # ---------------------------------------------------------------- paper model
 
 def paper_accel(kd1, ks1, kd5, ks5, wt, wb):
-    """(P1)-(P7): acceleration (x, y, z) in m/s^2; numpy arrays or floats."""
+    """(Eqs. P1–P7): acceleration (x, y, z) in m/s^2; numpy arrays or floats."""
     w_elec = 878.0 * 2.0 ** (-T_YR / 17.1)
     w_total = 13000.0 * 2.0 ** (-T_YR / 87.7)
     w1 = (w_total - w_elec) / 3.0
@@ -410,7 +410,7 @@ def main():
         err_z = np.max(np.abs(az - rows["acceleration_z_m_s2"]) / np.abs(az))
         err_x = np.max(np.abs(ax - rows["acceleration_x_m_s2"]) / np.abs(ax))
         check(err_z < 1e-13 and err_x < 1e-13,
-              "every row's acceleration = (P7) at its values: rel. err. z %.2g, x %.2g" %
+              "every row's acceleration = (Eq. P7) at its values: rel. err. z %.2g, x %.2g" %
               (err_z, err_x))
         for name, _, dd in PAPER_PARAMS:
             m, v = moments(dd)
@@ -466,7 +466,7 @@ def main():
         med = [quantile(dd, 0.5) for _, _, dd in PAPER_PARAMS]
         base = paper_accel(*med)[2]
         check(abs(tor["baseline"] / base - 1) < 1e-13,
-              "tornado baseline %.15g vs (P7) at the medians %.15g" % (tor["baseline"], base))
+              "tornado baseline %.15g vs (Eq. P7) at the medians %.15g" % (tor["baseline"], base))
         for i, (name, _, dd) in enumerate(PAPER_PARAMS):
             for key, u in (("low", 0.025), ("high", 0.975)):
                 x = list(med)

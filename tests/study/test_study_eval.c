@@ -698,7 +698,7 @@ static void test_bad(const rc_scene *sc) {
   rc_study_setup_destroy(&s);
 }
 
-/* (e) The surrogate (rc_study_setup_surrogate, (S1)): in emission mode the
+/* (e) The surrogate (rc_study_setup_surrogate, (Eq. S1)): in emission mode the
  * force is linear in the part powers (E enters the radiosity system
  * linearly), so a linear surrogate in two powers must equal the exact
  * evaluation to rounding at points far outside its design; with a

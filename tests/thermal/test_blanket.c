@@ -1,5 +1,5 @@
 /*
- * test_blanket.c -- multilayer insulation blankets (rc_thermal.h (H17),
+ * test_blanket.c -- multilayer insulation blankets (rc_thermal.h (Eq. H17),
  * docs/theory.md Eqs. 7.10-7.11) against references computed here:
  *  - exact derivatives: J v against a central difference of the residual on
  *    a scene with a blanket cover (sun, conductance, radiative exchange), and

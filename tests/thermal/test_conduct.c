@@ -7,11 +7,11 @@
  *    square cells, which the geometry gives in closed form;
  *  - an equilateral strip: zero net flow at every interior node and the
  *    exact cross-section flow, for both methods; the same for a row of
- *    isosceles trapezoids (cocircular pairs merged, (T2b));
+ *    isosceles trapezoids (cocircular pairs merged, (Eq. T2b));
  *  - seams between primitives of one part (welding by tolerance), no
  *    conduction between parts, the series formula for two k t, folded
- *    pairs, the non-Delaunay fallback, a three-sheet junction (T3);
- *  - user couplings (T4) by brute force in the test, k-d tree == brute;
+ *    pairs, the non-Delaunay fallback, a three-sheet junction (Eq. T3);
+ *  - user couplings (Eq. T4) by brute force in the test, k-d tree == brute;
  *  - the CSR helpers, capacitances and bad input.
  */
 #include <stdio.h>
@@ -111,8 +111,8 @@ static void test_rect(double dx, double dy) {
       T[f] = a * xc[f];
     }
     rc_conduct_flow(G, T, q);
-    /* exact flow across x = const between columns: -k t w a for (T2);
-     * for (T1) on squares: 3 k t / sqrt 5 per vertical edge times the
+    /* exact flow across x = const between columns: -k t w a for (Eq. T2);
+     * for (Eq. T1) on squares: 3 k t / sqrt 5 per vertical edge times the
      * centroid x difference 2 dx / 3: -(2 / sqrt 5) k t w a */
     double want = method == 0 ? -kt * w * a : -(2.0 / sqrt(5.0)) * kt * w * a;
     double worst = 0.0;
@@ -153,7 +153,7 @@ static void test_rect(double dx, double dy) {
                "%s: stats edges %zu cocircular %zu fallback %zu unmerged %zu boundary %zu", what,
                G->stats.edges, G->stats.cocircular, G->stats.fallback, G->stats.unmerged,
                G->stats.boundary_edges);
-      /* no conductance beyond the (T1) value of the diagonal, 3 k t */
+      /* no conductance beyond the (Eq. T1) value of the diagonal, 3 k t */
       double gmax = 0.0;
       for (int64_t p = 0; p < G->rowptr[n]; p++) {
         gmax = fmax(gmax, G->val[p]);
@@ -297,7 +297,7 @@ static void test_trapezoids(void) {
     free(xc);
     rc_conduct_destroy(&G);
   }
-  /* no merging allowed: the pairs stay (T1) links */
+  /* no merging allowed: the pairs stay (Eq. T1) links */
   rc_conduct_options opt;
   rc_conduct_options_default(&opt);
   opt.cluster_max = 1;
@@ -406,13 +406,13 @@ static void test_pairs(void) {
     rc_mesh *m = NULL;
     rc_conduct_matrix *G = pair_mesh(&m, p, r, ang, kf, kg, RC_CONDUCT_ORTHOGONAL);
     /* circumcentres are inside both (acute) triangles: s = their distance
-     * from the edge line, (T2) the series formula */
+     * from the edge line, (Eq. T2) the series formula */
     double sf = line_dist(circumcentre(m, 0)), sg = line_dist(circumcentre(m, 1));
     double want = 1.0 / (sf / kf + sg / kg);
     RC_CHECK(G != NULL && G->n == 2, "pair built");
     if (G != NULL) {
       RC_CHECK_CLOSE(rc_conduct_get(G, 0, 1), want, 1e-13, 0.0,
-                     fold ? "folded pair (T2)" : "pair (T2)");
+                     fold ? "folded pair (Eq. T2)" : "pair (Eq. T2)");
       rc_conduct_destroy(&G);
     }
     rc_mesh_destroy(&m);
@@ -422,12 +422,12 @@ static void test_pairs(void) {
     double dg = rc_v3_norm(rc_v3_sub(rc_v3_load(m->centroid + 3), mid));
     if (G != NULL) {
       RC_CHECK_CLOSE(rc_conduct_get(G, 0, 1), 1.0 / (df / kf + dg / kg), 1e-13, 0.0,
-                     fold ? "folded pair (T1)" : "pair (T1)");
+                     fold ? "folded pair (Eq. T1)" : "pair (Eq. T1)");
       rc_conduct_destroy(&G);
     }
     rc_mesh_destroy(&m);
   }
-  /* not Delaunay: both apexes close to the edge (obtuse) -> (T1) */
+  /* not Delaunay: both apexes close to the edge (obtuse) -> (Eq. T1) */
   rc_mesh *m = NULL;
   rc_conduct_matrix *G =
       pair_mesh(&m, rc_v3(0.5, 0.1, 0), rc_v3(0.45, -0.1, 0), 0.0, 1.0, 1.0, RC_CONDUCT_ORTHOGONAL);
@@ -448,7 +448,7 @@ static void test_pairs(void) {
   rc_mesh_destroy(&m);
 }
 
-/* Three sheets on one edge (a fin on a plate): (T3) star-mesh. */
+/* Three sheets on one edge (a fin on a plate): (Eq. T3) star-mesh. */
 static void test_junction(void) {
   rc_error err;
   rc_error_clear(&err);
@@ -752,7 +752,7 @@ static void test_inputs(void) {
   st = rc_conduct_build(&G, m, t, k, &cp, 1, names, NULL, &err);
   RC_CHECK(st == RC_ERR_INPUT && strstr(err.message, "to itself"), "self coupling: %s",
            err.message);
-  /* capacitances (T5) */
+  /* capacitances (Eq. T5) */
   rc_error_clear(&err);
   st = rc_conduct_capacitance(m, t, rho, c, names, cap, &err);
   RC_CHECK(st == RC_OK, "capacitance: %s", err.message);

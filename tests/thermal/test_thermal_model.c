@@ -1,8 +1,8 @@
 /*
  * test_thermal_model.c -- the thermal model of a traced scene
  * (src/thermal/rc_thermal.h) against values computed here:
- *  - the exact Jacobian-vector product (H9) against a central difference of
- *    the residual (H8) on a concave scene with diffuse and specular walls,
+ *  - the exact Jacobian-vector product (Eq. H9) against a central difference of
+ *    the residual (Eq. H8) on a concave scene with diffuse and specular walls,
  *    sunlight, a fixed-temperature part, conduction and a <conductor>;
  *    and the preconditioner matrix against J v where there is no radiative
  *    exchange (a flat plate: then the two are the same operator);
@@ -10,18 +10,18 @@
  *    total power, the heat and infrared energy closures, and the balance
  *    re-added here from the per-part books;
  *  - Kirchhoff: the same concave scene with nothing but a sink at 250 K
- *    settles at 250 K everywhere (H7);
+ *    settles at 250 K everywhere (Eq. H7);
  *  - a sphere with internal power: T = (P / (eps sigma A))^(1/4) with A the
  *    facet areas summed here from the vertices;
  *  - a plate in sunlight: T = (alpha S cos th / ((eps1 + eps2) sigma))^(1/4);
  *  - a transient: an isolated cube cooling as
  *    t = (rho c t_h / (3 eps sigma)) (T^-3 - T0^-3);
- *  - the start: the per-part radiative balance (H15) of two plates facing
+ *  - the start: the per-part radiative balance (Eq. H15) of two plates facing
  *    each other, against the balance of the two solved here from the view
  *    factor of parallel squares (Hottel's formula); a sphere from 10^4 K
  *    with 8 Newton iterations, where Newton alone fails (it converges
  *    linearly, by 3/4 per step, from far above the root) and the
- *    pseudo-transient continuation (H16) reaches T = (P / (eps sigma A))^(1/4);
+ *    pseudo-transient continuation (Eq. H16) reaches T = (P / (eps sigma A))^(1/4);
  *  - failures: non-convergence (bad input, FILE:LINE of the part), a part
  *    that can lose no heat, zero heat capacity; a state file round trip.
  */
@@ -187,7 +187,7 @@ static void test_steady_concave(void) {
             tp->conducted_in;
       out += tp->emitted;
     }
-    /* the solver's claim (H10): |sum_f R_f| <= 1e-9 P_tot */
+    /* the solver's claim (Eq. H10): |sum_f R_f| <= 1e-9 P_tot */
     RC_CHECK_CLOSE(in, out, 0.0, 1e-9 * b.total_power, "free parts: heat in = emitted");
     /* the radiosity is linear in E: the parts' forces per watt times their
      * emitted powers add up to the net recoil */
@@ -242,7 +242,7 @@ static void test_steady_concave(void) {
   fixture_close(&fx);
 }
 
-/* Nothing but the sink: an isothermal equilibrium at T_s (H7). */
+/* Nothing but the sink: an isothermal equilibrium at T_s (Eq. H7). */
 static void test_kirchhoff(void) {
   rc_error err;
   rc_error_clear(&err);
@@ -354,7 +354,7 @@ static double f_parallel(double a, double b, double c) {
           Y * sqrt(1.0 + x2) * atan(Y / sqrt(1.0 + x2)) - X * atan(X) - Y * atan(Y));
 }
 
-/* (H15) on two black 1 m x 1 m plates 1 m apart, the lower one with power P:
+/* (Eq. H15) on two black 1 m x 1 m plates 1 m apart, the lower one with power P:
  * 2 sigma A T1^4 = P + sigma A F T2^4 and 2 sigma A T2^4 = sigma A F T1^4,
  * so T1^4 = P / (sigma A (2 - F^2 / 2)), T2^4 = (F / 2) T1^4. */
 static void test_guess_plates(void) {
@@ -384,7 +384,7 @@ static void test_guess_plates(void) {
            T2);
     for (size_t i = 0; i < fx.th->nu; i++) {
       double want = i < n1 ? T1 : T2;
-      RC_CHECK_CLOSE(x[i], want, i < n1 ? 1e-3 : tol2, 0.0, "plates: part temperature (H15)");
+      RC_CHECK_CLOSE(x[i], want, i < n1 ? 1e-3 : tol2, 0.0, "plates: part temperature (Eq. H15)");
     }
     free(x);
   }

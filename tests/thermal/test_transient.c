@@ -152,7 +152,7 @@ static void test_box(void) {
   memset(&md, 0, sizeof md);
   rc_status st = rc_conduct_build(&G, m, t, k, NULL, 0, NULL, NULL, &err);
   RC_CHECK(st == RC_OK && n == 12, "box network: %s", err.message);
-  /* each face is one cocircular pair (T2b): every facet links to its
+  /* each face is one cocircular pair (Eq. T2b): every facet links to its
    * partner and to both facets of the four faces across the cube's edges */
   RC_CHECK(st == RC_OK && G->rowptr[n] == 12 * 9 && G->stats.boundary_edges == 0 &&
                G->stats.cocircular == 6 && G->stats.welded > 0,

@@ -42,7 +42,7 @@ M, T_YR = 4591.0, 4.75
 
 
 def exact_paper_moments():
-    """Mean and sd of a_z of (P1)-(P7) over Table MCparameters, with the
+    """Mean and sd of a_z of (Eqs. P1–P7) over Table MCparameters, with the
     draws that recoil redraws (kd1 outside [0, 1], kd1 + ks1 > 1) removed:
     the RTG term X = 0.159 kd1 + 0.193 ks1 is integrated over the allowed
     (kd1, ks1) region by Gauss-Legendre quadrature (ks1 in [0, 0.2], kd1 in

@@ -137,7 +137,7 @@ def main():
         if b != "louvers":
             louv += ["--set", "part:%s/power=0" % b]
     # The former automatic guess left KINSOL's line search stalled at the unpowered, nearly
-    # adiabatic walls (~64 K; issue 12): the per-part radiative balance (theory (H15)) starts
+    # adiabatic walls (~64 K; issue 12): the per-part radiative balance (theory (Eq. H15)) starts
     # Newton close enough, and --no-continuation holds it to that.  The same steady state from
     # a uniform 150 K: the part emissions and the force agree to the solver's tolerance.
     case = "all W_elec via louvers"

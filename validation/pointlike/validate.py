@@ -188,7 +188,7 @@ def main():
     rep.check("fe-plate-grey", "thermal: internal power (W)", Wp, th["internal_W"] if
               th["available"] else float("nan"), 1e-12 * Wp, "summed source power")
     rep.check("fe-plate-grey", "thermal: heat closure", 0.0, th["closure_heat"], 1e-6,
-              "steady-state heat balance (H13)")
+              "steady-state heat balance (Eq. H13)")
     ok = fth[2] is not None and all(math.isfinite(v) for v in fth) and fth[2] < 0.0
     rep.check("fe-plate-grey", "thermal: F_z finite and < 0", 1.0, 1.0 if ok else 0.0, 0.0,
               "front +z emits: recoil -z")

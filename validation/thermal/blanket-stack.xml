@@ -7,7 +7,7 @@
      layer eps_i = 0.8 (black Kapton, facing the hot plate), outer layer
      eps_o = 0.05 (gold), N = 5 shields of emissivity e = 0.05 inside:
      q = sigma (Th^4 - Tc^4) / (1/eps_h + 1/eps_i - 1 + 1/eps* + 1/eps_o + 1/eps_c - 1),
-     eps* = 1 / ((N + 1)(2/e - 1)) (docs/theory.md (H18)). -->
+     eps* = 1 / ((N + 1)(2/e - 1)) (docs/theory.md (Eq. H18)). -->
 <scene>
   <material name="hot" diffuse="0.1" specular="0"/>
   <material name="cold" diffuse="0.1" specular="0"/>

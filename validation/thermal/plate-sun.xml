@@ -6,7 +6,7 @@
      -(2/3)(sigma A / c)(eps1 - eps2) T^4 n, solar pressure
      -(S A cos th / c)[(alpha + rho_d)s + 2(rho_s cos th + rho_d / 3) n]
      with rho_d, rho_s the solar reflectances (1 - alpha) split like the IR
-     ones (data.md; rc_thermal.h, (H4)). -->
+     ones (data.md; rc_thermal.h, (Eq. H4)). -->
 <scene>
   <material name="front" diffuse="0.1" specular="0.1" solar-absorptance="0.6"/>
   <material name="back" emissivity="0.3" specular="0"/>

@@ -3,7 +3,7 @@
      t = 10 mm (k t = 4 W/K), eps = 0.8 on both faces, held at 300 K at x = 0
      by a fixed root part coupled through a large <conductor> (1000 W/K).
      Reference: k t T'' = 2 eps sigma (T^4 - T_s^4), T(0) = 300 K, T'(1) = 0,
-     by finite differences in validate.py.  The coupling (T4) pins the strip
+     by finite differences in validate.py.  The coupling (Eq. T4) pins the strip
      facets whose centroid lies within their own longest edge of the closest
      approach, so the strip is graded: 0.5 mm cells over its first 1 cm,
      2.5 mm cells to 5 cm (both shorter than their distance to the root

@@ -2,7 +2,7 @@
 """Validation of the thermal mode (recoil solve --mode thermal, recoil transient).
 
 Every reference below is computed here from a closed-form result or a
-finite-difference solution written in this file (rc_thermal.h, (H1)-(H14);
+finite-difference solution written in this file (rc_thermal.h, (Eqs. H1–H14);
 docs/theory.md, section 9), never from recoil's output.  Tolerances are
 stated per case; the infrared energy and momentum closures and the heat
 closure must be <= 1e-9 on every steady case.
@@ -119,7 +119,7 @@ def part(res, name):
 
 
 def blankets(exe, rep):
-    """10-13: multilayer insulation blankets (docs/theory.md 9.8, (H17)-(H18))."""
+    """10-13: multilayer insulation blankets (docs/theory.md 9.8, (Eqs. H17–H18))."""
     # 10. A blanket of N shields between two infinite plates (mirror walls):
     #     the series of resistances of infinite parallel plates,
     #     q = sigma (Th^4 - Tc^4) / (1/eh + 1/ei - 1 + 1/eps* + 1/eo + 1/ec - 1),
@@ -358,14 +358,14 @@ def main():
     rows.append((80, "0.25", res["facets"], "%.3e" % e_fine, "%.3e" % ef_fine, "%.6f" % Q,
                  "%.2e" % abs(Q / Q_fd - 1), res["newton"]["iterations"]))
     rep.table("Convergence, strip temperatures against the 1-D finite-difference fin "
-              "(20000 intervals; root heat %.6f W).  The error is set by the root: the (T4) "
+              "(20000 intervals; root heat %.6f W).  The error is set by the root: the (Eq. T4) "
               "coupling holds the strip's first ~2 cell columns at 300 K, which shifts the "
               "profile by about a root cell; halving the root cells halves it" % Q_fd,
               ["cells beyond the 5 cm graded zone", "root cells (mm)", "facets",
                "max relative T error", "same for x > 0.1 m", "root heat (W)", "relative error",
                "Newton"], rows)
     rep.check("strip", "max rel. T error, 160 cells", 0.0, serr[3], 5e-4,
-              "floor: the (T4) root coupling pins ~1 mm")
+              "floor: the (Eq. T4) root coupling pins ~1 mm")
     rep.check("strip", "error with 0.25 mm / 0.5 mm root cells", 0.0, e_fine / serr[2], 0.6,
               "the floor is the root (about halves)")
     rep.check("strip", "root heat (W), 160 cells", Q_fd, float(rows[3][5]), 2e-3 * Q_fd,
