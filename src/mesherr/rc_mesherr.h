@@ -34,10 +34,11 @@
 #include "../model/rc_model_force.h"
 #include "../thermal/rc_thermal.h"
 
-#define RC_MESHERR_FORMAL_ORDER 2.0   /* p of two levels (Eq. R2) */
-#define RC_MESHERR_RESOLVE_SIGMAS 2.0 /* a difference below this many sigma_12 is noise (Eq. R4)   \
-                                       */
-#define RC_MESHERR_MIN_ORDER 0.5      /* an observed order outside [MIN, MAX] is not used */
+#define RC_MESHERR_FORMAL_ORDER 2.0 /* p of two levels (Eq. R2) */
+#define RC_MESHERR_RESOLVE_SIGMAS                                                                  \
+  2.0                            /* a difference below this many sigma_12 is noise (Eq. R4)        \
+                                  */
+#define RC_MESHERR_MIN_ORDER 0.5 /* an observed order outside [MIN, MAX] is not used */
 #define RC_MESHERR_MAX_ORDER 4.0
 #define RC_MESHERR_MAX_LEVELS 3
 
