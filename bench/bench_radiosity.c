@@ -91,8 +91,8 @@ static void run(size_t target_faces, size_t rays, size_t dense_max) {
   die(rc_trace_compute(&tr, mesh, specular, phong, 2, &topt, &err), &err);
   double t_trace = now() - t0;
   die(rc_trace_symmetrize(tr, mesh, specular, 2, RC_TRACE_DIRECT, NULL, &err), &err);
-  rc_face_optics optics;
-  die(rc_face_optics_create(&optics, mesh, diffuse, specular, 2, &err), &err);
+  rc_radiosity_optics optics;
+  die(rc_radiosity_optics_create(&optics, mesh, diffuse, specular, 2, &err), &err);
   rc_radiosity *rad = NULL;
   t0 = now();
   die(rc_radiosity_create(&rad, mesh, tr, RC_TRACE_DIRECT, &optics, NULL, &err), &err);
@@ -181,7 +181,7 @@ static void run(size_t target_faces, size_t rays, size_t dense_max) {
   free(J);
   free(area);
   rc_radiosity_destroy(&rad);
-  rc_face_optics_free(&optics);
+  rc_radiosity_optics_free(&optics);
   rc_trace_destroy(&tr);
   rc_mesh_destroy(&mesh);
 }

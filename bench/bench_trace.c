@@ -9,7 +9,7 @@
  *              from their front, the box from its inside.
  * For each scene and thread count it prints: the BVH build time; the raw
  * Embree first-hit throughput on the scene's own primary rays (generated up
- * front with rc_trace_primary_rays, then traced with rc_embree_intersect in
+ * front with rc_trace_primary_rays, then traced with rc_trace_embree_intersect in
  * each mode: rtcIntersect1, rtcIntersect1M streams, rtcIntersect16 packets),
  * and the whole exchange computation (rc_trace_compute in its default mode,
  * streams: sampling, tracing, accumulation, assembly) in rays per second,
@@ -184,10 +184,10 @@ static rc_mesh *plates_scene(size_t n) {
  * waves). */
 #define RAW_CHUNK 4096
 typedef struct raw_job {
-  const rc_embree *bvh;
-  rc_embree_ray *rays;
+  const rc_trace_embree *bvh;
+  rc_trace_embree_ray *rays;
   size_t n;
-  rc_embree_mode mode;
+  rc_trace_embree_mode mode;
   atomic_size_t next; /* next chunk */
 } raw_job;
 
@@ -202,15 +202,16 @@ static void raw_main(void *ctx, int w) {
     size_t end = (c + 1) * RAW_CHUNK < j->n ? (c + 1) * RAW_CHUNK : j->n;
     for (size_t i = c * RAW_CHUNK; i < end; i += 64) {
       size_t k = end - i < 64 ? end - i : 64;
-      rc_embree_intersect(j->bvh, j->rays + i, k, j->mode);
+      rc_trace_embree_intersect(j->bvh, j->rays + i, k, j->mode);
     }
   }
 }
 
 /* Rays per second of wall time; *cpu_rate: per second of CPU time (all
  * threads), which other processes on the machine do not inflate. */
-static double raw_rate(const rc_embree *bvh, const float *org, const float *dir, size_t n,
-                       int threads, rc_embree_mode mode, rc_embree_ray *rays, double *cpu_rate) {
+static double raw_rate(const rc_trace_embree *bvh, const float *org, const float *dir, size_t n,
+                       int threads, rc_trace_embree_mode mode, rc_trace_embree_ray *rays,
+                       double *cpu_rate) {
   for (size_t i = 0; i < n; i++) {
     memcpy(rays[i].org, org + 3 * i, 3 * sizeof(float));
     memcpy(rays[i].dir, dir + 3 * i, 3 * sizeof(float));
@@ -280,7 +281,7 @@ int main(int argc, char **argv) {
       return 2;
     }
   }
-  printf("bench_trace: Embree %s\n", rc_embree_version());
+  printf("bench_trace: Embree %s\n", rc_trace_embree_version());
   printf("Mrays/s. raw: Embree on the scene's own primary rays (1: rtcIntersect1, 1M: streams,\n"
          "16: packets); exch: the whole exchange computation (rc_trace_compute, default mode:\n"
          "streams); ratio = exch / raw 1. The 'per CPU s' columns divide by CPU time of all "
@@ -306,7 +307,7 @@ int main(int argc, char **argv) {
       /* primary rays up front, for the raw measurement */
       size_t cap = raw_cap, got = 0;
       float *org = malloc(3 * cap * sizeof *org), *dir = malloc(3 * cap * sizeof *dir);
-      rc_embree_ray *er = malloc(cap * sizeof *er);
+      rc_trace_embree_ray *er = malloc(cap * sizeof *er);
       if (!org || !dir || !er) {
         fprintf(stderr, "out of memory\n");
         return 1;
@@ -326,9 +327,9 @@ int main(int argc, char **argv) {
       }
       for (int t = 0; t < nt; t++) {
         int th = (int)tl[t];
-        rc_embree *bvh = NULL;
+        rc_trace_embree *bvh = NULL;
         double t0 = rc_clock_s();
-        die(rc_embree_create(&bvh, m, th, &err), &err);
+        die(rc_trace_embree_create(&bvh, m, th, &err), &err);
         double tb = rc_clock_s() - t0;
         double c1, cm = (double)NAN, cp = (double)NAN;
         double r1 = raw_rate(bvh, org, dir, got, th, RC_EMBREE_SINGLE, er, &c1);
@@ -336,7 +337,7 @@ int main(int argc, char **argv) {
             modes ? raw_rate(bvh, org, dir, got, th, RC_EMBREE_STREAM, er, &cm) : (double)NAN;
         double rp =
             modes ? raw_rate(bvh, org, dir, got, th, RC_EMBREE_PACKET, er, &cp) : (double)NAN;
-        rc_embree_destroy(&bvh);
+        rc_trace_embree_destroy(&bvh);
         o.threads = th;
         rc_trace_result *res = NULL;
         double w0 = rc_clock_s(), cc0 = cpu_time();

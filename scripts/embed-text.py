@@ -9,5 +9,7 @@ with open(dst, "w") as out:
     out.write("extern const char %s[];\n" % name)
     out.write("const char %s[] = {\n" % name)
     for i in range(0, len(data), 16):
-        out.write("  " + ", ".join("%d" % b for b in data[i:i + 16]) + ",\n")
+        # bytes above 127 (UTF-8 text) through an explicit cast: char may be signed
+        out.write("  " + ", ".join("%d" % b if b < 128 else "(char)0x%02X" % b
+                                   for b in data[i:i + 16]) + ",\n")
     out.write("  0};\n")

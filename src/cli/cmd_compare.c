@@ -7,7 +7,7 @@
  * finite-element run gives each such part the summed power of its sources
  * (the parts' own `power` attributes are not used) and emits it uniformly
  * (Lambertian) from the part's radiating faces.  Columns:
- *   pointlike       rc_pointlike_compute with --reflections N (default 1);
+ *   pointlike       rc_pl_compute with --reflections N (default 1);
  *   FE (all refl.)  the radiosity solution: every diffuse and specular
  *                   reflection (as `recoil solve`);
  *   FE (N refl.)    the finite-element model truncated to N <= 1
@@ -87,7 +87,7 @@ typedef struct compare_out {
   const rc_scene *scene;
   int reflections;
   const char *norm;
-  rc_pointlike_result *pl;
+  rc_pl_result *pl;
   rc_model *model;
   rc_model_force fe;      /* FE, all reflections, at the sources' powers */
   double *power;          /* npart: summed power of each part's sources, W */
@@ -113,7 +113,7 @@ static void compare_out_free(compare_out *o) {
   rc_free(o->frac_pl);
   rc_free(o->fpw_fe1);
   rc_model_destroy(&o->model);
-  rc_pointlike_destroy(&o->pl);
+  rc_pl_destroy(&o->pl);
 }
 
 /*
@@ -163,103 +163,103 @@ cleanup:
   return status;
 }
 
-static void json_vec_or_null(rc_json *j, const double *v, int ok) {
+static void json_vec_or_null(rc_cli_json *j, const double *v, int ok) {
   double nanv[3] = {NAN, NAN, NAN};
-  rc_json_vec3(j, ok ? v : nanv);
+  rc_cli_json_vec3(j, ok ? v : nanv);
 }
 
-static void compare_json_part(rc_json *j, const compare_out *o, size_t p) {
+static void compare_json_part(rc_cli_json *j, const compare_out *o, size_t p) {
   const rc_scene *scene = o->scene;
   size_t np = scene->nparts;
   int th_ok = o->th_ok;
-  rc_json_object_begin(j);
-  rc_json_kv_string(j, "name", scene->parts[p].name);
-  rc_json_kv_number(j, "power_W", o->power[p]);
-  rc_json_key(j, "illuminated");
-  rc_json_object_begin(j);
+  rc_cli_json_object_begin(j);
+  rc_cli_json_kv_string(j, "name", scene->parts[p].name);
+  rc_cli_json_kv_number(j, "power_W", o->power[p]);
+  rc_cli_json_key(j, "illuminated");
+  rc_cli_json_object_begin(j);
   for (size_t q = 0; q < np; q++) {
-    rc_json_key(j, scene->parts[q].name);
-    rc_json_object_begin(j);
-    rc_json_kv_number(j, "pointlike", o->frac_pl[p * np + q]);
-    rc_json_kv_number(j, "fe", o->agg->F[p * np + q]);
-    rc_json_kv_number(j, "fe_err", o->agg->F_err[p * np + q]);
-    rc_json_object_end(j);
+    rc_cli_json_key(j, scene->parts[q].name);
+    rc_cli_json_object_begin(j);
+    rc_cli_json_kv_number(j, "pointlike", o->frac_pl[p * np + q]);
+    rc_cli_json_kv_number(j, "fe", o->agg->F[p * np + q]);
+    rc_cli_json_kv_number(j, "fe_err", o->agg->F_err[p * np + q]);
+    rc_cli_json_object_end(j);
   }
-  rc_json_object_end(j);
-  rc_json_key(j, "force_per_W");
-  rc_json_object_begin(j);
-  rc_json_kv_vec3(j, "pointlike", o->fpw_pl + 3 * p);
-  rc_json_kv_vec3(j, "fe", o->fe.force_per_W + 3 * p);
-  rc_json_key(j, "fe_reflections");
+  rc_cli_json_object_end(j);
+  rc_cli_json_key(j, "force_per_W");
+  rc_cli_json_object_begin(j);
+  rc_cli_json_kv_vec3(j, "pointlike", o->fpw_pl + 3 * p);
+  rc_cli_json_kv_vec3(j, "fe", o->fe.force_per_W + 3 * p);
+  rc_cli_json_key(j, "fe_reflections");
   json_vec_or_null(j, o->fpw_fe1 + 3 * p, o->have_trunc);
-  rc_json_key(j, "thermal");
+  rc_cli_json_key(j, "thermal");
   json_vec_or_null(j, th_ok ? o->books.parts[p].force_per_W : NULL, th_ok);
-  rc_json_object_end(j);
-  rc_json_key(j, "temperature_K");
-  rc_json_object_begin(j);
-  rc_json_kv_number(j, "thermal", th_ok ? o->books.parts[p].T_mean : (double)NAN);
-  rc_json_object_end(j);
-  rc_json_object_end(j);
+  rc_cli_json_object_end(j);
+  rc_cli_json_key(j, "temperature_K");
+  rc_cli_json_object_begin(j);
+  rc_cli_json_kv_number(j, "thermal", th_ok ? o->books.parts[p].T_mean : (double)NAN);
+  rc_cli_json_object_end(j);
+  rc_cli_json_object_end(j);
 }
 
 static void compare_json(const compare_out *o) {
   const rc_force_result *res = &o->fe.books;
   const rc_thermal_books *books = &o->books;
   int th_ok = o->th_ok;
-  rc_json j;
-  rc_json_init(&j, stdout);
-  rc_json_object_begin(&j);
-  rc_json_kv_integer(&j, "reflections", o->reflections);
-  rc_json_kv_string(&j, "phong_normalisation", o->norm);
-  rc_json_key(&j, "parts");
-  rc_json_array_begin(&j);
+  rc_cli_json j;
+  rc_cli_json_init(&j, stdout);
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_integer(&j, "reflections", o->reflections);
+  rc_cli_json_kv_string(&j, "phong_normalisation", o->norm);
+  rc_cli_json_key(&j, "parts");
+  rc_cli_json_array_begin(&j);
   for (size_t p = 0; p < o->scene->nparts; p++) {
     if (o->power[p] > 0) {
       compare_json_part(&j, o, p);
     }
   }
-  rc_json_array_end(&j);
-  rc_json_key(&j, "force_N");
-  rc_json_object_begin(&j);
-  rc_json_kv_vec3(&j, "pointlike", o->pl->force);
-  rc_json_kv_vec3(&j, "fe", res->force);
-  rc_json_kv_vec3(&j, "fe_err", res->force_err);
-  rc_json_key(&j, "fe_reflections");
+  rc_cli_json_array_end(&j);
+  rc_cli_json_key(&j, "force_N");
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_vec3(&j, "pointlike", o->pl->force);
+  rc_cli_json_kv_vec3(&j, "fe", res->force);
+  rc_cli_json_kv_vec3(&j, "fe_err", res->force_err);
+  rc_cli_json_key(&j, "fe_reflections");
   json_vec_or_null(&j, o->force_fe1, o->have_trunc);
-  rc_json_kv_vec3(&j, "thermal", o->force_th);
-  rc_json_object_end(&j);
-  rc_json_key(&j, "acceleration_m_s2");
-  rc_json_object_begin(&j);
-  rc_json_kv_vec3(&j, "pointlike", o->acc_pl);
-  rc_json_kv_vec3(&j, "fe", o->acc_fe);
-  rc_json_kv_vec3(&j, "fe_reflections", o->acc_fe1);
-  rc_json_kv_vec3(&j, "thermal", o->acc_th);
-  rc_json_object_end(&j);
-  rc_json_key(&j, "thermal");
-  rc_json_object_begin(&j);
-  rc_json_kv_bool(&j, "available", th_ok);
-  rc_json_key(&j, "reason");
+  rc_cli_json_kv_vec3(&j, "thermal", o->force_th);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_key(&j, "acceleration_m_s2");
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_vec3(&j, "pointlike", o->acc_pl);
+  rc_cli_json_kv_vec3(&j, "fe", o->acc_fe);
+  rc_cli_json_kv_vec3(&j, "fe_reflections", o->acc_fe1);
+  rc_cli_json_kv_vec3(&j, "thermal", o->acc_th);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_key(&j, "thermal");
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_bool(&j, "available", th_ok);
+  rc_cli_json_key(&j, "reason");
   if (th_ok) {
-    rc_json_number(&j, (double)NAN);
+    rc_cli_json_number(&j, (double)NAN);
   } else {
-    rc_json_string(&j, o->th_reason);
+    rc_cli_json_string(&j, o->th_reason);
   }
-  rc_json_kv_integer(&j, "newton_iterations", th_ok ? (long long)o->trep.newton.iterations : 0);
-  rc_json_kv_number(&j, "internal_W", th_ok ? books->internal : (double)NAN);
-  rc_json_kv_number(&j, "emitted_W", th_ok ? books->emitted : (double)NAN);
-  rc_json_kv_number(&j, "closure_energy", th_ok ? books->ir.closure_energy : (double)NAN);
-  rc_json_kv_number(&j, "closure_heat", th_ok ? books->closure_heat : (double)NAN);
-  rc_json_object_end(&j);
-  rc_json_key(&j, "relative_difference");
-  rc_json_object_begin(&j);
-  rc_json_kv_number(&j, "force_fe", vrel(o->pl->force, res->force));
-  rc_json_kv_number(&j, "force_fe_reflections",
-                    o->have_trunc ? vrel(o->pl->force, o->force_fe1) : (double)NAN);
-  rc_json_object_end(&j);
-  rc_json_kv_integer(&j, "rays_per_face", (long long)o->model->trace->rays);
-  rc_json_kv_integer(&j, "facets", (long long)o->model->mesh->nfacet);
-  rc_json_object_end(&j);
-  rc_json_end(&j);
+  rc_cli_json_kv_integer(&j, "newton_iterations", th_ok ? (long long)o->trep.newton.iterations : 0);
+  rc_cli_json_kv_number(&j, "internal_W", th_ok ? books->internal : (double)NAN);
+  rc_cli_json_kv_number(&j, "emitted_W", th_ok ? books->emitted : (double)NAN);
+  rc_cli_json_kv_number(&j, "closure_energy", th_ok ? books->ir.closure_energy : (double)NAN);
+  rc_cli_json_kv_number(&j, "closure_heat", th_ok ? books->closure_heat : (double)NAN);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_key(&j, "relative_difference");
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_number(&j, "force_fe", vrel(o->pl->force, res->force));
+  rc_cli_json_kv_number(&j, "force_fe_reflections",
+                        o->have_trunc ? vrel(o->pl->force, o->force_fe1) : (double)NAN);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_kv_integer(&j, "rays_per_face", (long long)o->model->trace->rays);
+  rc_cli_json_kv_integer(&j, "facets", (long long)o->model->mesh->nfacet);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_end(&j);
 }
 
 static void compare_text_part(const compare_out *o, size_t p) {
@@ -301,7 +301,7 @@ static void compare_text_part(const compare_out *o, size_t p) {
 static void compare_text(const compare_out *o) {
   const rc_scene *scene = o->scene;
   const rc_force_result *res = &o->fe.books;
-  const rc_pointlike_result *pl = o->pl;
+  const rc_pl_result *pl = o->pl;
   const rc_thermal_books *books = &o->books;
   int have_trunc = o->have_trunc;
   const double *force_fe1 = o->force_fe1, *acc_pl = o->acc_pl, *acc_fe = o->acc_fe,
@@ -388,8 +388,8 @@ cleanup:
 }
 
 /* The options' ranges, and the pointlike options they set. */
-static rc_status compare_check(rc_pointlike_options *po, const rc_model_options *mo,
-                               const char *norm, const char *reflectors, rc_error *err) {
+static rc_status compare_check(rc_pl_options *po, const rc_model_options *mo, const char *norm,
+                               const char *reflectors, rc_error *err) {
   rc_status status = RC_OK;
   if (po->reflections < 0) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "compare: --reflections must be >= 0, got %d", po->reflections);
@@ -421,7 +421,7 @@ cleanup:
   return status;
 }
 
-int rc_cmd_compare(int argc, char **argv) {
+int rc_cli_cmd_compare(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
   rc_error_clear(err);
@@ -430,8 +430,8 @@ int rc_cmd_compare(int argc, char **argv) {
   memset(&o, 0, sizeof o);
   int json = 0, help = 0, progress = 0, quiet = 0;
   const char *norm = "paper", *reflectors = "farfield";
-  rc_pointlike_options po;
-  rc_pointlike_options_default(&po);
+  rc_pl_options po;
+  rc_pl_options_default(&po);
   rc_model_options mo;
   rc_model_options_default(&mo);
   rc_cli_scene_options so;
@@ -477,7 +477,7 @@ int rc_cmd_compare(int argc, char **argv) {
   rc_progress_start(&bar, "compare: pointlike", !quiet && (progress || isatty(STDERR_FILENO)));
   po.progress = rc_progress_update;
   po.progress_ctx = &bar;
-  status = rc_pointlike_compute(&o.pl, scene, &po, err);
+  status = rc_pl_compute(&o.pl, scene, &po, err);
   rc_progress_finish(&bar);
   RC_TRY(status);
   size_t np = scene->nparts;
@@ -485,7 +485,7 @@ int rc_cmd_compare(int argc, char **argv) {
   o.fpw_pl = rc_calloc(3 * np, sizeof *o.fpw_pl);
   o.frac_pl = rc_calloc(np * np, sizeof *o.frac_pl);
   RC_CHECK_ALLOC(o.power && o.fpw_pl && o.frac_pl ? o.power : NULL, (4 + np) * np * sizeof(double));
-  rc_pointlike_part_totals(o.pl, o.power, o.fpw_pl, o.frac_pl);
+  rc_pl_part_totals(o.pl, o.power, o.fpw_pl, o.frac_pl);
   RC_TRY(compare_fe(&o, &mo, err));
   if (json) {
     compare_json(&o);

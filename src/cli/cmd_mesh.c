@@ -20,10 +20,10 @@ typedef struct part_report {
   size_t facets;
   double area;
   rc_vec3 lo, hi;
-  rc_quality_report q;
+  rc_mesh_quality_report q;
 } part_report;
 
-int rc_cmd_mesh(int argc, char **argv) {
+int rc_cli_cmd_mesh(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
   rc_error_clear(err);
@@ -33,10 +33,10 @@ int rc_cmd_mesh(int argc, char **argv) {
   const char *vtu = NULL, *obj = NULL, *stl = NULL;
   const char *written[3] = {NULL, NULL, NULL}; /* removed again if a later step fails */
   int json = 0, help = 0;
-  rc_tess_options topt;
-  rc_tess_options_default(&topt);
-  rc_quality_options qopt;
-  rc_quality_options_default(&qopt);
+  rc_mesh_tess_options topt;
+  rc_mesh_tess_options_default(&topt);
+  rc_mesh_quality_options qopt;
+  rc_mesh_quality_options_default(&qopt);
   rc_cli_scene_options so;
   rc_cli_scene_options_default(&so);
   const rc_cli_option opts[] = {
@@ -61,7 +61,7 @@ int rc_cmd_mesh(int argc, char **argv) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "mesh: --max-facets must be at least 1");
   }
   RC_TRY(rc_cli_read_scene(&scene, scene_path, &so, err));
-  RC_TRY(rc_tess_scene(&mesh, scene, &topt, err));
+  RC_TRY(rc_mesh_tess_scene(&mesh, scene, &topt, err));
   rep = rc_calloc(scene->nparts, sizeof *rep);
   RC_CHECK_ALLOC(rep, scene->nparts * sizeof *rep);
   for (size_t p = 0; p < scene->nparts; p++) {
@@ -70,57 +70,57 @@ int rc_cmd_mesh(int argc, char **argv) {
     rep[p].area = rc_mesh_area(mesh, first, n);
     rc_mesh_bbox(mesh, first, n, &rep[p].lo, &rep[p].hi);
     if (n > 0) {
-      RC_TRY(rc_quality_check(&rep[p].q, mesh, first, n, &qopt, err));
+      RC_TRY(rc_mesh_quality_check(&rep[p].q, mesh, first, n, &qopt, err));
     }
   }
   if (vtu) {
-    RC_TRY(rc_vtu_write(mesh, vtu, NULL, 0, err));
+    RC_TRY(rc_mesh_vtu_write(mesh, vtu, NULL, 0, err));
     written[0] = vtu;
   }
   if (obj) {
-    RC_TRY(rc_meshio_write(mesh, obj, RC_MESHIO_OBJ, err));
+    RC_TRY(rc_mesh_io_write(mesh, obj, RC_MESHIO_OBJ, err));
     written[1] = obj;
   }
   if (stl) {
-    RC_TRY(rc_meshio_write(mesh, stl, RC_MESHIO_STL_BINARY, err));
+    RC_TRY(rc_mesh_io_write(mesh, stl, RC_MESHIO_STL_BINARY, err));
     written[2] = stl;
   }
   double total = rc_mesh_area(mesh, 0, mesh->nfacet);
   rc_vec3 lo, hi;
   rc_mesh_bbox(mesh, 0, mesh->nfacet, &lo, &hi);
   if (json) {
-    rc_json j;
-    rc_json_init(&j, stdout);
-    rc_json_object_begin(&j);
-    rc_json_kv_string(&j, "scene", scene->file);
-    rc_json_kv_integer(&j, "facets", (long long)mesh->nfacet);
-    rc_json_kv_integer(&j, "vertices", (long long)mesh->nvert);
-    rc_json_kv_number(&j, "area_m2", total);
-    rc_json_kv_vec3(&j, "bbox_min_m", &lo.x);
-    rc_json_kv_vec3(&j, "bbox_max_m", &hi.x);
-    rc_json_key(&j, "parts");
-    rc_json_array_begin(&j);
+    rc_cli_json j;
+    rc_cli_json_init(&j, stdout);
+    rc_cli_json_object_begin(&j);
+    rc_cli_json_kv_string(&j, "scene", scene->file);
+    rc_cli_json_kv_integer(&j, "facets", (long long)mesh->nfacet);
+    rc_cli_json_kv_integer(&j, "vertices", (long long)mesh->nvert);
+    rc_cli_json_kv_number(&j, "area_m2", total);
+    rc_cli_json_kv_vec3(&j, "bbox_min_m", &lo.x);
+    rc_cli_json_kv_vec3(&j, "bbox_max_m", &hi.x);
+    rc_cli_json_key(&j, "parts");
+    rc_cli_json_array_begin(&j);
     for (size_t p = 0; p < scene->nparts; p++) {
-      rc_json_object_begin(&j);
-      rc_json_kv_string(&j, "name", scene->parts[p].name);
-      rc_json_kv_integer(&j, "facets", (long long)rep[p].facets);
-      rc_json_kv_number(&j, "area_m2", rep[p].area);
-      rc_json_kv_vec3(&j, "bbox_min_m", &rep[p].lo.x);
-      rc_json_kv_vec3(&j, "bbox_max_m", &rep[p].hi.x);
-      rc_json_key(&j, "quality");
-      rc_json_object_begin(&j);
-      rc_json_kv_integer(&j, "degenerate", (long long)rep[p].q.degenerate);
-      rc_json_kv_integer(&j, "slivers", (long long)rep[p].q.slivers);
-      rc_json_kv_number(&j, "min_quality", rep[p].q.min_quality);
-      rc_json_kv_integer(&j, "boundary_edges", (long long)rep[p].q.boundary_edges);
-      rc_json_kv_integer(&j, "nonmanifold_edges", (long long)rep[p].q.nonmanifold_edges);
-      rc_json_kv_integer(&j, "inconsistent_edges", (long long)rep[p].q.inconsistent_edges);
-      rc_json_object_end(&j);
-      rc_json_object_end(&j);
+      rc_cli_json_object_begin(&j);
+      rc_cli_json_kv_string(&j, "name", scene->parts[p].name);
+      rc_cli_json_kv_integer(&j, "facets", (long long)rep[p].facets);
+      rc_cli_json_kv_number(&j, "area_m2", rep[p].area);
+      rc_cli_json_kv_vec3(&j, "bbox_min_m", &rep[p].lo.x);
+      rc_cli_json_kv_vec3(&j, "bbox_max_m", &rep[p].hi.x);
+      rc_cli_json_key(&j, "quality");
+      rc_cli_json_object_begin(&j);
+      rc_cli_json_kv_integer(&j, "degenerate", (long long)rep[p].q.degenerate);
+      rc_cli_json_kv_integer(&j, "slivers", (long long)rep[p].q.slivers);
+      rc_cli_json_kv_number(&j, "min_quality", rep[p].q.min_quality);
+      rc_cli_json_kv_integer(&j, "boundary_edges", (long long)rep[p].q.boundary_edges);
+      rc_cli_json_kv_integer(&j, "nonmanifold_edges", (long long)rep[p].q.nonmanifold_edges);
+      rc_cli_json_kv_integer(&j, "inconsistent_edges", (long long)rep[p].q.inconsistent_edges);
+      rc_cli_json_object_end(&j);
+      rc_cli_json_object_end(&j);
     }
-    rc_json_array_end(&j);
-    rc_json_object_end(&j);
-    rc_json_end(&j);
+    rc_cli_json_array_end(&j);
+    rc_cli_json_object_end(&j);
+    rc_cli_json_end(&j);
   } else {
     printf("scene %s: %zu parts, %zu facets, %zu vertices, area %.6g m^2\n", scene->file,
            scene->nparts, mesh->nfacet, mesh->nvert, total);

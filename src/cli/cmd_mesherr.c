@@ -81,78 +81,78 @@ cleanup:
 /* ------------------------------------------------------------- output */
 
 /* JSON of quantities q0..q0+n-1 as one object of arrays. */
-static void json_group(rc_json *j, const char *key, const rc_mesherr_result *r, size_t q0,
+static void json_group(rc_cli_json *j, const char *key, const rc_mesherr_result *r, size_t q0,
                        size_t n) {
-  rc_json_key(j, key);
-  rc_json_object_begin(j);
+  rc_cli_json_key(j, key);
+  rc_cli_json_object_begin(j);
   const char *names[4] = {"error", "bound", "extrapolated", "order"};
   for (int w = 0; w < 4; w++) {
-    rc_json_key(j, names[w]);
-    rc_json_array_begin(j);
+    rc_cli_json_key(j, names[w]);
+    rc_cli_json_array_begin(j);
     for (size_t q = q0; q < q0 + n; q++) {
       const rc_mesherr_estimate *e = &r->est[q];
       double v[4] = {e->error, e->bound, e->extrapolated, e->order};
-      rc_json_number(j, v[w]);
+      rc_cli_json_number(j, v[w]);
     }
-    rc_json_array_end(j);
+    rc_cli_json_array_end(j);
   }
-  rc_json_key(j, "kind");
-  rc_json_array_begin(j);
+  rc_cli_json_key(j, "kind");
+  rc_cli_json_array_begin(j);
   for (size_t q = q0; q < q0 + n; q++) {
-    rc_json_string(j, rc_mesherr_kind_name(r->est[q].kind));
+    rc_cli_json_string(j, rc_mesherr_kind_name(r->est[q].kind));
   }
-  rc_json_array_end(j);
+  rc_cli_json_array_end(j);
   for (int w = 0; w < 2; w++) {
-    rc_json_key(j, w == 0 ? "levels" : "ray_sigma");
-    rc_json_array_begin(j);
+    rc_cli_json_key(j, w == 0 ? "levels" : "ray_sigma");
+    rc_cli_json_array_begin(j);
     for (int k = 0; k < r->levels; k++) {
-      rc_json_array_begin(j);
+      rc_cli_json_array_begin(j);
       for (size_t q = q0; q < q0 + n; q++) {
-        rc_json_number(j, w == 0 ? r->value[k][q] : r->sigma[k][q]);
+        rc_cli_json_number(j, w == 0 ? r->value[k][q] : r->sigma[k][q]);
       }
-      rc_json_array_end(j);
+      rc_cli_json_array_end(j);
     }
-    rc_json_array_end(j);
+    rc_cli_json_array_end(j);
   }
-  rc_json_object_end(j);
+  rc_cli_json_object_end(j);
 }
 
-void rc_cli_mesherr_json(rc_json *j, const rc_mesherr_result *r, const rc_scene *scene,
+void rc_cli_mesherr_json(rc_cli_json *j, const rc_mesherr_result *r, const rc_scene *scene,
                          int temperatures) {
-  rc_json_key(j, "mesh_error");
-  rc_json_object_begin(j);
-  rc_json_kv_integer(j, "levels", r->levels);
-  rc_json_kv_number(j, "ratio", r->ratio);
-  rc_json_kv_number(j, "formal_order", RC_MESHERR_FORMAL_ORDER);
-  rc_json_key(j, "mesh_scale");
-  rc_json_array_begin(j);
+  rc_cli_json_key(j, "mesh_error");
+  rc_cli_json_object_begin(j);
+  rc_cli_json_kv_integer(j, "levels", r->levels);
+  rc_cli_json_kv_number(j, "ratio", r->ratio);
+  rc_cli_json_kv_number(j, "formal_order", RC_MESHERR_FORMAL_ORDER);
+  rc_cli_json_key(j, "mesh_scale");
+  rc_cli_json_array_begin(j);
   for (int k = 0; k < r->levels; k++) {
-    rc_json_number(j, r->scale[k]);
+    rc_cli_json_number(j, r->scale[k]);
   }
-  rc_json_array_end(j);
-  rc_json_key(j, "facets");
-  rc_json_array_begin(j);
+  rc_cli_json_array_end(j);
+  rc_cli_json_key(j, "facets");
+  rc_cli_json_array_begin(j);
   for (int k = 0; k < r->levels; k++) {
-    rc_json_integer(j, (long long)r->nfacet[k]);
+    rc_cli_json_integer(j, (long long)r->nfacet[k]);
   }
-  rc_json_array_end(j);
-  rc_json_key(j, "held_primitives");
-  rc_json_array_begin(j);
+  rc_cli_json_array_end(j);
+  rc_cli_json_key(j, "held_primitives");
+  rc_cli_json_array_begin(j);
   for (int k = 0; k < r->levels; k++) {
-    rc_json_integer(j, (long long)r->held[k]);
+    rc_cli_json_integer(j, (long long)r->held[k]);
   }
-  rc_json_array_end(j);
+  rc_cli_json_array_end(j);
   json_group(j, "force_N", r, 0, 3);
   json_group(j, "acceleration_m_s2", r, 3, 3);
   if (temperatures) {
-    rc_json_key(j, "temperature_K");
-    rc_json_object_begin(j);
+    rc_cli_json_key(j, "temperature_K");
+    rc_cli_json_object_begin(j);
     for (size_t p = 0; p < scene->nparts; p++) {
       json_group(j, scene->parts[p].name, r, 6 + p, 1);
     }
-    rc_json_object_end(j);
+    rc_cli_json_object_end(j);
   }
-  rc_json_object_end(j);
+  rc_cli_json_object_end(j);
 }
 
 /* One line: value ± ray sigma ± mesh error (or < bound), order, extrapolated. */

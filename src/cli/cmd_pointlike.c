@@ -51,8 +51,7 @@ rc_status rc_cli_parse_reflectors(const char *text, rc_pl_reflectors *mode, rc_e
                       text);
 }
 
-static void print_coefficients(const rc_scene *s, const rc_pointlike_result *r,
-                               const rc_pointlike_entry *en) {
+static void print_coefficients(const rc_scene *s, const rc_pl_result *r, const rc_pl_entry *en) {
   static const char axis[3] = {'x', 'y', 'z'};
   printf("F[%s] = (W/c) [", en->name);
   for (int d = 0; d < 3; d++) {
@@ -68,65 +67,65 @@ static void print_coefficients(const rc_scene *s, const rc_pointlike_result *r,
   printf(" ]\n");
 }
 
-static void json_entry(rc_json *j, const rc_scene *s, const rc_pointlike_result *r,
-                       const rc_pointlike_entry *en) {
-  rc_json_object_begin(j);
-  rc_json_kv_string(j, "name", en->name);
-  rc_json_kv_string(j, "type", type_name(en->type));
-  rc_json_kv_bool(j, "generated", en->generated);
-  rc_json_kv_integer(j, "line", en->line);
-  rc_json_key(j, "part");
+static void json_entry(rc_cli_json *j, const rc_scene *s, const rc_pl_result *r,
+                       const rc_pl_entry *en) {
+  rc_cli_json_object_begin(j);
+  rc_cli_json_kv_string(j, "name", en->name);
+  rc_cli_json_kv_string(j, "type", type_name(en->type));
+  rc_cli_json_kv_bool(j, "generated", en->generated);
+  rc_cli_json_kv_integer(j, "line", en->line);
+  rc_cli_json_key(j, "part");
   if (en->part == (size_t)-1) {
-    rc_json_number(j, NAN);
+    rc_cli_json_number(j, NAN);
   } else {
-    rc_json_string(j, s->parts[en->part].name);
+    rc_cli_json_string(j, s->parts[en->part].name);
   }
-  rc_json_kv_integer(j, "emitters", (long long)en->count);
-  rc_json_kv_number(j, "power_W", en->power);
-  rc_json_key(j, "illuminated");
-  rc_json_object_begin(j);
+  rc_cli_json_kv_integer(j, "emitters", (long long)en->count);
+  rc_cli_json_kv_number(j, "power_W", en->power);
+  rc_cli_json_key(j, "illuminated");
+  rc_cli_json_object_begin(j);
   for (size_t p = 0; p < r->npart; p++) {
-    rc_json_key(j, s->parts[p].name);
-    rc_json_number(j, en->illuminated[p]);
+    rc_cli_json_key(j, s->parts[p].name);
+    rc_cli_json_number(j, en->illuminated[p]);
   }
-  rc_json_object_end(j);
+  rc_cli_json_object_end(j);
   double fpw[3];
   for (int d = 0; d < 3; d++) {
     fpw[d] = en->force[d] / en->power;
   }
-  rc_json_kv_vec3(j, "force_per_W", fpw);
-  rc_json_kv_vec3(j, "force_N", en->force);
-  rc_json_kv_vec3(j, "force_direct_N", en->force_direct);
-  rc_json_kv_vec3(j, "recoil_N", en->recoil);
-  rc_json_kv_number(j, "absorbed_W", en->absorbed);
-  rc_json_kv_number(j, "escaped_W", en->escaped);
-  rc_json_key(j, "coefficients");
+  rc_cli_json_kv_vec3(j, "force_per_W", fpw);
+  rc_cli_json_kv_vec3(j, "force_N", en->force);
+  rc_cli_json_kv_vec3(j, "force_direct_N", en->force_direct);
+  rc_cli_json_kv_vec3(j, "recoil_N", en->recoil);
+  rc_cli_json_kv_number(j, "absorbed_W", en->absorbed);
+  rc_cli_json_kv_number(j, "escaped_W", en->escaped);
+  rc_cli_json_key(j, "coefficients");
   if (!r->has_coefficients) {
-    rc_json_number(j, NAN);
+    rc_cli_json_number(j, NAN);
   } else {
-    rc_json_object_begin(j);
-    rc_json_kv_vec3(j, "a", en->coef_a);
-    rc_json_key(j, "materials");
-    rc_json_object_begin(j);
+    rc_cli_json_object_begin(j);
+    rc_cli_json_kv_vec3(j, "a", en->coef_a);
+    rc_cli_json_key(j, "materials");
+    rc_cli_json_object_begin(j);
     for (size_t m = 0; m < r->nmat; m++) {
       if (!en->coef_mat[m]) {
         continue;
       }
-      rc_json_key(j, s->materials[m].name);
-      rc_json_object_begin(j);
-      rc_json_kv_vec3(j, "diffuse", en->coef_d + 3 * m);
-      rc_json_kv_vec3(j, "specular", en->coef_s + 3 * m);
-      rc_json_object_end(j);
+      rc_cli_json_key(j, s->materials[m].name);
+      rc_cli_json_object_begin(j);
+      rc_cli_json_kv_vec3(j, "diffuse", en->coef_d + 3 * m);
+      rc_cli_json_kv_vec3(j, "specular", en->coef_s + 3 * m);
+      rc_cli_json_object_end(j);
     }
-    rc_json_object_end(j);
-    rc_json_object_end(j);
+    rc_cli_json_object_end(j);
+    rc_cli_json_object_end(j);
   }
-  rc_json_object_end(j);
+  rc_cli_json_object_end(j);
 }
 
 /* The text output. */
-static void print_text(const rc_scene *scene, const rc_pointlike_result *res,
-                       const rc_pointlike_options *po, const char *norm) {
+static void print_text(const rc_scene *scene, const rc_pl_result *res, const rc_pl_options *po,
+                       const char *norm) {
   printf("scene %s: pointlike method, %zu sources (%zu emitters), %zu facets, %d reflection "
          "step%s, Phong normalisation %s\n\n",
          scene->file, res->nentry, res->nemitter, res->mesh->nfacet, res->reflections,
@@ -134,7 +133,7 @@ static void print_text(const rc_scene *scene, const rc_pointlike_result *res,
   printf("%-16s %-11s %10s %-14s %s\n", "source", "type", "power_W", "part",
          "illuminated (fraction of its power first arriving at each part)");
   for (size_t k = 0; k < res->nentry; k++) {
-    const rc_pointlike_entry *en = &res->entry[k];
+    const rc_pl_entry *en = &res->entry[k];
     printf("%-16.16s %-11s %10.4g %-14.14s", en->name, type_name(en->type), en->power,
            en->part == (size_t)-1 ? "-" : scene->parts[en->part].name);
     int any = 0;
@@ -148,7 +147,7 @@ static void print_text(const rc_scene *scene, const rc_pointlike_result *res,
   }
   printf("\n%-16s %-40s %-40s\n", "source", "force_per_W (N/W)", "force_N");
   for (size_t k = 0; k < res->nentry; k++) {
-    const rc_pointlike_entry *en = &res->entry[k];
+    const rc_pl_entry *en = &res->entry[k];
     printf("%-16.16s [% .4e % .4e % .4e] [% .4e % .4e % .4e]\n", en->name, en->force[0] / en->power,
            en->force[1] / en->power, en->force[2] / en->power, en->force[0], en->force[1],
            en->force[2]);
@@ -187,17 +186,17 @@ static void print_text(const rc_scene *scene, const rc_pointlike_result *res,
   }
 }
 
-int rc_cmd_pointlike(int argc, char **argv) {
+int rc_cli_cmd_pointlike(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
   rc_error_clear(err);
   rc_scene *scene = NULL;
-  rc_pointlike_result *res = NULL;
+  rc_pl_result *res = NULL;
   double *vtu_data = NULL;
   int json = 0, help = 0, progress = 0, quiet = 0;
   const char *norm = "paper", *vtu = NULL, *reflectors = "farfield";
-  rc_pointlike_options po;
-  rc_pointlike_options_default(&po);
+  rc_pl_options po;
+  rc_pl_options_default(&po);
   rc_cli_scene_options so;
   rc_cli_scene_options_default(&so);
   const rc_cli_option opts[] = {
@@ -255,7 +254,7 @@ int rc_cmd_pointlike(int argc, char **argv) {
   rc_progress_start(&bar, "pointlike", !quiet && (progress || isatty(STDERR_FILENO)));
   po.progress = rc_progress_update;
   po.progress_ctx = &bar;
-  status = rc_pointlike_compute(&res, scene, &po, err);
+  status = rc_pl_compute(&res, scene, &po, err);
   rc_progress_finish(&bar);
   RC_TRY(status);
   if (vtu) {
@@ -268,70 +267,70 @@ int rc_cmd_pointlike(int argc, char **argv) {
         vtu_data[(2 + sd) * nf + f] = res->face_absorbed[2 * f + sd];
       }
     }
-    rc_vtu_field fields[4] = {
+    rc_mesh_vtu_field fields[4] = {
         {"incident_front_W_m2", 1, vtu_data},
         {"incident_back_W_m2", 1, vtu_data + nf},
         {"absorbed_front_W_m2", 1, vtu_data + 2 * nf},
         {"absorbed_back_W_m2", 1, vtu_data + 3 * nf},
     };
-    RC_TRY(rc_vtu_write(res->mesh, vtu, fields, 4, err));
+    RC_TRY(rc_mesh_vtu_write(res->mesh, vtu, fields, 4, err));
   }
   if (json) {
-    rc_json j;
-    rc_json_init(&j, stdout);
-    rc_json_object_begin(&j);
-    rc_json_key(&j, "sources");
-    rc_json_array_begin(&j);
+    rc_cli_json j;
+    rc_cli_json_init(&j, stdout);
+    rc_cli_json_object_begin(&j);
+    rc_cli_json_key(&j, "sources");
+    rc_cli_json_array_begin(&j);
     for (size_t k = 0; k < res->nentry; k++) {
       json_entry(&j, scene, res, &res->entry[k]);
     }
-    rc_json_array_end(&j);
-    rc_json_key(&j, "parts");
-    rc_json_array_begin(&j);
+    rc_cli_json_array_end(&j);
+    rc_cli_json_key(&j, "parts");
+    rc_cli_json_array_begin(&j);
     for (size_t p = 0; p < res->npart; p++) {
-      rc_json_object_begin(&j);
-      rc_json_kv_string(&j, "name", scene->parts[p].name);
-      rc_json_kv_number(&j, "incident_W", res->part_incident[p]);
-      rc_json_kv_number(&j, "absorbed_W", res->part_absorbed[p]);
-      rc_json_kv_vec3(&j, "force_N", res->part_force + 3 * p);
-      rc_json_object_end(&j);
+      rc_cli_json_object_begin(&j);
+      rc_cli_json_kv_string(&j, "name", scene->parts[p].name);
+      rc_cli_json_kv_number(&j, "incident_W", res->part_incident[p]);
+      rc_cli_json_kv_number(&j, "absorbed_W", res->part_absorbed[p]);
+      rc_cli_json_kv_vec3(&j, "force_N", res->part_force + 3 * p);
+      rc_cli_json_object_end(&j);
     }
-    rc_json_array_end(&j);
-    rc_json_kv_vec3(&j, "force_N", res->force);
-    rc_json_kv_vec3(&j, "acceleration_m_s2", res->acceleration);
-    rc_json_key(&j, "energy");
-    rc_json_object_begin(&j);
-    rc_json_kv_number(&j, "emitted_W", res->emitted);
-    rc_json_kv_number(&j, "absorbed_W", res->absorbed);
-    rc_json_kv_number(&j, "escaped_W", res->escaped);
-    rc_json_object_end(&j);
-    rc_json_kv_integer(&j, "reflections", res->reflections);
-    rc_json_kv_string(&j, "phong_normalisation", norm);
-    rc_json_kv_number(&j, "tolerance", po.quad.tolerance);
-    rc_json_key(&j, "quadrature");
-    rc_json_object_begin(&j);
-    rc_json_kv_integer(&j, "pairs", (long long)res->stats.pairs);
-    rc_json_kv_integer(&j, "rule_evaluations", (long long)res->stats.cells);
-    rc_json_kv_integer(&j, "shadow_rays", (long long)res->stats.rays);
-    rc_json_kv_integer(&j, "capped", (long long)res->stats.capped);
-    rc_json_kv_number(&j, "max_rel_err", res->stats.max_rel_err);
-    rc_json_kv_number(&j, "max_emitter_err", res->stats.max_emitter_err);
-    rc_json_object_end(&j);
-    rc_json_kv_integer(&j, "reflectors", (long long)res->reflectors);
-    rc_json_kv_string(&j, "reflector_mode", reflectors);
-    rc_json_kv_number(&j, "far_ratio", po.far_ratio);
-    rc_json_kv_integer(&j, "fast_pairs", (long long)res->fast_pairs);
-    rc_json_kv_integer(&j, "fast_cells", (long long)res->fast_cells);
-    rc_json_kv_integer(&j, "emitters", (long long)res->nemitter);
-    rc_json_kv_integer(&j, "facets", (long long)res->mesh->nfacet);
-    rc_json_object_end(&j);
-    rc_json_end(&j);
+    rc_cli_json_array_end(&j);
+    rc_cli_json_kv_vec3(&j, "force_N", res->force);
+    rc_cli_json_kv_vec3(&j, "acceleration_m_s2", res->acceleration);
+    rc_cli_json_key(&j, "energy");
+    rc_cli_json_object_begin(&j);
+    rc_cli_json_kv_number(&j, "emitted_W", res->emitted);
+    rc_cli_json_kv_number(&j, "absorbed_W", res->absorbed);
+    rc_cli_json_kv_number(&j, "escaped_W", res->escaped);
+    rc_cli_json_object_end(&j);
+    rc_cli_json_kv_integer(&j, "reflections", res->reflections);
+    rc_cli_json_kv_string(&j, "phong_normalisation", norm);
+    rc_cli_json_kv_number(&j, "tolerance", po.quad.tolerance);
+    rc_cli_json_key(&j, "quadrature");
+    rc_cli_json_object_begin(&j);
+    rc_cli_json_kv_integer(&j, "pairs", (long long)res->stats.pairs);
+    rc_cli_json_kv_integer(&j, "rule_evaluations", (long long)res->stats.cells);
+    rc_cli_json_kv_integer(&j, "shadow_rays", (long long)res->stats.rays);
+    rc_cli_json_kv_integer(&j, "capped", (long long)res->stats.capped);
+    rc_cli_json_kv_number(&j, "max_rel_err", res->stats.max_rel_err);
+    rc_cli_json_kv_number(&j, "max_emitter_err", res->stats.max_emitter_err);
+    rc_cli_json_object_end(&j);
+    rc_cli_json_kv_integer(&j, "reflectors", (long long)res->reflectors);
+    rc_cli_json_kv_string(&j, "reflector_mode", reflectors);
+    rc_cli_json_kv_number(&j, "far_ratio", po.far_ratio);
+    rc_cli_json_kv_integer(&j, "fast_pairs", (long long)res->fast_pairs);
+    rc_cli_json_kv_integer(&j, "fast_cells", (long long)res->fast_cells);
+    rc_cli_json_kv_integer(&j, "emitters", (long long)res->nemitter);
+    rc_cli_json_kv_integer(&j, "facets", (long long)res->mesh->nfacet);
+    rc_cli_json_object_end(&j);
+    rc_cli_json_end(&j);
   } else {
     print_text(scene, res, &po, norm);
   }
 cleanup:
   rc_free(vtu_data);
-  rc_pointlike_destroy(&res);
+  rc_pl_destroy(&res);
   rc_scene_destroy(&scene);
   return status == RC_OK ? 0 : rc_cli_report(err);
 }

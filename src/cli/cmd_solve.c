@@ -18,24 +18,24 @@ static void print_vec(const char *label, const double *v, const char *unit) {
   printf("%-28s [% .6e % .6e % .6e] %s\n", label, v[0], v[1], v[2], unit);
 }
 
-static void write_coefficients(rc_json *j, const rc_scene *scene, size_t mat, const double *v,
+static void write_coefficients(rc_cli_json *j, const rc_scene *scene, size_t mat, const double *v,
                                const double *dkd, const double *dks) {
-  const rc_material *m = &scene->materials[mat];
+  const rc_scene_material *m = &scene->materials[mat];
   double a[3], b[3], c[3];
   for (int d = 0; d < 3; d++) {
     rc_model_paper_form(v, dkd, dks, m->diffuse, m->specular, d, &a[d], &b[d], &c[d]);
   }
-  rc_json_key(j, "coefficients");
-  rc_json_object_begin(j);
-  rc_json_kv_string(j, "material", m->name);
-  rc_json_kv_number(j, "k_d", m->diffuse);
-  rc_json_kv_number(j, "k_s", m->specular);
-  rc_json_kv_vec3(j, "dF_dkd_N_per_W", dkd);
-  rc_json_kv_vec3(j, "dF_dks_N_per_W", dks);
-  rc_json_kv_vec3(j, "a", a);
-  rc_json_kv_vec3(j, "b_kd", b);
-  rc_json_kv_vec3(j, "c_ks", c);
-  rc_json_object_end(j);
+  rc_cli_json_key(j, "coefficients");
+  rc_cli_json_object_begin(j);
+  rc_cli_json_kv_string(j, "material", m->name);
+  rc_cli_json_kv_number(j, "k_d", m->diffuse);
+  rc_cli_json_kv_number(j, "k_s", m->specular);
+  rc_cli_json_kv_vec3(j, "dF_dkd_N_per_W", dkd);
+  rc_cli_json_kv_vec3(j, "dF_dks_N_per_W", dks);
+  rc_cli_json_kv_vec3(j, "a", a);
+  rc_cli_json_kv_vec3(j, "b_kd", b);
+  rc_cli_json_kv_vec3(j, "c_ks", c);
+  rc_cli_json_object_end(j);
 }
 
 /* --mode as given on the command line (NULL if absent). */
@@ -51,15 +51,15 @@ static const char *mode_arg(int argc, char **argv) {
   return NULL;
 }
 
-int rc_cmd_solve(int argc, char **argv) {
+int rc_cli_cmd_solve(int argc, char **argv) {
   const char *m = mode_arg(argc, argv);
   if (m == NULL) {
     m = RC_SOLVE_DEFAULT_MODE;
   }
   if (strcmp(m, "thermal") == 0) {
-    return rc_cmd_solve_thermal(argc, argv);
+    return rc_cli_cmd_solve_thermal(argc, argv);
   }
-  return rc_cmd_solve_emission(argc, argv);
+  return rc_cli_cmd_solve_emission(argc, argv);
 }
 
 /* What the emission solve printed comes from. */
@@ -80,65 +80,65 @@ static void emission_json(const emission_out *o, const double *acc, const double
   const rc_scene *scene = o->scene;
   const rc_force_result *res = &o->f->books;
   const double *power = o->f->power;
-  rc_json j;
-  rc_json_init(&j, stdout);
-  rc_json_object_begin(&j);
-  rc_json_kv_string(&j, "mode", o->mode);
-  rc_json_kv_vec3(&j, "force_N", res->force);
-  rc_json_kv_vec3(&j, "force_err_N", res->force_err);
-  rc_json_kv_vec3(&j, "torque_Nm", res->torque);
-  rc_json_kv_vec3(&j, "torque_err_Nm", res->torque_err);
-  rc_json_kv_vec3(&j, "acceleration_m_s2", acc);
-  rc_json_kv_vec3(&j, "acceleration_err_m_s2", acc_err);
-  rc_json_key(&j, "energy");
-  rc_json_object_begin(&j);
-  rc_json_kv_number(&j, "emitted_W", res->emitted);
-  rc_json_kv_number(&j, "absorbed_W", res->absorbed);
-  rc_json_kv_number(&j, "escaped_W", res->escaped);
-  rc_json_object_end(&j);
-  rc_json_key(&j, "closure");
-  rc_json_object_begin(&j);
-  rc_json_kv_number(&j, "energy", res->closure_energy);
-  rc_json_kv_number(&j, "momentum", res->closure_momentum);
-  rc_json_kv_number(&j, "torque", res->closure_torque);
-  rc_json_object_end(&j);
-  rc_json_kv_vec3(&j, "force_parts_N", res->force_parts);
-  rc_json_key(&j, "parts");
-  rc_json_array_begin(&j);
+  rc_cli_json j;
+  rc_cli_json_init(&j, stdout);
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_string(&j, "mode", o->mode);
+  rc_cli_json_kv_vec3(&j, "force_N", res->force);
+  rc_cli_json_kv_vec3(&j, "force_err_N", res->force_err);
+  rc_cli_json_kv_vec3(&j, "torque_Nm", res->torque);
+  rc_cli_json_kv_vec3(&j, "torque_err_Nm", res->torque_err);
+  rc_cli_json_kv_vec3(&j, "acceleration_m_s2", acc);
+  rc_cli_json_kv_vec3(&j, "acceleration_err_m_s2", acc_err);
+  rc_cli_json_key(&j, "energy");
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_number(&j, "emitted_W", res->emitted);
+  rc_cli_json_kv_number(&j, "absorbed_W", res->absorbed);
+  rc_cli_json_kv_number(&j, "escaped_W", res->escaped);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_key(&j, "closure");
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_number(&j, "energy", res->closure_energy);
+  rc_cli_json_kv_number(&j, "momentum", res->closure_momentum);
+  rc_cli_json_kv_number(&j, "torque", res->closure_torque);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_kv_vec3(&j, "force_parts_N", res->force_parts);
+  rc_cli_json_key(&j, "parts");
+  rc_cli_json_array_begin(&j);
   for (size_t p = 0, k = 0; p < scene->nparts; p++) {
-    rc_json_object_begin(&j);
-    rc_json_kv_string(&j, "name", scene->parts[p].name);
-    rc_json_kv_number(&j, "area_m2", res->parts[p].area);
-    rc_json_kv_number(&j, "power_W", power[p]);
-    rc_json_kv_number(&j, "emitted_W", res->parts[p].emitted);
-    rc_json_kv_number(&j, "absorbed_W", res->parts[p].absorbed);
-    rc_json_kv_vec3(&j, "force_N", res->parts[p].force);
-    rc_json_kv_vec3(&j, "torque_Nm", res->parts[p].torque);
-    rc_json_kv_vec3(&j, "force_per_W", o->f->force_per_W + 3 * p);
-    rc_json_kv_vec3(&j, "torque_per_W", o->f->torque_per_W + 3 * p);
+    rc_cli_json_object_begin(&j);
+    rc_cli_json_kv_string(&j, "name", scene->parts[p].name);
+    rc_cli_json_kv_number(&j, "area_m2", res->parts[p].area);
+    rc_cli_json_kv_number(&j, "power_W", power[p]);
+    rc_cli_json_kv_number(&j, "emitted_W", res->parts[p].emitted);
+    rc_cli_json_kv_number(&j, "absorbed_W", res->parts[p].absorbed);
+    rc_cli_json_kv_vec3(&j, "force_N", res->parts[p].force);
+    rc_cli_json_kv_vec3(&j, "torque_Nm", res->parts[p].torque);
+    rc_cli_json_kv_vec3(&j, "force_per_W", o->f->force_per_W + 3 * p);
+    rc_cli_json_kv_vec3(&j, "torque_per_W", o->f->torque_per_W + 3 * p);
     if (o->cval && power[p] > 0) {
       write_coefficients(&j, scene, o->cmat, o->cval + 3 * k, o->cdkd + 3 * k, o->cdks + 3 * k);
     }
     k += power[p] > 0;
-    rc_json_object_end(&j);
+    rc_cli_json_object_end(&j);
   }
-  rc_json_array_end(&j);
+  rc_cli_json_array_end(&j);
   rc_spd_info jinfo;
   rc_radiosity_get_info(o->model->rad[o->f->which], &jinfo);
-  rc_json_kv_string(&j, "radiosity_solver", jinfo.method);
-  rc_json_kv_string(&j, "radiosity_note", jinfo.message);
-  rc_json_kv_integer(&j, "rays_per_face", (long long)o->model->trace->rays);
-  rc_json_kv_integer(&j, "facets", (long long)o->model->mesh->nfacet);
+  rc_cli_json_kv_string(&j, "radiosity_solver", jinfo.method);
+  rc_cli_json_kv_string(&j, "radiosity_note", jinfo.message);
+  rc_cli_json_kv_integer(&j, "rays_per_face", (long long)o->model->trace->rays);
+  rc_cli_json_kv_integer(&j, "facets", (long long)o->model->mesh->nfacet);
   if (o->me->enabled) {
     rc_cli_mesherr_json(&j, o->mres, scene, 0);
   }
-  rc_json_object_end(&j);
-  rc_json_end(&j);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_end(&j);
 }
 
 static void emission_coefficients_text(const emission_out *o) {
   const rc_scene *scene = o->scene;
-  const rc_material *mt = &scene->materials[o->cmat];
+  const rc_scene_material *mt = &scene->materials[o->cmat];
   printf("\nforce per watt as F = (W/c)[(a + b k_d + c k_s) e_x + ...], k_d = %g, k_s = %g "
          "of '%s'\n  d/dk_d: %s\n  d/dk_s: %s\n",
          mt->diffuse, mt->specular, mt->name, o->mkd, o->mks);
@@ -212,7 +212,7 @@ static rc_status emission_check(const rc_scene *scene, int force_only, rc_error 
   rc_status status = RC_OK;
   size_t nemit = 0;
   for (size_t p = 0; p < scene->nparts; p++) {
-    nemit += rc_part_power_at(&scene->parts[p], scene->epoch) > 0; /* Eq. 19, 19b */
+    nemit += rc_scene_part_power_at(&scene->parts[p], scene->epoch) > 0; /* Eq. 19, 19b */
   }
   if (nemit == 0) {
     RC_FAIL(RC_ERR_INPUT, scene->file, scene->parts[0].line,
@@ -228,7 +228,7 @@ cleanup:
   return status;
 }
 
-int rc_cmd_solve_emission(int argc, char **argv) {
+int rc_cli_cmd_solve_emission(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
   rc_error_clear(err);

@@ -3,7 +3,7 @@
  * optionally Saltelli's Sobol' scheme and a one-at-a-time tornado) on
  * threads and, under mpirun, on several processes.
  *
- * The command runs in phases; every phase ends with rc_mpi_agree, so that
+ * The command runs in phases; every phase ends with rc_study_mpi_agree, so that
  * when any process fails all of them stop at the same point and rank 0
  * prints the first failing process's message (on one process the agreement
  * is the status itself):
@@ -13,7 +13,7 @@
  *      rays: same seed), the block of this process, resume;
  *   C. the samples of the block (rc_study_block_run) and the final
  *      checkpoint (or the removal of the default one);
- *   D. the gather of all blocks to rank 0 (rc_mpi_gather);
+ *   D. the gather of all blocks to rank 0 (rc_study_mpi_gather);
  *   E. rank 0: statistics in index order, Sobol' indices, tornado, then the
  *      output files (written to temporaries, renamed only when all are
  *      complete) and stdout.
@@ -55,7 +55,7 @@ extern char **environ;
 enum { OUT_CSV = 0, OUT_HIST, OUT_CONV, OUT_TORNADO, OUT_COUNT };
 
 typedef struct study_cli {
-  rc_mpi mpi;
+  rc_study_mpi mpi;
   /* options */
   uint64_t samples, seed;
   int threads, sobol, json, progress, help;
@@ -334,7 +334,7 @@ static rc_status phase_block(study_cli *c, rc_error *err) {
   rc_status status = RC_OK;
   /* this process's block and checkpoint */
   uint64_t lo, hi;
-  rc_mpi_block(c->samples, c->mpi.rank, c->mpi.size, &lo, &hi);
+  rc_study_mpi_block(c->samples, c->mpi.rank, c->mpi.size, &lo, &hi);
   RC_TRY(rc_study_block_init(&c->mine, c->prob, lo, hi, err));
   RC_TRY(checkpoint_path(c, err));
   rc_study_options_default(&c->sopt);
@@ -387,43 +387,43 @@ cleanup:
 
 /* ------------------------------------------------------------ phase E */
 
-static void json_summary(rc_json *j, const rc_summary *s) {
-  rc_json_object_begin(j);
-  rc_json_kv_number(j, "mean", s->mean);
-  rc_json_kv_number(j, "std", s->std);
-  rc_json_kv_number(j, "mean_error", s->mean_error);
-  rc_json_kv_number(j, "std_error", s->std_error);
-  rc_json_kv_number(j, "min", s->min);
-  rc_json_kv_number(j, "max", s->max);
-  rc_json_key(j, "interval_2sigma");
-  rc_json_array_begin(j);
-  rc_json_number(j, s->mean - 2 * s->std);
-  rc_json_number(j, s->mean + 2 * s->std);
-  rc_json_array_end(j);
+static void json_summary(rc_cli_json *j, const rc_study_summary *s) {
+  rc_cli_json_object_begin(j);
+  rc_cli_json_kv_number(j, "mean", s->mean);
+  rc_cli_json_kv_number(j, "std", s->std);
+  rc_cli_json_kv_number(j, "mean_error", s->mean_error);
+  rc_cli_json_kv_number(j, "std_error", s->std_error);
+  rc_cli_json_kv_number(j, "min", s->min);
+  rc_cli_json_kv_number(j, "max", s->max);
+  rc_cli_json_key(j, "interval_2sigma");
+  rc_cli_json_array_begin(j);
+  rc_cli_json_number(j, s->mean - 2 * s->std);
+  rc_cli_json_number(j, s->mean + 2 * s->std);
+  rc_cli_json_array_end(j);
   char key[32];
-  rc_json_key(j, "quantiles");
-  rc_json_object_begin(j);
+  rc_cli_json_key(j, "quantiles");
+  rc_cli_json_object_begin(j);
   for (int q = 0; q < RC_STATS_NQ; q++) {
-    snprintf(key, sizeof key, "%g", rc_stats_qlevels[q]);
-    rc_json_kv_number(j, key, s->q[q]);
+    snprintf(key, sizeof key, "%g", rc_study_stats_qlevels[q]);
+    rc_cli_json_kv_number(j, key, s->q[q]);
   }
-  rc_json_object_end(j);
-  rc_json_key(j, "quantile_errors");
-  rc_json_object_begin(j);
+  rc_cli_json_object_end(j);
+  rc_cli_json_key(j, "quantile_errors");
+  rc_cli_json_object_begin(j);
   for (int q = 0; q < RC_STATS_NQ; q++) {
-    snprintf(key, sizeof key, "%g", rc_stats_qlevels[q]);
-    rc_json_kv_number(j, key, s->q_error[q]);
+    snprintf(key, sizeof key, "%g", rc_study_stats_qlevels[q]);
+    rc_cli_json_kv_number(j, key, s->q_error[q]);
   }
-  rc_json_object_end(j);
-  rc_json_kv_integer(j, "n", (long long)s->n);
-  rc_json_object_end(j);
+  rc_cli_json_object_end(j);
+  rc_cli_json_kv_integer(j, "n", (long long)s->n);
+  rc_cli_json_object_end(j);
 }
 
 /* What the report prints, computed once (rank 0). */
 typedef struct study_report {
   size_t d, no, nu, n;         /* parameters, setup outputs, reported outputs, samples */
   size_t po;                   /* the plotted output */
-  rc_summary *sum;             /* no */
+  rc_study_summary *sum;       /* no */
   double *x;                   /* n: the plotted output's samples */
   double *S1, *ST, *S1e, *STe; /* no d each (--sobol) */
   int *constant;               /* no (--sobol) */
@@ -515,12 +515,12 @@ static rc_status report_files(study_cli *c, const study_report *r, rc_error *err
     rc_study_write_csv(c->of[OUT_CSV].fp, &c->all, c->prob);
   }
   if (c->of[OUT_HIST].fp != NULL) {
-    RC_TRY(rc_plot_histogram(c->of[OUT_HIST].tmp_path, c->out_path[OUT_HIST], c->file->file, r->x,
-                             r->n, &r->sum[po], c->bins, out_name(c, po), err));
+    RC_TRY(rc_cli_plot_histogram(c->of[OUT_HIST].tmp_path, c->out_path[OUT_HIST], c->file->file,
+                                 r->x, r->n, &r->sum[po], c->bins, out_name(c, po), err));
   }
   if (c->of[OUT_CONV].fp != NULL) {
-    RC_TRY(rc_plot_convergence(c->of[OUT_CONV].tmp_path, c->out_path[OUT_CONV], r->x, r->n,
-                               STUDY_CONVERGENCE_POINTS, out_name(c, po), err));
+    RC_TRY(rc_cli_plot_convergence(c->of[OUT_CONV].tmp_path, c->out_path[OUT_CONV], r->x, r->n,
+                                   STUDY_CONVERGENCE_POINTS, out_name(c, po), err));
   }
   if (c->of[OUT_TORNADO].fp != NULL) {
     const char **names = rc_malloc((r->d ? r->d : 1) * sizeof *names);
@@ -528,10 +528,10 @@ static rc_status report_files(study_cli *c, const study_report *r, rc_error *err
     for (size_t i = 0; i < r->d; i++) {
       names[i] = c->file->params[i].name;
     }
-    rc_plot_tornado t = {r->base,           r->flo, r->fhi, r->d, r->no, names, STUDY_TORNADO_LOW,
-                         STUDY_TORNADO_HIGH};
-    status = rc_plot_tornado_draw(c->of[OUT_TORNADO].tmp_path, c->out_path[OUT_TORNADO], &t, po,
-                                  out_name(c, po), err);
+    rc_cli_plot_tornado t = {
+        r->base, r->flo, r->fhi, r->d, r->no, names, STUDY_TORNADO_LOW, STUDY_TORNADO_HIGH};
+    status = rc_cli_plot_tornado_draw(c->of[OUT_TORNADO].tmp_path, c->out_path[OUT_TORNADO], &t, po,
+                                      out_name(c, po), err);
     rc_free(names);
     RC_TRY(status);
   }
@@ -545,55 +545,55 @@ cleanup:
 }
 
 /* JSON: the Sobol' indices and the tornado. */
-static void report_json_sensitivity(const study_cli *c, const study_report *r, rc_json *j) {
+static void report_json_sensitivity(const study_cli *c, const study_report *r, rc_cli_json *j) {
   size_t d = r->d, no = r->no, nu = r->nu;
   if (c->sobol) {
-    rc_json_key(j, "sobol");
-    rc_json_object_begin(j);
+    rc_cli_json_key(j, "sobol");
+    rc_cli_json_object_begin(j);
     for (size_t o = 0; o < nu; o++) {
-      rc_json_key(j, out_name(c, o));
-      rc_json_object_begin(j);
+      rc_cli_json_key(j, out_name(c, o));
+      rc_cli_json_object_begin(j);
       for (size_t i = 0; i < d; i++) {
-        rc_json_key(j, c->file->params[i].name);
-        rc_json_object_begin(j);
-        rc_json_kv_number(j, "first", r->S1[o * d + i]);
-        rc_json_kv_number(j, "first_error", r->S1e[o * d + i]);
-        rc_json_kv_number(j, "total", r->ST[o * d + i]);
-        rc_json_kv_number(j, "total_error", r->STe[o * d + i]);
-        rc_json_object_end(j);
+        rc_cli_json_key(j, c->file->params[i].name);
+        rc_cli_json_object_begin(j);
+        rc_cli_json_kv_number(j, "first", r->S1[o * d + i]);
+        rc_cli_json_kv_number(j, "first_error", r->S1e[o * d + i]);
+        rc_cli_json_kv_number(j, "total", r->ST[o * d + i]);
+        rc_cli_json_kv_number(j, "total_error", r->STe[o * d + i]);
+        rc_cli_json_object_end(j);
       }
-      rc_json_object_end(j);
+      rc_cli_json_object_end(j);
     }
-    rc_json_object_end(j);
+    rc_cli_json_object_end(j);
   }
   if (r->want_tornado) {
-    rc_json_key(j, "tornado");
-    rc_json_object_begin(j);
-    rc_json_kv_number(j, "low_quantile", STUDY_TORNADO_LOW);
-    rc_json_kv_number(j, "high_quantile", STUDY_TORNADO_HIGH);
-    rc_json_key(j, "outputs");
-    rc_json_object_begin(j);
+    rc_cli_json_key(j, "tornado");
+    rc_cli_json_object_begin(j);
+    rc_cli_json_kv_number(j, "low_quantile", STUDY_TORNADO_LOW);
+    rc_cli_json_kv_number(j, "high_quantile", STUDY_TORNADO_HIGH);
+    rc_cli_json_key(j, "outputs");
+    rc_cli_json_object_begin(j);
     for (size_t o = 0; o < nu; o++) {
-      rc_json_key(j, out_name(c, o));
-      rc_json_object_begin(j);
-      rc_json_kv_number(j, "baseline", r->base[o]);
-      rc_json_key(j, "parameters");
-      rc_json_object_begin(j);
+      rc_cli_json_key(j, out_name(c, o));
+      rc_cli_json_object_begin(j);
+      rc_cli_json_kv_number(j, "baseline", r->base[o]);
+      rc_cli_json_key(j, "parameters");
+      rc_cli_json_object_begin(j);
       for (size_t i = 0; i < d; i++) {
-        rc_json_key(j, c->file->params[i].name);
-        rc_json_object_begin(j);
-        rc_json_kv_number(j, "low_value", r->xlo[i]);
-        rc_json_kv_number(j, "high_value", r->xhi[i]);
-        rc_json_kv_number(j, "output_low", r->flo[i * no + o]);
-        rc_json_kv_number(j, "output_high", r->fhi[i * no + o]);
-        rc_json_kv_number(j, "swing", fabs(r->fhi[i * no + o] - r->flo[i * no + o]));
-        rc_json_object_end(j);
+        rc_cli_json_key(j, c->file->params[i].name);
+        rc_cli_json_object_begin(j);
+        rc_cli_json_kv_number(j, "low_value", r->xlo[i]);
+        rc_cli_json_kv_number(j, "high_value", r->xhi[i]);
+        rc_cli_json_kv_number(j, "output_low", r->flo[i * no + o]);
+        rc_cli_json_kv_number(j, "output_high", r->fhi[i * no + o]);
+        rc_cli_json_kv_number(j, "swing", fabs(r->fhi[i * no + o] - r->flo[i * no + o]));
+        rc_cli_json_object_end(j);
       }
-      rc_json_object_end(j);
-      rc_json_object_end(j);
+      rc_cli_json_object_end(j);
+      rc_cli_json_object_end(j);
     }
-    rc_json_object_end(j);
-    rc_json_object_end(j);
+    rc_cli_json_object_end(j);
+    rc_cli_json_object_end(j);
   }
 }
 
@@ -602,78 +602,78 @@ static void report_json(const study_cli *c, const study_report *r) {
   const rc_study_block *b = &c->all;
   size_t d = r->d, nu = r->nu, n = r->n;
   double emax = r->emax, mmax = r->mmax, rate = r->rate;
-  rc_json j;
-  rc_json_init(&j, stdout);
-  rc_json_object_begin(&j);
-  rc_json_kv_integer(&j, "samples", (long long)n);
+  rc_cli_json j;
+  rc_cli_json_init(&j, stdout);
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_integer(&j, "samples", (long long)n);
   if (c->seed <= (uint64_t)LLONG_MAX) {
-    rc_json_kv_integer(&j, "seed", (long long)c->seed);
+    rc_cli_json_kv_integer(&j, "seed", (long long)c->seed);
   } else {
-    rc_json_kv_number(&j, "seed", (double)c->seed); /* beyond the writer's integers */
+    rc_cli_json_kv_number(&j, "seed", (double)c->seed); /* beyond the writer's integers */
   }
-  rc_json_kv_string(&j, "mode", rc_study_mode_name(c->mode));
-  rc_json_kv_string(&j, "study", c->file->file);
-  rc_json_kv_integer(&j, "evaluations", (long long)(n * b->rows));
+  rc_cli_json_kv_string(&j, "mode", rc_study_mode_name(c->mode));
+  rc_cli_json_kv_string(&j, "study", c->file->file);
+  rc_cli_json_kv_integer(&j, "evaluations", (long long)(n * b->rows));
   long long rejected = 0;
   for (size_t k = 0; k < n; k++) {
     rejected += b->attempt[k];
   }
-  rc_json_kv_integer(&j, "rejected_draws", rejected);
-  rc_json_kv_integer(&j, "resumed", (long long)b->nresumed);
-  rc_json_kv_integer(&j, "processes", c->mpi.size);
-  rc_json_kv_integer(&j, "threads", c->sopt.threads);
-  rc_json_kv_number(&j, "setup_seconds", c->setup_seconds);
-  rc_json_kv_number(&j, "seconds", c->run_seconds);
-  rc_json_kv_number(&j, "rate_samples_per_s", rate);
+  rc_cli_json_kv_integer(&j, "rejected_draws", rejected);
+  rc_cli_json_kv_integer(&j, "resumed", (long long)b->nresumed);
+  rc_cli_json_kv_integer(&j, "processes", c->mpi.size);
+  rc_cli_json_kv_integer(&j, "threads", c->sopt.threads);
+  rc_cli_json_kv_number(&j, "setup_seconds", c->setup_seconds);
+  rc_cli_json_kv_number(&j, "seconds", c->run_seconds);
+  rc_cli_json_kv_number(&j, "rate_samples_per_s", rate);
   if (c->file->surrogate) {
-    rc_json_key(&j, "surrogate");
-    rc_json_object_begin(&j);
-    rc_json_kv_string(&j, "order", c->file->surrogate == 1 ? "linear" : "quadratic");
-    rc_json_kv_integer(&j, "design_evaluations",
-                       (long long)rc_study_setup_surrogate_evaluations(c->prob->setup));
-    rc_json_kv_integer(&j, "check_samples", (long long)c->ncheck);
-    rc_json_key(&j, "max_abs_error");
-    rc_json_object_begin(&j);
+    rc_cli_json_key(&j, "surrogate");
+    rc_cli_json_object_begin(&j);
+    rc_cli_json_kv_string(&j, "order", c->file->surrogate == 1 ? "linear" : "quadratic");
+    rc_cli_json_kv_integer(&j, "design_evaluations",
+                           (long long)rc_study_setup_surrogate_evaluations(c->prob->setup));
+    rc_cli_json_kv_integer(&j, "check_samples", (long long)c->ncheck);
+    rc_cli_json_key(&j, "max_abs_error");
+    rc_cli_json_object_begin(&j);
     for (size_t o = 0; o < nu; o++) {
-      rc_json_kv_number(&j, out_name(c, o), c->ncheck ? c->check_max[o] : (double)NAN);
+      rc_cli_json_kv_number(&j, out_name(c, o), c->ncheck ? c->check_max[o] : (double)NAN);
     }
-    rc_json_object_end(&j);
-    rc_json_key(&j, "rms_error");
-    rc_json_object_begin(&j);
+    rc_cli_json_object_end(&j);
+    rc_cli_json_key(&j, "rms_error");
+    rc_cli_json_object_begin(&j);
     for (size_t o = 0; o < nu; o++) {
-      rc_json_kv_number(&j, out_name(c, o), c->ncheck ? c->check_rms[o] : (double)NAN);
+      rc_cli_json_kv_number(&j, out_name(c, o), c->ncheck ? c->check_rms[o] : (double)NAN);
     }
-    rc_json_object_end(&j);
-    rc_json_object_end(&j);
+    rc_cli_json_object_end(&j);
+    rc_cli_json_object_end(&j);
   }
-  rc_json_key(&j, "parameters");
-  rc_json_array_begin(&j);
+  rc_cli_json_key(&j, "parameters");
+  rc_cli_json_array_begin(&j);
   for (size_t i = 0; i < d; i++) {
     const rc_study_param *pp = &c->file->params[i];
-    rc_json_object_begin(&j);
-    rc_json_kv_string(&j, "name", pp->name);
-    rc_json_kv_string(&j, "target", pp->target);
-    rc_json_kv_string(&j, "distribution", rc_dist_kind_name(pp->dist.kind));
-    rc_json_object_end(&j);
+    rc_cli_json_object_begin(&j);
+    rc_cli_json_kv_string(&j, "name", pp->name);
+    rc_cli_json_kv_string(&j, "target", pp->target);
+    rc_cli_json_kv_string(&j, "distribution", rc_study_dist_kind_name(pp->dist.kind));
+    rc_cli_json_object_end(&j);
   }
-  rc_json_array_end(&j);
-  rc_json_key(&j, "outputs");
-  rc_json_object_begin(&j);
+  rc_cli_json_array_end(&j);
+  rc_cli_json_key(&j, "outputs");
+  rc_cli_json_object_begin(&j);
   for (size_t o = 0; o < nu; o++) {
-    rc_json_key(&j, out_name(c, o));
+    rc_cli_json_key(&j, out_name(c, o));
     json_summary(&j, &r->sum[o]);
   }
-  rc_json_object_end(&j);
+  rc_cli_json_object_end(&j);
   if (c->mode != RC_STUDY_PAPER) {
-    rc_json_key(&j, "closure_max");
-    rc_json_object_begin(&j);
-    rc_json_kv_number(&j, "energy", emax);
-    rc_json_kv_number(&j, "momentum", mmax);
-    rc_json_object_end(&j);
+    rc_cli_json_key(&j, "closure_max");
+    rc_cli_json_object_begin(&j);
+    rc_cli_json_kv_number(&j, "energy", emax);
+    rc_cli_json_kv_number(&j, "momentum", mmax);
+    rc_cli_json_object_end(&j);
   }
   report_json_sensitivity(c, r, &j);
-  rc_json_object_end(&j);
-  rc_json_end(&j);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_end(&j);
 }
 
 /* The summary as text on stdout. */
@@ -710,18 +710,18 @@ static void report_text(const study_cli *c, const study_report *r) {
   printf("\n\nparameters:\n");
   for (size_t i = 0; i < d; i++) {
     char desc[200];
-    rc_dist_describe(desc, sizeof desc, &c->file->params[i].dist);
+    rc_study_dist_describe(desc, sizeof desc, &c->file->params[i].dist);
     const rc_study_param *pp = &c->file->params[i];
     printf("  %-24s %-40s %s\n", pp->name, strcmp(pp->name, pp->target) ? pp->target : "", desc);
   }
   for (size_t o = 0; o < nu; o++) {
-    const rc_summary *s = &r->sum[o];
+    const rc_study_summary *s = &r->sum[o];
     printf("\n%s (n = %zu)\n", out_name(c, o), s->n);
     printf("  mean             % .9e +- %.3e (mean error)\n", s->mean, s->mean_error);
     printf("  std              % .9e +- %.3e\n", s->std, s->std_error);
     printf("  2-sigma interval [% .6e, % .6e]\n", s->mean - 2 * s->std, s->mean + 2 * s->std);
     for (int q = 0; q < RC_STATS_NQ; q++) {
-      printf("  quantile %-7g % .9e +- %.3e\n", rc_stats_qlevels[q], s->q[q], s->q_error[q]);
+      printf("  quantile %-7g % .9e +- %.3e\n", rc_study_stats_qlevels[q], s->q[q], s->q_error[q]);
     }
     printf("  min, max         % .9e, % .9e\n", s->min, s->max);
   }
@@ -783,7 +783,7 @@ cleanup:
 
 /* ------------------------------------------------------------ the command */
 
-int rc_cmd_study(int argc, char **argv) {
+int rc_cli_cmd_study(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
   rc_error_clear(err);
@@ -801,7 +801,7 @@ int rc_cmd_study(int argc, char **argv) {
   rc_thermal_options_default(&c->to);
   rc_cli_scene_options_default(&c->so);
   c->threads = c->mo.trace.threads;
-  status = rc_mpi_init(&c->mpi, &argc, &argv, err);
+  status = rc_study_mpi_init(&c->mpi, &argc, &argv, err);
   if (status != RC_OK) {
     goto cleanup;
   }
@@ -813,7 +813,7 @@ int rc_cmd_study(int argc, char **argv) {
   if (status == RC_OK && !c->help) {
     status = phase_open_outputs(c, err);
   }
-  status = rc_mpi_agree(&c->mpi, status, err);
+  status = rc_study_mpi_agree(&c->mpi, status, err);
   if (status != RC_OK || c->help) {
     goto cleanup;
   }
@@ -823,32 +823,32 @@ int rc_cmd_study(int argc, char **argv) {
   if (status == RC_OK) {
     status = phase_block(c, err);
   }
-  status = rc_mpi_agree(&c->mpi, status, err);
+  status = rc_study_mpi_agree(&c->mpi, status, err);
   if (status != RC_OK) {
     goto cleanup;
   }
-  c->setup_seconds = rc_mpi_max(&c->mpi, rc_clock_s() - t0);
+  c->setup_seconds = rc_study_mpi_max(&c->mpi, rc_clock_s() - t0);
   /* C: the samples */
-  rc_mpi_barrier(&c->mpi);
+  rc_study_mpi_barrier(&c->mpi);
   double t1 = rc_clock_s();
   uint64_t before = c->mine.ndone;
   status = phase_run(c, err);
-  status = rc_mpi_agree(&c->mpi, status, err);
+  status = rc_study_mpi_agree(&c->mpi, status, err);
   if (status != RC_OK) {
     goto cleanup;
   }
   /* D: gather */
-  status = rc_mpi_gather(&c->mpi, c->prob, &c->mine, &c->all, err);
+  status = rc_study_mpi_gather(&c->mpi, c->prob, &c->mine, &c->all, err);
   if (status != RC_OK) {
     goto cleanup;
   }
-  c->run_seconds = rc_mpi_max(&c->mpi, rc_clock_s() - t1);
+  c->run_seconds = rc_study_mpi_max(&c->mpi, rc_clock_s() - t1);
   c->computed = c->mpi.rank == 0 ? c->samples - c->all.nresumed : c->mine.ndone - before;
   /* E: rank 0 reports */
   if (c->mpi.rank == 0) {
     status = phase_report(c, err);
   }
-  status = rc_mpi_agree(&c->mpi, status, err);
+  status = rc_study_mpi_agree(&c->mpi, status, err);
 cleanup:
   for (int k = 0; k < OUT_COUNT; k++) {
     rc_outfile_abort(&c->of[k]);
@@ -870,7 +870,7 @@ cleanup:
     code = c->mpi.rank == 0 ? rc_cli_report(err) : rc_status_exit_code(status);
     fflush(stderr);
   }
-  rc_mpi_finalize(&c->mpi);
+  rc_study_mpi_finalize(&c->mpi);
   rc_free(c);
   return code;
 }

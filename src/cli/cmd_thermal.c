@@ -120,48 +120,48 @@ static void remove_file(const char *path) {
 
 /* ------------------------------------------------------------ steady */
 
-static void json_part(rc_json *j, const rc_scene *scene, const rc_thermal *th,
+static void json_part(rc_cli_json *j, const rc_scene *scene, const rc_thermal *th,
                       const rc_thermal_books *b, size_t p) {
   const rc_thermal_part *tp = &b->parts[p];
-  rc_json_object_begin(j);
-  rc_json_kv_string(j, "name", scene->parts[p].name);
-  rc_json_kv_bool(j, "fixed", tp->fixed);
-  rc_json_kv_number(j, "area_m2", b->ir.parts[p].area);
-  rc_json_kv_number(j, "power_W", tp->internal);
-  rc_json_kv_number(j, "emitted_W", b->ir.parts[p].emitted);
-  rc_json_kv_number(j, "absorbed_W", b->ir.parts[p].absorbed);
-  rc_json_kv_number(j, "solar_absorbed_W", tp->solar_absorbed);
-  rc_json_kv_number(j, "sink_absorbed_W", tp->sink_absorbed);
-  rc_json_kv_number(j, "conducted_in_W", tp->conducted_in);
-  rc_json_kv_number(j, "supply_W", tp->supply);
-  rc_json_kv_number(j, "blanket_W", tp->blanket_W);
-  rc_json_kv_number(j, "outer_temperature_K", tp->T_outer_mean);
-  rc_json_kv_number(j, "temperature_K", tp->T_mean);
-  rc_json_kv_number(j, "temperature_min_K", tp->T_min);
-  rc_json_kv_number(j, "temperature_max_K", tp->T_max);
-  rc_json_kv_vec3(j, "force_N", b->ir.parts[p].force);
-  rc_json_kv_vec3(j, "torque_Nm", b->ir.parts[p].torque);
-  rc_json_kv_vec3(j, "force_per_W", tp->force_per_W);
-  rc_json_kv_vec3(j, "torque_per_W", tp->torque_per_W);
-  rc_json_kv_vec3(j, "solar_pressure_N", th->solar.part_force + 3 * p);
-  rc_json_kv_vec3(j, "solar_torque_Nm", th->solar.part_torque + 3 * p);
-  rc_json_kv_number(j, "solar_incident_W", th->solar.part_incident[p]);
-  rc_json_object_end(j);
+  rc_cli_json_object_begin(j);
+  rc_cli_json_kv_string(j, "name", scene->parts[p].name);
+  rc_cli_json_kv_bool(j, "fixed", tp->fixed);
+  rc_cli_json_kv_number(j, "area_m2", b->ir.parts[p].area);
+  rc_cli_json_kv_number(j, "power_W", tp->internal);
+  rc_cli_json_kv_number(j, "emitted_W", b->ir.parts[p].emitted);
+  rc_cli_json_kv_number(j, "absorbed_W", b->ir.parts[p].absorbed);
+  rc_cli_json_kv_number(j, "solar_absorbed_W", tp->solar_absorbed);
+  rc_cli_json_kv_number(j, "sink_absorbed_W", tp->sink_absorbed);
+  rc_cli_json_kv_number(j, "conducted_in_W", tp->conducted_in);
+  rc_cli_json_kv_number(j, "supply_W", tp->supply);
+  rc_cli_json_kv_number(j, "blanket_W", tp->blanket_W);
+  rc_cli_json_kv_number(j, "outer_temperature_K", tp->T_outer_mean);
+  rc_cli_json_kv_number(j, "temperature_K", tp->T_mean);
+  rc_cli_json_kv_number(j, "temperature_min_K", tp->T_min);
+  rc_cli_json_kv_number(j, "temperature_max_K", tp->T_max);
+  rc_cli_json_kv_vec3(j, "force_N", b->ir.parts[p].force);
+  rc_cli_json_kv_vec3(j, "torque_Nm", b->ir.parts[p].torque);
+  rc_cli_json_kv_vec3(j, "force_per_W", tp->force_per_W);
+  rc_cli_json_kv_vec3(j, "torque_per_W", tp->torque_per_W);
+  rc_cli_json_kv_vec3(j, "solar_pressure_N", th->solar.part_force + 3 * p);
+  rc_cli_json_kv_vec3(j, "solar_torque_Nm", th->solar.part_torque + 3 * p);
+  rc_cli_json_kv_number(j, "solar_incident_W", th->solar.part_incident[p]);
+  rc_cli_json_object_end(j);
 }
 
 /* "steady": how the steady state was reached (rc_thermal_steady_report). */
-static void json_steady(rc_json *j, const rc_thermal_steady_report *rep) {
-  rc_json_key(j, "steady");
-  rc_json_object_begin(j);
-  rc_json_kv_string(j, "start",
-                    rep->start == RC_THERMAL_START_CONTINUATION ? "continuation" : "guess");
-  rc_json_kv_string(j, "guess", rep->guess ? rep->guess : "");
-  rc_json_kv_string(j, "guess_flag", rep->guess_flag);
-  rc_json_kv_integer(j, "continuation_steps", (long long)rep->continuation_steps);
-  rc_json_kv_integer(j, "continuation_rejected", (long long)rep->continuation_rejected);
-  rc_json_kv_integer(j, "continuation_iterations", (long long)rep->continuation_iterations);
-  rc_json_kv_integer(j, "continuation_rounds", (long long)rep->continuation_rounds);
-  rc_json_object_end(j);
+static void json_steady(rc_cli_json *j, const rc_thermal_steady_report *rep) {
+  rc_cli_json_key(j, "steady");
+  rc_cli_json_object_begin(j);
+  rc_cli_json_kv_string(j, "start",
+                        rep->start == RC_THERMAL_START_CONTINUATION ? "continuation" : "guess");
+  rc_cli_json_kv_string(j, "guess", rep->guess ? rep->guess : "");
+  rc_cli_json_kv_string(j, "guess_flag", rep->guess_flag);
+  rc_cli_json_kv_integer(j, "continuation_steps", (long long)rep->continuation_steps);
+  rc_cli_json_kv_integer(j, "continuation_rejected", (long long)rep->continuation_rejected);
+  rc_cli_json_kv_integer(j, "continuation_iterations", (long long)rep->continuation_iterations);
+  rc_cli_json_kv_integer(j, "continuation_rounds", (long long)rep->continuation_rounds);
+  rc_cli_json_object_end(j);
 }
 
 /* One line: the path to the steady state. */
@@ -183,78 +183,78 @@ static void print_steady_json(const rc_scene *scene, const rc_thermal *th,
                               const rc_mesherr_result *mres) {
   const rc_force_result *r = &b->ir;
   const rc_thermal_solar *so = &th->solar;
-  rc_json j;
-  rc_json_init(&j, stdout);
-  rc_json_object_begin(&j);
-  rc_json_kv_string(&j, "mode", "thermal");
-  rc_json_kv_vec3(&j, "force_N", r->force);
-  rc_json_kv_vec3(&j, "force_err_N", r->force_err);
-  rc_json_kv_vec3(&j, "torque_Nm", r->torque);
-  rc_json_kv_vec3(&j, "torque_err_Nm", r->torque_err);
-  rc_json_kv_vec3(&j, "acceleration_m_s2", acc);
-  rc_json_kv_vec3(&j, "acceleration_err_m_s2", aerr);
-  rc_json_kv_vec3(&j, "solar_pressure_N", so->force);
-  rc_json_kv_vec3(&j, "solar_torque_Nm", so->torque);
-  rc_json_kv_vec3(&j, "solar_acceleration_m_s2", sacc);
-  rc_json_key(&j, "energy");
-  rc_json_object_begin(&j);
-  rc_json_kv_number(&j, "emitted_W", r->emitted);
-  rc_json_kv_number(&j, "absorbed_W", r->absorbed);
-  rc_json_kv_number(&j, "escaped_W", r->escaped);
-  rc_json_object_end(&j);
-  rc_json_key(&j, "heat");
-  rc_json_object_begin(&j);
-  rc_json_kv_number(&j, "internal_W", b->internal);
-  rc_json_kv_number(&j, "solar_absorbed_W", b->solar_absorbed);
-  rc_json_kv_number(&j, "ir_absorbed_W", b->ir_absorbed);
-  rc_json_kv_number(&j, "sink_absorbed_W", b->sink_absorbed);
-  rc_json_kv_number(&j, "conducted_from_fixed_W", b->conducted_from_fixed);
-  rc_json_kv_number(&j, "emitted_W", b->emitted);
-  rc_json_kv_number(&j, "total_power_W", b->total_power);
-  rc_json_kv_number(&j, "max_residual_W", b->max_residual);
-  rc_json_object_end(&j);
-  rc_json_key(&j, "solar");
-  rc_json_object_begin(&j);
-  rc_json_kv_number(&j, "incident_W", so->incident);
-  rc_json_kv_number(&j, "absorbed_W", so->absorbed);
-  rc_json_kv_number(&j, "escaped_W", so->escaped);
-  rc_json_kv_integer(&j, "shadow_rays", (long long)th->shadow_rays);
-  rc_json_object_end(&j);
-  rc_json_key(&j, "closure");
-  rc_json_object_begin(&j);
-  rc_json_kv_number(&j, "energy", r->closure_energy);
-  rc_json_kv_number(&j, "momentum", r->closure_momentum);
-  rc_json_kv_number(&j, "torque", r->closure_torque);
-  rc_json_kv_number(&j, "heat", b->closure_heat);
-  rc_json_kv_number(&j, "solar_energy", so->closure_energy);
-  rc_json_kv_number(&j, "solar_momentum", so->closure_momentum);
-  rc_json_object_end(&j);
-  rc_json_key(&j, "newton");
-  rc_json_object_begin(&j);
-  rc_json_kv_integer(&j, "iterations", (long long)rep->newton.iterations);
-  rc_json_kv_integer(&j, "linear_iterations", (long long)rep->newton.linear_iterations);
-  rc_json_kv_integer(&j, "residual_evaluations", (long long)rep->newton.residual_evaluations);
-  rc_json_kv_integer(&j, "jvp_evaluations", (long long)rep->newton.jvp_evaluations);
-  rc_json_kv_integer(&j, "solves", (long long)rep->solves);
-  rc_json_kv_number(&j, "max_residual_W", b->max_residual);
-  rc_json_kv_number(&j, "tolerance_W", th->opt.steady.heat_tolerance * b->total_power);
-  rc_json_object_end(&j);
+  rc_cli_json j;
+  rc_cli_json_init(&j, stdout);
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_string(&j, "mode", "thermal");
+  rc_cli_json_kv_vec3(&j, "force_N", r->force);
+  rc_cli_json_kv_vec3(&j, "force_err_N", r->force_err);
+  rc_cli_json_kv_vec3(&j, "torque_Nm", r->torque);
+  rc_cli_json_kv_vec3(&j, "torque_err_Nm", r->torque_err);
+  rc_cli_json_kv_vec3(&j, "acceleration_m_s2", acc);
+  rc_cli_json_kv_vec3(&j, "acceleration_err_m_s2", aerr);
+  rc_cli_json_kv_vec3(&j, "solar_pressure_N", so->force);
+  rc_cli_json_kv_vec3(&j, "solar_torque_Nm", so->torque);
+  rc_cli_json_kv_vec3(&j, "solar_acceleration_m_s2", sacc);
+  rc_cli_json_key(&j, "energy");
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_number(&j, "emitted_W", r->emitted);
+  rc_cli_json_kv_number(&j, "absorbed_W", r->absorbed);
+  rc_cli_json_kv_number(&j, "escaped_W", r->escaped);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_key(&j, "heat");
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_number(&j, "internal_W", b->internal);
+  rc_cli_json_kv_number(&j, "solar_absorbed_W", b->solar_absorbed);
+  rc_cli_json_kv_number(&j, "ir_absorbed_W", b->ir_absorbed);
+  rc_cli_json_kv_number(&j, "sink_absorbed_W", b->sink_absorbed);
+  rc_cli_json_kv_number(&j, "conducted_from_fixed_W", b->conducted_from_fixed);
+  rc_cli_json_kv_number(&j, "emitted_W", b->emitted);
+  rc_cli_json_kv_number(&j, "total_power_W", b->total_power);
+  rc_cli_json_kv_number(&j, "max_residual_W", b->max_residual);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_key(&j, "solar");
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_number(&j, "incident_W", so->incident);
+  rc_cli_json_kv_number(&j, "absorbed_W", so->absorbed);
+  rc_cli_json_kv_number(&j, "escaped_W", so->escaped);
+  rc_cli_json_kv_integer(&j, "shadow_rays", (long long)th->shadow_rays);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_key(&j, "closure");
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_number(&j, "energy", r->closure_energy);
+  rc_cli_json_kv_number(&j, "momentum", r->closure_momentum);
+  rc_cli_json_kv_number(&j, "torque", r->closure_torque);
+  rc_cli_json_kv_number(&j, "heat", b->closure_heat);
+  rc_cli_json_kv_number(&j, "solar_energy", so->closure_energy);
+  rc_cli_json_kv_number(&j, "solar_momentum", so->closure_momentum);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_key(&j, "newton");
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_integer(&j, "iterations", (long long)rep->newton.iterations);
+  rc_cli_json_kv_integer(&j, "linear_iterations", (long long)rep->newton.linear_iterations);
+  rc_cli_json_kv_integer(&j, "residual_evaluations", (long long)rep->newton.residual_evaluations);
+  rc_cli_json_kv_integer(&j, "jvp_evaluations", (long long)rep->newton.jvp_evaluations);
+  rc_cli_json_kv_integer(&j, "solves", (long long)rep->solves);
+  rc_cli_json_kv_number(&j, "max_residual_W", b->max_residual);
+  rc_cli_json_kv_number(&j, "tolerance_W", th->opt.steady.heat_tolerance * b->total_power);
+  rc_cli_json_object_end(&j);
   json_steady(&j, rep);
-  rc_json_kv_vec3(&j, "force_parts_N", r->force_parts);
-  rc_json_key(&j, "parts");
-  rc_json_array_begin(&j);
+  rc_cli_json_kv_vec3(&j, "force_parts_N", r->force_parts);
+  rc_cli_json_key(&j, "parts");
+  rc_cli_json_array_begin(&j);
   for (size_t p = 0; p < scene->nparts; p++) {
     json_part(&j, scene, th, b, p);
   }
-  rc_json_array_end(&j);
-  rc_json_kv_integer(&j, "rays_per_face", (long long)th->model->trace->rays);
-  rc_json_kv_integer(&j, "facets", (long long)th->nfacet);
-  rc_json_kv_integer(&j, "unknowns", (long long)th->nu);
+  rc_cli_json_array_end(&j);
+  rc_cli_json_kv_integer(&j, "rays_per_face", (long long)th->model->trace->rays);
+  rc_cli_json_kv_integer(&j, "facets", (long long)th->nfacet);
+  rc_cli_json_kv_integer(&j, "unknowns", (long long)th->nu);
   if (mres) {
     rc_cli_mesherr_json(&j, mres, scene, 1);
   }
-  rc_json_object_end(&j);
-  rc_json_end(&j);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_end(&j);
 }
 
 static void print_steady_table(const rc_scene *scene, const rc_thermal *th,
@@ -322,7 +322,7 @@ static void print_steady_table(const rc_scene *scene, const rc_thermal *th,
          so->closure_energy, so->closure_momentum);
 }
 
-int rc_cmd_solve_thermal(int argc, char **argv) {
+int rc_cli_cmd_solve_thermal(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
   rc_error_clear(err);
@@ -414,73 +414,73 @@ cleanup:
 static void print_transient_json(const rc_thermal_series *s, const rc_thermal *th,
                                  const rc_sundials_transient_report *tr, const char *initial,
                                  double t0, const char *csv, const double *acc, int sig) {
-  rc_json j;
-  rc_json_init(&j, stdout);
-  rc_json_object_begin(&j);
-  rc_json_kv_string(&j, "mode", "transient");
-  rc_json_kv_string(&j, "initial", initial);
-  rc_json_kv_number(&j, "start_s", t0);
-  rc_json_kv_number(&j, "end_s", s->rows[(s->nrow - 1) * s->ncol]);
-  rc_json_key(&j, "interrupted");
+  rc_cli_json j;
+  rc_cli_json_init(&j, stdout);
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_string(&j, "mode", "transient");
+  rc_cli_json_kv_string(&j, "initial", initial);
+  rc_cli_json_kv_number(&j, "start_s", t0);
+  rc_cli_json_kv_number(&j, "end_s", s->rows[(s->nrow - 1) * s->ncol]);
+  rc_cli_json_key(&j, "interrupted");
   if (sig) {
-    rc_json_string(&j, rc_interrupt_name(sig));
+    rc_cli_json_string(&j, rc_interrupt_name(sig));
   } else {
-    rc_json_number(&j, (double)NAN);
+    rc_cli_json_number(&j, (double)NAN);
   }
-  rc_json_kv_integer(&j, "outputs", (long long)s->nrow);
-  rc_json_kv_integer(&j, "breakpoints", (long long)tr->breakpoints);
-  rc_json_kv_integer(&j, "steps", (long long)tr->steps);
-  rc_json_kv_integer(&j, "rhs_evaluations", (long long)tr->rhs_evaluations);
-  rc_json_kv_integer(&j, "jvp_evaluations", (long long)tr->jvp_evaluations);
-  rc_json_kv_integer(&j, "nonlinear_iterations", (long long)tr->nonlinear_iterations);
-  rc_json_kv_integer(&j, "linear_iterations", (long long)tr->linear_iterations);
-  rc_json_kv_integer(&j, "error_test_failures", (long long)tr->error_test_failures);
-  rc_json_kv_vec3(&j, "force_N", s->last.ir.force);
-  rc_json_kv_vec3(&j, "torque_Nm", s->last.ir.torque);
-  rc_json_kv_vec3(&j, "acceleration_m_s2", acc);
-  rc_json_kv_vec3(&j, "solar_pressure_N", th->solar.force);
-  rc_json_key(&j, "closure");
-  rc_json_object_begin(&j);
-  rc_json_kv_number(&j, "energy", s->last.ir.closure_energy);
-  rc_json_kv_number(&j, "momentum", s->last.ir.closure_momentum);
-  rc_json_object_end(&j);
-  rc_json_key(&j, "parts");
-  rc_json_array_begin(&j);
+  rc_cli_json_kv_integer(&j, "outputs", (long long)s->nrow);
+  rc_cli_json_kv_integer(&j, "breakpoints", (long long)tr->breakpoints);
+  rc_cli_json_kv_integer(&j, "steps", (long long)tr->steps);
+  rc_cli_json_kv_integer(&j, "rhs_evaluations", (long long)tr->rhs_evaluations);
+  rc_cli_json_kv_integer(&j, "jvp_evaluations", (long long)tr->jvp_evaluations);
+  rc_cli_json_kv_integer(&j, "nonlinear_iterations", (long long)tr->nonlinear_iterations);
+  rc_cli_json_kv_integer(&j, "linear_iterations", (long long)tr->linear_iterations);
+  rc_cli_json_kv_integer(&j, "error_test_failures", (long long)tr->error_test_failures);
+  rc_cli_json_kv_vec3(&j, "force_N", s->last.ir.force);
+  rc_cli_json_kv_vec3(&j, "torque_Nm", s->last.ir.torque);
+  rc_cli_json_kv_vec3(&j, "acceleration_m_s2", acc);
+  rc_cli_json_kv_vec3(&j, "solar_pressure_N", th->solar.force);
+  rc_cli_json_key(&j, "closure");
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_number(&j, "energy", s->last.ir.closure_energy);
+  rc_cli_json_kv_number(&j, "momentum", s->last.ir.closure_momentum);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_key(&j, "parts");
+  rc_cli_json_array_begin(&j);
   for (size_t p = 0; p < s->scene->nparts; p++) {
-    rc_json_object_begin(&j);
-    rc_json_kv_string(&j, "name", s->scene->parts[p].name);
-    rc_json_kv_number(&j, "temperature_K", s->last.parts[p].T_mean);
-    rc_json_kv_number(&j, "temperature_min_K", s->last.parts[p].T_min);
-    rc_json_kv_number(&j, "temperature_max_K", s->last.parts[p].T_max);
-    rc_json_object_end(&j);
+    rc_cli_json_object_begin(&j);
+    rc_cli_json_kv_string(&j, "name", s->scene->parts[p].name);
+    rc_cli_json_kv_number(&j, "temperature_K", s->last.parts[p].T_mean);
+    rc_cli_json_kv_number(&j, "temperature_min_K", s->last.parts[p].T_min);
+    rc_cli_json_kv_number(&j, "temperature_max_K", s->last.parts[p].T_max);
+    rc_cli_json_object_end(&j);
   }
-  rc_json_array_end(&j);
-  rc_json_key(&j, "csv");
+  rc_cli_json_array_end(&j);
+  rc_cli_json_key(&j, "csv");
   if (csv) {
-    rc_json_string(&j, csv);
+    rc_cli_json_string(&j, csv);
   } else {
-    rc_json_number(&j, (double)NAN);
+    rc_cli_json_number(&j, (double)NAN);
   }
-  rc_json_key(&j, "columns");
-  rc_json_array_begin(&j);
+  rc_cli_json_key(&j, "columns");
+  rc_cli_json_array_begin(&j);
   for (size_t c = 0; c < s->ncol; c++) {
     char name[1200];
     rc_thermal_series_column_name(s, c, name, sizeof name);
-    rc_json_string(&j, name);
+    rc_cli_json_string(&j, name);
   }
-  rc_json_array_end(&j);
-  rc_json_key(&j, "rows");
-  rc_json_array_begin(&j);
+  rc_cli_json_array_end(&j);
+  rc_cli_json_key(&j, "rows");
+  rc_cli_json_array_begin(&j);
   for (size_t i = 0; i < s->nrow; i++) {
-    rc_json_array_begin(&j);
+    rc_cli_json_array_begin(&j);
     for (size_t c = 0; c < s->ncol; c++) {
-      rc_json_number(&j, s->rows[i * s->ncol + c]);
+      rc_cli_json_number(&j, s->rows[i * s->ncol + c]);
     }
-    rc_json_array_end(&j);
+    rc_cli_json_array_end(&j);
   }
-  rc_json_array_end(&j);
-  rc_json_object_end(&j);
-  rc_json_end(&j);
+  rc_cli_json_array_end(&j);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_end(&j);
 }
 
 /* The transient into the series with SIGINT/SIGTERM recorded (rc_signal.h) from its start
@@ -557,7 +557,7 @@ static int report_interrupt(rc_error *stop, const rc_thermal_series *s, double t
   return 128 + sig;
 }
 
-int rc_cmd_transient(int argc, char **argv) {
+int rc_cli_cmd_transient(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
   rc_error_clear(err);

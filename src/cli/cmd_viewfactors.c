@@ -23,7 +23,7 @@ static void print_worst_error(const rc_trace_parts *agg) {
                            : "");
 }
 
-int rc_cmd_viewfactors(int argc, char **argv) {
+int rc_cli_cmd_viewfactors(int argc, char **argv) {
   rc_status status = RC_OK;
   rc_error e, *err = &e;
   rc_error_clear(err);
@@ -62,79 +62,79 @@ int rc_cmd_viewfactors(int argc, char **argv) {
   const rc_trace_result *tr = model->trace;
   const rc_trace_sym_report *sym = &model->sym[which == RC_TRACE_SPECULAR && tr->nchannel > 1];
   if (json) {
-    rc_json j;
-    rc_json_init(&j, stdout);
-    rc_json_object_begin(&j);
-    rc_json_kv_string(&j, "channel", specular ? "specular" : "direct");
-    rc_json_key(&j, "parts");
-    rc_json_array_begin(&j);
+    rc_cli_json j;
+    rc_cli_json_init(&j, stdout);
+    rc_cli_json_object_begin(&j);
+    rc_cli_json_kv_string(&j, "channel", specular ? "specular" : "direct");
+    rc_cli_json_key(&j, "parts");
+    rc_cli_json_array_begin(&j);
     for (size_t p = 0; p < np; p++) {
-      rc_json_string(&j, scene->parts[p].name);
+      rc_cli_json_string(&j, scene->parts[p].name);
     }
-    rc_json_array_end(&j);
+    rc_cli_json_array_end(&j);
     const char *keys[2] = {"F", "F_err"};
     const double *mats[2] = {agg->F, agg->F_err};
     for (int k = 0; k < 2; k++) {
-      rc_json_key(&j, keys[k]);
-      rc_json_array_begin(&j);
+      rc_cli_json_key(&j, keys[k]);
+      rc_cli_json_array_begin(&j);
       for (size_t p = 0; p < np; p++) {
-        rc_json_array_begin(&j);
+        rc_cli_json_array_begin(&j);
         for (size_t q = 0; q < np; q++) {
-          rc_json_number(&j, agg->area[p] > 0 ? mats[k][p * np + q] : (double)NAN);
+          rc_cli_json_number(&j, agg->area[p] > 0 ? mats[k][p * np + q] : (double)NAN);
         }
-        rc_json_array_end(&j);
+        rc_cli_json_array_end(&j);
       }
-      rc_json_array_end(&j);
+      rc_cli_json_array_end(&j);
     }
     const char *vkeys[2] = {"escape", "escape_err"};
     const double *vecs[2] = {agg->escape, agg->escape_err};
     for (int k = 0; k < 2; k++) {
-      rc_json_key(&j, vkeys[k]);
-      rc_json_array_begin(&j);
+      rc_cli_json_key(&j, vkeys[k]);
+      rc_cli_json_array_begin(&j);
       for (size_t p = 0; p < np; p++) {
-        rc_json_number(&j, agg->area[p] > 0 ? vecs[k][p] : (double)NAN);
+        rc_cli_json_number(&j, agg->area[p] > 0 ? vecs[k][p] : (double)NAN);
       }
-      rc_json_array_end(&j);
+      rc_cli_json_array_end(&j);
     }
     const char *mkeys[2] = {"escape_momentum", "escape_momentum_err"};
     const double *mvecs[2] = {agg->emom, agg->emom_err};
     for (int k = 0; k < 2; k++) {
-      rc_json_key(&j, mkeys[k]);
-      rc_json_array_begin(&j);
+      rc_cli_json_key(&j, mkeys[k]);
+      rc_cli_json_array_begin(&j);
       for (size_t p = 0; p < np; p++) {
         double v[3] = {NAN, NAN, NAN};
         for (int d = 0; d < 3 && agg->area[p] > 0; d++) {
           v[d] = mvecs[k][3 * p + (size_t)d];
         }
-        rc_json_vec3(&j, v);
+        rc_cli_json_vec3(&j, v);
       }
-      rc_json_array_end(&j);
+      rc_cli_json_array_end(&j);
     }
-    rc_json_key(&j, "area_m2");
-    rc_json_array_begin(&j);
+    rc_cli_json_key(&j, "area_m2");
+    rc_cli_json_array_begin(&j);
     for (size_t p = 0; p < np; p++) {
-      rc_json_number(&j, agg->area[p]);
+      rc_cli_json_number(&j, agg->area[p]);
     }
-    rc_json_array_end(&j);
-    rc_json_kv_integer(&j, "rays", (long long)tr->rays_traced);
-    rc_json_kv_integer(&j, "rays_per_face", (long long)tr->rays);
-    rc_json_kv_integer(&j, "facets", (long long)model->mesh->nfacet);
-    rc_json_key(&j, "reciprocity");
-    rc_json_object_begin(&j);
-    rc_json_kv_number(&j, "before", sym->reciprocity_before);
-    rc_json_kv_number(&j, "after", sym->reciprocity_after);
-    rc_json_object_end(&j);
-    rc_json_key(&j, "closure");
-    rc_json_object_begin(&j);
-    rc_json_kv_number(&j, "before", sym->closure_before);
-    rc_json_kv_number(&j, "after", sym->closure_after);
-    rc_json_object_end(&j);
-    rc_json_kv_bool(&j, "tolerance_met", tr->tolerance_met);
-    rc_json_kv_bool(&j, "errors_bound", agg->errors_bound);
-    rc_json_kv_number(&j, "max_relative_error", tr->max_rel_error);
-    rc_json_kv_number(&j, "trace_s", tr->trace_seconds);
-    rc_json_object_end(&j);
-    rc_json_end(&j);
+    rc_cli_json_array_end(&j);
+    rc_cli_json_kv_integer(&j, "rays", (long long)tr->rays_traced);
+    rc_cli_json_kv_integer(&j, "rays_per_face", (long long)tr->rays);
+    rc_cli_json_kv_integer(&j, "facets", (long long)model->mesh->nfacet);
+    rc_cli_json_key(&j, "reciprocity");
+    rc_cli_json_object_begin(&j);
+    rc_cli_json_kv_number(&j, "before", sym->reciprocity_before);
+    rc_cli_json_kv_number(&j, "after", sym->reciprocity_after);
+    rc_cli_json_object_end(&j);
+    rc_cli_json_key(&j, "closure");
+    rc_cli_json_object_begin(&j);
+    rc_cli_json_kv_number(&j, "before", sym->closure_before);
+    rc_cli_json_kv_number(&j, "after", sym->closure_after);
+    rc_cli_json_object_end(&j);
+    rc_cli_json_kv_bool(&j, "tolerance_met", tr->tolerance_met);
+    rc_cli_json_kv_bool(&j, "errors_bound", agg->errors_bound);
+    rc_cli_json_kv_number(&j, "max_relative_error", tr->max_rel_error);
+    rc_cli_json_kv_number(&j, "trace_s", tr->trace_seconds);
+    rc_cli_json_object_end(&j);
+    rc_cli_json_end(&j);
   } else {
     printf("scene %s: %zu parts, %zu facets, %zu active faces, %zu rays per face (%s)\n",
            scene->file, np, model->mesh->nfacet, tr->nactive, tr->rays,

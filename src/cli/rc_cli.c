@@ -285,14 +285,14 @@ rc_status rc_cli_read_scene(rc_scene **out, const char *path, const rc_cli_scene
   if (so) {
     for (size_t p = 0; p < s->nparts; p++) {
       for (size_t k = 0; k < s->parts[p].nprims; k++) {
-        rc_primitive *pr = &s->parts[p].prims[k];
+        rc_scene_primitive *pr = &s->parts[p].prims[k];
         if (so->max_edge > 0.0) {
           pr->max_edge = so->max_edge;
         }
         pr->max_edge *= so->mesh_scale;
       }
     }
-    RC_TRY(rc_target_assign_list(s, so->set.items, so->set.n, err));
+    RC_TRY(rc_scene_target_assign_list(s, so->set.items, so->set.n, err));
   }
   *out = s;
   s = NULL;

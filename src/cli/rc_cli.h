@@ -5,7 +5,7 @@
  * fills the pointed-to variables, collects positional arguments, and prints
  * the generated --help text.  Option names are the CLI spelling of the
  * option-struct fields and XML attributes they set (e.g. --max-facets sets
- * rc_tess_options.max_facets, --heat-tolerance rc_thermal_options
+ * rc_mesh_tess_options.max_facets, --heat-tolerance rc_thermal_options
  * .steady.heat_tolerance); the one exception is study's --ray-seed, which
  * sets rc_trace_options.seed (--seed of the other commands) because
  * study's --seed is the seed of its samples.  Each help text takes its
@@ -115,7 +115,7 @@ void rc_cli_scene_options_default(rc_cli_scene_options *so);
 
 /* The options of the pointlike reflection steps shared by pointlike and
  * compare: --reflectors farfield|exact (a string, parsed by
- * rc_cli_parse_reflectors) and --far-ratio into rc_pointlike_options po. */
+ * rc_cli_parse_reflectors) and --far-ratio into rc_pl_options po. */
 #define RC_CLI_REFLECTOR_OPTIONS(text, po)                                                         \
   {"reflectors", RC_CLI_STRING, &(text), "MODE",                                                   \
    "reflection steps: farfield (default: the 7-point rule on cells of the receivers, "             \
@@ -153,17 +153,17 @@ extern const rc_cli_command rc_cli_commands[];
 extern const size_t rc_cli_ncommands;
 const rc_cli_command *rc_cli_find(const char *name);
 
-int rc_cmd_mesh(int argc, char **argv);
-int rc_cmd_viewfactors(int argc, char **argv);
-int rc_cmd_solve(int argc, char **argv);
+int rc_cli_cmd_mesh(int argc, char **argv);
+int rc_cli_cmd_viewfactors(int argc, char **argv);
+int rc_cli_cmd_solve(int argc, char **argv);
 /* `solve` dispatches on --mode (default RC_SOLVE_DEFAULT_MODE) to: */
-int rc_cmd_solve_emission(int argc, char **argv);
-int rc_cmd_solve_thermal(int argc, char **argv); /* cmd_thermal.c */
-int rc_cmd_transient(int argc, char **argv);     /* cmd_thermal.c */
+int rc_cli_cmd_solve_emission(int argc, char **argv);
+int rc_cli_cmd_solve_thermal(int argc, char **argv); /* cmd_thermal.c */
+int rc_cli_cmd_transient(int argc, char **argv);     /* cmd_thermal.c */
 #define RC_SOLVE_DEFAULT_MODE "thermal"
-int rc_cmd_pointlike(int argc, char **argv); /* cmd_pointlike.c */
-int rc_cmd_compare(int argc, char **argv);   /* cmd_compare.c */
-int rc_cmd_study(int argc, char **argv);     /* cmd_study.c */
+int rc_cli_cmd_pointlike(int argc, char **argv); /* cmd_pointlike.c */
+int rc_cli_cmd_compare(int argc, char **argv);   /* cmd_compare.c */
+int rc_cli_cmd_study(int argc, char **argv);     /* cmd_study.c */
 
 /* The ray-tracing options shared by viewfactors, solve and the commands
  * built on them; `mo` is an rc_model_options. Defaults in rc_trace.h. */
@@ -241,10 +241,10 @@ RC_NODISCARD rc_status rc_cli_mesherr_thermal(rc_mesherr_result *out, const rc_c
 
 /* Print the estimates: a text block, or the "mesh_error" member of a JSON
  * object; temperatures: the quantities include the part temperatures. */
-struct rc_json;
+struct rc_cli_json;
 void rc_cli_mesherr_text(const rc_mesherr_result *r, const rc_scene *scene, int temperatures,
                          int force_only);
-void rc_cli_mesherr_json(struct rc_json *j, const rc_mesherr_result *r, const rc_scene *scene,
+void rc_cli_mesherr_json(struct rc_cli_json *j, const rc_mesherr_result *r, const rc_scene *scene,
                          int temperatures);
 
 #endif /* RC_CLI_H */

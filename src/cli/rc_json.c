@@ -5,7 +5,7 @@
 
 #include <math.h>
 
-void rc_json_init(rc_json *j, FILE *fp) {
+void rc_cli_json_init(rc_cli_json *j, FILE *fp) {
   j->fp = fp;
   j->depth = 0;
   j->count[0] = 0;
@@ -13,7 +13,7 @@ void rc_json_init(rc_json *j, FILE *fp) {
 }
 
 /* Separator before a new value or key at the current level. */
-static void sep(rc_json *j) {
+static void sep(rc_cli_json *j) {
   if (j->after_key) {
     j->after_key = 0;
     return;
@@ -23,7 +23,7 @@ static void sep(rc_json *j) {
   }
 }
 
-static void open(rc_json *j, char c) {
+static void open(rc_cli_json *j, char c) {
   sep(j);
   fputc(c, j->fp);
   if (j->depth + 1 < RC_JSON_MAX_DEPTH) {
@@ -32,23 +32,23 @@ static void open(rc_json *j, char c) {
   j->count[j->depth] = 0;
 }
 
-static void close(rc_json *j, char c) {
+static void close(rc_cli_json *j, char c) {
   fputc(c, j->fp);
   if (j->depth > 0) {
     j->depth--;
   }
 }
 
-void rc_json_object_begin(rc_json *j) {
+void rc_cli_json_object_begin(rc_cli_json *j) {
   open(j, '{');
 }
-void rc_json_object_end(rc_json *j) {
+void rc_cli_json_object_end(rc_cli_json *j) {
   close(j, '}');
 }
-void rc_json_array_begin(rc_json *j) {
+void rc_cli_json_array_begin(rc_cli_json *j) {
   open(j, '[');
 }
-void rc_json_array_end(rc_json *j) {
+void rc_cli_json_array_end(rc_cli_json *j) {
   close(j, ']');
 }
 
@@ -82,14 +82,14 @@ static void write_string(FILE *fp, const char *s) {
   fputc('"', fp);
 }
 
-void rc_json_key(rc_json *j, const char *key) {
+void rc_cli_json_key(rc_cli_json *j, const char *key) {
   sep(j);
   write_string(j->fp, key);
   fputs(": ", j->fp);
   j->after_key = 1;
 }
 
-void rc_json_number(rc_json *j, double v) {
+void rc_cli_json_number(rc_cli_json *j, double v) {
   sep(j);
   if (isfinite(v)) {
     fprintf(j->fp, "%.17g", v);
@@ -98,55 +98,55 @@ void rc_json_number(rc_json *j, double v) {
   }
 }
 
-void rc_json_integer(rc_json *j, long long v) {
+void rc_cli_json_integer(rc_cli_json *j, long long v) {
   sep(j);
   fprintf(j->fp, "%lld", v);
 }
 
-void rc_json_string(rc_json *j, const char *s) {
+void rc_cli_json_string(rc_cli_json *j, const char *s) {
   sep(j);
   write_string(j->fp, s);
 }
 
-void rc_json_bool(rc_json *j, int v) {
+void rc_cli_json_bool(rc_cli_json *j, int v) {
   sep(j);
   fputs(v ? "true" : "false", j->fp);
 }
 
-void rc_json_vec3(rc_json *j, const double *v) {
-  rc_json_array_begin(j);
+void rc_cli_json_vec3(rc_cli_json *j, const double *v) {
+  rc_cli_json_array_begin(j);
   for (int i = 0; i < 3; i++) {
-    rc_json_number(j, v[i]);
+    rc_cli_json_number(j, v[i]);
   }
-  rc_json_array_end(j);
+  rc_cli_json_array_end(j);
 }
 
-void rc_json_kv_number(rc_json *j, const char *key, double v) {
-  rc_json_key(j, key);
-  rc_json_number(j, v);
+void rc_cli_json_kv_number(rc_cli_json *j, const char *key, double v) {
+  rc_cli_json_key(j, key);
+  rc_cli_json_number(j, v);
 }
 
-void rc_json_kv_integer(rc_json *j, const char *key, long long v) {
-  rc_json_key(j, key);
-  rc_json_integer(j, v);
+void rc_cli_json_kv_integer(rc_cli_json *j, const char *key, long long v) {
+  rc_cli_json_key(j, key);
+  rc_cli_json_integer(j, v);
 }
 
-void rc_json_kv_string(rc_json *j, const char *key, const char *v) {
-  rc_json_key(j, key);
-  rc_json_string(j, v);
+void rc_cli_json_kv_string(rc_cli_json *j, const char *key, const char *v) {
+  rc_cli_json_key(j, key);
+  rc_cli_json_string(j, v);
 }
 
-void rc_json_kv_bool(rc_json *j, const char *key, int v) {
-  rc_json_key(j, key);
-  rc_json_bool(j, v);
+void rc_cli_json_kv_bool(rc_cli_json *j, const char *key, int v) {
+  rc_cli_json_key(j, key);
+  rc_cli_json_bool(j, v);
 }
 
-void rc_json_kv_vec3(rc_json *j, const char *key, const double *v) {
-  rc_json_key(j, key);
-  rc_json_vec3(j, v);
+void rc_cli_json_kv_vec3(rc_cli_json *j, const char *key, const double *v) {
+  rc_cli_json_key(j, key);
+  rc_cli_json_vec3(j, v);
 }
 
-void rc_json_end(rc_json *j) {
+void rc_cli_json_end(rc_cli_json *j) {
   fputc('\n', j->fp);
   fflush(j->fp);
 }

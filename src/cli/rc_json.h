@@ -13,32 +13,32 @@
 
 #define RC_JSON_MAX_DEPTH 32
 
-typedef struct rc_json {
+typedef struct rc_cli_json {
   FILE *fp;
   int depth;
   int count[RC_JSON_MAX_DEPTH]; /* members written at each level */
   int after_key;                /* a key was written, its value comes next */
-} rc_json;
+} rc_cli_json;
 
-void rc_json_init(rc_json *j, FILE *fp);
-void rc_json_object_begin(rc_json *j);
-void rc_json_object_end(rc_json *j);
-void rc_json_array_begin(rc_json *j);
-void rc_json_array_end(rc_json *j);
-void rc_json_key(rc_json *j, const char *key);
-void rc_json_number(rc_json *j, double v);
-void rc_json_integer(rc_json *j, long long v);
-void rc_json_string(rc_json *j, const char *s);
-void rc_json_bool(rc_json *j, int v);
+void rc_cli_json_init(rc_cli_json *j, FILE *fp);
+void rc_cli_json_object_begin(rc_cli_json *j);
+void rc_cli_json_object_end(rc_cli_json *j);
+void rc_cli_json_array_begin(rc_cli_json *j);
+void rc_cli_json_array_end(rc_cli_json *j);
+void rc_cli_json_key(rc_cli_json *j, const char *key);
+void rc_cli_json_number(rc_cli_json *j, double v);
+void rc_cli_json_integer(rc_cli_json *j, long long v);
+void rc_cli_json_string(rc_cli_json *j, const char *s);
+void rc_cli_json_bool(rc_cli_json *j, int v);
 /* [x, y, z] */
-void rc_json_vec3(rc_json *j, const double *v);
-/* "key": value in one call (rc_json_key followed by the value writer). */
-void rc_json_kv_number(rc_json *j, const char *key, double v);
-void rc_json_kv_integer(rc_json *j, const char *key, long long v);
-void rc_json_kv_string(rc_json *j, const char *key, const char *v);
-void rc_json_kv_bool(rc_json *j, const char *key, int v);
-void rc_json_kv_vec3(rc_json *j, const char *key, const double *v);
+void rc_cli_json_vec3(rc_cli_json *j, const double *v);
+/* "key": value in one call (rc_cli_json_key followed by the value writer). */
+void rc_cli_json_kv_number(rc_cli_json *j, const char *key, double v);
+void rc_cli_json_kv_integer(rc_cli_json *j, const char *key, long long v);
+void rc_cli_json_kv_string(rc_cli_json *j, const char *key, const char *v);
+void rc_cli_json_kv_bool(rc_cli_json *j, const char *key, int v);
+void rc_cli_json_kv_vec3(rc_cli_json *j, const char *key, const double *v);
 /* Finish: a newline after the top-level value. */
-void rc_json_end(rc_json *j);
+void rc_cli_json_end(rc_cli_json *j);
 
 #endif /* RC_JSON_H */

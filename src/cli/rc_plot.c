@@ -164,9 +164,9 @@ static void gp_terminal(FILE *fp, const char *tmp_target, int w, int h) {
   fprintf(fp, "\n");
 }
 
-rc_status rc_plot_histogram(const char *tmp_target, const char *target, const char *study_file,
-                            const double *x, size_t n, const rc_summary *s, size_t bins,
-                            const char *name, rc_error *err) {
+rc_status rc_cli_plot_histogram(const char *tmp_target, const char *target, const char *study_file,
+                                const double *x, size_t n, const rc_study_summary *s, size_t bins,
+                                const char *name, rc_error *err) {
   rc_status status = RC_OK;
   plot_dir pd;
   size_t *counts = NULL;
@@ -178,7 +178,7 @@ rc_status rc_plot_histogram(const char *tmp_target, const char *target, const ch
   }
   counts = rc_calloc(bins, sizeof *counts);
   RC_CHECK_ALLOC(counts, bins * sizeof *counts);
-  rc_stats_histogram(counts, bins, s->min, s->max, x, n);
+  rc_study_stats_histogram(counts, bins, s->min, s->max, x, n);
   double w = (s->max - s->min) / (double)bins;
   fp = plot_file(&pd, "hist.dat", err);
   if (fp == NULL) {
@@ -225,8 +225,8 @@ cleanup:
   return status;
 }
 
-rc_status rc_plot_convergence(const char *tmp_target, const char *target, const double *x, size_t n,
-                              size_t npoint, const char *name, rc_error *err) {
+rc_status rc_cli_plot_convergence(const char *tmp_target, const char *target, const double *x,
+                                  size_t n, size_t npoint, const char *name, rc_error *err) {
   rc_status status = RC_OK;
   plot_dir pd;
   FILE *fp = NULL;
@@ -276,8 +276,9 @@ cleanup:
   return status;
 }
 
-rc_status rc_plot_tornado_draw(const char *tmp_target, const char *target, const rc_plot_tornado *t,
-                               size_t o, const char *name, rc_error *err) {
+rc_status rc_cli_plot_tornado_draw(const char *tmp_target, const char *target,
+                                   const rc_cli_plot_tornado *t, size_t o, const char *name,
+                                   rc_error *err) {
   rc_status status = RC_OK;
   plot_dir pd;
   FILE *fp = NULL;

@@ -29,30 +29,30 @@
 /* Histogram of x[0 .. n-1] in `bins` bins as a probability density, with
  * the normal density of the same mean and sigma (s: x's summary; the
  * message of a constant output names `study_file`). */
-RC_NODISCARD rc_status rc_plot_histogram(const char *tmp_target, const char *target,
-                                         const char *study_file, const double *x, size_t n,
-                                         const rc_summary *s, size_t bins, const char *name,
-                                         rc_error *err);
+RC_NODISCARD rc_status rc_cli_plot_histogram(const char *tmp_target, const char *target,
+                                             const char *study_file, const double *x, size_t n,
+                                             const rc_study_summary *s, size_t bins,
+                                             const char *name, rc_error *err);
 
 /* Running mean +- 2 mean errors and running standard deviation of x
  * (rc_study_convergence at up to `npoint` sample counts). */
-RC_NODISCARD rc_status rc_plot_convergence(const char *tmp_target, const char *target,
-                                           const double *x, size_t n, size_t npoint,
-                                           const char *name, rc_error *err);
+RC_NODISCARD rc_status rc_cli_plot_convergence(const char *tmp_target, const char *target,
+                                               const double *x, size_t n, size_t npoint,
+                                               const char *name, rc_error *err);
 
 /* One-at-a-time swings of output o (of noutput) over d parameters
  * (rc_study_tornado's arrays: base[noutput], f_lo and f_hi [d noutput]),
  * bars sorted by swing, the largest on top; q_lo, q_hi the quantile levels
  * for the title. */
-typedef struct rc_plot_tornado {
+typedef struct rc_cli_plot_tornado {
   const double *base, *f_lo, *f_hi;
   size_t nparam, noutput;
   const char *const *param_names; /* nparam */
   double q_lo, q_hi;
-} rc_plot_tornado;
+} rc_cli_plot_tornado;
 
-RC_NODISCARD rc_status rc_plot_tornado_draw(const char *tmp_target, const char *target,
-                                            const rc_plot_tornado *t, size_t o, const char *name,
-                                            rc_error *err);
+RC_NODISCARD rc_status rc_cli_plot_tornado_draw(const char *tmp_target, const char *target,
+                                                const rc_cli_plot_tornado *t, size_t o,
+                                                const char *name, rc_error *err);
 
 #endif /* RC_PLOT_H */

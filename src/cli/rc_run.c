@@ -26,13 +26,13 @@ const rc_cli_command rc_cli_commands[] = {
      "Reads and validates SCENE (scene XML), tessellates every part into two-sided\n"
      "facets, and prints per part the facet count, area (one face counted once) and\n"
      "bounding box, with a mesh-quality report. --vtu writes the mesh for ParaView.",
-     rc_cmd_mesh},
+     rc_cli_cmd_mesh},
     {"viewfactors", "Ray-trace exchange factors: part-to-part factors, escape, escape momentum.",
      "[SCENE] [options]",
      "Traces rays from every radiating face (Embree) and prints the area-weighted\n"
      "part-to-part exchange factors F[p][q], the escape fraction and the escape-momentum\n"
      "vector of every part, with standard errors and the reciprocity/closure defects.",
-     rc_cmd_viewfactors},
+     rc_cli_cmd_viewfactors},
     {"solve", "Radiosity and recoil force, torque and acceleration, with closures.",
      "[SCENE] [options]",
      "--mode thermal (default): steady-state temperatures of every facet (KINSOL) from\n"
@@ -44,7 +44,7 @@ const rc_cli_command rc_cli_commands[] = {
      "power, force and force per watt, and the net force, torque and acceleration with\n"
      "the energy and momentum closures. Run recoil solve --mode thermal --help for the\n"
      "thermal options.",
-     rc_cmd_solve},
+     rc_cli_cmd_solve},
     {"transient", "Thermal transient: temperatures, recoil force and torque over time (CVODE).",
      "[SCENE] --duration S --output-interval S [options]",
      "Integrates the thin-shell heat balance (radiation through the radiosity system,\n"
@@ -52,7 +52,7 @@ const rc_cli_command rc_cli_commands[] = {
      "steady state, a uniform temperature or a saved state, and writes the time series\n"
      "of force, torque, acceleration and part temperatures as CSV, with optional VTU\n"
      "files and a ParaView .pvd collection.",
-     rc_cmd_transient},
+     rc_cli_cmd_transient},
     {"pointlike", "Pointlike source method: illuminated fractions, force per watt, coefficients.",
      "[SCENE] [options]",
      "Integrates the fields of the scene's <pointlike> sources (isotropic, Lambertian,\n"
@@ -60,14 +60,14 @@ const rc_cli_command rc_cli_commands[] = {
      "reflection steps through pointlike reflectors, and prints the fraction of each\n"
      "source's power reaching each part, its force per watt, the force written linearly\n"
      "in the reflection coefficients of each material, and the net force and acceleration.",
-     rc_cmd_pointlike},
+     rc_cli_cmd_pointlike},
     {"compare", "Pointlike method beside the finite-element emission mode, side by side.",
      "[SCENE] [options]",
      "Runs the pointlike method and the finite-element emission mode with the same\n"
      "emitted powers (each source's power given to the part it models) and prints the\n"
      "illuminated fractions, force per watt and net acceleration of both, with relative\n"
      "differences (a column is kept for the finite-element thermal mode).",
-     rc_cmd_compare},
+     rc_cli_cmd_compare},
     {"study", "Sensitivity study: Monte Carlo over uncertain parameters, Sobol' indices, plots.",
      "STUDY [options]",
      "Reads STUDY (study XML: the scene, the mode emission, thermal or paper, the\n"
@@ -78,7 +78,7 @@ const rc_cli_command rc_cli_commands[] = {
      "Monte Carlo errors; --sobol adds first-order and total Sobol' indices (Saltelli)\n"
      "and a one-at-a-time tornado. --csv, --histogram, --convergence, --tornado write the\n"
      "samples and plots (gnuplot). Checkpoints every few seconds; --resume continues.",
-     rc_cmd_study},
+     rc_cli_cmd_study},
 };
 const size_t rc_cli_ncommands = sizeof rc_cli_commands / sizeof rc_cli_commands[0];
 
@@ -129,7 +129,7 @@ int rc_cli_run(int argc, char **argv) {
   }
   if (strcmp(argv[1], "--version") == 0) {
     printf("recoil %s\nlibxml2 %s\nEmbree %s\nCHOLMOD %s\nSUNDIALS %s\nMPI %s\n", RC_VERSION,
-           rc_scene_xml_version(), rc_embree_version(), rc_spd_cholmod_version(),
+           rc_scene_xml_version(), rc_trace_embree_version(), rc_spd_cholmod_version(),
            rc_sundials_version(), RC_HAVE_MPI ? "enabled" : "disabled");
     return finish(0);
   }

@@ -62,7 +62,7 @@ typedef enum rc_status { RC_STATUS_TABLE(RC_STATUS_ENUM_) RC_STATUS_COUNT } rc_s
 #define RC_ERROR_MSG_MAX 1024
 #define RC_ERROR_SRC_MAX 128
 
-/* Plain bytes (no pointers), so that rc_mpi can broadcast a record. */
+/* Plain bytes (no pointers), so that rc_study_mpi can broadcast a record. */
 typedef struct rc_error {
   rc_status status;             /* RC_OK when no error is recorded */
   char file[RC_ERROR_FILE_MAX]; /* file the error refers to, "" if none */

@@ -5,7 +5,7 @@
  * rc_progress_bar and rc_progress_fmt_time are the pieces (the study draws
  * its own line with them); rc_progress_update draws a whole line at most
  * every 0.2 s from the fraction done (its signature fits the progress
- * callbacks of rc_pointlike_options).  Not thread-safe: call from one thread.
+ * callbacks of rc_pl_options).  Not thread-safe: call from one thread.
  */
 #ifndef RC_PROGRESS_H
 #define RC_PROGRESS_H

@@ -155,7 +155,7 @@ static void books_faces(force_sums *s, rc_force_workspace *ws, const force_out *
 /* Eq. 14: the absorbed power from the deposits. */
 static void books_absorbed(force_sums *s, rc_force_workspace *ws, const force_out *o,
                            const rc_mesh *m, const rc_trace_result *r,
-                           const rc_face_optics *optics) {
+                           const rc_radiosity_optics *optics) {
   const double *dep = ws->dep;
   for (size_t k = 0; k < r->nface; k++) {
     if (dep[k] == 0.0) {
@@ -234,7 +234,7 @@ static void books_finish(rc_force_result *out, const force_sums *s, const rc_for
 /* The three passes on a zeroed workspace. */
 static void books(rc_force_result *out, rc_force_workspace *ws, const force_out *o,
                   const rc_mesh *m, const rc_trace_result *r, const rc_trace_channel *ch,
-                  const rc_face_optics *optics, const double *E, const double *J,
+                  const rc_radiosity_optics *optics, const double *E, const double *J,
                   const double *com) {
   force_sums s;
   memset(&s, 0, sizeof s);
@@ -252,7 +252,7 @@ static rc_status check_sizes(const rc_mesh *m, const rc_trace_result *r, rc_erro
 }
 
 rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m, const rc_trace_result *r,
-                           int which, const rc_face_optics *optics, const double *E,
+                           int which, const rc_radiosity_optics *optics, const double *E,
                            const double *J, const double *com, int per_face, rc_error *err) {
   rc_status status = RC_OK;
   const rc_trace_channel *ch = rc_trace_channel_get(r, which);
@@ -287,9 +287,9 @@ cleanup:
 }
 
 rc_status rc_force_compute_ws(rc_force_workspace *ws, rc_force_result *out, const rc_mesh *m,
-                              const rc_trace_result *r, int which, const rc_face_optics *optics,
-                              const double *E, const double *J, const double *com, int parts,
-                              rc_error *err) {
+                              const rc_trace_result *r, int which,
+                              const rc_radiosity_optics *optics, const double *E, const double *J,
+                              const double *com, int parts, rc_error *err) {
   rc_status status = RC_OK;
   const rc_trace_channel *ch = rc_trace_channel_get(r, which);
   force_out o = {NULL, NULL, NULL, NULL};
@@ -321,7 +321,7 @@ cleanup:
  * Eqs. 18a-18c): six functionals Y_k = u_k . F or u_k . tau, their
  * sensitivities to the channel's values, and rc_trace_linear_var. */
 rc_status rc_force_errors(rc_force_result *res, const rc_mesh *m, const rc_trace_result *r,
-                          int which, const rc_face_optics *optics, rc_radiosity *rad,
+                          int which, const rc_radiosity_optics *optics, rc_radiosity *rad,
                           const double *J, const double *com, rc_error *err) {
   rc_status status = RC_OK;
   const rc_trace_channel *ch = rc_trace_channel_get(r, which);

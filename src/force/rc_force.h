@@ -76,7 +76,7 @@ typedef struct rc_force_result {
  */
 RC_NODISCARD rc_status rc_force_compute(rc_force_result *out, const rc_mesh *m,
                                         const rc_trace_result *r, int which,
-                                        const rc_face_optics *optics, const double *E,
+                                        const rc_radiosity_optics *optics, const double *E,
                                         const double *J, const double *com, int per_face,
                                         rc_error *err);
 
@@ -111,7 +111,7 @@ void rc_force_workspace_destroy(rc_force_workspace **ws);
  */
 RC_NODISCARD rc_status rc_force_compute_ws(rc_force_workspace *ws, rc_force_result *out,
                                            const rc_mesh *m, const rc_trace_result *r, int which,
-                                           const rc_face_optics *optics, const double *E,
+                                           const rc_radiosity_optics *optics, const double *E,
                                            const double *J, const double *com, int parts,
                                            rc_error *err);
 
@@ -131,7 +131,7 @@ RC_NODISCARD rc_status rc_force_compute_ws(rc_force_workspace *ws, rc_force_resu
  */
 RC_NODISCARD rc_status rc_force_errors(rc_force_result *res, const rc_mesh *m,
                                        const rc_trace_result *r, int which,
-                                       const rc_face_optics *optics, rc_radiosity *rad,
+                                       const rc_radiosity_optics *optics, rc_radiosity *rad,
                                        const double *J, const double *com, rc_error *err);
 
 #endif /* RC_FORCE_H */

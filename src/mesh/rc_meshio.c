@@ -684,8 +684,8 @@ static rc_status read_stl_auto(rc_mesh *m, const char *data, size_t size, const 
  * facet, truncated file, no facets), RC_ERR_LIMIT (FILE:LINE of the facet
  * that crosses max_facets; line 0 for binary STL), RC_ERR_NOMEM, RC_ERR_IO.
  */
-rc_status rc_meshio_read(rc_mesh **out, const char *path, rc_meshio_format format,
-                         size_t max_facets, rc_error *err) {
+rc_status rc_mesh_io_read(rc_mesh **out, const char *path, rc_mesh_io_format format,
+                          size_t max_facets, rc_error *err) {
   rc_status status = RC_OK;
   char *data = NULL;
   size_t size = 0;
@@ -823,8 +823,8 @@ static void write_stl_ascii(const rc_mesh *m, FILE *fp) {
  * RC_ERR_IO when the file cannot be created or completed; an existing file
  * at path is then left untouched.
  */
-rc_status rc_meshio_write(const rc_mesh *m, const char *path, rc_meshio_format format,
-                          rc_error *err) {
+rc_status rc_mesh_io_write(const rc_mesh *m, const char *path, rc_mesh_io_format format,
+                           rc_error *err) {
   rc_status status = RC_OK;
   rc_outfile of = {NULL, NULL, NULL};
   if (format == RC_MESHIO_AUTO) {

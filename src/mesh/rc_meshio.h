@@ -13,12 +13,12 @@
 
 #include "rc_mesh.h"
 
-typedef enum rc_meshio_format {
+typedef enum rc_mesh_io_format {
   RC_MESHIO_AUTO = 0, /* from the file name (.obj / .stl) */
   RC_MESHIO_OBJ,
   RC_MESHIO_STL_ASCII,
   RC_MESHIO_STL_BINARY
-} rc_meshio_format;
+} rc_mesh_io_format;
 
 /*
  * Read a mesh file. path: the file; format: RC_MESHIO_AUTO picks OBJ by
@@ -28,13 +28,13 @@ typedef enum rc_meshio_format {
  * a facet whose area overflows to infinity, bad index), RC_ERR_LIMIT,
  * RC_ERR_NOMEM.
  */
-RC_NODISCARD rc_status rc_meshio_read(rc_mesh **out, const char *path, rc_meshio_format format,
-                                      size_t max_facets, rc_error *err);
+RC_NODISCARD rc_status rc_mesh_io_read(rc_mesh **out, const char *path, rc_mesh_io_format format,
+                                       size_t max_facets, rc_error *err);
 
 /* Write the mesh's facets (geometry only) in the given format (AUTO: from
  * the extension; .stl means binary). Coordinates are written so that they
  * read back bit-identical (OBJ: %.17g; binary STL stores float). */
-RC_NODISCARD rc_status rc_meshio_write(const rc_mesh *m, const char *path, rc_meshio_format format,
-                                       rc_error *err);
+RC_NODISCARD rc_status rc_mesh_io_write(const rc_mesh *m, const char *path,
+                                        rc_mesh_io_format format, rc_error *err);
 
 #endif /* RC_MESHIO_H */

@@ -26,7 +26,7 @@
 /* Default degenerate-area threshold, relative to the squared bbox diagonal. */
 #define RC_QUALITY_DEFAULT_DEGENERATE 1e-14
 
-void rc_quality_options_default(rc_quality_options *opt) {
+void rc_mesh_quality_options_default(rc_mesh_quality_options *opt) {
   opt->sliver_quality = RC_QUALITY_DEFAULT_SLIVER;
   opt->degenerate_area = RC_QUALITY_DEFAULT_DEGENERATE;
 }
@@ -53,13 +53,13 @@ static int edge_cmp(const void *pa, const void *pb) {
  * are not finite and >= 0; RC_ERR_NOMEM for the edge records. *out is zeroed
  * on failure.
  */
-rc_status rc_quality_check(rc_quality_report *out, const rc_mesh *m, size_t first, size_t count,
-                           const rc_quality_options *opt, rc_error *err) {
+rc_status rc_mesh_quality_check(rc_mesh_quality_report *out, const rc_mesh *m, size_t first,
+                                size_t count, const rc_mesh_quality_options *opt, rc_error *err) {
   rc_status status = RC_OK;
   edge_rec *edges = NULL;
-  rc_quality_report r = {0};
-  rc_quality_options o;
-  rc_quality_options_default(&o);
+  rc_mesh_quality_report r = {0};
+  rc_mesh_quality_options o;
+  rc_mesh_quality_options_default(&o);
   if (opt) {
     o = *opt;
   }
@@ -148,7 +148,7 @@ rc_status rc_quality_check(rc_quality_report *out, const rc_mesh *m, size_t firs
 cleanup:
   rc_free(edges);
   if (status != RC_OK) {
-    rc_quality_report zero = {0};
+    rc_mesh_quality_report zero = {0};
     r = zero;
   }
   *out = r;

@@ -14,15 +14,15 @@
 
 #include "rc_mesh.h"
 
-typedef struct rc_quality_options {
+typedef struct rc_mesh_quality_options {
   double sliver_quality;  /* facets with q below this are slivers; default 0.01 */
   double degenerate_area; /* facets with A below this x (bbox diagonal)^2 are degenerate;
                              default 1e-14 */
-} rc_quality_options;
+} rc_mesh_quality_options;
 
-void rc_quality_options_default(rc_quality_options *opt);
+void rc_mesh_quality_options_default(rc_mesh_quality_options *opt);
 
-typedef struct rc_quality_report {
+typedef struct rc_mesh_quality_report {
   size_t facets;
   size_t degenerate;         /* zero or negligible area */
   size_t slivers;            /* q < sliver_quality (degenerate ones excluded) */
@@ -31,10 +31,11 @@ typedef struct rc_quality_report {
   size_t inconsistent_edges; /* shared edges traversed in the same direction twice */
   double min_quality;        /* smallest q over non-degenerate facets (1 if none) */
   size_t worst_facet;        /* index of the facet with min_quality */
-} rc_quality_report;
+} rc_mesh_quality_report;
 
 /* Report on facets [first, first + count) of m (count 0: to the end). */
-RC_NODISCARD rc_status rc_quality_check(rc_quality_report *out, const rc_mesh *m, size_t first,
-                                        size_t count, const rc_quality_options *opt, rc_error *err);
+RC_NODISCARD rc_status rc_mesh_quality_check(rc_mesh_quality_report *out, const rc_mesh *m,
+                                             size_t first, size_t count,
+                                             const rc_mesh_quality_options *opt, rc_error *err);
 
 #endif /* RC_QUALITY_H */

@@ -25,7 +25,7 @@
  * computed on the exact surface in local coordinates and then mapped through
  * the primitive's rigid transform.
  *
- * Resolution rules (rc_tess_resolve).  A count given as 0 is derived from
+ * Resolution rules (rc_mesh_tess_resolve).  A count given as 0 is derived from
  * the primitive's max_edge e (m, > 0); ceil(x) below is taken after shrinking
  * x by the relative slack RC_TESS_CEIL_SLACK, so that 0.3 / 0.1 gives 3:
  *   circles:    segments   = max(RC_TESS_MIN_SEGMENTS, ceil(C / e)), C = the
@@ -79,11 +79,11 @@ static const char *const kind_name[RC_PRIM_KIND_COUNT] = {
     [RC_PRIM_PARABOLOID] = "paraboloid", [RC_PRIM_MESH] = "mesh",
 };
 
-static const char *prim_name(const rc_primitive *p) {
+static const char *prim_name(const rc_scene_primitive *p) {
   return ((int)p->kind >= 0 && p->kind < RC_PRIM_KIND_COUNT) ? kind_name[p->kind] : "primitive";
 }
 
-void rc_tess_options_default(rc_tess_options *opt) {
+void rc_mesh_tess_options_default(rc_mesh_tess_options *opt) {
   opt->max_facets = RC_MESH_DEFAULT_MAX_FACETS;
 }
 
@@ -107,7 +107,7 @@ static int pick(int given, double x, double e, int lo) {
 
 /* Meridian arc length of z = r^2 / (4 f) from the vertex to radius r:
  * s(r) = f (u sqrt(1 + u^2) + asinh(u)), u = r / (2 f). */
-double rc_tess_parab_arc(double r, double f) {
+double rc_mesh_tess_parab_arc(double r, double f) {
   double u = r / (2.0 * f);
   return f * (u * sqrt(1.0 + u * u) + asinh(u));
 }
@@ -118,7 +118,7 @@ static double max2(double a, double b) {
 
 /* The resolution rules of the file header; fields a kind does not use are
  * 0; counts given in p (non-zero) are copied unchanged. */
-void rc_tess_resolve(rc_tess_resolution *res, const rc_primitive *p) {
+void rc_mesh_tess_resolve(rc_mesh_tess_resolution *res, const rc_scene_primitive *p) {
   double e = p->max_edge;
   memset(res, 0, sizeof *res);
   switch (p->kind) {
@@ -160,7 +160,7 @@ void rc_tess_resolve(rc_tess_resolution *res, const rc_primitive *p) {
     break;
   case RC_PRIM_PARABOLOID:
     res->segments = pick(p->segments, RC_PI * p->diameter, e, RC_TESS_MIN_SEGMENTS);
-    res->rings = pick(p->rings, rc_tess_parab_arc(0.5 * p->diameter, p->focal_length), e, 1);
+    res->rings = pick(p->rings, rc_mesh_tess_parab_arc(0.5 * p->diameter, p->focal_length), e, 1);
     break;
   case RC_PRIM_POLYGON:
   case RC_PRIM_MESH:
@@ -177,7 +177,7 @@ static int positive(double x) {
 }
 
 /* Check one resolution count: given >= lo, or 0 with a usable max_edge. */
-static rc_status check_count(const rc_primitive *p, int given, int lo, const char *what,
+static rc_status check_count(const rc_scene_primitive *p, int given, int lo, const char *what,
                              rc_error *err) {
   if (given == 0) {
     if (!positive(p->max_edge)) {
@@ -195,7 +195,7 @@ static rc_status check_count(const rc_primitive *p, int given, int lo, const cha
 }
 
 /* Check that a size is finite and > 0 (or >= 0 with zero_ok). */
-static rc_status check_size(const rc_primitive *p, double x, int zero_ok, const char *what,
+static rc_status check_size(const rc_scene_primitive *p, double x, int zero_ok, const char *what,
                             rc_error *err) {
   if (!isfinite(x) || x < 0.0 || (x == 0.0 && !zero_ok)) {
     return rc_error_set(err, RC_ERR_INPUT, p->file, p->line, "%s: %s must be finite and %s, got %g",
@@ -206,7 +206,7 @@ static rc_status check_size(const rc_primitive *p, double x, int zero_ok, const 
 
 /* Parameter checks of everything but the polygon's geometry (which needs
  * the full analysis of tess_polygon). */
-static rc_status validate(const rc_primitive *p, rc_error *err) {
+static rc_status validate(const rc_scene_primitive *p, rc_error *err) {
   rc_status status = RC_OK;
   switch (p->kind) {
   case RC_PRIM_RECTANGLE:
@@ -303,7 +303,7 @@ cleanup:
 /* Mesh files                                                                */
 
 /* Read the file, then append v -> R (scale v) + t with m's attributes. */
-static rc_status tess_mesh(rc_mesh *m, const rc_primitive *p, rc_error *err) {
+static rc_status tess_mesh(rc_mesh *m, const rc_scene_primitive *p, rc_error *err) {
   rc_status status = RC_OK;
   rc_mesh *src = NULL;
   size_t left = m->nfacet < m->max_facets ? m->max_facets - m->nfacet : 0;
@@ -311,7 +311,7 @@ static rc_status tess_mesh(rc_mesh *m, const rc_primitive *p, rc_error *err) {
     RC_FAIL(RC_ERR_LIMIT, p->file, p->line, "mesh %s: no facets left under the limit of %zu facets",
             p->mesh_file, m->max_facets);
   }
-  RC_TRY(rc_meshio_read(&src, p->mesh_file, RC_MESHIO_AUTO, left, err));
+  RC_TRY(rc_mesh_io_read(&src, p->mesh_file, RC_MESHIO_AUTO, left, err));
   if (src->nfacet > left) {
     RC_FAIL(RC_ERR_LIMIT, p->file, p->line,
             "mesh %s has %zu facets, more than the %zu left under the limit of %zu", p->mesh_file,
@@ -336,14 +336,14 @@ cleanup:
  * see the file header): rectangle 2 nu nv; box 4 (nx ny + ny nz + nz nx);
  * polygon n - 2 for n distinct points; round primitives S (2 I - P) for a
  * profile of I intervals with P poles; mesh 0 (unknown before reading).
- * A primitive that rc_tess_primitive would reject for its parameters
+ * A primitive that rc_mesh_tess_primitive would reject for its parameters
  * counts 0.  Computed in double: absurd resolutions do not overflow. */
-double rc_tess_count(const rc_primitive *p) {
-  rc_tess_resolution res;
+double rc_mesh_tess_count(const rc_scene_primitive *p) {
+  rc_mesh_tess_resolution res;
   if (validate(p, NULL) != RC_OK) {
     return 0.0;
   }
-  rc_tess_resolve(&res, p);
+  rc_mesh_tess_resolve(&res, p);
   double d0 = res.divisions[0], d1 = res.divisions[1], d2 = res.divisions[2];
   switch (p->kind) {
   case RC_PRIM_RECTANGLE:
@@ -351,7 +351,8 @@ double rc_tess_count(const rc_primitive *p) {
   case RC_PRIM_BOX:
     return 4.0 * (d0 * d1 + d1 * d2 + d2 * d0);
   case RC_PRIM_POLYGON: {
-    size_t n = rc_tess_poly_clean(p, RC_TESS_POLYGON_REL_TOL * rc_tess_poly_diameter(p), NULL);
+    size_t n =
+        rc_mesh_tess_poly_clean(p, RC_TESS_POLYGON_REL_TOL * rc_mesh_tess_poly_diameter(p), NULL);
     return n >= 3 ? (double)(n - 2) : 0.0;
   }
   case RC_PRIM_MESH:
@@ -359,8 +360,8 @@ double rc_tess_count(const rc_primitive *p) {
   default: {
     profile pf;
     double nf = 0.0, nv = 0.0;
-    if (rc_tess_profile_setup(&pf, p, &res)) {
-      rc_tess_profile_counts(&pf, &nf, &nv);
+    if (rc_mesh_tess_profile_setup(&pf, p, &res)) {
+      rc_mesh_tess_profile_counts(&pf, &nf, &nv);
     }
     return nf;
   }
@@ -371,8 +372,8 @@ double rc_tess_count(const rc_primitive *p) {
  * must have finite coordinates and areas: sizes, transforms and mesh scales
  * are each finite, but their products can overflow (a sphere of radius
  * 1e200 m has facets of infinite area). */
-static rc_status check_finite(const rc_mesh *m, size_t v0, size_t f0, const rc_part *part,
-                              const rc_primitive *p, rc_error *err) {
+static rc_status check_finite(const rc_mesh *m, size_t v0, size_t f0, const rc_scene_part *part,
+                              const rc_scene_primitive *p, rc_error *err) {
   rc_status status = RC_OK;
   for (size_t i = 3 * v0; i < 3 * m->nvert; i++) {
     if (!isfinite(m->vert[i])) {
@@ -394,9 +395,9 @@ cleanup:
   return status;
 }
 
-static void format_resolution(char *buf, size_t n, const rc_primitive *p) {
-  rc_tess_resolution res;
-  rc_tess_resolve(&res, p);
+static void format_resolution(char *buf, size_t n, const rc_scene_primitive *p) {
+  rc_mesh_tess_resolution res;
+  rc_mesh_tess_resolve(&res, p);
   snprintf(buf, n, "%s: segments=%d, divisions=%d %d %d, rings=%d", prim_name(p), res.segments,
            res.divisions[0], res.divisions[1], res.divisions[2], res.rings);
 }
@@ -405,14 +406,14 @@ static void format_resolution(char *buf, size_t n, const rc_primitive *p) {
  * against the facets left under m->max_facets (RC_ERR_LIMIT at
  * p->file:p->line, before anything is allocated), then tessellate.  On any
  * failure m is rolled back to its vertex and facet counts on entry. */
-rc_status rc_tess_primitive(rc_mesh *m, const rc_primitive *p, rc_error *err) {
+rc_status rc_mesh_tess_primitive(rc_mesh *m, const rc_scene_primitive *p, rc_error *err) {
   rc_status status = RC_OK;
   size_t nv0 = m->nvert, nf0 = m->nfacet;
-  rc_tess_resolution res;
+  rc_mesh_tess_resolution res;
   RC_TRY(validate(p, err));
-  rc_tess_resolve(&res, p);
+  rc_mesh_tess_resolve(&res, p);
   if (p->kind != RC_PRIM_MESH) {
-    double count = rc_tess_count(p);
+    double count = rc_mesh_tess_count(p);
     double left = m->nfacet < m->max_facets ? (double)(m->max_facets - m->nfacet) : 0.0;
     if (count > left) {
       char rb[256];
@@ -425,23 +426,23 @@ rc_status rc_tess_primitive(rc_mesh *m, const rc_primitive *p, rc_error *err) {
   }
   switch (p->kind) {
   case RC_PRIM_RECTANGLE:
-    RC_TRY(rc_tess_rectangle(m, p, &res, err));
+    RC_TRY(rc_mesh_tess_rectangle(m, p, &res, err));
     break;
   case RC_PRIM_BOX:
-    RC_TRY(rc_tess_box(m, p, &res, err));
+    RC_TRY(rc_mesh_tess_box(m, p, &res, err));
     break;
   case RC_PRIM_POLYGON:
-    RC_TRY(rc_tess_polygon(m, p, err));
+    RC_TRY(rc_mesh_tess_polygon(m, p, err));
     break;
   case RC_PRIM_MESH:
     RC_TRY(tess_mesh(m, p, err));
     break;
   default: {
     profile pf;
-    if (!rc_tess_profile_setup(&pf, p, &res)) {
+    if (!rc_mesh_tess_profile_setup(&pf, p, &res)) {
       RC_FAIL(RC_ERR_INTERNAL, p->file, p->line, "no tessellation for %s", prim_name(p));
     }
-    RC_TRY(rc_tess_profile_sweep(m, p, &pf, err));
+    RC_TRY(rc_mesh_tess_profile_sweep(m, p, &pf, err));
     break;
   }
   }
@@ -453,34 +454,34 @@ cleanup:
   return status;
 }
 
-/* Two passes: the predicted total (sum of rc_tess_count, in double) is
+/* Two passes: the predicted total (sum of rc_mesh_tess_count, in double) is
  * checked against the limit before the mesh is created (RC_ERR_LIMIT at the
  * primitive where the running sum first exceeds it); then each part gets
  * rc_mesh_begin_part and each primitive its attributes (part index, part
  * materials, sides = part->sides, or front for closed primitives and both
  * for open ones).  opt NULL or opt->max_facets 0: RC_MESH_DEFAULT_MAX_FACETS.
  * On failure the partial mesh is destroyed and *out is NULL. */
-rc_status rc_tess_scene(rc_mesh **out, const rc_scene *scene, const rc_tess_options *opt,
-                        rc_error *err) {
+rc_status rc_mesh_tess_scene(rc_mesh **out, const rc_scene *scene, const rc_mesh_tess_options *opt,
+                             rc_error *err) {
   rc_status status = RC_OK;
   rc_mesh *m = NULL;
   *out = NULL;
   if (scene == NULL) {
-    RC_FAIL(RC_ERR_INTERNAL, NULL, 0, "rc_tess_scene: no scene");
+    RC_FAIL(RC_ERR_INTERNAL, NULL, 0, "rc_mesh_tess_scene: no scene");
   }
   size_t max_facets = opt && opt->max_facets ? opt->max_facets : RC_MESH_DEFAULT_MAX_FACETS;
   double total = 0.0;
   for (size_t ip = 0; ip < scene->nparts; ip++) {
     for (size_t k = 0; k < scene->parts[ip].nprims; k++) {
-      total += rc_tess_count(&scene->parts[ip].prims[k]);
+      total += rc_mesh_tess_count(&scene->parts[ip].prims[k]);
     }
   }
   if (total > (double)max_facets) {
     double run = 0.0;
     for (size_t ip = 0; ip < scene->nparts; ip++) {
       for (size_t k = 0; k < scene->parts[ip].nprims; k++) {
-        const rc_primitive *p = &scene->parts[ip].prims[k];
-        run += rc_tess_count(p);
+        const rc_scene_primitive *p = &scene->parts[ip].prims[k];
+        run += rc_mesh_tess_count(p);
         if (run > (double)max_facets) {
           char rb[256];
           format_resolution(rb, sizeof rb, p);
@@ -494,14 +495,14 @@ rc_status rc_tess_scene(rc_mesh **out, const rc_scene *scene, const rc_tess_opti
   }
   RC_TRY(rc_mesh_create(&m, max_facets, err));
   for (size_t ip = 0; ip < scene->nparts; ip++) {
-    const rc_part *part = &scene->parts[ip];
+    const rc_scene_part *part = &scene->parts[ip];
     RC_TRY(rc_mesh_begin_part(m, err));
     if (part->material > UINT32_MAX || part->back_material > UINT32_MAX) {
       RC_FAIL(RC_ERR_INPUT, scene->file, part->line, "part %s: material index out of range",
               part->name ? part->name : "?");
     }
     for (size_t k = 0; k < part->nprims; k++) {
-      const rc_primitive *p = &part->prims[k];
+      const rc_scene_primitive *p = &part->prims[k];
       int sides = part->sides ? part->sides : (p->closed ? RC_SIDE_FRONT : RC_SIDE_BOTH);
       if (sides == RC_SIDE_NONE) {
         sides = 0; /* neither face radiates */
@@ -509,7 +510,7 @@ rc_status rc_tess_scene(rc_mesh **out, const rc_scene *scene, const rc_tess_opti
       rc_mesh_set_attributes(m, (uint32_t)ip, (uint32_t)part->material,
                              (uint32_t)part->back_material, (uint8_t)sides);
       size_t v0 = m->nvert, f0 = m->nfacet;
-      RC_TRY(rc_tess_primitive(m, p, err));
+      RC_TRY(rc_mesh_tess_primitive(m, p, err));
       RC_TRY(check_finite(m, v0, f0, part, p, err));
     }
   }

@@ -21,11 +21,11 @@
  * (20 000 points: about 3 CPU seconds). */
 #define RC_TESS_POLYGON_MAX_POINTS 20000
 
-typedef struct rc_tess_options {
+typedef struct rc_mesh_tess_options {
   size_t max_facets; /* limit on the facet count; default RC_MESH_DEFAULT_MAX_FACETS */
-} rc_tess_options;
+} rc_mesh_tess_options;
 
-void rc_tess_options_default(rc_tess_options *opt);
+void rc_mesh_tess_options_default(rc_mesh_tess_options *opt);
 
 /*
  * Tessellate every part of the scene, in order, into a new mesh.
@@ -39,23 +39,24 @@ void rc_tess_options_default(rc_tess_options *opt);
  * file, a vertex coordinate or facet area that overflows to infinity: FILE:LINE
  * of the primitive, ...), RC_ERR_NOMEM.
  */
-RC_NODISCARD rc_status rc_tess_scene(rc_mesh **out, const rc_scene *scene,
-                                     const rc_tess_options *opt, rc_error *err);
+RC_NODISCARD rc_status rc_mesh_tess_scene(rc_mesh **out, const rc_scene *scene,
+                                          const rc_mesh_tess_options *opt, rc_error *err);
 
 /* Number of facets the primitive will produce (as a double, so that absurd
  * resolutions do not overflow). Mesh primitives: 0 (known only once read). */
-double rc_tess_count(const rc_primitive *p);
+double rc_mesh_tess_count(const rc_scene_primitive *p);
 
 /* Append one primitive to m with m's current attributes, mapped through the
  * primitive's xform. */
-RC_NODISCARD rc_status rc_tess_primitive(rc_mesh *m, const rc_primitive *p, rc_error *err);
+RC_NODISCARD rc_status rc_mesh_tess_primitive(rc_mesh *m, const rc_scene_primitive *p,
+                                              rc_error *err);
 
 /* Resolution actually used for the primitive (after max_edge is applied). */
-typedef struct rc_tess_resolution {
+typedef struct rc_mesh_tess_resolution {
   int segments;
   int divisions[3];
   int rings;
-} rc_tess_resolution;
-void rc_tess_resolve(rc_tess_resolution *res, const rc_primitive *p);
+} rc_mesh_tess_resolution;
+void rc_mesh_tess_resolve(rc_mesh_tess_resolution *res, const rc_scene_primitive *p);
 
 #endif /* RC_TESS_H */

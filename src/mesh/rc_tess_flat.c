@@ -32,8 +32,8 @@ cleanup:
 
 /* Rectangle a x b centred in the xy-plane, front +z, grid nu x nv:
  * vertex (i, j) at (a (i/nu - 1/2), b (j/nv - 1/2), 0). */
-rc_status rc_tess_rectangle(rc_mesh *m, const rc_primitive *p, const rc_tess_resolution *res,
-                            rc_error *err) {
+rc_status rc_mesh_tess_rectangle(rc_mesh *m, const rc_scene_primitive *p,
+                                 const rc_mesh_tess_resolution *res, rc_error *err) {
   rc_status status = RC_OK;
   size_t nu = (size_t)res->divisions[0], nv = (size_t)res->divisions[1];
   RC_TRY(rc_mesh_reserve(m, (nu + 1) * (nv + 1), 2 * nu * nv, err));
@@ -42,7 +42,7 @@ rc_status rc_tess_rectangle(rc_mesh *m, const rc_primitive *p, const rc_tess_res
     for (size_t i = 0; i <= nu; i++) {
       double x = p->size[0] * ((double)i / (double)nu - 0.5);
       double y = p->size[1] * ((double)j / (double)nv - 0.5);
-      RC_TRY(rc_tess_add_local(m, p, rc_v3(x, y, 0.0), err));
+      RC_TRY(rc_mesh_tess_add_local(m, p, rc_v3(x, y, 0.0), err));
     }
   }
   for (size_t j = 0; j < nv; j++) {
@@ -100,8 +100,8 @@ static void box_perimeter(size_t q, size_t nx, size_t ny, size_t *i, size_t *j) 
 
 /* Box a x b x c centred at the origin, outward, faces gridded by
  * (nx, ny, nz); lattice point (i, j, k) at (a (i/nx - 1/2), ...). */
-rc_status rc_tess_box(rc_mesh *m, const rc_primitive *p, const rc_tess_resolution *res,
-                      rc_error *err) {
+rc_status rc_mesh_tess_box(rc_mesh *m, const rc_scene_primitive *p,
+                           const rc_mesh_tess_resolution *res, rc_error *err) {
   rc_status status = RC_OK;
   size_t n[3] = {(size_t)res->divisions[0], (size_t)res->divisions[1], (size_t)res->divisions[2]};
   size_t nxy = (n[0] + 1) * (n[1] + 1), per = 2 * (n[0] + n[1]);
@@ -128,7 +128,7 @@ rc_status rc_tess_box(rc_mesh *m, const rc_primitive *p, const rc_tess_resolutio
     for (int d = 0; d < 3; d++) {
       c[d] = p->size[d] * ((double)ijk[d] / (double)n[d] - 0.5);
     }
-    RC_TRY(rc_tess_add_local(m, p, rc_v3(c[0], c[1], c[2]), err));
+    RC_TRY(rc_mesh_tess_add_local(m, p, rc_v3(c[0], c[1], c[2]), err));
   }
   /* faces: fixed axis and side, and two in-face axes d1, d2 with
    * e_d1 x e_d2 = outward normal */
@@ -164,12 +164,12 @@ cleanup:
 /* ------------------------------------------------------------------------ */
 /* Polygon                                                                   */
 
-static rc_vec3 poly_pt(const rc_primitive *p, size_t i) {
+static rc_vec3 poly_pt(const rc_scene_primitive *p, size_t i) {
   return rc_v3_load(p->points + 3 * i);
 }
 
 /* Largest point-to-point distance of the polygon's points. */
-double rc_tess_poly_diameter(const rc_primitive *p) {
+double rc_mesh_tess_poly_diameter(const rc_scene_primitive *p) {
   double d2 = 0.0;
   for (size_t i = 0; i < p->npoints; i++) {
     for (size_t j = i + 1; j < p->npoints; j++) {
@@ -184,7 +184,7 @@ double rc_tess_poly_diameter(const rc_primitive *p) {
 /* Drop points within tol of the previously kept one, then trailing kept
  * points within tol of the first (a repeated closing point).  Returns the
  * number of distinct points; keep (may be NULL) receives their indices. */
-size_t rc_tess_poly_clean(const rc_primitive *p, double tol, size_t *keep) {
+size_t rc_mesh_tess_poly_clean(const rc_scene_primitive *p, double tol, size_t *keep) {
   size_t kept = 0, trail = 0, last = 0;
   for (size_t i = 0; i < p->npoints; i++) {
     if (kept > 0 && rc_v3_norm(rc_v3_sub(poly_pt(p, i), poly_pt(p, last))) <= tol) {
@@ -283,8 +283,8 @@ static void sym3_eigen(double a[3][3], double v[3][3]) {
 /* Simplicity of the polygon's n points xy (2D, in its plane; keep: their
  * indices among the given points): consecutive edges must not fold back,
  * others must not meet (RC_ERR_INPUT naming the edges). */
-static rc_status poly_check_simple(const rc_primitive *p, const double *xy, const size_t *keep,
-                                   size_t n, double tol, rc_error *err) {
+static rc_status poly_check_simple(const rc_scene_primitive *p, const double *xy,
+                                   const size_t *keep, size_t n, double tol, rc_error *err) {
   rc_status status = RC_OK;
   for (size_t i = 0; i < n; i++) {
     size_t i1 = (i + 1) % n, i2 = (i + 2) % n;
@@ -325,16 +325,16 @@ cleanup:
  * point within tol = RC_TESS_POLYGON_REL_TOL x D of a line counts as on it
  * (left_of, not_right_of).  At most RC_TESS_POLYGON_MAX_POINTS points: the
  * diameter, the crossing test and the ear clipping are quadratic. */
-rc_status rc_tess_polygon(rc_mesh *m, const rc_primitive *p, rc_error *err) {
+rc_status rc_mesh_tess_polygon(rc_mesh *m, const rc_scene_primitive *p, rc_error *err) {
   rc_status status = RC_OK;
   size_t *keep = NULL;
   double *xy = NULL;
   size_t *next = NULL, *prv = NULL;
   size_t np = p->npoints;
-  double D = rc_tess_poly_diameter(p), tol = RC_TESS_POLYGON_REL_TOL * D;
+  double D = rc_mesh_tess_poly_diameter(p), tol = RC_TESS_POLYGON_REL_TOL * D;
   keep = rc_malloc((np ? np : 1) * sizeof *keep);
   RC_CHECK_ALLOC(keep, np * sizeof *keep);
-  size_t n = rc_tess_poly_clean(p, tol, keep);
+  size_t n = rc_mesh_tess_poly_clean(p, tol, keep);
   if (n < 3 || D == 0.0) {
     RC_FAIL(RC_ERR_INPUT, p->file, p->line,
             "polygon needs at least 3 distinct points, got %zu (of %zu given)",
@@ -425,7 +425,7 @@ rc_status rc_tess_polygon(rc_mesh *m, const rc_primitive *p, rc_error *err) {
   RC_TRY(rc_mesh_reserve(m, n, n - 2, err));
   uint32_t base = (uint32_t)m->nvert;
   for (size_t i = 0; i < n; i++) {
-    RC_TRY(rc_tess_add_local(m, p, poly_pt(p, keep[i]), err));
+    RC_TRY(rc_mesh_tess_add_local(m, p, poly_pt(p, keep[i]), err));
   }
   size_t left = n, cur = 0, misses = 0;
   while (left > 3) {

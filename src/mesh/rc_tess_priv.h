@@ -2,7 +2,7 @@
  * rc_tess_priv.h -- the tessellator's private interface, shared by its
  * three files (not included outside src/mesh):
  *   rc_tess.c        resolution rules, parameter checks, mesh files and the
- *                    entry points (rc_tess_count, rc_tess_primitive, rc_tess_scene);
+ *                    entry points (rc_mesh_tess_count, rc_mesh_tess_primitive, rc_mesh_tess_scene);
  *   rc_tess_round.c  the round primitives: a loop swept along a meridian
  *                    profile (the data structure below; rc_tess.c's header);
  *   rc_tess_flat.c   rectangles and boxes (grids) and polygons (ear clipping).
@@ -45,40 +45,41 @@ typedef struct profile {
 
 /* Meridian arc length of z = r^2 / (4 f) from the vertex to radius r:
  * s(r) = f (u sqrt(1 + u^2) + asinh(u)), u = r / (2 f). */
-double rc_tess_parab_arc(double r, double f);
+double rc_mesh_tess_parab_arc(double r, double f);
 
 /* Lay out the profile of a round primitive (see the file header); returns 0
  * for kinds that have none. */
-int rc_tess_profile_setup(profile *pf, const rc_primitive *p, const rc_tess_resolution *res);
+int rc_mesh_tess_profile_setup(profile *pf, const rc_scene_primitive *p,
+                               const rc_mesh_tess_resolution *res);
 
 /* Facets and vertices of a profile: I intervals, P poles. */
-void rc_tess_profile_counts(const profile *pf, double *nfacet, double *nvert);
+void rc_mesh_tess_profile_counts(const profile *pf, double *nfacet, double *nvert);
 
 /* Append the vertex at `local` in p's frame (mapped through p->xform). */
-RC_NODISCARD rc_status rc_tess_add_local(rc_mesh *m, const rc_primitive *p, rc_vec3 local,
-                                         rc_error *err);
+RC_NODISCARD rc_status rc_mesh_tess_add_local(rc_mesh *m, const rc_scene_primitive *p,
+                                              rc_vec3 local, rc_error *err);
 
 /* Sweep the loop along the profile (see the file header for the layout). */
-RC_NODISCARD rc_status rc_tess_profile_sweep(rc_mesh *m, const rc_primitive *p, const profile *pf,
-                                             rc_error *err);
+RC_NODISCARD rc_status rc_mesh_tess_profile_sweep(rc_mesh *m, const rc_scene_primitive *p,
+                                                  const profile *pf, rc_error *err);
 
 /* Rectangle a x b centred in the xy-plane, front +z, grid nu x nv:
  * vertex (i, j) at (a (i/nu - 1/2), b (j/nv - 1/2), 0). */
-RC_NODISCARD rc_status rc_tess_rectangle(rc_mesh *m, const rc_primitive *p,
-                                         const rc_tess_resolution *res, rc_error *err);
+RC_NODISCARD rc_status rc_mesh_tess_rectangle(rc_mesh *m, const rc_scene_primitive *p,
+                                              const rc_mesh_tess_resolution *res, rc_error *err);
 
 /* Box a x b x c centred at the origin, outward, faces gridded by
  * (nx, ny, nz); lattice point (i, j, k) at (a (i/nx - 1/2), ...). */
-RC_NODISCARD rc_status rc_tess_box(rc_mesh *m, const rc_primitive *p, const rc_tess_resolution *res,
-                                   rc_error *err);
+RC_NODISCARD rc_status rc_mesh_tess_box(rc_mesh *m, const rc_scene_primitive *p,
+                                        const rc_mesh_tess_resolution *res, rc_error *err);
 
 /* Largest point-to-point distance of the polygon's points. */
-double rc_tess_poly_diameter(const rc_primitive *p);
+double rc_mesh_tess_poly_diameter(const rc_scene_primitive *p);
 
 /* Drop points within tol of the previously kept one, then trailing kept
  * points within tol of the first (a repeated closing point).  Returns the
  * number of distinct points; keep (may be NULL) receives their indices. */
-size_t rc_tess_poly_clean(const rc_primitive *p, double tol, size_t *keep);
+size_t rc_mesh_tess_poly_clean(const rc_scene_primitive *p, double tol, size_t *keep);
 
 /* Planar simple polygon, front by the right-hand rule of the point order.
  * Checks (RC_ERR_INPUT, tolerances RC_TESS_POLYGON_REL_TOL x diameter D):
@@ -94,6 +95,6 @@ size_t rc_tess_poly_clean(const rc_primitive *p, double tol, size_t *keep);
  * point within tol = RC_TESS_POLYGON_REL_TOL x D of a line counts as on it
  * (left_of, not_right_of).  At most RC_TESS_POLYGON_MAX_POINTS points: the
  * diameter, the crossing test and the ear clipping are quadratic. */
-RC_NODISCARD rc_status rc_tess_polygon(rc_mesh *m, const rc_primitive *p, rc_error *err);
+RC_NODISCARD rc_status rc_mesh_tess_polygon(rc_mesh *m, const rc_scene_primitive *p, rc_error *err);
 
 #endif /* RC_TESS_PRIV_H */

@@ -24,7 +24,8 @@ static piece line_piece(double r0, double z0, double r1, double z1, int n) {
 
 /* Lay out the profile of a round primitive (see the file header); returns 0
  * for kinds that have none. */
-int rc_tess_profile_setup(profile *pf, const rc_primitive *p, const rc_tess_resolution *res) {
+int rc_mesh_tess_profile_setup(profile *pf, const rc_scene_primitive *p,
+                               const rc_mesh_tess_resolution *res) {
   memset(pf, 0, sizeof *pf);
   pf->nloop = (double)res->segments;
   double L = p->length;
@@ -66,7 +67,7 @@ int rc_tess_profile_setup(profile *pf, const rc_primitive *p, const rc_tess_reso
   case RC_PRIM_PARABOLOID: {
     double R = 0.5 * p->diameter, f = p->focal_length;
     piece q = {PIECE_PARABOLA,    0.0,        0.0, R,
-               R * R / (4.0 * f), res->rings, f,   rc_tess_parab_arc(R, f)};
+               R * R / (4.0 * f), res->rings, f,   rc_mesh_tess_parab_arc(R, f)};
     pf->pc[pf->npiece++] = q; /* vertex to rim: front has +z (concave side) */
     return 1;
   }
@@ -76,7 +77,7 @@ int rc_tess_profile_setup(profile *pf, const rc_primitive *p, const rc_tess_reso
 }
 
 /* Facets and vertices of a profile: I intervals, P poles. */
-void rc_tess_profile_counts(const profile *pf, double *nfacet, double *nvert) {
+void rc_mesh_tess_profile_counts(const profile *pf, double *nfacet, double *nvert) {
   double intervals = 0.0;
   for (int i = 0; i < pf->npiece; i++) {
     intervals += (double)pf->pc[i].n;
@@ -86,13 +87,13 @@ void rc_tess_profile_counts(const profile *pf, double *nfacet, double *nvert) {
   *nvert = (intervals + 1.0 - poles) * pf->nloop + poles;
 }
 
-/* Radius at meridian arc length s on z = r^2/(4f): solve rc_tess_parab_arc(r) = s
+/* Radius at meridian arc length s on z = r^2/(4f): solve rc_mesh_tess_parab_arc(r) = s
  * for r in [0, rmax] by Newton's method (s'(r) = sqrt(1 + (r/2f)^2) >= 1),
  * kept inside a shrinking bisection bracket. */
 static double parab_radius(double s, double f, double rmax) {
   double lo = 0.0, hi = rmax, r = s < rmax ? s : rmax;
   for (int it = 0; it < 200; it++) {
-    double g = rc_tess_parab_arc(r, f) - s;
+    double g = rc_mesh_tess_parab_arc(r, f) - s;
     if (g == 0.0) {
       break;
     }
@@ -175,13 +176,14 @@ static void loop_fill(const profile *pf, size_t S, double *ux, double *uy) {
   }
 }
 
-rc_status rc_tess_add_local(rc_mesh *m, const rc_primitive *p, rc_vec3 local, rc_error *err) {
+rc_status rc_mesh_tess_add_local(rc_mesh *m, const rc_scene_primitive *p, rc_vec3 local,
+                                 rc_error *err) {
   return rc_mesh_add_vertex(m, rc_xform_point(&p->xform, local), NULL, err);
 }
 
 /* Sweep the loop along the profile (see the file header for the layout). */
-rc_status rc_tess_profile_sweep(rc_mesh *m, const rc_primitive *p, const profile *pf,
-                                rc_error *err) {
+rc_status rc_mesh_tess_profile_sweep(rc_mesh *m, const rc_scene_primitive *p, const profile *pf,
+                                     rc_error *err) {
   rc_status status = RC_OK;
   size_t S = (size_t)pf->nloop;
   double *ux = rc_malloc(2 * S * sizeof *ux);
@@ -189,7 +191,7 @@ rc_status rc_tess_profile_sweep(rc_mesh *m, const rc_primitive *p, const profile
   double *uy = ux + S;
   loop_fill(pf, S, ux, uy);
   double nfacet, nvert;
-  rc_tess_profile_counts(pf, &nfacet, &nvert);
+  rc_mesh_tess_profile_counts(pf, &nfacet, &nvert);
   RC_TRY(rc_mesh_reserve(m, (size_t)nvert, (size_t)nfacet, err));
 
   uint32_t prev = 0, cur = 0;
@@ -202,10 +204,10 @@ rc_status rc_tess_profile_sweep(rc_mesh *m, const rc_primitive *p, const profile
       int pole = r == 0.0;
       cur = (uint32_t)m->nvert;
       if (pole) {
-        RC_TRY(rc_tess_add_local(m, p, rc_v3(0.0, 0.0, z), err));
+        RC_TRY(rc_mesh_tess_add_local(m, p, rc_v3(0.0, 0.0, z), err));
       } else {
         for (size_t j = 0; j < S; j++) {
-          RC_TRY(rc_tess_add_local(m, p, rc_v3(r * ux[j], r * uy[j], z), err));
+          RC_TRY(rc_mesh_tess_add_local(m, p, rc_v3(r * ux[j], r * uy[j], z), err));
         }
       }
       if (have_prev) {

@@ -110,7 +110,7 @@ static int fits_int32(const uint32_t *v, size_t n, size_t *bad) {
 /* Everything that would make the file wrong or unreadable by VTK: fields
  * that are malformed, reuse a name, or hold non-finite values (VTK's ASCII
  * parser cannot read nan/inf), and attributes beyond Int32. */
-static rc_status validate(const rc_mesh *m, const char *path, const rc_vtu_field *fields,
+static rc_status validate(const rc_mesh *m, const char *path, const rc_mesh_vtu_field *fields,
                           size_t nfields, rc_error *err) {
   rc_status status = RC_OK;
   size_t bad = 0;
@@ -126,7 +126,7 @@ static rc_status validate(const rc_mesh *m, const char *path, const rc_vtu_field
     RC_FAIL(RC_ERR_INPUT, path, 0, "facet %zu has a part or material index beyond Int32", bad);
   }
   for (size_t i = 0; i < nfields; i++) {
-    const rc_vtu_field *fl = &fields[i];
+    const rc_mesh_vtu_field *fl = &fields[i];
     if (fl->name == NULL || fl->name[0] == '\0') {
       RC_FAIL(RC_ERR_INPUT, path, 0, "extra field %zu has no name", i);
     }
@@ -163,8 +163,8 @@ cleanup:
  * RC_ERR_IO (cannot create or complete the file; an existing file at path
  * is left as it was), RC_ERR_NOMEM.
  */
-rc_status rc_vtu_write(const rc_mesh *m, const char *path, const rc_vtu_field *fields,
-                       size_t nfields, rc_error *err) {
+rc_status rc_mesh_vtu_write(const rc_mesh *m, const char *path, const rc_mesh_vtu_field *fields,
+                            size_t nfields, rc_error *err) {
   rc_status status = RC_OK;
   rc_outfile of = {NULL, NULL, NULL};
   RC_TRY(validate(m, path, fields, nfields, err));
@@ -242,12 +242,12 @@ cleanup:
   return status;
 }
 
-void rc_vtu_frame_name(char *buf, size_t n, const char *prefix, size_t i) {
+void rc_mesh_vtu_frame_name(char *buf, size_t n, const char *prefix, size_t i) {
   snprintf(buf, n, "%s_%06zu.vtu", prefix, i);
 }
 
-rc_status rc_vtu_write_pvd(const char *prefix, const double *times, size_t nframe, char *pvd_path,
-                           size_t n, rc_error *err) {
+rc_status rc_mesh_vtu_write_pvd(const char *prefix, const double *times, size_t nframe,
+                                char *pvd_path, size_t n, rc_error *err) {
   rc_status status = RC_OK;
   rc_outfile of = {NULL, NULL, NULL};
   char path[4096];
@@ -260,7 +260,7 @@ rc_status rc_vtu_write_pvd(const char *prefix, const double *times, size_t nfram
                  "byte_order=\"LittleEndian\">\n  <Collection>\n");
   for (size_t i = 0; i < nframe; i++) {
     char name[4096];
-    rc_vtu_frame_name(name, sizeof name, prefix, i);
+    rc_mesh_vtu_frame_name(name, sizeof name, prefix, i);
     const char *base = strrchr(name, '/');
     fprintf(of.fp, "    <DataSet timestep=\"%.17g\" group=\"\" part=\"0\" file=\"", times[i]);
     put_xml_attr(of.fp, base ? base + 1 : name);

@@ -13,15 +13,16 @@
 
 #include "rc_mesh.h"
 
-typedef struct rc_vtu_field {
+typedef struct rc_mesh_vtu_field {
   const char *name;   /* cell-data array name, e.g. "radiosity_W_m2" */
   int ncomp;          /* 1 (scalar) or 3 (vector) */
   const double *data; /* ncomp * nfacet values */
-} rc_vtu_field;
+} rc_mesh_vtu_field;
 
 /* Write m (and nfields extra fields) to path. Failure: RC_ERR_IO. */
-RC_NODISCARD rc_status rc_vtu_write(const rc_mesh *m, const char *path, const rc_vtu_field *fields,
-                                    size_t nfields, rc_error *err);
+RC_NODISCARD rc_status rc_mesh_vtu_write(const rc_mesh *m, const char *path,
+                                         const rc_mesh_vtu_field *fields, size_t nfields,
+                                         rc_error *err);
 
 /*
  * A time series of VTU frames, for ParaView: frame i of the series PREFIX is
@@ -37,13 +38,13 @@ RC_NODISCARD rc_status rc_vtu_write(const rc_mesh *m, const char *path, const rc
  */
 
 /* The name of frame i of the series prefix into buf (n bytes, truncated to fit). */
-void rc_vtu_frame_name(char *buf, size_t n, const char *prefix, size_t i);
+void rc_mesh_vtu_frame_name(char *buf, size_t n, const char *prefix, size_t i);
 
 /* Write the collection of frames 0 .. nframe-1 of the series prefix, frame i at
  * times[i] (s), to PREFIX.pvd, atomically (rc_outfile); its path into pvd_path
  * (n bytes) when not NULL.  Failure: RC_ERR_IO (RC_ERR_INPUT for a target that is
  * not a regular file, as rc_outfile_open). */
-RC_NODISCARD rc_status rc_vtu_write_pvd(const char *prefix, const double *times, size_t nframe,
-                                        char *pvd_path, size_t n, rc_error *err);
+RC_NODISCARD rc_status rc_mesh_vtu_write_pvd(const char *prefix, const double *times, size_t nframe,
+                                             char *pvd_path, size_t n, rc_error *err);
 
 #endif /* RC_VTU_H */

@@ -86,7 +86,7 @@ void rc_mesherr_richardson(const double *f, const double *sigma, int nlevels, do
 
 rc_status rc_mesherr_check_scene(const rc_scene *scene, rc_error *err) {
   for (size_t p = 0; p < scene->nparts; p++) {
-    const rc_part *pt = &scene->parts[p];
+    const rc_scene_part *pt = &scene->parts[p];
     for (size_t k = 0; k < pt->nprims; k++) {
       if (pt->prims[k].kind == RC_PRIM_MESH) {
         return rc_error_set(err, RC_ERR_INPUT, scene->file, pt->prims[k].line,
@@ -120,12 +120,12 @@ size_t rc_mesherr_scale_scene(rc_scene *scene, double s) {
   size_t nheld = 0;
   for (size_t p = 0; p < scene->nparts; p++) {
     for (size_t k = 0; k < scene->parts[p].nprims; k++) {
-      rc_primitive *pr = &scene->parts[p].prims[k];
+      rc_scene_primitive *pr = &scene->parts[p].prims[k];
       if (pr->kind == RC_PRIM_MESH) {
         continue;
       }
-      rc_tess_resolution r0, r1;
-      rc_tess_resolve(&r0, pr);
+      rc_mesh_tess_resolution r0, r1;
+      rc_mesh_tess_resolve(&r0, pr);
       pr->max_edge *= s;
       int lo_seg = pr->kind == RC_PRIM_PRISM ? 1 : 3;
       pr->segments = scale_count(pr->segments, s, lo_seg);
@@ -134,7 +134,7 @@ size_t rc_mesherr_scale_scene(rc_scene *scene, double s) {
         pr->divisions[d] = scale_count(pr->divisions[d], s, lo);
       }
       pr->rings = scale_count(pr->rings, s, 1);
-      rc_tess_resolve(&r1, pr);
+      rc_mesh_tess_resolve(&r1, pr);
       int h = held(r0.segments, r1.segments, s) || held(r0.rings, r1.rings, s);
       for (int d = 0; d < 3; d++) {
         h = h || held(r0.divisions[d], r1.divisions[d], s);

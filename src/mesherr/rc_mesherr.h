@@ -99,7 +99,7 @@ RC_NODISCARD rc_status rc_mesherr_check_scene(const rc_scene *scene, rc_error *e
  * segments around a circle, 1 per prism side, 2 polar divisions of a
  * sphere, 1 otherwise).  Mesh-file primitives are left alone.
  * Returns the number of primitives whose resolution could not follow: a
- * count held at its lowest value (rc_tess_resolve; e.g. 12 segments around a
+ * count held at its lowest value (rc_mesh_tess_resolve; e.g. 12 segments around a
  * circle) by more than rounding, so that the edge-length ratio there is
  * not s.  Richardson assumes it is; the caller should say so.
  */

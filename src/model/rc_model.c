@@ -20,7 +20,7 @@
 
 void rc_model_options_default(rc_model_options *opt) {
   memset(opt, 0, sizeof *opt);
-  rc_tess_options_default(&opt->tess);
+  rc_mesh_tess_options_default(&opt->tess);
   rc_trace_options_default(&opt->trace);
   rc_spd_options_default(&opt->spd);
   opt->symmetrize = 1;
@@ -42,7 +42,7 @@ rc_status rc_model_create(rc_model **out, const rc_scene *scene, const rc_model_
   } else {
     rc_model_options_default(&md->opt);
   }
-  RC_TRY(rc_tess_scene(&md->mesh, scene, &md->opt.tess, err));
+  RC_TRY(rc_mesh_tess_scene(&md->mesh, scene, &md->opt.tess, err));
   size_t nactive = 0;
   for (size_t f = 0; f < md->mesh->nfacet; f++) {
     nactive += md->mesh->area[f] > 0 && md->mesh->sides[f] != 0;
@@ -103,7 +103,8 @@ rc_status rc_model_create(rc_model **out, const rc_scene *scene, const rc_model_
                                  err));
     }
   }
-  RC_TRY(rc_face_optics_create(&md->optics, md->mesh, md->diffuse, md->specular, md->nmat, err));
+  RC_TRY(
+      rc_radiosity_optics_create(&md->optics, md->mesh, md->diffuse, md->specular, md->nmat, err));
   *out = md;
   md = NULL;
 cleanup:
@@ -192,7 +193,7 @@ rc_status rc_model_derive(rc_model **out, const rc_model *base, const rc_scene *
                  3 * md->nmat * sizeof(double));
   int changed = 0;
   for (size_t k = 0; k < md->nmat; k++) {
-    const rc_material *mt = &scene->materials[k];
+    const rc_scene_material *mt = &scene->materials[k];
     double d = diffuse ? diffuse[k] : mt->diffuse, sp = specular ? specular[k] : mt->specular;
     if (!(d >= 0.0 && d <= 1.0 && sp >= 0.0 && sp <= 1.0 && d + sp <= 1.0)) {
       RC_FAIL(RC_ERR_INPUT, mt->file, mt->line,
@@ -231,7 +232,8 @@ rc_status rc_model_derive(rc_model **out, const rc_model *base, const rc_scene *
     md->own_specular = 1;
     RC_TRY(reweighted_channel(&md->trace->chan[1], md, md->specular, &md->sym[1], err));
   }
-  RC_TRY(rc_face_optics_create(&md->optics, md->mesh, md->diffuse, md->specular, md->nmat, err));
+  RC_TRY(
+      rc_radiosity_optics_create(&md->optics, md->mesh, md->diffuse, md->specular, md->nmat, err));
   *out = md;
   md = NULL;
 cleanup:
@@ -290,13 +292,13 @@ static rc_status net_force(double *F, const rc_model *md, const rc_trace_channel
                            const double *diffuse, const double *specular, const double *E,
                            size_t nrhs, rc_error *err) {
   rc_status status = RC_OK;
-  rc_face_optics optics;
+  rc_radiosity_optics optics;
   memset(&optics, 0, sizeof optics);
   rc_radiosity *rad = NULL;
   size_t nface = md->trace->nface;
   double *J = rc_malloc(nface * nrhs * sizeof *J);
   RC_CHECK_ALLOC(J, nface * nrhs * sizeof *J);
-  RC_TRY(rc_face_optics_create(&optics, md->mesh, diffuse, specular, md->nmat, err));
+  RC_TRY(rc_radiosity_optics_create(&optics, md->mesh, diffuse, specular, md->nmat, err));
   RC_TRY(rc_radiosity_create_channel(&rad, md->mesh, md->trace, ch, &optics, &md->opt.spd, err));
   RC_TRY(rc_radiosity_solve(rad, J, E, nrhs, err));
   for (size_t c = 0; c < nrhs; c++) {
@@ -311,7 +313,7 @@ static rc_status net_force(double *F, const rc_model *md, const rc_trace_channel
   }
 cleanup:
   rc_radiosity_destroy(&rad);
-  rc_face_optics_free(&optics);
+  rc_radiosity_optics_free(&optics);
   rc_free(J);
   return status;
 }
@@ -419,7 +421,7 @@ void rc_model_destroy(rc_model **model) {
   rc_model *md = *model;
   rc_radiosity_destroy(&md->rad[0]);
   rc_radiosity_destroy(&md->rad[1]);
-  rc_face_optics_free(&md->optics);
+  rc_radiosity_optics_free(&md->optics);
   if (md->base) {
     if (md->trace && md->own_specular) {
       rc_trace_channel_free(&md->trace->chan[1]);

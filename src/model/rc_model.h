@@ -28,13 +28,13 @@
 #include "../trace/rc_trace.h"
 
 typedef struct rc_model_options {
-  rc_tess_options tess;   /* tessellation (max_facets) */
-  rc_trace_options trace; /* rays, seed, threads, specular, tolerance, ... */
-  rc_spd_options spd;     /* radiosity solver */
-  const char *load;       /* --load FILE: read the exchange factors instead of tracing; NULL */
-  const char *save;       /* --save FILE: write them after tracing; NULL */
-  int symmetrize;         /* enforce reciprocity and closure (Eq. 10g); default 1 */
-  int no_specular;        /* --no-specular: sets trace.specular = 0; default 0 */
+  rc_mesh_tess_options tess; /* tessellation (max_facets) */
+  rc_trace_options trace;    /* rays, seed, threads, specular, tolerance, ... */
+  rc_spd_options spd;        /* radiosity solver */
+  const char *load;          /* --load FILE: read the exchange factors instead of tracing; NULL */
+  const char *save;          /* --save FILE: write them after tracing; NULL */
+  int symmetrize;            /* enforce reciprocity and closure (Eq. 10g); default 1 */
+  int no_specular;           /* --no-specular: sets trace.specular = 0; default 0 */
 } rc_model_options;
 
 void rc_model_options_default(rc_model_options *opt);
@@ -47,7 +47,7 @@ typedef struct rc_model {
   double *diffuse, *specular, *phong; /* per material */
   rc_trace_result *trace;
   rc_trace_sym_report sym[2]; /* per channel, when symmetrised */
-  rc_face_optics optics;
+  rc_radiosity_optics optics;
   rc_radiosity *rad[2]; /* per channel, created by rc_model_radiosity */
   /* sharing: base NULL = this model owns mesh and trace; otherwise they are
    * base's (the root model, never itself derived), trace is a shell owned

@@ -85,7 +85,7 @@ rc_status rc_model_force_per_watt(rc_model_force *out, rc_model *model,
                  (np ? np : 1) * (7 * sizeof(double) + sizeof(size_t)));
   for (size_t p = 0; p < np; p++) {
     /* Eq. 19, 19b at the epoch, or the override */
-    out->power[p] = o.power ? o.power[p] : rc_part_power_at(&scene->parts[p], scene->epoch);
+    out->power[p] = o.power ? o.power[p] : rc_scene_part_power_at(&scene->parts[p], scene->epoch);
     if (o.per_watt && out->power[p] > 0) {
       out->emit_part[out->nemit++] = p;
     }
@@ -150,7 +150,7 @@ rc_status rc_model_force_write_vtu(const rc_model *model, const rc_model_force *
                                          model->mesh->area[k];
     }
   }
-  rc_vtu_field fields[7] = {
+  rc_mesh_vtu_field fields[7] = {
       {"radiosity_front_W_m2", 1, data},
       {"radiosity_back_W_m2", 1, data + nf},
       {"irradiation_front_W_m2", 1, data + 2 * nf},
@@ -159,7 +159,7 @@ rc_status rc_model_force_write_vtu(const rc_model *model, const rc_model_force *
       {"absorbed_back_W_m2", 1, data + 5 * nf},
       {"force_density_N_m2", 3, data + 6 * nf},
   };
-  RC_TRY(rc_vtu_write(model->mesh, path, fields, res->face_force ? 7 : 6, err));
+  RC_TRY(rc_mesh_vtu_write(model->mesh, path, fields, res->face_force ? 7 : 6, err));
 cleanup:
   rc_free(data);
   return status;
@@ -249,7 +249,7 @@ rc_status rc_model_with_powers(rc_model **out, const rc_model *base, const doubl
                                rc_error *err) {
   rc_status status = RC_OK;
   rc_scene *sc = NULL;
-  rc_part *parts = NULL;
+  rc_scene_part *parts = NULL;
   *out = NULL;
   const rc_scene *scene = base->scene;
   size_t np = scene->nparts;

@@ -29,7 +29,7 @@
 typedef struct rc_model_force_options {
   const double *power; /* npart constant powers, W, used instead of the scene's (the
                           scene is not modified); NULL (default): every part's power at
-                          the scene's epoch (rc_part_power_at, Eqs. 19, 19b) */
+                          the scene's epoch (rc_scene_part_power_at, Eqs. 19, 19b) */
   int per_watt;        /* 1 (default): also the unit column of every emitting part and
                           its force and torque per watt; 0: column 0 alone */
   int per_face;        /* 1: the books' per-face irradiation, absorbed flux and force
@@ -83,7 +83,7 @@ void rc_model_paper_form(const double *value, const double *d_kd, const double *
  * radiosity J, irradiation and absorbed flux of both faces (W/m^2), and,
  * when the books have per-face forces (per_face and a channel with
  * per-entry momenta), the force density (front + back) / A_f (N/m^2).
- * Failure: RC_ERR_NOMEM, RC_ERR_IO (rc_vtu_write).
+ * Failure: RC_ERR_NOMEM, RC_ERR_IO (rc_mesh_vtu_write).
  */
 RC_NODISCARD rc_status rc_model_force_write_vtu(const rc_model *model, const rc_model_force *f,
                                                 const char *path, rc_error *err);

@@ -12,19 +12,19 @@
 static const char *const symbol_names[RC_PAPER_NSYMBOL] = {"kd1", "ks1",   "kd5",
                                                            "ks5", "W_top", "W_bottom"};
 
-double rc_paper_w_elec(double t_yr) {
+double rc_pl_paper_w_elec(double t_yr) {
   return RC_PAPER_W_ELEC0 * exp2(-t_yr / RC_PAPER_ELEC_HALF_LIFE_YR); /* (Eq. P1) */
 }
 
-double rc_paper_w_total(double t_yr) {
+double rc_pl_paper_w_total(double t_yr) {
   return RC_PAPER_W_TOTAL0 * exp2(-t_yr / RC_PAPER_PU_HALF_LIFE_YR); /* (Eq. P2) */
 }
 
-double rc_paper_w_rtg(double t_yr) {
-  return rc_paper_w_total(t_yr) - rc_paper_w_elec(t_yr); /* (Eq. P3) */
+double rc_pl_paper_w_rtg(double t_yr) {
+  return rc_pl_paper_w_total(t_yr) - rc_pl_paper_w_elec(t_yr); /* (Eq. P3) */
 }
 
-void rc_paper_nominal(double *v) {
+void rc_pl_paper_nominal(double *v) {
   v[RC_PAPER_KD1] = 0.6;
   v[RC_PAPER_KS1] = 0.1;
   v[RC_PAPER_KD5] = 0.3;
@@ -33,7 +33,7 @@ void rc_paper_nominal(double *v) {
   v[RC_PAPER_W_BOTTOM] = 121.0;
 }
 
-rc_status rc_paper_eval(const double *v, double *force, double *accel, rc_error *err) {
+rc_status rc_pl_paper_eval(const double *v, double *force, double *accel, rc_error *err) {
   rc_status status = RC_OK;
   for (int k = 0; k < RC_PAPER_NSYMBOL; k++) {
     int refl = k <= RC_PAPER_KS5;
@@ -45,7 +45,7 @@ rc_status rc_paper_eval(const double *v, double *force, double *accel, rc_error 
   const double c = RC_SPEED_OF_LIGHT;
   double kd1 = v[RC_PAPER_KD1], ks1 = v[RC_PAPER_KS1];
   double kd5 = v[RC_PAPER_KD5], ks5 = v[RC_PAPER_KS5];
-  double w1 = rc_paper_w_rtg(RC_PAPER_EPOCH_YR) / 3.0; /* (Eq. P3) */
+  double w1 = rc_pl_paper_w_rtg(RC_PAPER_EPOCH_YR) / 3.0; /* (Eq. P3) */
   /* (Eq. P4): one RTG on +x, then the three rotated copies */
   double fx = (-0.0356 - 0.0204 * kd1 - 0.0466 * ks1) * w1 / c;
   double fz = (0.240 + 0.159 * kd1 + 0.193 * ks1) * w1 / c;

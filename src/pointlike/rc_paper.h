@@ -44,16 +44,16 @@
 #define RC_PAPER_PU_HALF_LIFE_YR 87.7   /* years, Pu-238 (Eq. P2) */
 
 /* (Eq. P1), (Eq. P2), (Eq. P3): powers at t_yr years after launch, W. */
-double rc_paper_w_elec(double t_yr);
-double rc_paper_w_total(double t_yr);
-double rc_paper_w_rtg(double t_yr);
+double rc_pl_paper_w_elec(double t_yr);
+double rc_pl_paper_w_total(double t_yr);
+double rc_pl_paper_w_rtg(double t_yr);
 
 /*
  * The nominal values of the six symbols (the means of the paper's Monte
  * Carlo table: kd1 0.6, ks1 0.1, kd5 0.3, ks5 0.1, W_top 47.2 W,
  * W_bottom 121 W), for symbols a study does not vary.  v: RC_PAPER_NSYMBOL.
  */
-void rc_paper_nominal(double *v);
+void rc_pl_paper_nominal(double *v);
 
 /*
  * (Eq. P7) at the epoch RC_PAPER_EPOCH_YR: force (N) and acceleration (m/s^2)
@@ -63,6 +63,7 @@ void rc_paper_nominal(double *v);
  * is outside [0, 1], a power is negative or any value is not finite
  * (outputs untouched).
  */
-RC_NODISCARD rc_status rc_paper_eval(const double *v, double *force, double *accel, rc_error *err);
+RC_NODISCARD rc_status rc_pl_paper_eval(const double *v, double *force, double *accel,
+                                        rc_error *err);
 
 #endif /* RC_PAPER_H */

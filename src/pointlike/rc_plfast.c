@@ -30,7 +30,7 @@ typedef struct fast_ctx {
   struct worker_arg *args; /* one a worker */
   rc_pl_context *c;
   const rc_mesh *m;
-  rc_plfast_step *s;
+  rc_pl_fast_step *s;
   size_t nblock;
   double *Ublk; /* nblock x 6 nentry nmat, or NULL */
   atomic_size_t next;
@@ -135,7 +135,7 @@ static void addU(double *u, const double *o, double s) {
   }
 }
 
-static rc_pl_emitter site_emitter(const rc_plfast_site *st, rc_vec3 y, rc_pl_kind kind) {
+static rc_pl_emitter site_emitter(const rc_pl_fast_site *st, rc_vec3 y, rc_pl_kind kind) {
   rc_pl_emitter e;
   memset(&e, 0, sizeof e);
   e.kind = kind;
@@ -161,10 +161,10 @@ static void rule_sum(const rule_pts *rp, const double *I, int side, double o[8])
 
 /* A leaf cell v of a receiver: the 7-point rule (sub-divided for Phong
  * lobes) times the lit fraction `lit` of its probes (Eq. PL1). */
-static void leaf(worker_arg *a, const rc_plfast_site *st, rc_vec3 y, const rc_vec3 v[3], rc_vec3 ng,
-                 int side, double R, double d, double lit, double *Ub) {
+static void leaf(worker_arg *a, const rc_pl_fast_site *st, rc_vec3 y, const rc_vec3 v[3],
+                 rc_vec3 ng, int side, double R, double d, double lit, double *Ub) {
   fast_ctx *f = a->f;
-  const rc_plfast_step *s = f->s;
+  const rc_pl_fast_step *s = f->s;
   rule_pts *rp = a->rp;
   double *I = a->I, o[8];
   rule_points(f, a->sub, v, 0, y, ng, rp);
@@ -174,7 +174,7 @@ static void leaf(worker_arg *a, const rc_plfast_site *st, rc_vec3 y, const rc_ve
   }
   rule_sum(rp, I, side, o);
   for (size_t r = st->first; r < st->first + st->count; r++) {
-    const rc_plfast_refl *rf = &s->refl[r];
+    const rc_pl_fast_refl *rf = &s->refl[r];
     if (rf->pd > 0.0) {
       add8(a->acc + 8 * rf->entry, o, st->kd * rf->pd);
       if (Ub) {
@@ -197,7 +197,7 @@ static void leaf(worker_arg *a, const rc_plfast_site *st, rc_vec3 y, const rc_ve
   rc_vec3 wc =
       rc_v3_normalize(rc_v3_sub(rc_v3_scale(rc_v3_add(rc_v3_add(v[0], v[1]), v[2]), 1.0 / 3.0), y));
   for (size_t r = st->first; r < st->first + st->count; r++) {
-    const rc_plfast_refl *rf = &s->refl[r];
+    const rc_pl_fast_refl *rf = &s->refl[r];
     if (!(rf->ps > 0.0)) {
       continue;
     }
@@ -222,7 +222,7 @@ static void leaf(worker_arg *a, const rc_plfast_site *st, rc_vec3 y, const rc_ve
 
 /* The visibility probes of cell v (centroid c) in front of the site's face:
  * returns their number, *lit those that see y. */
-static int probes(worker_arg *a, const rc_plfast_site *st, rc_vec3 y, size_t g, const rc_vec3 v[3],
+static int probes(worker_arg *a, const rc_pl_fast_site *st, rc_vec3 y, size_t g, const rc_vec3 v[3],
                   rc_vec3 c, int *lit) {
   double delta = rc_pl_delta(a->f->c);
   rc_pl_emitter e = site_emitter(st, y, RC_PL_EM_LAMBERTIAN);
@@ -244,7 +244,7 @@ static int probes(worker_arg *a, const rc_plfast_site *st, rc_vec3 y, size_t g, 
 /* Cell v of receiver g seen from site st at y: split until it is far
  * (R <= far_ratio d, wholly in front of the site's face) and its probes
  * agree, at most MAX_DEPTH (geometry) and SHADOW_DEPTH (shadows) times. */
-static void walk(worker_arg *a, const rc_plfast_site *st, rc_vec3 y, size_t g, const rc_vec3 v[3],
+static void walk(worker_arg *a, const rc_pl_fast_site *st, rc_vec3 y, size_t g, const rc_vec3 v[3],
                  rc_vec3 ng, int side, int depth, int probe_cells, double *Ub) {
   fast_ctx *f = a->f;
   double delta = rc_pl_delta(f->c);
@@ -291,7 +291,7 @@ static void walk(worker_arg *a, const rc_plfast_site *st, rc_vec3 y, size_t g, c
 static void receiver(worker_arg *a, size_t g, double *Ub) {
   fast_ctx *f = a->f;
   const rc_mesh *m = f->m;
-  const rc_plfast_step *s = f->s;
+  const rc_pl_fast_step *s = f->s;
   double delta = rc_pl_delta(f->c);
   rc_vec3 v[3];
   for (int k = 0; k < 3; k++) {
@@ -299,7 +299,7 @@ static void receiver(worker_arg *a, size_t g, double *Ub) {
   }
   rc_vec3 ng = rc_v3_load(m->normal + 3 * g);
   for (size_t i = 0; i < s->nsite; i++) {
-    const rc_plfast_site *st = &s->site[i];
+    const rc_pl_fast_site *st = &s->site[i];
     size_t fs = st->face / 2;
     if (fs == g) {
       continue;
@@ -327,7 +327,7 @@ static void worker(void *ctx, int w) {
   fast_ctx *f = ctx;
   worker_arg *a = &f->args[w];
   const rc_mesh *m = f->m;
-  rc_plfast_step *s = f->s;
+  rc_pl_fast_step *s = f->s;
   size_t ne = s->nentry, nf = m->nfacet;
   for (;;) {
     size_t b = rc_pool_claim(&f->next);
@@ -358,8 +358,8 @@ static void worker(void *ctx, int w) {
   }
 }
 
-rc_status rc_plfast_run(rc_pl_context *c, const rc_mesh *m, const rc_embree *bvh, rc_plfast_step *s,
-                        rc_pl_stats *st, rc_error *err) {
+rc_status rc_pl_fast_run(rc_pl_context *c, const rc_mesh *m, const rc_trace_embree *bvh,
+                         rc_pl_fast_step *s, rc_pl_stats *st, rc_error *err) {
   rc_status status = RC_OK;
   fast_ctx f;
   memset(&f, 0, sizeof f);
@@ -407,7 +407,7 @@ rc_status rc_plfast_run(rc_pl_context *c, const rc_mesh *m, const rc_embree *bvh
     s->cells += args[w].nleaf;
   }
   if (bvh) {
-    RC_TRY(rc_embree_check(bvh, err));
+    RC_TRY(rc_trace_embree_check(bvh, err));
   }
 cleanup:
   if (args) {

@@ -46,29 +46,29 @@
 
 #define RC_PLFAST_BLOCK 16
 
-typedef struct rc_plfast_refl {
+typedef struct rc_pl_fast_refl {
   uint32_t entry; /* the entry, 0 .. nentry-1 */
   double pd;      /* W, unit-k diffuse reflector power (its face's incident power) or 0 */
   double ps;      /* W, unit-k specular reflector power, or 0 */
   rc_vec3 axis;   /* unit mirror direction of the specular reflector */
-} rc_plfast_refl;
+} rc_pl_fast_refl;
 
-typedef struct rc_plfast_site {
+typedef struct rc_pl_fast_site {
   uint32_t face;       /* 2 f + side */
   uint32_t mat;        /* the face's material */
   rc_vec3 normal;      /* the face's unit normal (n of the back face = -n_f) */
   double kd, ks;       /* scales of the diffuse and specular light into the books */
   double alpha;        /* Phong exponent */
   size_t first, count; /* its reflectors: refl[first .. first + count) */
-} rc_plfast_site;
+} rc_pl_fast_site;
 
-typedef struct rc_plfast_step {
+typedef struct rc_pl_fast_step {
   size_t nentry, nmat;
   size_t nsite;
-  const rc_plfast_site *site;
-  const rc_plfast_refl *refl;
+  const rc_pl_fast_site *site;
+  const rc_pl_fast_refl *refl;
   rc_pl_norm norm;  /* Phong normalisation */
-  double far_ratio; /* largest R/d of a cell (rc_pointlike's default: 0.2) */
+  double far_ratio; /* largest R/d of a cell (rc_pl's default: 0.2) */
   /* out (zeroed by the caller): per entry e, En[e] (2 nf) and Mn[e] (6 nf),
    * the light of this step's reflectors arriving at every face, scaled by
    * the site's kd and ks (W); U (6 nentry nmat, if not NULL): U[6 (e nmat
@@ -82,14 +82,15 @@ typedef struct rc_plfast_step {
    * block it finishes with the fraction of the blocks done (may be NULL) */
   void (*progress)(void *ctx, double fraction);
   void *progress_ctx;
-} rc_plfast_step;
+} rc_pl_fast_step;
 
 /*
  * Integrate the step's reflectors over the mesh of c (see above).  Quadrature
  * statistics are added to *st.  Failure: RC_ERR_NOMEM; RC_ERR_LIBRARY (Embree, or
  * not one worker thread could be started).
  */
-RC_NODISCARD rc_status rc_plfast_run(rc_pl_context *c, const rc_mesh *m, const rc_embree *bvh,
-                                     rc_plfast_step *step, rc_pl_stats *st, rc_error *err);
+RC_NODISCARD rc_status rc_pl_fast_run(rc_pl_context *c, const rc_mesh *m,
+                                      const rc_trace_embree *bvh, rc_pl_fast_step *step,
+                                      rc_pl_stats *st, rc_error *err);
 
 #endif /* RC_PLFAST_H */

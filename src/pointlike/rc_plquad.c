@@ -255,7 +255,7 @@ typedef struct workspace {
 
 struct rc_pl_context {
   const rc_mesh *mesh;
-  const rc_embree *bvh;
+  const rc_trace_embree *bvh;
   rc_pl_quad_options opt;
   double delta; /* shadow-ray offset, m */
   double lsize; /* mesh size L, m */
@@ -280,7 +280,7 @@ void rc_pl_quad_options_default(rc_pl_quad_options *o) {
   o->threads = 0;
 }
 
-rc_status rc_pl_context_create(rc_pl_context **out, const rc_mesh *m, const rc_embree *bvh,
+rc_status rc_pl_context_create(rc_pl_context **out, const rc_mesh *m, const rc_trace_embree *bvh,
                                const rc_pl_quad_options *opt, rc_error *err) {
   rc_status status = RC_OK;
   rc_pl_context *c = NULL;
@@ -379,7 +379,7 @@ static int blocked(const rc_pl_context *c, workspace *ws, const rc_pl_emitter *e
   double eps = c->delta / dist;
   float tn = (float)eps, tf = (float)(1.0 - eps);
   for (int k = 0; k <= c->opt.max_skips; k++) {
-    rc_embree_ray ray;
+    rc_trace_embree_ray ray;
     ray.org[0] = (float)x.x;
     ray.org[1] = (float)x.y;
     ray.org[2] = (float)x.z;
@@ -388,7 +388,7 @@ static int blocked(const rc_pl_context *c, workspace *ws, const rc_pl_emitter *e
     ray.dir[2] = (float)d.z;
     ray.tnear = tn;
     ray.tfar = tf;
-    rc_embree_intersect(c->bvh, &ray, 1, RC_EMBREE_SINGLE);
+    rc_trace_embree_intersect(c->bvh, &ray, 1, RC_EMBREE_SINGLE);
     ws->st.rays++;
     if (ray.facet == RC_EMBREE_MISS) {
       return 0;
@@ -870,7 +870,7 @@ rc_status rc_pl_illuminate(rc_pl_context *c, const rc_pl_emitter *e, double *E, 
     }
   }
   if (c->bvh) {
-    RC_TRY(rc_embree_check(c->bvh, err));
+    RC_TRY(rc_trace_embree_check(c->bvh, err));
   }
 cleanup:
   return status;

@@ -181,15 +181,15 @@ typedef struct rc_pl_stats {
 
 /*
  * Prepare integration over the facets of m.
- *   bvh : the Embree BVH of m (rc_embree_create), or NULL: no shadows.
+ *   bvh : the Embree BVH of m (rc_trace_embree_create), or NULL: no shadows.
  *   opt : NULL for defaults.
  * m and bvh are borrowed and must outlive the context.  Failure:
  * RC_ERR_INPUT for a bad option (message names it and its value),
  * RC_ERR_NOMEM.
  */
 RC_NODISCARD rc_status rc_pl_context_create(rc_pl_context **out, const rc_mesh *m,
-                                            const rc_embree *bvh, const rc_pl_quad_options *opt,
-                                            rc_error *err);
+                                            const rc_trace_embree *bvh,
+                                            const rc_pl_quad_options *opt, rc_error *err);
 
 void rc_pl_context_destroy(rc_pl_context **c);
 

@@ -18,7 +18,7 @@
 #include "../force/rc_force.h"
 #include "rc_plfast.h"
 
-void rc_pointlike_options_default(rc_pointlike_options *opt) {
+void rc_pl_options_default(rc_pl_options *opt) {
   memset(opt, 0, sizeof *opt);
   opt->reflections = 1;
   opt->reflectors = RC_PL_REFLECTORS_FARFIELD;
@@ -27,7 +27,7 @@ void rc_pointlike_options_default(rc_pointlike_options *opt) {
   opt->reflector_floor = 1e-9;
   opt->lobe_tolerance = 1e-10;
   rc_pl_quad_options_default(&opt->quad);
-  rc_tess_options_default(&opt->tess);
+  rc_mesh_tess_options_default(&opt->tess);
 }
 
 /* ------------------------------------------------------------- expansion */
@@ -88,10 +88,11 @@ cleanup:
   return status;
 }
 
-static rc_status expand_generator(const rc_scene *s, const rc_mesh *m, const rc_pl_generator *g,
-                                  rc_pl_emitter **em, size_t *n, size_t *cap, rc_error *err) {
+static rc_status expand_generator(const rc_scene *s, const rc_mesh *m,
+                                  const rc_scene_pl_generator *g, rc_pl_emitter **em, size_t *n,
+                                  size_t *cap, rc_error *err) {
   rc_status status = RC_OK;
-  const rc_part *part = &s->parts[g->part];
+  const rc_scene_part *part = &s->parts[g->part];
   size_t n0 = *n;
   if (g->at_centroids) {
     if (g->type == RC_PL_CYLINDRICAL) {
@@ -135,7 +136,7 @@ static rc_status expand_generator(const rc_scene *s, const rc_mesh *m, const rc_
     }
     goto cleanup;
   }
-  const rc_primitive *p = part->nprims ? &part->prims[0] : NULL;
+  const rc_scene_primitive *p = part->nprims ? &part->prims[0] : NULL;
   if (p == NULL || (p->kind != RC_PRIM_CYLINDER && p->kind != RC_PRIM_PRISM)) {
     RC_FAIL(RC_ERR_INPUT, s->file, g->line,
             "<sources> for part '%s': rings of sources need a cylinder or prism as the part's "
@@ -175,8 +176,8 @@ cleanup:
   return status;
 }
 
-rc_status rc_pointlike_expand(const rc_scene *s, const rc_mesh *m, rc_pl_emitter **em, size_t *nem,
-                              size_t *first, rc_error *err) {
+rc_status rc_pl_expand(const rc_scene *s, const rc_mesh *m, rc_pl_emitter **em, size_t *nem,
+                       size_t *first, rc_error *err) {
   rc_status status = RC_OK;
   rc_pl_emitter *a = NULL;
   size_t n = 0, cap = 0, nentry = s->npl_sources + s->npl_generators;
@@ -187,7 +188,7 @@ rc_status rc_pointlike_expand(const rc_scene *s, const rc_mesh *m, rc_pl_emitter
   for (size_t k = 0; k < nentry; k++) {
     first[k] = n;
     if (!ord[k].generated) {
-      const rc_pl_source *src = &s->pl_sources[ord[k].index];
+      const rc_scene_pl_source *src = &s->pl_sources[ord[k].index];
       rc_pl_kind kind = src->type == RC_PL_LAMBERTIAN
                             ? RC_PL_EM_LAMBERTIAN
                             : (src->type == RC_PL_CYLINDRICAL ? RC_PL_EM_LINE : RC_PL_EM_ISOTROPIC);
@@ -218,14 +219,14 @@ cleanup:
 
 /* ------------------------------------------------------------- the method */
 
-void rc_pointlike_part_totals(const rc_pointlike_result *r, double *power, double *force_per_W,
-                              double *fraction) {
+void rc_pl_part_totals(const rc_pl_result *r, double *power, double *force_per_W,
+                       double *fraction) {
   size_t np = r->npart;
   memset(power, 0, np * sizeof *power);
   memset(force_per_W, 0, 3 * np * sizeof *force_per_W);
   memset(fraction, 0, np * np * sizeof *fraction);
   for (size_t k = 0; k < r->nentry; k++) {
-    const rc_pointlike_entry *en = &r->entry[k];
+    const rc_pl_entry *en = &r->entry[k];
     size_t p = en->part;
     if (p >= np) {
       continue; /* models no part */
@@ -250,11 +251,11 @@ void rc_pointlike_part_totals(const rc_pointlike_result *r, double *power, doubl
   }
 }
 
-void rc_pointlike_destroy(rc_pointlike_result **res) {
+void rc_pl_destroy(rc_pl_result **res) {
   if (res == NULL || *res == NULL) {
     return;
   }
-  rc_pointlike_result *r = *res;
+  rc_pl_result *r = *res;
   for (size_t k = 0; k < r->nentry; k++) {
     rc_free(r->entry[k].illuminated);
     rc_free(r->entry[k].coef_d);
@@ -291,10 +292,9 @@ static void add_vec(double *dst, const double *src, double s) {
  * its recoil plus the momentum of its absorbed radiation, and adds that
  * radiation, scaled by `scale`, to the books: next-step arrays (En, Mn),
  * part forces, part incident power.  *emitted_W: the power it sends out. */
-static rc_status run_emitter(rc_pl_context *ctx, const rc_pointlike_options *opt,
-                             rc_pointlike_result *r, work *w, const rc_pl_emitter *e,
-                             uint32_t emitter_part, double scale, double F[3], double *emitted_W,
-                             rc_error *err) {
+static rc_status run_emitter(rc_pl_context *ctx, const rc_pl_options *opt, rc_pl_result *r, work *w,
+                             const rc_pl_emitter *e, uint32_t emitter_part, double scale,
+                             double F[3], double *emitted_W, rc_error *err) {
   rc_status status = RC_OK;
   const rc_mesh *m = r->mesh;
   size_t nf = m->nfacet;
@@ -333,7 +333,7 @@ cleanup:
 }
 
 /* Absorb what face i keeps of its incident power Ein after emitting `out` W. */
-static void absorb(rc_pointlike_result *r, work *w, size_t i, double kept) {
+static void absorb(rc_pl_result *r, work *w, size_t i, double kept) {
   size_t f = i / 2;
   r->part_absorbed[r->mesh->part[f]] += kept;
   r->face_absorbed[i] += kept / r->mesh->area[f];
@@ -341,9 +341,8 @@ static void absorb(rc_pointlike_result *r, work *w, size_t i, double kept) {
 }
 
 /* Step 0 of an entry: its primary emitters into w->En, w->Mn (zeroed here). */
-static rc_status entry_step0(rc_pl_context *ctx, const rc_pointlike_options *opt,
-                             rc_pointlike_result *r, work *w, rc_pointlike_entry *en,
-                             double *emitted, rc_error *err) {
+static rc_status entry_step0(rc_pl_context *ctx, const rc_pl_options *opt, rc_pl_result *r, work *w,
+                             rc_pl_entry *en, double *emitted, rc_error *err) {
   rc_status status = RC_OK;
   const rc_mesh *m = r->mesh;
   size_t nface = 2 * m->nfacet;
@@ -403,7 +402,7 @@ typedef struct face_refl {
   rc_pl_emitter d, sp; /* at power Ein */
 } face_refl;
 
-static void face_reflectors(const rc_scene *s, const rc_pointlike_options *opt, const rc_mesh *m,
+static void face_reflectors(const rc_scene *s, const rc_pl_options *opt, const rc_mesh *m,
                             const double *M, size_t i, double Ein, int coef, face_refl *fr) {
   size_t f = i / 2, side = i % 2;
   size_t mat = side ? m->mat_back[f] : m->mat_front[f];
@@ -435,7 +434,7 @@ static void face_reflectors(const rc_scene *s, const rc_pointlike_options *opt, 
 }
 
 /* The last light of an entry is absorbed where it lands; its books. */
-static void entry_close(rc_pointlike_result *r, work *w, rc_pointlike_entry *en, size_t nface,
+static void entry_close(rc_pl_result *r, work *w, rc_pl_entry *en, size_t nface,
                         double emitted_total, double incident_total) {
   for (size_t i = 0; i < nface; i++) {
     if (w->E[i] > 0.0) {
@@ -451,8 +450,8 @@ static void entry_close(rc_pointlike_result *r, work *w, rc_pointlike_entry *en,
 }
 
 /* The exact path: every reflector of the entry by rc_pl_illuminate. */
-static rc_status run_entry(rc_pl_context *ctx, const rc_scene *s, const rc_pointlike_options *opt,
-                           rc_pointlike_result *r, work *w, rc_pointlike_entry *en, rc_error *err) {
+static rc_status run_entry(rc_pl_context *ctx, const rc_scene *s, const rc_pl_options *opt,
+                           rc_pl_result *r, work *w, rc_pl_entry *en, rc_error *err) {
   rc_status status = RC_OK;
   const rc_mesh *m = r->mesh;
   size_t nface = 2 * m->nfacet;
@@ -502,21 +501,21 @@ typedef struct fast_all {
   work *w;          /* nentry work arrays (E, M, En, Mn, absorbed_face own) */
   double *emitted;  /* nentry */
   double *incident; /* nentry */
-  rc_plfast_site *site;
-  rc_plfast_refl *refl;
+  rc_pl_fast_site *site;
+  rc_pl_fast_refl *refl;
   double **En, **Mn, *U;
 } fast_all;
 
 /* One face's reflectors for all entries into site/refl; books of their
  * recoil and emitted power.  Returns 1 if the face is a site. */
-static int fast_face(const rc_scene *s, const rc_pointlike_options *opt, rc_pointlike_result *r,
-                     fast_all *fa, size_t i, int coef, rc_plfast_site *st, size_t *nrefl) {
+static int fast_face(const rc_scene *s, const rc_pl_options *opt, rc_pl_result *r, fast_all *fa,
+                     size_t i, int coef, rc_pl_fast_site *st, size_t *nrefl) {
   const rc_mesh *m = r->mesh;
   double c = RC_SPEED_OF_LIGHT;
   st->count = 0;
   st->first = *nrefl;
   for (size_t e = 0; e < r->nentry; e++) {
-    rc_pointlike_entry *en = &r->entry[e];
+    rc_pl_entry *en = &r->entry[e];
     work *w = &fa->w[e];
     double Ein = w->E[i], W = en->power;
     if (!(Ein > opt->reflector_floor * W)) {
@@ -527,7 +526,7 @@ static int fast_face(const rc_scene *s, const rc_pointlike_options *opt, rc_poin
     }
     face_refl fr;
     face_reflectors(s, opt, m, w->M, i, Ein, coef, &fr);
-    rc_plfast_refl *rf = &fa->refl[*nrefl];
+    rc_pl_fast_refl *rf = &fa->refl[*nrefl];
     memset(rf, 0, sizeof *rf);
     rf->entry = (uint32_t)e;
     rf->axis = fr.sp.axis;
@@ -540,7 +539,7 @@ static int fast_face(const rc_scene *s, const rc_pointlike_options *opt, rc_poin
       double k = l ? fr.ks : fr.kd, pw, F[3];
       rc_vec3 mom;
       rc_pl_emitted(em, opt->lobe_tolerance, &pw, &mom);
-      F[0] = -mom.x / c; /* the reflector's recoil; the light it sends comes from rc_plfast */
+      F[0] = -mom.x / c; /* the reflector's recoil; the light it sends comes from rc_pl_fast */
       F[1] = -mom.y / c;
       F[2] = -mom.z / c;
       if (k != 0.0) {
@@ -572,12 +571,12 @@ static int fast_face(const rc_scene *s, const rc_pointlike_options *opt, rc_poin
 }
 
 /* The books of a farfield step: what arrived (En, Mn, U) into forces. */
-static void fast_books(rc_pointlike_result *r, fast_all *fa, int coef) {
+static void fast_books(rc_pl_result *r, fast_all *fa, int coef) {
   const rc_mesh *m = r->mesh;
   size_t nface = 2 * m->nfacet;
   double c = RC_SPEED_OF_LIGHT;
   for (size_t e = 0; e < r->nentry; e++) {
-    rc_pointlike_entry *en = &r->entry[e];
+    rc_pl_entry *en = &r->entry[e];
     for (size_t i = 0; i < nface; i++) {
       double E = fa->En[e][i];
       if (E == 0.0) {
@@ -600,7 +599,7 @@ static void fast_books(rc_pointlike_result *r, fast_all *fa, int coef) {
 }
 
 typedef struct fast_progress {
-  const rc_pointlike_options *opt;
+  const rc_pl_options *opt;
   double base, span;
 } fast_progress;
 
@@ -628,10 +627,10 @@ static void fast_free(fast_all *fa, size_t nentry) {
 }
 
 /* The farfield path: step 0 entry by entry, then every reflection step of
- * all entries at once through rc_plfast_run.  shared: tE, tM for step 0. */
-static rc_status run_fast(rc_pl_context *ctx, const rc_embree *bvh, const rc_scene *s,
-                          const rc_pointlike_options *opt, rc_pointlike_result *r,
-                          const work *shared, rc_error *err) {
+ * all entries at once through rc_pl_fast_run.  shared: tE, tM for step 0. */
+static rc_status run_fast(rc_pl_context *ctx, const rc_trace_embree *bvh, const rc_scene *s,
+                          const rc_pl_options *opt, rc_pl_result *r, const work *shared,
+                          rc_error *err) {
   rc_status status = RC_OK;
   const rc_mesh *m = r->mesh;
   size_t ne = r->nentry, nf = m->nfacet, nface = 2 * nf, nmat = r->nmat;
@@ -684,19 +683,19 @@ static rc_status run_fast(rc_pl_context *ctx, const rc_embree *bvh, const rc_sce
     memset(fa.U, 0, 6 * ne * nmat * sizeof(double));
     fast_progress fp = {opt, share0 + (1.0 - share0) * (step - 1) / opt->reflections,
                         (1.0 - share0) / opt->reflections};
-    rc_plfast_step st = {.nentry = ne,
-                         .nmat = nmat,
-                         .nsite = nsite,
-                         .site = fa.site,
-                         .refl = fa.refl,
-                         .norm = opt->phong_norm,
-                         .far_ratio = opt->far_ratio,
-                         .En = fa.En,
-                         .Mn = fa.Mn,
-                         .U = coef ? fa.U : NULL,
-                         .progress = opt->progress ? fast_progress_cb : NULL,
-                         .progress_ctx = &fp};
-    RC_TRY(rc_plfast_run(ctx, m, bvh, &st, &r->stats, err));
+    rc_pl_fast_step st = {.nentry = ne,
+                          .nmat = nmat,
+                          .nsite = nsite,
+                          .site = fa.site,
+                          .refl = fa.refl,
+                          .norm = opt->phong_norm,
+                          .far_ratio = opt->far_ratio,
+                          .En = fa.En,
+                          .Mn = fa.Mn,
+                          .U = coef ? fa.U : NULL,
+                          .progress = opt->progress ? fast_progress_cb : NULL,
+                          .progress_ctx = &fp};
+    RC_TRY(rc_pl_fast_run(ctx, m, bvh, &st, &r->stats, err));
     r->fast_pairs += st.pairs;
     r->fast_cells += st.cells;
     fast_books(r, &fa, coef);
@@ -710,21 +709,21 @@ cleanup:
   return status;
 }
 
-rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *s,
-                               const rc_pointlike_options *opt, rc_error *err) {
+rc_status rc_pl_compute(rc_pl_result **out, const rc_scene *s, const rc_pl_options *opt,
+                        rc_error *err) {
   rc_status status = RC_OK;
-  rc_pointlike_result *r = NULL;
-  rc_embree *bvh = NULL;
+  rc_pl_result *r = NULL;
+  rc_trace_embree *bvh = NULL;
   rc_pl_context *ctx = NULL;
   size_t *first = NULL;
   work w;
   memset(&w, 0, sizeof w);
   *out = NULL;
-  rc_pointlike_options o;
+  rc_pl_options o;
   if (opt) {
     o = *opt;
   } else {
-    rc_pointlike_options_default(&o);
+    rc_pl_options_default(&o);
   }
   if (o.reflections < 0) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "reflections must be >= 0, got %d", o.reflections);
@@ -747,7 +746,7 @@ rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *s,
   }
   r = rc_calloc(1, sizeof *r);
   RC_CHECK_ALLOC(r, sizeof *r);
-  RC_TRY(rc_tess_scene(&r->mesh, s, &o.tess, err));
+  RC_TRY(rc_mesh_tess_scene(&r->mesh, s, &o.tess, err));
   const rc_mesh *m = r->mesh;
   size_t nf = m->nfacet, np = s->nparts, nmat = s->nmaterials;
   r->npart = np;
@@ -756,16 +755,16 @@ rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *s,
   r->has_coefficients = o.reflections == 1;
   first = rc_malloc((nentry + 1) * sizeof *first);
   RC_CHECK_ALLOC(first, (nentry + 1) * sizeof *first);
-  RC_TRY(rc_pointlike_expand(s, m, &r->emitters, &r->nemitter, first, err));
+  RC_TRY(rc_pl_expand(s, m, &r->emitters, &r->nemitter, first, err));
   r->entry = rc_calloc(nentry, sizeof *r->entry);
   RC_CHECK_ALLOC(r->entry, nentry * sizeof *r->entry);
   r->nentry = nentry;
   entry_ref *ord = entry_order(s);
   RC_CHECK_ALLOC(ord, nentry * sizeof *ord);
   for (size_t k = 0; k < nentry; k++) {
-    rc_pointlike_entry *en = &r->entry[k];
+    rc_pl_entry *en = &r->entry[k];
     if (ord[k].generated) {
-      const rc_pl_generator *g = &s->pl_generators[ord[k].index];
+      const rc_scene_pl_generator *g = &s->pl_generators[ord[k].index];
       en->name = g->name;
       en->generated = 1;
       en->type = g->type;
@@ -773,7 +772,7 @@ rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *s,
       en->part = g->part;
       en->power = g->power;
     } else {
-      const rc_pl_source *src = &s->pl_sources[ord[k].index];
+      const rc_scene_pl_source *src = &s->pl_sources[ord[k].index];
       en->name = src->name;
       en->type = src->type;
       en->line = src->line;
@@ -814,7 +813,7 @@ rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *s,
   RC_CHECK_ALLOC(w.E && w.En && w.tE && w.absorbed_face && w.M && w.Mn && w.tM ? r : NULL,
                  (26 * nf + 7) * sizeof(double));
   if (nf > 0) {
-    RC_TRY(rc_embree_create(&bvh, m, o.quad.threads, err));
+    RC_TRY(rc_trace_embree_create(&bvh, m, o.quad.threads, err));
   }
   RC_TRY(rc_pl_context_create(&ctx, m, bvh, &o.quad, err));
   if (o.reflectors == RC_PL_REFLECTORS_EXACT) {
@@ -828,7 +827,7 @@ rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *s,
     RC_TRY(run_fast(ctx, bvh, s, &o, r, &w, err));
   }
   for (size_t k = 0; k < nentry; k++) {
-    rc_pointlike_entry *en = &r->entry[k];
+    rc_pl_entry *en = &r->entry[k];
     add_vec(r->force, en->force, 1.0);
     r->emitted += en->power;
     r->absorbed += en->absorbed;
@@ -849,7 +848,7 @@ cleanup:
   rc_free(w.tM);
   rc_free(first);
   rc_pl_context_destroy(&ctx);
-  rc_embree_destroy(&bvh);
-  rc_pointlike_destroy(&r);
+  rc_trace_embree_destroy(&bvh);
+  rc_pl_destroy(&r);
   return status;
 }

@@ -83,7 +83,7 @@ typedef enum rc_pl_reflectors {
                                   * facet, entry by entry (cost ~ facets^2 x entries) */
 } rc_pl_reflectors;
 
-typedef struct rc_pointlike_options {
+typedef struct rc_pl_options {
   int reflections;             /* --reflections: reflection steps, default 1, >= 0 */
   rc_pl_reflectors reflectors; /* --reflectors: default RC_PL_REFLECTORS_FARFIELD */
   double far_ratio;            /* --far-ratio: farfield cells have circumradius <= this times
@@ -93,22 +93,22 @@ typedef struct rc_pointlike_options {
                                 * reflectors; default 1e-9 */
   double lobe_tolerance;       /* absolute tolerance of rc_pl_lobe_moments; default 1e-10 */
   rc_pl_quad_options quad;     /* --tolerance sets quad.tolerance, --threads quad.threads */
-  rc_tess_options tess;        /* --max-facets */
+  rc_mesh_tess_options tess;   /* --max-facets */
   /* progress (NULL: none): called from the calling thread with the fraction done */
   void (*progress)(void *ctx, double fraction);
   void *progress_ctx;
-} rc_pointlike_options;
+} rc_pl_options;
 
-void rc_pointlike_options_default(rc_pointlike_options *opt);
+void rc_pl_options_default(rc_pl_options *opt);
 
-typedef struct rc_pointlike_entry {
+typedef struct rc_pl_entry {
   const char *name; /* the source's name or the generator's prefix (borrowed from the scene) */
   int generated;    /* 1 for a <sources> generator */
   rc_pl_type type;
   long line;                /* its line in the scene file */
   size_t part;              /* the part it models, (size_t)-1 if none */
   double power;             /* W */
-  size_t first, count;      /* its emitters: rc_pointlike_result.emitters[first .. first+count) */
+  size_t first, count;      /* its emitters: rc_pl_result.emitters[first .. first+count) */
   double *illuminated;      /* npart fractions of its power first arriving at each part */
   double recoil[3];         /* N, its emitters' own recoil */
   double force_direct[3];   /* N, recoil + absorbed radiation of step 0 */
@@ -117,13 +117,13 @@ typedef struct rc_pointlike_entry {
   double coef_a[3];         /* force / (W/c) without reflections */
   double *coef_d, *coef_s;  /* 3 nmat: b_m, c_m (only with reflections = 1) */
   uint8_t *coef_mat;        /* nmat: 1 if faces of material m reflect this entry's light */
-} rc_pointlike_entry;
+} rc_pl_entry;
 
-typedef struct rc_pointlike_result {
+typedef struct rc_pl_result {
   rc_mesh *mesh; /* the tessellated scene (owned) */
   size_t npart, nmat;
   size_t nentry;
-  rc_pointlike_entry *entry;
+  rc_pl_entry *entry;
   size_t nemitter;
   rc_pl_emitter *emitters; /* primary emitters of all entries */
   int reflections;
@@ -141,11 +141,11 @@ typedef struct rc_pointlike_result {
   uint64_t fast_pairs, fast_cells;   /* farfield: (site, facet) pairs that received light,
                                       * and their leaf cells (rc_plfast.h) */
   rc_pl_stats stats;
-} rc_pointlike_result;
+} rc_pl_result;
 
 /*
  * Expand the scene's <pointlike> entries into primary emitters on mesh m
- * (the scene's tessellation, rc_tess_scene).  *em (owned by the caller,
+ * (the scene's tessellation, rc_mesh_tess_scene).  *em (owned by the caller,
  * rc_free()) receives *nem emitters; first (nentry + 1 offsets, caller-provided
  * array of scene->npl_sources + scene->npl_generators + 1) the emitters of
  * each entry in document order (entries ordered by line).  Failure:
@@ -153,21 +153,20 @@ typedef struct rc_pointlike_result {
  * primitive is not a cylinder or prism, facet-centroid sources of a
  * cylindrical type or on a part without radiating faces; RC_ERR_NOMEM.
  */
-RC_NODISCARD rc_status rc_pointlike_expand(const rc_scene *scene, const rc_mesh *m,
-                                           rc_pl_emitter **em, size_t *nem, size_t *first,
-                                           rc_error *err);
+RC_NODISCARD rc_status rc_pl_expand(const rc_scene *scene, const rc_mesh *m, rc_pl_emitter **em,
+                                    size_t *nem, size_t *first, rc_error *err);
 
 /*
  * Run the method on a scene (see the top of this file).
  * Failure: RC_ERR_INPUT at FILE:1 when the scene has no pointlike sources,
- * a bad option (message names it), the failures of rc_pointlike_expand,
- * rc_tess_scene and rc_embree_create; RC_ERR_NOMEM.  *out owned by the
- * caller (rc_pointlike_destroy); NULL on failure.
+ * a bad option (message names it), the failures of rc_pl_expand,
+ * rc_mesh_tess_scene and rc_trace_embree_create; RC_ERR_NOMEM.  *out owned by the
+ * caller (rc_pl_destroy); NULL on failure.
  */
-RC_NODISCARD rc_status rc_pointlike_compute(rc_pointlike_result **out, const rc_scene *scene,
-                                            const rc_pointlike_options *opt, rc_error *err);
+RC_NODISCARD rc_status rc_pl_compute(rc_pl_result **out, const rc_scene *scene,
+                                     const rc_pl_options *opt, rc_error *err);
 
-void rc_pointlike_destroy(rc_pointlike_result **r);
+void rc_pl_destroy(rc_pl_result **r);
 
 /*
  * The entries of r summed by the part they model (part=; entries without a
@@ -177,7 +176,6 @@ void rc_pointlike_destroy(rc_pointlike_result **r);
  * (the power-weighted first-arrival fraction at part q).  Parts without
  * power get 0.  power: npart, force_per_W: 3 npart, fraction: npart^2.
  */
-void rc_pointlike_part_totals(const rc_pointlike_result *r, double *power, double *force_per_W,
-                              double *fraction);
+void rc_pl_part_totals(const rc_pl_result *r, double *power, double *force_per_W, double *fraction);
 
 #endif /* RC_POINTLIKE_H */

@@ -45,8 +45,9 @@ struct rc_radiosity {
   size_t cap_rhs;
 };
 
-rc_status rc_face_optics_create(rc_face_optics *out, const rc_mesh *m, const double *diffuse,
-                                const double *specular, size_t nmat, rc_error *err) {
+rc_status rc_radiosity_optics_create(rc_radiosity_optics *out, const rc_mesh *m,
+                                     const double *diffuse, const double *specular, size_t nmat,
+                                     rc_error *err) {
   rc_status status = RC_OK;
   size_t nface = 2 * m->nfacet;
   memset(out, 0, sizeof *out);
@@ -72,12 +73,12 @@ rc_status rc_face_optics_create(rc_face_optics *out, const rc_mesh *m, const dou
   }
 cleanup:
   if (status != RC_OK) {
-    rc_face_optics_free(out);
+    rc_radiosity_optics_free(out);
   }
   return status;
 }
 
-void rc_face_optics_free(rc_face_optics *o) {
+void rc_radiosity_optics_free(rc_radiosity_optics *o) {
   rc_free(o->diffuse);
   rc_free(o->specular);
   rc_free(o->emissivity);
@@ -85,15 +86,15 @@ void rc_face_optics_free(rc_face_optics *o) {
 }
 
 rc_status rc_radiosity_create(rc_radiosity **out, const rc_mesh *m, const rc_trace_result *r,
-                              int which, const rc_face_optics *optics, const rc_spd_options *opt,
-                              rc_error *err) {
+                              int which, const rc_radiosity_optics *optics,
+                              const rc_spd_options *opt, rc_error *err) {
   return rc_radiosity_create_like(out, m, r, rc_trace_channel_get(r, which), optics, opt, NULL,
                                   err);
 }
 
 rc_status rc_radiosity_create_channel(rc_radiosity **out, const rc_mesh *m,
                                       const rc_trace_result *r, const rc_trace_channel *ch,
-                                      const rc_face_optics *optics, const rc_spd_options *opt,
+                                      const rc_radiosity_optics *optics, const rc_spd_options *opt,
                                       rc_error *err) {
   return rc_radiosity_create_like(out, m, r, ch, optics, opt, NULL, err);
 }
@@ -254,7 +255,7 @@ static void fill_values(const rc_radiosity *rad, double *val) {
 }
 
 rc_status rc_radiosity_create_like(rc_radiosity **out, const rc_mesh *m, const rc_trace_result *r,
-                                   const rc_trace_channel *ch, const rc_face_optics *optics,
+                                   const rc_trace_channel *ch, const rc_radiosity_optics *optics,
                                    const rc_spd_options *opt, const rc_radiosity *like,
                                    rc_error *err) {
   rc_status status = RC_OK;

@@ -33,19 +33,19 @@
 typedef struct rc_radiosity rc_radiosity;
 
 /* Per-face optics, indexed by face (2 facet + side). */
-typedef struct rc_face_optics {
+typedef struct rc_radiosity_optics {
   double *diffuse;    /* rho_d */
   double *specular;   /* rho_s */
   double *emissivity; /* epsilon = 1 - rho_d - rho_s */
-} rc_face_optics;
+} rc_radiosity_optics;
 
 /* Fill per-face optics (arrays of 2 nfacet, owned by the caller's struct;
- * free with rc_face_optics_free) from per-material values indexed by
+ * free with rc_radiosity_optics_free) from per-material values indexed by
  * mesh->mat_front / mat_back. */
-RC_NODISCARD rc_status rc_face_optics_create(rc_face_optics *out, const rc_mesh *m,
-                                             const double *diffuse, const double *specular,
-                                             size_t nmat, rc_error *err);
-void rc_face_optics_free(rc_face_optics *o);
+RC_NODISCARD rc_status rc_radiosity_optics_create(rc_radiosity_optics *out, const rc_mesh *m,
+                                                  const double *diffuse, const double *specular,
+                                                  size_t nmat, rc_error *err);
+void rc_radiosity_optics_free(rc_radiosity_optics *o);
 
 /*
  * Assemble and factorise the system for the active faces of trace result r
@@ -55,8 +55,8 @@ void rc_face_optics_free(rc_face_optics *o);
  */
 RC_NODISCARD rc_status rc_radiosity_create(rc_radiosity **out, const rc_mesh *m,
                                            const rc_trace_result *r, int which,
-                                           const rc_face_optics *optics, const rc_spd_options *opt,
-                                           rc_error *err);
+                                           const rc_radiosity_optics *optics,
+                                           const rc_spd_options *opt, rc_error *err);
 
 /* The same with an explicit channel (e.g. one made by rc_trace_reweight for
  * other specular reflectances); r gives the active faces. ch must outlive
@@ -64,7 +64,7 @@ RC_NODISCARD rc_status rc_radiosity_create(rc_radiosity **out, const rc_mesh *m,
 RC_NODISCARD rc_status rc_radiosity_create_channel(rc_radiosity **out, const rc_mesh *m,
                                                    const rc_trace_result *r,
                                                    const rc_trace_channel *ch,
-                                                   const rc_face_optics *optics,
+                                                   const rc_radiosity_optics *optics,
                                                    const rc_spd_options *opt, rc_error *err);
 
 /*
@@ -85,7 +85,7 @@ RC_NODISCARD rc_status rc_radiosity_create_channel(rc_radiosity **out, const rc_
 RC_NODISCARD rc_status rc_radiosity_create_like(rc_radiosity **out, const rc_mesh *m,
                                                 const rc_trace_result *r,
                                                 const rc_trace_channel *ch,
-                                                const rc_face_optics *optics,
+                                                const rc_radiosity_optics *optics,
                                                 const rc_spd_options *opt, const rc_radiosity *like,
                                                 rc_error *err);
 

@@ -17,7 +17,7 @@ static uint64_t fnv1a(const char *s) {
   return h;
 }
 
-size_t rc_names_get(const rc_names *t, const char *name) {
+size_t rc_scene_names_get(const rc_scene_names *t, const char *name) {
   if (t->cap == 0) {
     return (size_t)-1;
   }
@@ -40,7 +40,7 @@ static void insert(const char **keys, size_t *vals, size_t cap, const char *name
   vals[i] = index;
 }
 
-int rc_names_put(rc_names *t, const char *name, size_t index) {
+int rc_scene_names_put(rc_scene_names *t, const char *name, size_t index) {
   if (2 * (t->n + 1) > t->cap) {
     size_t cap = t->cap ? 2 * t->cap : 64;
     const char **keys = rc_calloc(cap, sizeof *keys);
@@ -61,14 +61,14 @@ int rc_names_put(rc_names *t, const char *name, size_t index) {
     t->vals = vals;
     t->cap = cap;
   }
-  if (rc_names_get(t, name) == (size_t)-1) {
+  if (rc_scene_names_get(t, name) == (size_t)-1) {
     t->n++;
   }
   insert(t->keys, t->vals, t->cap, name, index);
   return 1;
 }
 
-void rc_names_free(rc_names *t) {
+void rc_scene_names_free(rc_scene_names *t) {
   rc_free(t->keys);
   rc_free(t->vals);
   memset(t, 0, sizeof *t);

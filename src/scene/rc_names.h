@@ -9,21 +9,21 @@
 
 #include <stddef.h>
 
-typedef struct rc_names {
+typedef struct rc_scene_names {
   size_t cap;        /* slots, a power of two (0 before the first put) */
   size_t n;          /* names held */
   const char **keys; /* cap borrowed keys, NULL = empty slot */
   size_t *vals;      /* cap indices */
-} rc_names;
+} rc_scene_names;
 
 /* Index stored for `name`, or (size_t)-1. t may be zero-initialised. */
-size_t rc_names_get(const rc_names *t, const char *name);
+size_t rc_scene_names_get(const rc_scene_names *t, const char *name);
 
 /* Store name -> index (replacing an existing entry).  Returns 0 when out of
  * memory (the table is unchanged), 1 otherwise. */
-int rc_names_put(rc_names *t, const char *name, size_t index);
+int rc_scene_names_put(rc_scene_names *t, const char *name, size_t index);
 
 /* Free the table's arrays (not the keys) and zero it. */
-void rc_names_free(rc_names *t);
+void rc_scene_names_free(rc_scene_names *t);
 
 #endif /* RC_NAMES_H */

@@ -53,7 +53,7 @@ static rc_status add_material(reader *r, const rc_xml_node *node) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   rc_scene *s = r->scene;
-  rc_material m;
+  rc_scene_material m;
   memset(&m, 0, sizeof m);
   m.line = rc_xml_line(node);
   RC_TRY(rc_xml_attr_copy(node, "name", &m.name, err));
@@ -63,7 +63,7 @@ static rc_status add_material(reader *r, const rc_xml_node *node) {
   if (m.name[0] == '\0') {
     RC_FAIL(RC_ERR_INPUT, r->file, m.line, "<material> has an empty name");
   }
-  size_t prev = rc_names_get(&r->mat_index, m.name);
+  size_t prev = rc_scene_names_get(&r->mat_index, m.name);
   if (prev != (size_t)-1) {
     RC_FAIL(RC_ERR_INPUT, r->file, m.line, "material '%s' is defined twice (first at %s:%ld)",
             m.name, s->materials[prev].file, s->materials[prev].line);
@@ -125,8 +125,9 @@ static rc_status add_material(reader *r, const rc_xml_node *node) {
   }
   memset(&m, 0, sizeof m);
   RC_CHECK_ALLOC(
-      rc_names_put(&r->mat_index, s->materials[s->nmaterials - 1].name, s->nmaterials - 1) ? s
-                                                                                           : NULL,
+      rc_scene_names_put(&r->mat_index, s->materials[s->nmaterials - 1].name, s->nmaterials - 1)
+          ? s
+          : NULL,
       64);
 cleanup:
   rc_free(m.name);
@@ -243,7 +244,7 @@ static rc_status part_ref(reader *r, const rc_xml_node *node, const char *attr, 
   char *name = NULL;
   RC_TRY(rc_xml_attr_copy(node, attr, &name, err));
   RC_CHECK_ALLOC(name, 1); /* required by the schema */
-  *out = rc_names_get(&r->part_index, name);
+  *out = rc_scene_names_get(&r->part_index, name);
   if (*out == (size_t)-1) {
     RC_FAIL(RC_ERR_INPUT, r->file, rc_xml_line(node), "<%s> %s=\"%s\": no part of that name",
             rc_xml_name(node), attr, name);
@@ -257,7 +258,7 @@ static rc_status read_conductor(reader *r, const rc_xml_node *node) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   rc_scene *s = r->scene;
-  rc_conductor c;
+  rc_scene_conductor c;
   c.line = rc_xml_line(node);
   RC_TRY(part_ref(r, node, "from", &c.from));
   RC_TRY(part_ref(r, node, "to", &c.to));
@@ -289,7 +290,7 @@ static rc_status read_pl_source(reader *r, const rc_xml_node *node) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   rc_scene *s = r->scene;
-  rc_pl_source src;
+  rc_scene_pl_source src;
   memset(&src, 0, sizeof src);
   src.line = rc_xml_line(node);
   src.part = (size_t)-1;
@@ -331,7 +332,7 @@ static rc_status read_pl_source(reader *r, const rc_xml_node *node) {
   if (rc_xml_has_attr(node, "part")) {
     RC_TRY(part_ref(r, node, "part", &src.part));
   }
-  size_t prev = rc_names_get(&r->src_index, src.name);
+  size_t prev = rc_scene_names_get(&r->src_index, src.name);
   if (prev != (size_t)-1) {
     RC_FAIL(RC_ERR_INPUT, r->file, src.line, "duplicate source name '%s' (first at line %ld)",
             src.name, s->pl_sources[prev].line);
@@ -341,7 +342,7 @@ static rc_status read_pl_source(reader *r, const rc_xml_node *node) {
   }
   src.name = NULL;
   RC_CHECK_ALLOC(
-      rc_names_put(&r->src_index, s->pl_sources[s->npl_sources - 1].name, s->npl_sources - 1)
+      rc_scene_names_put(&r->src_index, s->pl_sources[s->npl_sources - 1].name, s->npl_sources - 1)
           ? s
           : NULL,
       64);
@@ -354,7 +355,7 @@ static rc_status read_pl_generator(reader *r, const rc_xml_node *node) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   rc_scene *s = r->scene;
-  rc_pl_generator g;
+  rc_scene_pl_generator g;
   memset(&g, 0, sizeof g);
   g.line = rc_xml_line(node);
   g.type = pl_type(node);
@@ -458,11 +459,11 @@ rc_status rc_scene_read_memory(rc_scene **out, const char *path, const char *tex
     }
   }
   for (size_t i = 0; i < s->nparts; i++) {
-    rc_part *p = &s->parts[i];
+    rc_scene_part *p = &s->parts[i];
     const char *names[2] = {refs.material[i], refs.back[i] ? refs.back[i] : refs.material[i]};
     size_t *slots[2] = {&p->material, &p->back_material};
     for (int k = 0; k < 2; k++) {
-      size_t m = rc_names_get(&r.mat_index, names[k]);
+      size_t m = rc_scene_names_get(&r.mat_index, names[k]);
       if (m == (size_t)-1) {
         RC_FAIL(RC_ERR_INPUT, s->file, p->line, "part '%s': unknown %s '%s'", p->name,
                 k ? "back-material" : "material", names[k]);
@@ -496,9 +497,9 @@ cleanup:
   if (doc) {
     rc_xml_doc_free(doc);
   }
-  rc_names_free(&r.part_index);
-  rc_names_free(&r.mat_index);
-  rc_names_free(&r.src_index);
+  rc_scene_names_free(&r.part_index);
+  rc_scene_names_free(&r.mat_index);
+  rc_scene_names_free(&r.src_index);
   rc_scene_destroy(&s);
   return status;
 }

@@ -29,7 +29,7 @@ enum { RC_SIDE_FRONT = 1, RC_SIDE_BACK = 2, RC_SIDE_BOTH = 3, RC_SIDE_NONE = 4 }
 /* Caps of cylinders, cones and prisms: bit 0 = bottom (z = 0), bit 1 = top. */
 enum { RC_CAPS_NONE = 0, RC_CAPS_BOTTOM = 1, RC_CAPS_TOP = 2, RC_CAPS_BOTH = 3 };
 
-typedef enum rc_prim_kind {
+typedef enum rc_scene_prim_kind {
   RC_PRIM_RECTANGLE,
   RC_PRIM_DISK,
   RC_PRIM_POLYGON,
@@ -41,11 +41,11 @@ typedef enum rc_prim_kind {
   RC_PRIM_PARABOLOID,
   RC_PRIM_MESH,
   RC_PRIM_KIND_COUNT
-} rc_prim_kind;
+} rc_scene_prim_kind;
 
 /* One optical/thermal material. IR absorptance = emissivity = 1 - diffuse -
  * specular (opaque grey surface). */
-typedef struct rc_material {
+typedef struct rc_scene_material {
   char *name;
   double diffuse;           /* hemispherical IR diffuse reflectance, [0,1] */
   double specular;          /* hemispherical IR specular reflectance, [0,1] */
@@ -58,10 +58,10 @@ typedef struct rc_material {
   double thickness;         /* m, NAN if not given */
   char *file;               /* where it was defined (owned) */
   long line;
-} rc_material;
+} rc_scene_material;
 
-typedef struct rc_primitive {
-  rc_prim_kind kind;
+typedef struct rc_scene_primitive {
+  rc_scene_prim_kind kind;
   long line;           /* line of the element in `file` */
   const char *file;    /* the scene file (points into rc_scene.file) */
   double size[3];      /* rectangle (a, b), box (a, b, c), m */
@@ -84,21 +84,21 @@ typedef struct rc_primitive {
   char *mesh_file; /* mesh: path resolved against the scene's folder (owned) */
   double scale;    /* mesh: coordinate scale, default 1 */
   rc_xform xform;  /* to the spacecraft frame: part transform after primitive transform */
-} rc_primitive;
+} rc_scene_primitive;
 
 /* One decaying term of a part's power: W_k 2^(-t / half_life_k). */
-typedef struct rc_power_term {
+typedef struct rc_scene_power_term {
   double power;     /* W at t = 0; may be negative */
   double half_life; /* s, > 0 */
-} rc_power_term;
+} rc_scene_power_term;
 
 /* One point of a part's power schedule. */
-typedef struct rc_power_point {
+typedef struct rc_scene_power_point {
   double time;  /* s */
   double power; /* W */
-} rc_power_point;
+} rc_scene_power_point;
 
-typedef struct rc_part {
+typedef struct rc_scene_part {
   char *name;
   long line;
   size_t material;      /* front material index */
@@ -109,15 +109,15 @@ typedef struct rc_part {
   double temperature;   /* K, NAN if not given (fixed-temperature part) */
   double thickness;     /* m, NAN if not given */
   rc_xform xform;       /* the part's own transform */
-  rc_primitive *prims;
+  rc_scene_primitive *prims;
   size_t nprims;
   /* <power> child: W(t) = W_base(t) 2^(-t / half_life), W_base the
    * piecewise-linear schedule (held constant outside its points), or the
    * sum of the decaying terms, or, with neither, the `power` attribute
-   * (rc_part_power_at). */
-  rc_power_point *schedule; /* nschedule points, strictly increasing in time */
+   * (rc_scene_part_power_at). */
+  rc_scene_power_point *schedule; /* nschedule points, strictly increasing in time */
   size_t nschedule;
-  rc_power_term *terms; /* nterms decaying terms (Eq. 19b) */
+  rc_scene_power_term *terms; /* nterms decaying terms (Eq. 19b) */
   size_t nterms;
   double half_life; /* s, NAN if none */
   long power_line;  /* line of the <power> element, 0 if none */
@@ -132,19 +132,19 @@ typedef struct rc_part {
   double blanket_conductance;      /* h, W/(m^2 K), >= 0 (default 0) */
   double blanket_capacity;         /* areal heat capacity c_b, J/(m^2 K), >= 0 (default 0) */
   long blanket_line;               /* line of the <blanket> element, 0 if none */
-} rc_part;
+} rc_scene_part;
 
 /* <conductor>: a thermal conductance between two parts. */
-typedef struct rc_conductor {
+typedef struct rc_scene_conductor {
   size_t from, to;    /* part indices, different */
   double conductance; /* W/K, >= 0 */
   long line;
-} rc_conductor;
+} rc_scene_conductor;
 
 /* Pointlike sources (the seed paper's method), section <pointlike>. */
 typedef enum rc_pl_type { RC_PL_ISOTROPIC, RC_PL_LAMBERTIAN, RC_PL_CYLINDRICAL } rc_pl_type;
 
-typedef struct rc_pl_source {
+typedef struct rc_scene_pl_source {
   char *name;
   rc_pl_type type;
   double power;     /* W, > 0 */
@@ -153,10 +153,10 @@ typedef struct rc_pl_source {
   rc_vec3 from, to; /* m: ends of a cylindrical (line) source, distinct */
   size_t part;      /* the part it models, (size_t)-1 if none */
   long line;
-} rc_pl_source;
+} rc_scene_pl_source;
 
-/* <sources>: sources generated from a part's geometry (rc_pointlike). */
-typedef struct rc_pl_generator {
+/* <sources>: sources generated from a part's geometry (rc_pl). */
+typedef struct rc_scene_pl_generator {
   char *name; /* prefix of the generated names (default: the part's name) */
   rc_pl_type type;
   size_t part;
@@ -164,29 +164,29 @@ typedef struct rc_pl_generator {
   int at_centroids;    /* at="facet-centroids" */
   int rings, per_ring; /* rings x per-ring sources (0 if not given) */
   long line;
-} rc_pl_generator;
+} rc_scene_pl_generator;
 
 typedef struct rc_scene {
   char *file; /* path of the scene file as given (owned) */
-  rc_material *materials;
+  rc_scene_material *materials;
   size_t nmaterials;
-  rc_part *parts;
+  rc_scene_part *parts;
   size_t nparts;
   double mass;             /* kg, NAN if not given */
   rc_vec3 center_of_mass;  /* m, default origin */
   double epoch;            /* s since launch: the time of the powers of steady and
-                              emission solves (rc_part_power_at), default 0 */
+                              emission solves (rc_scene_part_power_at), default 0 */
   double sink_temperature; /* K, default 2.7 */
   int has_sun;
   rc_vec3 sun_direction; /* unit, from the spacecraft towards the Sun */
   double sun_flux;       /* W/m^2 */
   double max_edge;       /* m, default RC_SCENE_DEFAULT_MAX_EDGE */
-  rc_conductor *conductors;
+  rc_scene_conductor *conductors;
   size_t nconductors;
   int has_pointlike; /* a <pointlike> element is present */
-  rc_pl_source *pl_sources;
+  rc_scene_pl_source *pl_sources;
   size_t npl_sources;
-  rc_pl_generator *pl_generators;
+  rc_scene_pl_generator *pl_generators;
   size_t npl_generators;
 } rc_scene;
 
@@ -195,7 +195,7 @@ typedef struct rc_scene {
  * decaying terms sum_k W_k 2^(-t / T_k) (docs/theory.md, Eq. 19b), or the
  * `power` attribute (0 if absent); times 2^(-t / half_life) when a
  * half-life is given (Eq. 19). */
-double rc_part_power_at(const rc_part *part, double t);
+double rc_scene_part_power_at(const rc_scene_part *part, double t);
 
 /* Default edge length of primitives when the scene has no <mesh-size>, m. */
 #define RC_SCENE_DEFAULT_MAX_EDGE 0.1

@@ -2,7 +2,7 @@
  * rc_scene_part.c -- <part> of the scene reader (rc_scene_read.h): its
  * primitives (rectangle, disk, polygon, box, cylinder, cone, prism, sphere,
  * paraboloid, mesh) with their placement and resolution, the power schedule
- * (Eq. 19) and rc_part_power_at, and the multilayer blanket.  Material names
+ * (Eq. 19) and rc_scene_part_power_at, and the multilayer blanket.  Material names
  * are left in pending_refs for rc_scene.c to resolve after the whole scene.
  */
 #include "rc_scene_read.h"
@@ -22,7 +22,7 @@
 
 static const struct {
   const char *name;
-  rc_prim_kind kind;
+  rc_scene_prim_kind kind;
 } prim_names[] = {
     {"rectangle", RC_PRIM_RECTANGLE},   {"disk", RC_PRIM_DISK},
     {"polygon", RC_PRIM_POLYGON},       {"box", RC_PRIM_BOX},
@@ -44,11 +44,11 @@ static int caps_value(const rc_xml_node *node) {
   return v;
 }
 
-static rc_status read_primitive(reader *r, rc_part *part, const rc_xml_node *node,
-                                rc_prim_kind kind, double part_max_edge) {
+static rc_status read_primitive(reader *r, rc_scene_part *part, const rc_xml_node *node,
+                                rc_scene_prim_kind kind, double part_max_edge) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
-  rc_primitive p;
+  rc_scene_primitive p;
   memset(&p, 0, sizeof p);
   p.kind = kind;
   p.line = rc_xml_line(node);
@@ -186,7 +186,7 @@ cleanup:
 }
 
 /* <power half-life="s"><point time="s" power="W"/>...</power> */
-static rc_status read_power(reader *r, rc_part *part, const rc_xml_node *node) {
+static rc_status read_power(reader *r, rc_scene_part *part, const rc_xml_node *node) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   part->power_line = rc_xml_line(node);
@@ -202,12 +202,12 @@ static rc_status read_power(reader *r, rc_part *part, const rc_xml_node *node) {
     RC_CHECK_ALLOC(part->terms, nt * sizeof *part->terms);
     for (const rc_xml_node *c = rc_xml_first(node); c; c = rc_xml_next(c)) {
       if (rc_xml_is(c, "term")) {
-        rc_power_term *tm = &part->terms[part->nterms++];
+        rc_scene_power_term *tm = &part->terms[part->nterms++];
         RC_TRY(rc_scene_get_double(r, c, "power", &tm->power, ANY, 1));
         RC_TRY(rc_scene_get_double(r, c, "half-life", &tm->half_life, POSITIVE, 1));
       }
     }
-    double w0 = rc_part_power_at(part, 0.0);
+    double w0 = rc_scene_part_power_at(part, 0.0);
     if (!(w0 >= 0.0)) {
       RC_FAIL(RC_ERR_INPUT, r->file, part->power_line,
               "power of part '%s' is negative at t = 0: the terms sum to %g W", part->name, w0);
@@ -222,7 +222,7 @@ static rc_status read_power(reader *r, rc_part *part, const rc_xml_node *node) {
     if (!rc_xml_is(c, "point")) {
       continue;
     }
-    rc_power_point *pt = &part->schedule[part->nschedule];
+    rc_scene_power_point *pt = &part->schedule[part->nschedule];
     RC_TRY(rc_scene_get_double(r, c, "time", &pt->time, ANY, 1));
     RC_TRY(rc_scene_get_double(r, c, "power", &pt->power, NONNEG, 1));
     if (part->nschedule > 0 && !(pt->time > part->schedule[part->nschedule - 1].time)) {
@@ -236,7 +236,7 @@ cleanup:
   return status;
 }
 
-double rc_part_power_at(const rc_part *part, double t) {
+double rc_scene_part_power_at(const rc_scene_part *part, double t) {
   double w = isnan(part->power) ? 0.0 : part->power;
   if (part->nterms > 0) {
     /* Eq. 19b */
@@ -245,7 +245,7 @@ double rc_part_power_at(const rc_part *part, double t) {
       w += part->terms[k].power * exp2(-t / part->terms[k].half_life);
     }
   } else if (part->nschedule > 0) {
-    const rc_power_point *p = part->schedule;
+    const rc_scene_power_point *p = part->schedule;
     size_t n = part->nschedule;
     if (t <= p[0].time) {
       w = p[0].power;
@@ -274,7 +274,7 @@ double rc_part_power_at(const rc_part *part, double t) {
  * emissivity e (docs/theory.md 9.8, (Eq. H18)):
  *   eps* = 1 / ((N + 1) (2 / e - 1)).
  */
-static rc_status read_blanket(reader *r, rc_part *part, const rc_xml_node *node) {
+static rc_status read_blanket(reader *r, rc_scene_part *part, const rc_xml_node *node) {
   rc_status status = RC_OK;
   rc_error *err = r->err;
   long line = rc_xml_line(node);
@@ -329,7 +329,7 @@ rc_status rc_scene_read_part(reader *r, const rc_xml_node *node, pending_refs *r
   rc_status status = RC_OK;
   rc_error *err = r->err;
   rc_scene *s = r->scene;
-  rc_part part;
+  rc_scene_part part;
   memset(&part, 0, sizeof part);
   char *mat = NULL, *back = NULL, *sides = NULL;
   part.line = rc_xml_line(node);
@@ -338,7 +338,7 @@ rc_status rc_scene_read_part(reader *r, const rc_xml_node *node, pending_refs *r
   if (part.name[0] == '\0') {
     RC_FAIL(RC_ERR_INPUT, r->file, part.line, "<part> has an empty name");
   }
-  size_t prev = rc_names_get(&r->part_index, part.name);
+  size_t prev = rc_scene_names_get(&r->part_index, part.name);
   if (prev != (size_t)-1) {
     RC_FAIL(RC_ERR_INPUT, r->file, part.line, "duplicate part name '%s' (first at line %ld)",
             part.name, s->parts[prev].line);
@@ -387,7 +387,7 @@ rc_status rc_scene_read_part(reader *r, const rc_xml_node *node, pending_refs *r
   ok = ok && rc_array_reserve(&m2, np, np + 1, sizeof *refs->back);
   refs->back = m2;
   RC_CHECK_ALLOC(ok ? a : NULL, (np + 1) * sizeof *s->parts);
-  RC_CHECK_ALLOC(rc_names_put(&r->part_index, part.name, s->nparts) ? a : NULL, 64);
+  RC_CHECK_ALLOC(rc_scene_names_put(&r->part_index, part.name, s->nparts) ? a : NULL, 64);
   refs->material[s->nparts] = mat;
   refs->back[s->nparts] = back;
   refs->n = s->nparts + 1;

@@ -27,9 +27,9 @@ typedef struct reader {
   rc_error *err;
   const rc_xml_schema *schema; /* the embedded scene schema (rc_xml_schema_shared) */
   int depth;                   /* library nesting */
-  rc_names part_index;         /* part name -> index (borrowed keys: the parts' names) */
-  rc_names mat_index;          /* material name -> index */
-  rc_names src_index;          /* pointlike source name -> index */
+  rc_scene_names part_index;   /* part name -> index (borrowed keys: the parts' names) */
+  rc_scene_names mat_index;    /* material name -> index */
+  rc_scene_names src_index;    /* pointlike source name -> index */
 } reader;
 
 /* Constraints of get_numbers, get_double: any, > 0, >= 0, in [0, 1]. */

@@ -18,8 +18,8 @@
 static const char *const paper_names[RC_PAPER_NSYMBOL] = {"kd1", "ks1",   "kd5",
                                                           "ks5", "W_top", "W_bottom"};
 
-rc_status rc_target_parse(rc_target *out, const rc_scene *scene, const char *text, const char *file,
-                          long line, rc_error *err) {
+rc_status rc_scene_target_parse(rc_scene_target *out, const rc_scene *scene, const char *text,
+                                const char *file, long line, rc_error *err) {
   rc_status status = RC_OK;
   char name[512];
   memset(out, 0, sizeof *out);
@@ -88,7 +88,7 @@ cleanup:
   return status;
 }
 
-void rc_target_format(char *buf, size_t n, const rc_target *t, const rc_scene *scene) {
+void rc_scene_target_format(char *buf, size_t n, const rc_scene_target *t, const rc_scene *scene) {
   switch (t->kind) {
   case RC_TARGET_DIFFUSE:
   case RC_TARGET_SPECULAR:
@@ -107,14 +107,14 @@ void rc_target_format(char *buf, size_t n, const rc_target *t, const rc_scene *s
   }
 }
 
-rc_status rc_target_check(const rc_target *t, const rc_scene *scene, double value, const char *file,
-                          long line, rc_error *err) {
+rc_status rc_scene_target_check(const rc_scene_target *t, const rc_scene *scene, double value,
+                                const char *file, long line, rc_error *err) {
   rc_status status = RC_OK;
   char name[600];
   if (t->kind == RC_TARGET_PAPER) {
     snprintf(name, sizeof name, "paper:%s", paper_names[t->index]);
   } else {
-    rc_target_format(name, sizeof name, t, scene);
+    rc_scene_target_format(name, sizeof name, t, scene);
   }
   if (!isfinite(value)) {
     RC_FAIL(RC_ERR_INPUT, file, line, "%s = %g is not a finite number", name, value);
@@ -122,7 +122,7 @@ rc_status rc_target_check(const rc_target *t, const rc_scene *scene, double valu
   switch (t->kind) {
   case RC_TARGET_DIFFUSE:
   case RC_TARGET_SPECULAR: {
-    const rc_material *m = &scene->materials[t->index];
+    const rc_scene_material *m = &scene->materials[t->index];
     double other = t->kind == RC_TARGET_DIFFUSE ? m->specular : m->diffuse;
     if (value < 0.0 || value > 1.0) {
       RC_FAIL(RC_ERR_INPUT, file, line, "%s = %.17g is outside [0, 1]", name, value);
@@ -159,14 +159,14 @@ cleanup:
   return status;
 }
 
-rc_status rc_target_apply(rc_scene *scene, const rc_target *t, double value, const char *file,
-                          long line, rc_error *err) {
+rc_status rc_scene_target_apply(rc_scene *scene, const rc_scene_target *t, double value,
+                                const char *file, long line, rc_error *err) {
   rc_status status = RC_OK;
-  RC_TRY(rc_target_check(t, scene, value, file, line, err));
+  RC_TRY(rc_scene_target_check(t, scene, value, file, line, err));
   switch (t->kind) {
   case RC_TARGET_DIFFUSE:
   case RC_TARGET_SPECULAR: {
-    rc_material *m = &scene->materials[t->index];
+    rc_scene_material *m = &scene->materials[t->index];
     if (t->kind == RC_TARGET_DIFFUSE) {
       m->diffuse = value;
     } else {
@@ -177,7 +177,7 @@ rc_status rc_target_apply(rc_scene *scene, const rc_target *t, double value, con
     break;
   }
   case RC_TARGET_POWER: {
-    rc_part *p = &scene->parts[t->index];
+    rc_scene_part *p = &scene->parts[t->index];
     p->power = value;
     p->nschedule = 0; /* the arrays stay owned by the part and are freed with it */
     p->nterms = 0;
@@ -196,8 +196,8 @@ cleanup:
 }
 
 /* Split `TARGET=VALUE` and resolve it: RC_ERR_USAGE for the form, else as
- * rc_target_parse; paper targets are refused (studies only). */
-static rc_status parse_assignment(rc_target *t, double *v, const rc_scene *scene,
+ * rc_scene_target_parse; paper targets are refused (studies only). */
+static rc_status parse_assignment(rc_scene_target *t, double *v, const rc_scene *scene,
                                   const char *assignment, rc_error *err) {
   rc_status status = RC_OK;
   char target[600];
@@ -213,7 +213,7 @@ static rc_status parse_assignment(rc_target *t, double *v, const rc_scene *scene
   if (eq[1] == '\0' || *end != '\0' || errno == ERANGE) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "--set '%s': '%s' is not a number", assignment, eq + 1);
   }
-  RC_TRY(rc_target_parse(t, scene, target, "--set", 0, err));
+  RC_TRY(rc_scene_target_parse(t, scene, target, "--set", 0, err));
   if (t->kind == RC_TARGET_PAPER) {
     RC_FAIL(RC_ERR_USAGE, NULL, 0, "--set '%s': paper: targets exist only in studies", assignment);
   }
@@ -221,12 +221,12 @@ cleanup:
   return status;
 }
 
-rc_status rc_target_assign(rc_scene *scene, const char *assignment, rc_error *err) {
-  return rc_target_assign_list(scene, &assignment, 1, err);
+rc_status rc_scene_target_assign(rc_scene *scene, const char *assignment, rc_error *err) {
+  return rc_scene_target_assign_list(scene, &assignment, 1, err);
 }
 
-rc_status rc_target_assign_list(rc_scene *scene, const char *const *assignments, size_t n,
-                                rc_error *err) {
+rc_status rc_scene_target_assign_list(rc_scene *scene, const char *const *assignments, size_t n,
+                                      rc_error *err) {
   rc_status status = RC_OK;
   unsigned char *touched = NULL;
   if (scene->nmaterials > 0) {
@@ -234,25 +234,25 @@ rc_status rc_target_assign_list(rc_scene *scene, const char *const *assignments,
     RC_CHECK_ALLOC(touched, scene->nmaterials);
   }
   for (size_t k = 0; k < n; k++) {
-    rc_target t;
+    rc_scene_target t;
     double v = 0.0;
     RC_TRY(parse_assignment(&t, &v, scene, assignments[k], err));
     if (t.kind == RC_TARGET_DIFFUSE || t.kind == RC_TARGET_SPECULAR) {
       /* each value in [0, 1] now; the pair's sum once all are applied, so
        * that the order of the --set options does not matter */
       if (!(v >= 0.0 && v <= 1.0)) {
-        RC_TRY(rc_target_check(&t, scene, v, "--set", 0, err));
+        RC_TRY(rc_scene_target_check(&t, scene, v, "--set", 0, err));
       }
-      rc_material *m = &scene->materials[t.index];
+      rc_scene_material *m = &scene->materials[t.index];
       *(t.kind == RC_TARGET_DIFFUSE ? &m->diffuse : &m->specular) = v;
       m->emissivity = 1.0 - m->diffuse - m->specular; /* Eq. 1 */
       touched[t.index] = 1;
     } else {
-      RC_TRY(rc_target_apply(scene, &t, v, "--set", 0, err));
+      RC_TRY(rc_scene_target_apply(scene, &t, v, "--set", 0, err));
     }
   }
   for (size_t m = 0; m < scene->nmaterials; m++) {
-    const rc_material *mt = &scene->materials[m];
+    const rc_scene_material *mt = &scene->materials[m];
     if (touched[m] && mt->diffuse + mt->specular > 1.0) {
       RC_FAIL(RC_ERR_INPUT, "--set", 0,
               "material:%s: diffuse %.17g + specular %.17g = %.17g > 1 (negative emissivity)",

@@ -22,13 +22,13 @@
 
 #include "rc_scene.h"
 
-typedef enum rc_target_kind {
+typedef enum rc_scene_target_kind {
   RC_TARGET_DIFFUSE = 0,
   RC_TARGET_SPECULAR,
   RC_TARGET_POWER,
   RC_TARGET_TEMPERATURE,
   RC_TARGET_PAPER
-} rc_target_kind;
+} rc_scene_target_kind;
 
 /* Paper-mode symbols (index of an RC_TARGET_PAPER target). */
 enum {
@@ -41,10 +41,10 @@ enum {
 };
 #define RC_PAPER_NSYMBOL 6
 
-typedef struct rc_target {
-  rc_target_kind kind;
+typedef struct rc_scene_target {
+  rc_scene_target_kind kind;
   size_t index; /* material, part or paper symbol */
-} rc_target;
+} rc_scene_target;
 
 /*
  * Parse `text` (forms above) against scene (may be NULL only for paper:
@@ -52,44 +52,48 @@ typedef struct rc_target {
  * RC_ERR_INPUT "unknown target ..." naming the offending part, material,
  * quantity or symbol.
  */
-RC_NODISCARD rc_status rc_target_parse(rc_target *out, const rc_scene *scene, const char *text,
-                                       const char *file, long line, rc_error *err);
+RC_NODISCARD rc_status rc_scene_target_parse(rc_scene_target *out, const rc_scene *scene,
+                                             const char *text, const char *file, long line,
+                                             rc_error *err);
 
 /* The canonical text of a target into buf (size n). */
-void rc_target_format(char *buf, size_t n, const rc_target *t, const rc_scene *scene);
+void rc_scene_target_format(char *buf, size_t n, const rc_scene_target *t, const rc_scene *scene);
 
 /*
  * Check that `value` is physical for target t on scene (its current other
  * values): RC_ERR_INPUT at file:line with the value and the range otherwise.
  * Paper targets: reflectances in [0, 1], powers >= 0.
  */
-RC_NODISCARD rc_status rc_target_check(const rc_target *t, const rc_scene *scene, double value,
-                                       const char *file, long line, rc_error *err);
+RC_NODISCARD rc_status rc_scene_target_check(const rc_scene_target *t, const rc_scene *scene,
+                                             double value, const char *file, long line,
+                                             rc_error *err);
 
 /*
- * rc_target_check, then set the value on the scene (paper targets: nothing
+ * rc_scene_target_check, then set the value on the scene (paper targets: nothing
  * to set, only checked).  A power target sets part.power and drops the
  * part's schedule, half-life and decay terms, so the power is constant.
  */
-RC_NODISCARD rc_status rc_target_apply(rc_scene *scene, const rc_target *t, double value,
-                                       const char *file, long line, rc_error *err);
+RC_NODISCARD rc_status rc_scene_target_apply(rc_scene *scene, const rc_scene_target *t,
+                                             double value, const char *file, long line,
+                                             rc_error *err);
 
 /*
  * Apply one `TARGET=VALUE` assignment (the CLI's --set): file "--set", line
  * 0 in messages.  Failure: RC_ERR_USAGE without '=' or a number after it,
- * else as rc_target_parse / rc_target_apply.
+ * else as rc_scene_target_parse / rc_scene_target_apply.
  */
-RC_NODISCARD rc_status rc_target_assign(rc_scene *scene, const char *assignment, rc_error *err);
+RC_NODISCARD rc_status rc_scene_target_assign(rc_scene *scene, const char *assignment,
+                                              rc_error *err);
 
 /*
  * Apply n `TARGET=VALUE` assignments in order (the CLI's repeated --set).
  * Each value is range-checked as it is applied, except that the sum
  * k_d + k_s <= 1 of a material is checked once all are applied, so that
  * `--set material:m/specular=0 --set material:m/diffuse=0.9` and the
- * reverse order mean the same.  Failure: as rc_target_assign; RC_ERR_INPUT
+ * reverse order mean the same.  Failure: as rc_scene_target_assign; RC_ERR_INPUT
  * "--set:0: material:NAME: diffuse ... + specular ... > 1".
  */
-RC_NODISCARD rc_status rc_target_assign_list(rc_scene *scene, const char *const *assignments,
-                                             size_t n, rc_error *err);
+RC_NODISCARD rc_status rc_scene_target_assign_list(rc_scene *scene, const char *const *assignments,
+                                                   size_t n, rc_error *err);
 
 #endif /* RC_TARGET_H */

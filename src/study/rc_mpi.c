@@ -2,7 +2,7 @@
  * rc_mpi.c -- MPI for studies (rc_mpi.h); the only file that includes
  * <mpi.h>.  Without RC_HAVE_MPI every function is the one-process case.
  * Invariant: m->active is 1 exactly between a successful MPI_Init_thread
- * and rc_mpi_finalize, and every MPI call is guarded by it.
+ * and rc_study_mpi_finalize, and every MPI call is guarded by it.
  */
 #include "rc_mpi.h"
 #include "../core/rc_alloc.h"
@@ -18,7 +18,7 @@
 #include <mpi.h>
 #endif
 
-int rc_mpi_launched(void) {
+int rc_study_mpi_launched(void) {
   const char *v = getenv("OMPI_COMM_WORLD_SIZE");
   if (v == NULL) {
     v = getenv("PMI_SIZE");
@@ -39,12 +39,12 @@ static int env_int(const char *name, int fallback) {
   return end != v && *end == '\0' && x >= 1 && x <= INT_MAX ? (int)x : fallback;
 }
 
-rc_status rc_mpi_init(rc_mpi *m, int *argc, char ***argv, rc_error *err) {
+rc_status rc_study_mpi_init(rc_study_mpi *m, int *argc, char ***argv, rc_error *err) {
   m->rank = 0;
   m->size = 1;
   m->active = 0;
   m->local_size = 1;
-  if (!rc_mpi_launched()) {
+  if (!rc_study_mpi_launched()) {
     return RC_OK;
   }
 #if RC_HAVE_MPI
@@ -71,7 +71,7 @@ rc_status rc_mpi_init(rc_mpi *m, int *argc, char ***argv, rc_error *err) {
 #endif
 }
 
-void rc_mpi_finalize(rc_mpi *m) {
+void rc_study_mpi_finalize(rc_study_mpi *m) {
 #if RC_HAVE_MPI
   if (m->active) {
     MPI_Finalize();
@@ -82,7 +82,7 @@ void rc_mpi_finalize(rc_mpi *m) {
   m->size = 1;
 }
 
-void rc_mpi_block(uint64_t n, int rank, int size, uint64_t *lo, uint64_t *hi) {
+void rc_study_mpi_block(uint64_t n, int rank, int size, uint64_t *lo, uint64_t *hi) {
   if (size < 1) {
     size = 1;
   }
@@ -91,7 +91,7 @@ void rc_mpi_block(uint64_t n, int rank, int size, uint64_t *lo, uint64_t *hi) {
   *hi = *lo + q + (k < r ? 1 : 0);
 }
 
-rc_status rc_mpi_agree(const rc_mpi *m, rc_status local, rc_error *err) {
+rc_status rc_study_mpi_agree(const rc_study_mpi *m, rc_status local, rc_error *err) {
 #if RC_HAVE_MPI
   if (m->active && m->size > 1) {
     int mine = local != RC_OK ? m->rank : m->size, first = m->size;
@@ -115,8 +115,8 @@ rc_status rc_mpi_agree(const rc_mpi *m, rc_status local, rc_error *err) {
   return local;
 }
 
-rc_status rc_mpi_allgather_rows(const rc_mpi *m, double *rows, size_t nrow, size_t width,
-                                rc_error *err) {
+rc_status rc_study_mpi_allgather_rows(const rc_study_mpi *m, double *rows, size_t nrow,
+                                      size_t width, rc_error *err) {
   rc_status status = RC_OK;
 #if RC_HAVE_MPI
   int *cnt = NULL, *dsp = NULL;
@@ -130,7 +130,7 @@ rc_status rc_mpi_allgather_rows(const rc_mpi *m, double *rows, size_t nrow, size
     RC_CHECK_ALLOC(cnt && dsp ? cnt : NULL, 8 * (size_t)m->size);
     for (int r = 0; r < m->size; r++) {
       uint64_t lo, hi;
-      rc_mpi_block(nrow, r, m->size, &lo, &hi);
+      rc_study_mpi_block(nrow, r, m->size, &lo, &hi);
       cnt[r] = (int)((hi - lo) * width);
       dsp[r] = (int)(lo * width);
     }
@@ -149,7 +149,7 @@ cleanup:
   return status;
 }
 
-double rc_mpi_max(const rc_mpi *m, double x) {
+double rc_study_mpi_max(const rc_study_mpi *m, double x) {
 #if RC_HAVE_MPI
   if (m->active && m->size > 1) {
     double y = x;
@@ -162,7 +162,7 @@ double rc_mpi_max(const rc_mpi *m, double x) {
   return x;
 }
 
-void rc_mpi_barrier(const rc_mpi *m) {
+void rc_study_mpi_barrier(const rc_study_mpi *m) {
 #if RC_HAVE_MPI
   if (m->active && m->size > 1) {
     MPI_Barrier(MPI_COMM_WORLD);
@@ -190,8 +190,8 @@ static rc_status copy_block(const rc_study_problem *p, const rc_study_block *min
   return RC_OK;
 }
 
-rc_status rc_mpi_gather(const rc_mpi *m, const rc_study_problem *p, const rc_study_block *mine,
-                        rc_study_block *all, rc_error *err) {
+rc_status rc_study_mpi_gather(const rc_study_mpi *m, const rc_study_problem *p,
+                              const rc_study_block *mine, rc_study_block *all, rc_error *err) {
   if (!m->active || m->size == 1) {
     return copy_block(p, mine, all, err);
   }
@@ -210,7 +210,7 @@ rc_status rc_mpi_gather(const rc_mpi *m, const rc_study_problem *p, const rc_stu
   /* counts and displacements in elements; INT_MAX limits of MPI_Gatherv */
   for (int r = 0; r < size && status == RC_OK; r++) {
     uint64_t lo, hi;
-    rc_mpi_block(p->nsample, r, size, &lo, &hi);
+    rc_study_mpi_block(p->nsample, r, size, &lo, &hi);
     for (int a = 0; a < 3; a++) {
       uint64_t c = (hi - lo) * per[a], s = lo * per[a];
       if (c > INT_MAX || s > INT_MAX) {
@@ -227,7 +227,7 @@ rc_status rc_mpi_gather(const rc_mpi *m, const rc_study_problem *p, const rc_stu
   if (status == RC_OK && m->rank == 0) {
     status = rc_study_block_init(&tmp, p, 0, p->nsample, err);
   }
-  status = rc_mpi_agree(m, status, err);
+  status = rc_study_mpi_agree(m, status, err);
   if (status == RC_OK) {
     int n = (int)(mine->hi - mine->lo);
     int root = m->rank == 0;

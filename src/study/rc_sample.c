@@ -4,7 +4,7 @@
  * copula sampler.
  *
  * The generator keeps no state: a uniform is a hash of its counter (seed,
- * stream, sample, attempt, parameter).  An rc_sampler holds copies of the
+ * stream, sample, attempt, parameter).  An rc_study_sampler holds copies of the
  * distributions and, when correlated, the lower Cholesky factor L of the
  * correlation matrix (row-major, n x n, L L^T = C, positive diagonal); it is
  * immutable after creation, so drawing is thread-safe.
@@ -46,8 +46,8 @@ static uint64_t splitmix(uint64_t z) {
  * significant bits), symmetric under u -> 1 - u, and in [2^-53, 1 - 2^-53],
  * never 0 or 1.
  */
-double rc_sample_uniform(uint64_t seed, uint32_t stream, uint64_t sample, uint32_t attempt,
-                         uint32_t param) {
+double rc_study_sample_uniform(uint64_t seed, uint32_t stream, uint64_t sample, uint32_t attempt,
+                               uint32_t param) {
   uint64_t h = splitmix(seed);
   h = splitmix(h ^ (((uint64_t)stream << 32) | attempt));
   h = splitmix(h ^ sample);
@@ -59,7 +59,7 @@ double rc_sample_uniform(uint64_t seed, uint32_t stream, uint64_t sample, uint32
 /* standard normal                                                      */
 
 /* Phi(z) = erfc(-z / sqrt 2) / 2 (full relative precision for z < 0). */
-double rc_sample_normal_cdf(double z) {
+double rc_study_sample_normal_cdf(double z) {
   return 0.5 * erfc(-z * SQRT1_2);
 }
 
@@ -92,7 +92,7 @@ static double lower_quantile(double p) {
   }
   /* Halley step; skipped where e^{x^2/2} would overflow (p below ~1e-308:
    * Acklam's relative error alone then holds). */
-  double t = (rc_sample_normal_cdf(x) - p) * SQRT_2PI * exp(0.5 * x * x);
+  double t = (rc_study_sample_normal_cdf(x) - p) * SQRT_2PI * exp(0.5 * x * x);
   if (isfinite(t)) {
     x -= t / (1.0 + 0.5 * x * t);
   }
@@ -101,7 +101,7 @@ static double lower_quantile(double p) {
 
 /* Phi^-1(u): -inf at 0, +inf at 1, NaN outside [0, 1].  For u > 1/2 the
  * symmetry Phi^-1(u) = -Phi^-1(1 - u) is used (1 - u is exact there). */
-double rc_sample_normal_quantile(double u) {
+double rc_study_sample_normal_quantile(double u) {
   if (!(u >= 0.0 && u <= 1.0)) {
     return NAN;
   }
@@ -119,7 +119,7 @@ double rc_sample_normal_quantile(double u) {
 
 /* Standard-normal truncation [a, b] of the normal part of d (normal: of
  * (x - mean) / sigma; lognormal: of (ln x - mu) / s), with mu, s. */
-static void normal_params(const rc_dist *d, double *mu, double *s, double *a, double *b) {
+static void normal_params(const rc_study_dist *d, double *mu, double *s, double *a, double *b) {
   if (d->kind == RC_DIST_LOGNORMAL) {
     /* ln X ~ N(mu, s^2): s^2 = ln(1 + sd^2 / m^2), mu = ln m - s^2 / 2
      * (= ln(m^2 / sqrt(m^2 + sd^2))) */
@@ -139,9 +139,9 @@ static void normal_params(const rc_dist *d, double *mu, double *s, double *a, do
 /* P(a < Z < b), the difference taken in the tail that holds [a, b]. */
 static double normal_mass(double a, double b) {
   if (a >= 0.0) {
-    return rc_sample_normal_cdf(-a) - rc_sample_normal_cdf(-b);
+    return rc_study_sample_normal_cdf(-a) - rc_study_sample_normal_cdf(-b);
   }
-  return rc_sample_normal_cdf(b) - rc_sample_normal_cdf(a);
+  return rc_study_sample_normal_cdf(b) - rc_study_sample_normal_cdf(a);
 }
 
 /* Quantile of the standard normal truncated to [a, b]:
@@ -152,11 +152,11 @@ static double normal_mass(double a, double b) {
 static double trunc_normal_quantile(double a, double b, double u) {
   double z;
   if (a >= 0.0) {
-    double pa = rc_sample_normal_cdf(-a), pb = rc_sample_normal_cdf(-b);
-    z = -rc_sample_normal_quantile(pa - u * (pa - pb));
+    double pa = rc_study_sample_normal_cdf(-a), pb = rc_study_sample_normal_cdf(-b);
+    z = -rc_study_sample_normal_quantile(pa - u * (pa - pb));
   } else {
-    double pa = rc_sample_normal_cdf(a), pb = rc_sample_normal_cdf(b);
-    z = rc_sample_normal_quantile(pa + u * (pb - pa));
+    double pa = rc_study_sample_normal_cdf(a), pb = rc_study_sample_normal_cdf(b);
+    z = rc_study_sample_normal_quantile(pa + u * (pb - pa));
   }
   return z < a ? a : (z > b ? b : z);
 }
@@ -171,7 +171,7 @@ static double trunc_normal_quantile(double a, double b, double u) {
  *               F(mode) = (mode - min) / (max - min).
  * NaN for u outside (0, 1) or an unknown kind.
  */
-double rc_dist_quantile(const rc_dist *d, double u) {
+double rc_study_dist_quantile(const rc_study_dist *d, double u) {
   if (!(u > 0.0 && u < 1.0)) {
     return NAN;
   }
@@ -204,7 +204,7 @@ double rc_dist_quantile(const rc_dist *d, double u) {
  * (mode - min)) up to mode, 1 - (max - x)^2 / ((max - min)(max - mode))
  * above.
  */
-double rc_dist_cdf(const rc_dist *d, double x) {
+double rc_study_dist_cdf(const rc_study_dist *d, double x) {
   if (isnan(x)) {
     return NAN;
   }
@@ -264,7 +264,7 @@ static double phi(double z) {
  *   triangular (min + mode + max) / 3,
  *     (min^2 + mode^2 + max^2 - min mode - min max - mode max) / 18.
  */
-void rc_dist_moments(const rc_dist *d, double *mean, double *sd) {
+void rc_study_dist_moments(const rc_study_dist *d, double *mean, double *sd) {
   double mu, s, a, b, Z, r, v = NAN, m = NAN;
   switch (d->kind) {
   case RC_DIST_NORMAL:
@@ -306,17 +306,17 @@ void rc_dist_moments(const rc_dist *d, double *mean, double *sd) {
 /* ------------------------------------------------------------------ */
 /* sampler                                                              */
 
-struct rc_sampler {
+struct rc_study_sampler {
   size_t n;
   uint64_t seed;
-  rc_dist *dists; /* n */
-  double *chol;   /* n x n lower factor, NULL when independent */
+  rc_study_dist *dists; /* n */
+  double *chol;         /* n x n lower factor, NULL when independent */
 };
 
-rc_status rc_sampler_create(rc_sampler **out, const rc_dist *dists, size_t n, const double *corr,
-                            uint64_t seed, rc_error *err) {
+rc_status rc_study_sampler_create(rc_study_sampler **out, const rc_study_dist *dists, size_t n,
+                                  const double *corr, uint64_t seed, rc_error *err) {
   rc_status status = RC_OK;
-  rc_sampler *s = NULL;
+  rc_study_sampler *s = NULL;
   *out = NULL;
   if (n == 0 || dists == NULL) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "a sampler needs at least one distribution (got %zu)", n);
@@ -358,30 +358,30 @@ rc_status rc_sampler_create(rc_sampler **out, const rc_dist *dists, size_t n, co
   *out = s;
   s = NULL;
 cleanup:
-  rc_sampler_destroy(&s);
+  rc_study_sampler_destroy(&s);
   return status;
 }
 
 /*
- * Independent: x_j = Q_j(u_j), u_j = rc_sample_uniform(seed, stream, sample,
+ * Independent: x_j = Q_j(u_j), u_j = rc_study_sample_uniform(seed, stream, sample,
  * attempt, j).  Correlated: n_j = Phi^-1(u_j), z = L n, x_j = Q_j(Phi(z_j))
  * with Phi(z_j) kept inside [DBL_MIN, 1 - 2^-53] (Phi rounds to 1 beyond
  * z ~ 8.3, where Q_j would return NaN).
  */
-void rc_sampler_draw(const rc_sampler *s, uint32_t stream, uint64_t sample, uint32_t attempt,
-                     double *x) {
+void rc_study_sampler_draw(const rc_study_sampler *s, uint32_t stream, uint64_t sample,
+                           uint32_t attempt, double *x) {
   size_t n = s->n;
   for (size_t j = 0; j < n; j++) {
-    x[j] = rc_sample_uniform(s->seed, stream, sample, attempt, (uint32_t)j);
+    x[j] = rc_study_sample_uniform(s->seed, stream, sample, attempt, (uint32_t)j);
   }
   if (s->chol == NULL) {
     for (size_t j = 0; j < n; j++) {
-      x[j] = rc_dist_quantile(&s->dists[j], x[j]);
+      x[j] = rc_study_dist_quantile(&s->dists[j], x[j]);
     }
     return;
   }
   for (size_t j = 0; j < n; j++) {
-    x[j] = rc_sample_normal_quantile(x[j]);
+    x[j] = rc_study_sample_normal_quantile(x[j]);
   }
   /* z = L n in place, from the last row up (row i uses n_0..n_i only) */
   for (size_t i = n; i-- > 0;) {
@@ -393,17 +393,17 @@ void rc_sampler_draw(const rc_sampler *s, uint32_t stream, uint64_t sample, uint
   }
   const double hi = 1.0 - 0x1p-53;
   for (size_t j = 0; j < n; j++) {
-    double u = rc_sample_normal_cdf(x[j]);
+    double u = rc_study_sample_normal_cdf(x[j]);
     u = u < DBL_MIN ? DBL_MIN : (u > hi ? hi : u);
-    x[j] = rc_dist_quantile(&s->dists[j], u);
+    x[j] = rc_study_dist_quantile(&s->dists[j], u);
   }
 }
 
-size_t rc_sampler_size(const rc_sampler *s) {
+size_t rc_study_sampler_size(const rc_study_sampler *s) {
   return s ? s->n : 0;
 }
 
-void rc_sampler_destroy(rc_sampler **sp) {
+void rc_study_sampler_destroy(rc_study_sampler **sp) {
   if (sp == NULL || *sp == NULL) {
     return;
   }
@@ -413,7 +413,7 @@ void rc_sampler_destroy(rc_sampler **sp) {
   *sp = NULL;
 }
 
-void rc_dist_describe(char *buf, size_t n, const rc_dist *d) {
+void rc_study_dist_describe(char *buf, size_t n, const rc_study_dist *d) {
   char tr[96] = "";
   switch (d->kind) {
   case RC_DIST_NORMAL:
@@ -433,7 +433,7 @@ void rc_dist_describe(char *buf, size_t n, const rc_dist *d) {
   }
 }
 
-const char *rc_dist_kind_name(rc_dist_kind k) {
+const char *rc_study_dist_kind_name(rc_study_dist_kind k) {
   switch (k) {
   case RC_DIST_NORMAL:
     return "normal";

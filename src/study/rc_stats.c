@@ -15,7 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-const double rc_stats_qlevels[RC_STATS_NQ] = {0.025, 0.16, 0.5, 0.84, 0.975};
+const double rc_study_stats_qlevels[RC_STATS_NQ] = {0.025, 0.16, 0.5, 0.84, 0.975};
 
 static int cmp_double(const void *pa, const void *pb) {
   double a = *(const double *)pa, b = *(const double *)pb;
@@ -43,7 +43,7 @@ static double quantile7(const double *sorted, size_t n, double p) {
  *   std^4) / n, m4 = (1/n) sum (x_i - mean)^4 (the sampling variance of the
  *   unbiased variance, Kendall & Stuart, vol. 1, 10.13, to leading order;
  *   the delta method then gives that of std); 0 when std = 0;
- * q[k] = type-7 quantile at p_k = rc_stats_qlevels[k];
+ * q[k] = type-7 quantile at p_k = rc_study_stats_qlevels[k];
  * q_error[k] = (Q(p_k + e) - Q(p_k - e)) / 2, e = sqrt(p_k (1 - p_k) / n),
  *   Q the type-7 sample quantile with its argument clamped to [0, 1]: the
  *   distribution-free order-statistic interval whose ranks are the
@@ -53,7 +53,8 @@ static double quantile7(const double *sorted, size_t n, double p) {
  *   f(q) with the density f estimated by the central difference of the
  *   sample quantiles over that same step.
  */
-rc_status rc_summary_compute(rc_summary *out, const double *x, size_t n, rc_error *err) {
+rc_status rc_study_summary_compute(rc_study_summary *out, const double *x, size_t n,
+                                   rc_error *err) {
   rc_status status = RC_OK;
   double *s = NULL;
   memset(out, 0, sizeof *out);
@@ -90,7 +91,7 @@ rc_status rc_summary_compute(rc_summary *out, const double *x, size_t n, rc_erro
   out->min = s[0];
   out->max = s[n - 1];
   for (int k = 0; k < RC_STATS_NQ; k++) {
-    double p = rc_stats_qlevels[k], e = sqrt(p * (1.0 - p) / dn);
+    double p = rc_study_stats_qlevels[k], e = sqrt(p * (1.0 - p) / dn);
     out->q[k] = quantile7(s, n, p);
     out->q_error[k] = 0.5 * (quantile7(s, n, p + e) - quantile7(s, n, p - e));
   }
@@ -113,8 +114,9 @@ cleanup:
  * T in place of Y.  (The centring m is itself an estimate; its influence on
  * V vanishes at m = mean, and on the estimators it is of order 1/N.)
  */
-rc_status rc_sobol_indices(double *S1, double *ST, double *S1_err, double *ST_err, const double *fA,
-                           const double *fB, const double *fAB, size_t N, size_t d, rc_error *err) {
+rc_status rc_study_sobol_indices(double *S1, double *ST, double *S1_err, double *ST_err,
+                                 const double *fA, const double *fB, const double *fAB, size_t N,
+                                 size_t d, rc_error *err) {
   rc_status status = RC_OK;
   if (N < 2) {
     RC_FAIL(RC_ERR_INPUT, NULL, 0, "Sobol' indices need N >= 2 rows, got %zu", N);
@@ -173,8 +175,8 @@ cleanup:
 /* Bin k = floor((x - lo) / (hi - lo) nbin) for lo <= x < hi, x = hi in the
  * last bin; values outside [lo, hi], NaN, and everything when hi <= lo or
  * nbin = 0 are not counted.  counts are overwritten. */
-void rc_stats_histogram(size_t *counts, size_t nbin, double lo, double hi, const double *x,
-                        size_t n) {
+void rc_study_stats_histogram(size_t *counts, size_t nbin, double lo, double hi, const double *x,
+                              size_t n) {
   for (size_t k = 0; k < nbin; k++) {
     counts[k] = 0;
   }

@@ -12,10 +12,10 @@
 #include "../core/rc_error.h"
 
 #define RC_STATS_NQ 5
-/* quantile levels of rc_summary.q: 0.025 0.16 0.5 0.84 0.975 */
-extern const double rc_stats_qlevels[RC_STATS_NQ];
+/* quantile levels of rc_study_summary.q: 0.025 0.16 0.5 0.84 0.975 */
+extern const double rc_study_stats_qlevels[RC_STATS_NQ];
 
-typedef struct rc_summary {
+typedef struct rc_study_summary {
   size_t n;
   double mean, std;  /* sample mean, standard deviation (n - 1) */
   double mean_error; /* std / sqrt(n) */
@@ -23,12 +23,12 @@ typedef struct rc_summary {
   double min, max;
   double q[RC_STATS_NQ];       /* quantiles (type 7 interpolation) */
   double q_error[RC_STATS_NQ]; /* their standard errors (order-statistic interval, say which) */
-} rc_summary;
+} rc_study_summary;
 
 /* Summary of x[0..n-1] (n >= 2; workspace: a sorted copy, allocated here).
  * Failure: RC_ERR_INPUT for n < 2 or a non-finite value, RC_ERR_NOMEM. */
-RC_NODISCARD rc_status rc_summary_compute(rc_summary *out, const double *x, size_t n,
-                                          rc_error *err);
+RC_NODISCARD rc_status rc_study_summary_compute(rc_study_summary *out, const double *x, size_t n,
+                                                rc_error *err);
 
 /*
  * First-order and total Sobol' indices of d parameters from Saltelli's
@@ -40,12 +40,12 @@ RC_NODISCARD rc_status rc_summary_compute(rc_summary *out, const double *x, size
  * or the delta method; say which).  Failure: RC_ERR_INPUT for N < 2 or zero
  * variance.
  */
-RC_NODISCARD rc_status rc_sobol_indices(double *S1, double *ST, double *S1_err, double *ST_err,
-                                        const double *fA, const double *fB, const double *fAB,
-                                        size_t N, size_t d, rc_error *err);
+RC_NODISCARD rc_status rc_study_sobol_indices(double *S1, double *ST, double *S1_err,
+                                              double *ST_err, const double *fA, const double *fB,
+                                              const double *fAB, size_t N, size_t d, rc_error *err);
 
 /* Histogram of x into nbin equal bins over [lo, hi]; counts: nbin values. */
-void rc_stats_histogram(size_t *counts, size_t nbin, double lo, double hi, const double *x,
-                        size_t n);
+void rc_study_stats_histogram(size_t *counts, size_t nbin, double lo, double hi, const double *x,
+                              size_t n);
 
 #endif /* RC_STATS_H */

@@ -137,9 +137,9 @@ static void find_partners(const rc_study_problem *p, size_t *partner) {
   size_t d = p->file->nparam;
   for (size_t i = 0; i < d; i++) {
     partner[i] = (size_t)-1;
-    const rc_target *a = &p->targets[i];
+    const rc_scene_target *a = &p->targets[i];
     for (size_t j = 0; j < d; j++) {
-      const rc_target *c = &p->targets[j];
+      const rc_scene_target *c = &p->targets[j];
       if (j == i) {
         continue;
       }
@@ -158,7 +158,7 @@ static void find_partners(const rc_study_problem *p, size_t *partner) {
 }
 
 /*
- * Check one row x (nparam values): rc_target_check for each parameter; a
+ * Check one row x (nparam values): rc_scene_target_check for each parameter; a
  * reflectance whose partner is also a parameter is checked as the pair
  * (each in [0, 1], their sum <= 1; the sum at the later parameter's line).
  * Failure: RC_ERR_INPUT at the parameter's FILE:LINE.
@@ -173,7 +173,7 @@ static rc_status check_row(const rc_study_problem *p, const size_t *partner, con
                           par->target, x[i]);
     }
     if (partner[i] == (size_t)-1) {
-      rc_status st = rc_target_check(&p->targets[i], p->scene, x[i], f->file, par->line, err);
+      rc_status st = rc_scene_target_check(&p->targets[i], p->scene, x[i], f->file, par->line, err);
       if (st != RC_OK) {
         return st;
       }
@@ -434,9 +434,9 @@ static rc_status draw_item(void *vctx, int thread, uint64_t item, rc_error *err)
   rc_error e;
   char lab[64];
   for (uint32_t a = 0; a < maxa; a++) {
-    rc_sampler_draw(p->sampler, 0, k, a, A);
+    rc_study_sampler_draw(p->sampler, 0, k, a, A);
     if (p->sobol) {
-      rc_sampler_draw(p->sampler, 1, k, a, B);
+      rc_study_sampler_draw(p->sampler, 1, k, a, B);
     }
     rc_status st = RC_OK;
     size_t r = 0;
@@ -702,10 +702,10 @@ rc_status rc_study_tornado(const rc_study_problem *p, int threads, double q_lo, 
   RC_CHECK_ALLOC(rows && out && partner && ev ? rows : NULL, nrow * (d + no) * sizeof(double));
   find_partners(p, partner);
   for (size_t i = 0; i < d; i++) {
-    const rc_dist *di = &p->file->params[i].dist;
-    rows[i] = rc_dist_quantile(di, 0.5);
-    x_lo[i] = rc_dist_quantile(di, q_lo);
-    x_hi[i] = rc_dist_quantile(di, q_hi);
+    const rc_study_dist *di = &p->file->params[i].dist;
+    rows[i] = rc_study_dist_quantile(di, 0.5);
+    x_lo[i] = rc_study_dist_quantile(di, q_lo);
+    x_hi[i] = rc_study_dist_quantile(di, q_hi);
   }
   for (size_t r = 1; r < nrow; r++) {
     memcpy(rows + r * d, rows, d * sizeof *rows);

@@ -5,7 +5,7 @@
  *
  * Groups.  The global index space is k = 0 .. N-1 (N = the sample count).
  * In plain Monte Carlo group k is one row: the parameter values
- * x = rc_sampler_draw(stream 0, sample k, attempt a_k).  With Sobol' indices
+ * x = rc_study_sampler_draw(stream 0, sample k, attempt a_k).  With Sobol' indices
  * (Saltelli's scheme, Saltelli et al., Comput. Phys. Commun. 181 (2010)
  * 259) group k holds d + 2 rows: A_k (stream 0, attempt a_k), B_k (stream
  * 1, the same attempt) and, for i = 0 .. d-1, A_B^i_k = A_k with its
@@ -15,7 +15,7 @@
  * A_B^i row only, see below).
  *
  * Invalid values.  Before anything is evaluated every row of every pending
- * group is checked (rc_target_check on the base scene; a material whose
+ * group is checked (rc_scene_target_check on the base scene; a material whose
  * diffuse and specular reflectances are both parameters is checked as the
  * pair: both in [0, 1] and k_d + k_s <= 1).  A group with an unphysical row
  * is, by the study's `invalid` attribute, either an error (RC_ERR_INPUT at
@@ -146,19 +146,19 @@ void rc_study_column(const rc_study_block *b, size_t r, size_t o, double *x);
 
 /*
  * Summaries of every output over the A rows (the Monte Carlo samples) of a
- * complete block, in index order (rc_summary_compute): out[noutput].
- * Failure: as rc_summary_compute (N < 2, a non-finite output) with the
+ * complete block, in index order (rc_study_summary_compute): out[noutput].
+ * Failure: as rc_study_summary_compute (N < 2, a non-finite output) with the
  * output's name, RC_ERR_NOMEM.
  */
 RC_NODISCARD rc_status rc_study_summarize(const rc_study_block *b, const rc_study_problem *p,
-                                          rc_summary *out, rc_error *err);
+                                          rc_study_summary *out, rc_error *err);
 
 /*
  * Sobol' indices of a complete --sobol block: for output o and parameter i,
- * S1[o d + i], ST[o d + i] and their errors (rc_sobol_indices with fA, fB,
+ * S1[o d + i], ST[o d + i] and their errors (rc_study_sobol_indices with fA, fB,
  * fAB the A, B and A_B^i rows in index order).  An output constant over
  * the A and B rows has no indices: NAN, and constant[o] = 1 (else 0).
- * Failure: RC_ERR_INPUT (not a Sobol' block, N < 2), as rc_sobol_indices,
+ * Failure: RC_ERR_INPUT (not a Sobol' block, N < 2), as rc_study_sobol_indices,
  * RC_ERR_NOMEM.
  */
 RC_NODISCARD rc_status rc_study_sobol(const rc_study_block *b, double *S1, double *ST,
@@ -201,7 +201,7 @@ RC_NODISCARD rc_status rc_study_evaluate_rows(const rc_study_setup *setup, const
 
 /*
  * One-at-a-time sensitivity (tornado): parameter i at the quantiles q_lo
- * and q_hi of its distribution (rc_dist_quantile; typically 0.025 and
+ * and q_hi of its distribution (rc_study_dist_quantile; typically 0.025 and
  * 0.975) with every other parameter at its median Q(0.5), correlations
  * ignored.  2 d + 1 evaluations on `threads` threads (0 = all cores):
  *   base[o]                = f(medians),

@@ -96,18 +96,18 @@ struct rc_study_setup {
   rc_study_mode mode;
   const rc_scene *scene;
   size_t ntarget;
-  rc_target *targets;
+  rc_scene_target *targets;
   size_t noutput;
   out_def *out;
   rc_model_options mopt;
   rc_thermal_options topt;
-  rc_scene traced;         /* the scene at the traced specular values */
-  rc_material *traced_mat; /* its materials (owned) */
-  rc_model *model;         /* base model on `traced` */
-  double *T0;              /* thermal: nominal steady state, nfacet */
-  int reflectance;         /* some target is a diffuse or specular reflectance */
-  int rebuild_thermal;     /* a temperature target on a part that is free in the scene */
-  int need_momentum;       /* closure_momentum asked for */
+  rc_scene traced;               /* the scene at the traced specular values */
+  rc_scene_material *traced_mat; /* its materials (owned) */
+  rc_model *model;               /* base model on `traced` */
+  double *T0;                    /* thermal: nominal steady state, nfacet */
+  int reflectance;               /* some target is a diffuse or specular reflectance */
+  int rebuild_thermal;           /* a temperature target on a part that is free in the scene */
+  int need_momentum;             /* closure_momentum asked for */
   /* surrogate (rc_study_setup_surrogate): order 0 = none */
   int sur_order;
   double *sur_center; /* ntarget */
@@ -195,7 +195,7 @@ static rc_status parse_output(out_def *o, const rc_study_setup *s, const char *t
     for (size_t k = 0; k < s->ntarget; k++) {
       if (s->targets[k].kind == RC_TARGET_SPECULAR) {
         char t[600];
-        rc_target_format(t, sizeof t, &s->targets[k], s->scene);
+        rc_scene_target_format(t, sizeof t, &s->targets[k], s->scene);
         RC_FAIL(RC_ERR_INPUT, file, line,
                 "output 'closure_momentum' is not available with the specular target '%s': a "
                 "channel reweighted from the recorded paths has no per-part momenta (the "
@@ -256,8 +256,9 @@ void rc_study_setup_destroy(rc_study_setup **sp) {
 
 /* The traced copy of the scene: specular targets at their trace values
  * (its own materials array, every other pointer the scene's). */
-static rc_status make_traced(rc_study_setup *s, const rc_scene *scene, const rc_target *targets,
-                             const double *trace_value, size_t ntarget, rc_error *err) {
+static rc_status make_traced(rc_study_setup *s, const rc_scene *scene,
+                             const rc_scene_target *targets, const double *trace_value,
+                             size_t ntarget, rc_error *err) {
   rc_status status = RC_OK;
   s->traced = *scene;
   s->traced_mat = rc_malloc((scene->nmaterials ? scene->nmaterials : 1) * sizeof *s->traced_mat);
@@ -265,12 +266,12 @@ static rc_status make_traced(rc_study_setup *s, const rc_scene *scene, const rc_
   memcpy(s->traced_mat, scene->materials, scene->nmaterials * sizeof *s->traced_mat);
   s->traced.materials = s->traced_mat;
   for (size_t k = 0; k < ntarget; k++) {
-    const rc_target *t = &targets[k];
+    const rc_scene_target *t = &targets[k];
     if (t->kind != RC_TARGET_SPECULAR) {
       continue;
     }
-    rc_material *m = &s->traced_mat[t->index];
-    const rc_material *m0 = &scene->materials[t->index];
+    rc_scene_material *m = &s->traced_mat[t->index];
+    const rc_scene_material *m0 = &scene->materials[t->index];
     double v = trace_value && trace_value[k] > 0 ? trace_value[k] : m0->specular;
     if (!(v > 0.0) || !(v <= 1.0)) {
       RC_FAIL(RC_ERR_INPUT, m0->file, m0->line,
@@ -291,9 +292,9 @@ cleanup:
 }
 
 rc_status rc_study_setup_create(rc_study_setup **out, const rc_scene *scene, rc_study_mode mode,
-                                const rc_target *targets, const double *trace_value, size_t ntarget,
-                                const char *const *outputs, const long *output_lines,
-                                size_t noutput, const char *output_file,
+                                const rc_scene_target *targets, const double *trace_value,
+                                size_t ntarget, const char *const *outputs,
+                                const long *output_lines, size_t noutput, const char *output_file,
                                 const rc_model_options *mopt, const rc_thermal_options *topt,
                                 rc_error *err) {
   rc_status status = RC_OK;
@@ -327,7 +328,7 @@ rc_status rc_study_setup_create(rc_study_setup **out, const rc_scene *scene, rc_
   /* targets against the mode */
   int specular = 0;
   for (size_t k = 0; k < ntarget; k++) {
-    const rc_target *t = &targets[k];
+    const rc_scene_target *t = &targets[k];
     char name[600];
     if ((t->kind == RC_TARGET_PAPER) != (mode == RC_STUDY_PAPER)) {
       if (mode == RC_STUDY_PAPER) {
@@ -350,7 +351,7 @@ rc_status rc_study_setup_create(rc_study_setup **out, const rc_scene *scene, rc_
             : t->index >= scene->nparts) {
       RC_FAIL(RC_ERR_INTERNAL, NULL, 0, "target %zu: index %zu out of range", k + 1, t->index);
     }
-    rc_target_format(name, sizeof name, t, scene);
+    rc_scene_target_format(name, sizeof name, t, scene);
     s->reflectance |= t->kind == RC_TARGET_DIFFUSE || t->kind == RC_TARGET_SPECULAR;
     specular |= t->kind == RC_TARGET_SPECULAR;
     if (t->kind == RC_TARGET_TEMPERATURE) {
@@ -464,9 +465,9 @@ rc_status rc_study_eval_create(rc_study_eval **out, const rc_study_setup *s, rc_
   ev->E = rc_malloc((nface ? nface : 1) * sizeof *ev->E);
   ev->J = rc_malloc((nface ? nface : 1) * sizeof *ev->J);
   ev->T = rc_malloc((nfacet ? nfacet : 1) * sizeof *ev->T);
-  RC_CHECK_ALLOC(ev->sc.parts && ev->sc.materials && ev->power && ev->E && ev->J && ev->T ? ev
-                                                                                          : NULL,
-                 np * sizeof(rc_part) + nm * sizeof(rc_material) + 16 * nface + 8 * nfacet);
+  RC_CHECK_ALLOC(
+      ev->sc.parts && ev->sc.materials && ev->power && ev->E && ev->J && ev->T ? ev : NULL,
+      np * sizeof(rc_scene_part) + nm * sizeof(rc_scene_material) + 16 * nface + 8 * nfacet);
   RC_TRY(rc_force_workspace_create(&ev->books, nface, s->model->trace->npart, err));
   memcpy(ev->sc.parts, sc0->parts, np * sizeof *ev->sc.parts);
   memcpy(ev->sc.materials, sc0->materials, nm * sizeof *ev->sc.materials);
@@ -487,7 +488,7 @@ cleanup:
 
 /* The sample's values on the private scene: every value from the scene,
  * then the targets.  Reflectances that a target sets are zeroed first, so
- * that rc_target_check tests each against the sample's other value (or the
+ * that rc_scene_target_check tests each against the sample's other value (or the
  * scene's, when only one of the pair is a target), whatever the order. */
 static rc_status apply_values(rc_study_eval *ev, const double *values, rc_error *err) {
   rc_status status = RC_OK;
@@ -496,7 +497,7 @@ static rc_status apply_values(rc_study_eval *ev, const double *values, rc_error 
   memcpy(ev->sc.parts, sc0->parts, sc0->nparts * sizeof *ev->sc.parts);
   memcpy(ev->sc.materials, sc0->materials, sc0->nmaterials * sizeof *ev->sc.materials);
   for (size_t k = 0; k < s->ntarget; k++) {
-    const rc_target *t = &s->targets[k];
+    const rc_scene_target *t = &s->targets[k];
     if (t->kind == RC_TARGET_DIFFUSE) {
       ev->sc.materials[t->index].diffuse = 0.0;
     } else if (t->kind == RC_TARGET_SPECULAR) {
@@ -504,7 +505,7 @@ static rc_status apply_values(rc_study_eval *ev, const double *values, rc_error 
     }
   }
   for (size_t k = 0; k < s->ntarget; k++) {
-    RC_TRY(rc_target_apply(&ev->sc, &s->targets[k], values[k], NULL, 0, err));
+    RC_TRY(rc_scene_target_apply(&ev->sc, &s->targets[k], values[k], NULL, 0, err));
   }
 cleanup:
   return status;
@@ -521,7 +522,7 @@ static rc_status run_emission(rc_study_eval *ev, double *res, rc_error *err) {
   const rc_trace_result *tr = md->trace;
   size_t np = ev->sc.nparts;
   for (size_t p = 0; p < np; p++) {
-    ev->power[p] = rc_part_power_at(&ev->sc.parts[p], ev->sc.epoch); /* Eq. 19, 19b */
+    ev->power[p] = rc_scene_part_power_at(&ev->sc.parts[p], ev->sc.epoch); /* Eq. 19, 19b */
   }
   RC_TRY(rc_model_emission(md, ev->power, ev->E, err));
   int which = tr->nchannel > 1 ? RC_TRACE_SPECULAR : RC_TRACE_DIRECT;
@@ -556,7 +557,7 @@ static rc_status run_thermal(rc_study_eval *ev, double *res, rc_error *err) {
     rc_thermal *th = ev->th;
     rc_thermal_set_time(th, ev->sc.epoch);
     for (size_t k = 0; k < s->ntarget; k++) {
-      const rc_target *t = &s->targets[k];
+      const rc_scene_target *t = &s->targets[k];
       if (t->kind != RC_TARGET_TEMPERATURE) {
         continue;
       }
@@ -592,12 +593,12 @@ rc_status rc_study_eval_run_exact(rc_study_eval *ev, const double *values, doubl
   double mass = s->mode == RC_STUDY_PAPER ? RC_PAPER_MASS : s->scene->mass;
   if (s->mode == RC_STUDY_PAPER) {
     double v[RC_PAPER_NSYMBOL];
-    rc_paper_nominal(v);
+    rc_pl_paper_nominal(v);
     for (size_t k = 0; k < s->ntarget; k++) {
-      RC_TRY(rc_target_check(&s->targets[k], NULL, values[k], NULL, 0, err));
+      RC_TRY(rc_scene_target_check(&s->targets[k], NULL, values[k], NULL, 0, err));
       v[s->targets[k].index] = values[k];
     }
-    RC_TRY(rc_paper_eval(v, r, NULL, err));
+    RC_TRY(rc_pl_paper_eval(v, r, NULL, err));
     for (int d = 3; d < 8; d++) {
       r[d] = NAN; /* not produced in paper mode (refused at setup) */
     }
@@ -651,7 +652,7 @@ cleanup:
 
 /* ------------------------------------------------------------- surrogate */
 
-/* Is the point `values` physical for the scene (rc_target_check of every
+/* Is the point `values` physical for the scene (rc_scene_target_check of every
  * target after all are applied)?  Uses ev's private scene; no error kept. */
 static int physical(rc_study_eval *ev, const double *values) {
   rc_error scratch;

@@ -12,7 +12,7 @@
  * before).
  *
  * Sample (rc_study_eval_run): a private copy of the scene takes the values
- * (rc_target_apply); when a specular reflectance changed, the specular
+ * (rc_scene_target_apply); when a specular reflectance changed, the specular
  * channel is recomputed from the recorded paths (rc_trace_reweight) and
  * symmetrised again; the radiosity system is refactorised when any
  * reflectance changed, and only re-solved when only powers or temperatures
@@ -67,7 +67,7 @@ typedef struct rc_study_eval rc_study_eval;
  * rc_thermal_steady; RC_ERR_INPUT for outputs.
  */
 RC_NODISCARD rc_status rc_study_setup_create(rc_study_setup **out, const rc_scene *scene,
-                                             rc_study_mode mode, const rc_target *targets,
+                                             rc_study_mode mode, const rc_scene_target *targets,
                                              const double *trace_value, size_t ntarget,
                                              const char *const *outputs, const long *output_lines,
                                              size_t noutput, const char *output_file,
@@ -85,7 +85,7 @@ RC_NODISCARD rc_status rc_study_eval_create(rc_study_eval **out, const rc_study_
 
 /*
  * values: ntarget values in target order -> out: noutput values.
- * Failure: RC_ERR_INPUT for an unphysical value (rc_target_check, with the
+ * Failure: RC_ERR_INPUT for an unphysical value (rc_scene_target_check, with the
  * target in the message; the driver rejects or stops, as the study says),
  * a thermal solve that does not converge; RC_ERR_NUMERIC, RC_ERR_NOMEM.
  */
@@ -110,7 +110,7 @@ RC_NODISCARD rc_status rc_study_eval_run_exact(rc_study_eval *ev, const double *
  *   C_kl = (f(++) - f(-+) - f(+-) + f(--)) / (4 h_k h_l)   (corners x0 +- h_k e_k +- h_l e_l),
  * 1 + 2n (linear) or 1 + 2n + 2n(n - 1) (quadratic) exact evaluations.
  * (Eq. S2) a step is halved (at most 30 times) until every design point is
- * physical (rc_target_check).  The polynomial is exact for a response that
+ * physical (rc_scene_target_check).  The polynomial is exact for a response that
  * is polynomial of that order (emission-mode force in the powers: linear;
  * reflectances enter through inter-reflections, so there it is an
  * approximation whose error the driver measures on exact check samples).

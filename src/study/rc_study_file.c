@@ -126,7 +126,8 @@ static const int dist_use[4][5] = {
     {0, 0, 2, 2, 2}, /* triangular */
 };
 
-static rc_status read_dist(rc_dist *d, const rc_xml_node *n, const char *file, rc_error *err) {
+static rc_status read_dist(rc_study_dist *d, const rc_xml_node *n, const char *file,
+                           rc_error *err) {
   rc_status status = RC_OK;
   const char *kind = rc_xml_attr_text(n, "distribution");
   int k = 0;
@@ -149,7 +150,7 @@ static rc_status read_dist(rc_dist *d, const rc_xml_node *n, const char *file, r
               kind, dist_attrs[i]);
     }
   }
-  d->kind = (rc_dist_kind)k;
+  d->kind = (rc_study_dist_kind)k;
   d->mean = v[0];
   d->sigma = v[1];
   d->min = v[2];

@@ -19,7 +19,7 @@
  * sigma > 0; optional min/max truncate it), uniform (min < max), lognormal
  * (mean > 0, sigma > 0 of the variable itself; optional min/max truncate),
  * triangular (min <= mode <= max, min < max).  `invalid`: what to do with a
- * sample whose values are unphysical for the scene (rc_target_check):
+ * sample whose values are unphysical for the scene (rc_scene_target_check):
  * "error" (default: the study stops with FILE:LINE of the parameter and the
  * sample index) or "reject" (the sample is redrawn with the next attempt
  * number of the same counter-based stream, rc_sample.h).  Targets are text
@@ -33,21 +33,21 @@
 
 #include "../core/rc_error.h"
 
-typedef enum rc_dist_kind {
+typedef enum rc_study_dist_kind {
   RC_DIST_NORMAL = 0,
   RC_DIST_UNIFORM,
   RC_DIST_LOGNORMAL,
   RC_DIST_TRIANGULAR
-} rc_dist_kind;
+} rc_study_dist_kind;
 
 /* A distribution; unused fields are NAN. min/max: -INFINITY/INFINITY when a
  * normal or lognormal is not truncated. */
-typedef struct rc_dist {
-  rc_dist_kind kind;
+typedef struct rc_study_dist {
+  rc_study_dist_kind kind;
   double mean, sigma; /* normal, lognormal (of the variable itself) */
   double min, max;    /* uniform, triangular; truncation of normal and lognormal */
   double mode;        /* triangular */
-} rc_dist;
+} rc_study_dist;
 
 typedef enum rc_study_invalid {
   RC_STUDY_INVALID_ERROR = 0,
@@ -57,7 +57,7 @@ typedef enum rc_study_invalid {
 typedef struct rc_study_param {
   char *target; /* as written (owned) */
   char *name;   /* `name` attribute or the target (owned) */
-  rc_dist dist;
+  rc_study_dist dist;
   long line;
 } rc_study_param;
 

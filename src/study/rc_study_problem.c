@@ -35,7 +35,7 @@ void rc_study_problem_destroy(rc_study_problem **pp) {
   rc_free(p->output_names);
   rc_free(p->output_lines);
   rc_study_setup_destroy(&p->setup);
-  rc_sampler_destroy(&p->sampler);
+  rc_study_sampler_destroy(&p->sampler);
   rc_free(p->targets);
   rc_free(p);
   *pp = NULL;
@@ -70,17 +70,17 @@ static rc_status make_sampler(rc_study_problem *p, double *tv, rc_error *err) {
   rc_status status = RC_OK;
   const rc_study_file *f = p->file;
   size_t d = f->nparam;
-  rc_dist *dists = NULL;
+  rc_study_dist *dists = NULL;
   double *corr = NULL;
   p->targets = rc_calloc(d ? d : 1, sizeof *p->targets);
   dists = rc_calloc(d ? d : 1, sizeof *dists);
   RC_CHECK_ALLOC(p->targets && dists ? dists : NULL,
                  (d ? d : 1) * (sizeof *p->targets + sizeof *dists));
   for (size_t i = 0; i < d; i++) {
-    RC_TRY(rc_target_parse(&p->targets[i], p->scene, f->params[i].target, f->file,
-                           f->params[i].line, err));
+    RC_TRY(rc_scene_target_parse(&p->targets[i], p->scene, f->params[i].target, f->file,
+                                 f->params[i].line, err));
     dists[i] = f->params[i].dist;
-    tv[i] = rc_dist_quantile(&dists[i], 0.5);
+    tv[i] = rc_study_dist_quantile(&dists[i], 0.5);
   }
   if (f->ncorr > 0) {
     corr = rc_calloc(d * d, sizeof *corr);
@@ -93,7 +93,7 @@ static rc_status make_sampler(rc_study_problem *p, double *tv, rc_error *err) {
       corr[f->corr[k].b * d + f->corr[k].a] = f->corr[k].rho;
     }
   }
-  RC_TRY(rc_sampler_create(&p->sampler, dists, d, corr, p->seed, err));
+  RC_TRY(rc_study_sampler_create(&p->sampler, dists, d, corr, p->seed, err));
 cleanup:
   rc_free(dists);
   rc_free(corr);
@@ -160,7 +160,7 @@ cleanup:
 /* (Eqs. S1–S2): the design's exact solves, this process's rows on `threads`
  * threads, all rows gathered, the fit.  Errors without a location get the
  * study file's. */
-static rc_status make_surrogate(rc_study_problem *p, const rc_mpi *mpi, int threads,
+static rc_status make_surrogate(rc_study_problem *p, const rc_study_mpi *mpi, int threads,
                                 rc_error *err) {
   rc_status status = RC_OK;
   const rc_study_file *f = p->file;
@@ -174,7 +174,7 @@ static rc_status make_surrogate(rc_study_problem *p, const rc_mpi *mpi, int thre
                           2 * (d ? d : 1) * sizeof(double));
   }
   for (size_t i = 0; status == RC_OK && i < d; i++) {
-    rc_dist_moments(&f->params[i].dist, &center[i], &step[i]);
+    rc_study_dist_moments(&f->params[i].dist, &center[i], &step[i]);
   }
   if (status == RC_OK) {
     status = rc_study_surrogate_design(p->setup, f->surrogate, center, step, &pts, &np, err);
@@ -189,14 +189,14 @@ static rc_status make_surrogate(rc_study_problem *p, const rc_mpi *mpi, int thre
     /* each process evaluates its block of the design rows, then all gather
      * them (every row's result is deterministic: the same fit on every
      * process and for any process count) */
-    rc_mpi_block(np, mpi->rank, mpi->size, &p->design_lo, &p->design_hi);
+    rc_study_mpi_block(np, mpi->rank, mpi->size, &p->design_lo, &p->design_hi);
     status = rc_study_evaluate_rows(p->setup, pts + p->design_lo * d,
                                     (size_t)(p->design_hi - p->design_lo), d, threads, 1,
                                     y + p->design_lo * no, err);
-    status = rc_mpi_agree(mpi, status, err);
+    status = rc_study_mpi_agree(mpi, status, err);
   }
   if (status == RC_OK) {
-    status = rc_mpi_allgather_rows(mpi, y, np, no, err);
+    status = rc_study_mpi_allgather_rows(mpi, y, np, no, err);
   }
   if (status == RC_OK) {
     status = rc_study_surrogate_fit(p->setup, f->surrogate, y, np, err);
@@ -244,8 +244,8 @@ rc_status rc_study_problem_create(rc_study_problem **out, const rc_study_file *f
   rc_status status = RC_OK;
   rc_study_problem *p = NULL;
   double *tv = NULL;
-  rc_mpi one = {0, 1, 0, 1};
-  const rc_mpi *mpi = opt->mpi ? opt->mpi : &one;
+  rc_study_mpi one = {0, 1, 0, 1};
+  const rc_study_mpi *mpi = opt->mpi ? opt->mpi : &one;
   *out = NULL;
   p = rc_calloc(1, sizeof *p);
   RC_CHECK_ALLOC(p, sizeof *p);

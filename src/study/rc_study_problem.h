@@ -19,9 +19,9 @@
  * Surrogate (docs/theory.md S1-S2): the Taylor model of the file's order
  * about the distributions' means with steps of one standard deviation.  The
  * np design rows are split over the processes like the samples
- * (rc_mpi_block): this process evaluates rows [design_lo, design_hi) on
+ * (rc_study_mpi_block): this process evaluates rows [design_lo, design_hi) on
  * opt.threads threads, then every process receives all rows
- * (rc_mpi_allgather_rows) and fits the same model.  A collective: every
+ * (rc_study_mpi_allgather_rows) and fits the same model.  A collective: every
  * process calls rc_study_problem_create.
  *
  * Hashes (FNV-1a 64, rc_study_fnv1a).  scene_hash: the scene file's bytes
@@ -47,13 +47,13 @@
 #include "rc_study_eval.h"
 #include "rc_study_file.h"
 
-struct rc_mpi;
+struct rc_study_mpi;
 
 typedef struct rc_study_problem {
   const rc_study_file *file;     /* borrowed: parameters (lines), invalid policy, file name, hash */
   const rc_scene *scene;         /* borrowed: the base scene for the checks; NULL in paper mode */
-  rc_target *targets;            /* owned: file->nparam targets resolved against scene */
-  rc_sampler *sampler;           /* owned: file->nparam distributions, created with `seed` */
+  rc_scene_target *targets;      /* owned: file->nparam targets resolved against scene */
+  rc_study_sampler *sampler;     /* owned: file->nparam distributions, created with `seed` */
   rc_study_setup *setup;         /* owned: the evaluator's setup (outputs, model, surrogate) */
   rc_study_mode mode;            /* recorded in checkpoints */
   uint64_t nsample;              /* N: file->samples or --samples, >= 1 */
@@ -82,10 +82,10 @@ typedef struct rc_study_problem_options {
   int closures;               /* 1: add the closure outputs (above) [1] */
   rc_model_options model;     /* [rc_model_options_default]; trace.threads is set to threads */
   rc_thermal_options thermal; /* [rc_thermal_options_default] */
-  double max_edge, mesh_scale; /* the scene options it was read with (hashed only) [0, 1] */
-  const char *const *set;      /* the --set items it was read with (hashed only) [NULL] */
-  size_t nset;                 /* [0] */
-  const struct rc_mpi *mpi;    /* the processes; NULL: this one only [NULL] */
+  double max_edge, mesh_scale;    /* the scene options it was read with (hashed only) [0, 1] */
+  const char *const *set;         /* the --set items it was read with (hashed only) [NULL] */
+  size_t nset;                    /* [0] */
+  const struct rc_study_mpi *mpi; /* the processes; NULL: this one only [NULL] */
 } rc_study_problem_options;
 
 void rc_study_problem_options_default(rc_study_problem_options *opt);
@@ -94,7 +94,7 @@ void rc_study_problem_options_default(rc_study_problem_options *opt);
  * Build the problem of `file` (read by rc_study_file_read) on `scene`
  * (read from file->scene with the options opt names; NULL in paper mode).
  * Failure (on every process alike: everything is deterministic; the
- * surrogate's failures are agreed on by rc_mpi_agree): RC_ERR_INPUT (a
+ * surrogate's failures are agreed on by rc_study_mpi_agree): RC_ERR_INPUT (a
  * target, a correlation matrix that is not positive definite, an output,
  * the setup, the surrogate: "surrogate: ..." at the study file's line),
  * RC_ERR_USAGE (plot_output not an output), RC_ERR_IO (the scene file),

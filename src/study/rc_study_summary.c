@@ -18,15 +18,15 @@
 
 /* ------------------------------------------------------------ statistics */
 
-rc_status rc_study_summarize(const rc_study_block *b, const rc_study_problem *p, rc_summary *out,
-                             rc_error *err) {
+rc_status rc_study_summarize(const rc_study_block *b, const rc_study_problem *p,
+                             rc_study_summary *out, rc_error *err) {
   rc_status status = RC_OK;
   size_t n = (size_t)(b->hi - b->lo);
   double *x = rc_malloc((n > 0 ? n : 1) * sizeof *x);
   RC_CHECK_ALLOC(x, n * sizeof *x);
   for (size_t o = 0; o < b->noutput; o++) {
     rc_study_column(b, 0, o, x);
-    status = rc_summary_compute(&out[o], x, n, err);
+    status = rc_study_summary_compute(&out[o], x, n, err);
     if (status != RC_OK) {
       rc_study__prefix_error(err, "output %s", rc_study_setup_output_name(p->setup, o));
       goto cleanup;
@@ -69,8 +69,8 @@ rc_status rc_study_sobol(const rc_study_block *b, double *S1, double *ST, double
     for (size_t i = 0; i < d; i++) {
       rc_study_column(b, 2 + i, o, fAB + i * n);
     }
-    RC_TRY(rc_sobol_indices(S1 + o * d, ST + o * d, S1_err + o * d, ST_err + o * d, fA, fB, fAB, n,
-                            d, err));
+    RC_TRY(rc_study_sobol_indices(S1 + o * d, ST + o * d, S1_err + o * d, ST_err + o * d, fA, fB,
+                                  fAB, n, d, err));
   }
 cleanup:
   rc_free(fA);

@@ -167,8 +167,8 @@ rc_status rc_thermal_create(rc_thermal **out, rc_model *model, const rc_thermal_
   /* per-facet properties and unknowns */
   const uint8_t *active = model->trace->active;
   for (size_t f = 0; f < n; f++) {
-    const rc_part *pt = &sc->parts[m->part[f]];
-    const rc_material *mt = &sc->materials[pt->material];
+    const rc_scene_part *pt = &sc->parts[m->part[f]];
+    const rc_scene_material *mt = &sc->materials[pt->material];
     double t = !isnan(pt->thickness) ? pt->thickness : (!isnan(mt->thickness) ? mt->thickness : 0);
     th->thickness[f] = t;
     th->conductivity[f] = isnan(mt->conductivity) ? 0.0 : mt->conductivity;
@@ -207,7 +207,7 @@ rc_status rc_thermal_create(rc_thermal **out, rc_model *model, const rc_thermal_
     }
   }
   for (size_t i = 0; i < sc->nconductors; i++) {
-    const rc_conductor *cd = &sc->conductors[i];
+    const rc_scene_conductor *cd = &sc->conductors[i];
     size_t bad = !(th->part_area[cd->from] > 0.0) ? cd->from : cd->to;
     if (!(th->part_area[cd->from] > 0.0) || !(th->part_area[cd->to] > 0.0)) {
       RC_FAIL(RC_ERR_INPUT, sc->file, cd->line,
@@ -284,8 +284,9 @@ void rc_thermal_set_time(rc_thermal *th, double t) {
   const rc_scene *sc = th->scene;
   const rc_mesh *m = th->mesh;
   for (size_t p = 0; p < th->npart; p++) {
-    const rc_part *pt = &sc->parts[p];
-    double W = isnan(pt->temperature) && th->part_area[p] > 0.0 ? rc_part_power_at(pt, t) : 0.0;
+    const rc_scene_part *pt = &sc->parts[p];
+    double W =
+        isnan(pt->temperature) && th->part_area[p] > 0.0 ? rc_scene_part_power_at(pt, t) : 0.0;
     for (size_t f = m->part_first[p]; f < m->part_first[p + 1]; f++) {
       th->P[f] = W != 0.0 && m->area[f] > 0.0 ? W * m->area[f] / th->part_area[p] : 0.0;
     }

@@ -73,7 +73,7 @@
  *   (Eq. H8) balance of node f (W):
  *          R_f = P_f(t) + Q^c_f + sum_{k of f} beta_k D_k[T] - sigma a_f T_f^4
  *                + sum_g G_fg (T_g - T_f)
- *          P_f(t) = W_p(t) A_f / A_p (rc_part_power_at, spread by area over
+ *          P_f(t) = W_p(t) A_f / A_p (rc_scene_part_power_at, spread by area over
  *          p's facets of positive area A_p; 0 on fixed parts),
  *          Q^c_f the constant absorbed power (solar (Eqs. H3–H6), sink (Eq. H7)),
  *          G from rc_conduct (Eqs. T0–T4), <conductor> elements as couplings.
@@ -290,7 +290,7 @@ typedef struct rc_thermal {
  * Build the thermal model of `model` (its radiosity is factorised here if it
  * was not): per-facet properties, the conduction network with the scene's
  * <conductor>s as couplings (Eq. T4), the unknowns, the sunlight (shadow rays
- * through rc_embree, (Eqs. H3–H6)) and the sink (Eq. H7), and the power at t = 0.
+ * through rc_trace_embree, (Eqs. H3–H6)) and the sink (Eq. H7), and the power at t = 0.
  * opt NULL: defaults.  *out owned by the caller (rc_thermal_destroy).
  * Failure: RC_ERR_INPUT with FILE:LINE of the part for a set of free facets
  * that can lose no heat (they neither radiate nor conduct, directly or

@@ -36,7 +36,7 @@ void rc_thermal_blanket_free(rc_thermal *th) {
 static rc_status check_part(const rc_thermal *th, size_t p, rc_error *err) {
   rc_status status = RC_OK;
   const rc_scene *sc = th->scene;
-  const rc_part *pt = &sc->parts[p];
+  const rc_scene_part *pt = &sc->parts[p];
   const rc_mesh *m = th->mesh;
   const uint8_t *active = th->model->trace->active;
   if (!isnan(pt->temperature)) {
@@ -107,7 +107,7 @@ rc_status rc_thermal_blanket_setup(rc_thermal *th, rc_error *err) {
     th->blanket_of[f] = -1;
   }
   for (size_t f = 0; f < n; f++) {
-    const rc_part *pt = &sc->parts[m->part[f]];
+    const rc_scene_part *pt = &sc->parts[m->part[f]];
     if (pt->blanket_inner == 0 || !(m->area[f] > 0.0)) {
       continue;
     }
@@ -264,7 +264,7 @@ rc_status rc_thermal_blanket_check_transient(const rc_thermal *th, rc_error *err
   rc_status status = RC_OK;
   for (size_t b = 0; b < th->nblanket; b++) {
     if (!(th->bl_cap[b] > 0.0)) {
-      const rc_part *pt = &th->scene->parts[th->mesh->part[th->bl_facet[b]]];
+      const rc_scene_part *pt = &th->scene->parts[th->mesh->part[th->bl_facet[b]]];
       RC_FAIL(RC_ERR_INPUT, th->scene->file, pt->blanket_line,
               "part '%s' is a blanket without areal-capacity: a transient needs the heat "
               "capacity of its outer face (areal-capacity > 0 J/(m^2 K))",

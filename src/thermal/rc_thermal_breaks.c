@@ -26,7 +26,7 @@ static int cmp_double(const void *a, const void *b) {
 static size_t collect(const rc_thermal *th, double t0, double t1, double *out) {
   size_t n = 0;
   for (size_t p = 0; p < th->npart; p++) {
-    const rc_part *pt = &th->scene->parts[p];
+    const rc_scene_part *pt = &th->scene->parts[p];
     if (!isnan(pt->temperature) || !(th->part_area[p] > 0.0)) {
       continue;
     }

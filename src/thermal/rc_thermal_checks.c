@@ -32,7 +32,7 @@ rc_status rc_thermal_check_powered_areas(const rc_thermal *th, rc_error *err) {
   rc_status status = RC_OK;
   const rc_scene *sc = th->scene;
   for (size_t p = 0; p < sc->nparts; p++) {
-    const rc_part *pt = &sc->parts[p];
+    const rc_scene_part *pt = &sc->parts[p];
     int powered = !isnan(pt->power) && pt->power != 0.0;
     for (size_t k = 0; k < pt->nschedule; k++) {
       powered |= pt->schedule[k].power != 0.0;
@@ -142,11 +142,11 @@ static void fmt_given(char *buf, size_t n, double v, const char *unit) {
 
 rc_status rc_thermal_check_capacity(const rc_scene *scene, rc_error *err) {
   for (size_t p = 0; p < scene->nparts; p++) {
-    const rc_part *pt = &scene->parts[p];
+    const rc_scene_part *pt = &scene->parts[p];
     if (!isnan(pt->temperature)) {
       continue;
     }
-    const rc_material *mt = &scene->materials[pt->material];
+    const rc_scene_material *mt = &scene->materials[pt->material];
     double t = !isnan(pt->thickness) ? pt->thickness : mt->thickness;
     if (!(t > 0.0) || !(mt->density > 0.0) || !(mt->specific_heat > 0.0)) {
       char vt[32], vd[32], vc[32];

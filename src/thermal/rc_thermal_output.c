@@ -32,7 +32,7 @@ rc_status rc_thermal_write_vtu(const rc_thermal *th, const rc_thermal_books *b, 
       d[(7 + (size_t)s) * nf + f] = A > 0.0 ? th->sol_abs[k] / A : 0.0;
     }
   }
-  rc_vtu_field fields[9] = {
+  rc_mesh_vtu_field fields[9] = {
       {"temperature_K", 1, d},
       {"radiosity_front_W_m2", 1, d + nf},
       {"radiosity_back_W_m2", 1, d + 2 * nf},
@@ -43,7 +43,7 @@ rc_status rc_thermal_write_vtu(const rc_thermal *th, const rc_thermal_books *b, 
       {"solar_absorbed_front_W_m2", 1, d + 7 * nf},
       {"solar_absorbed_back_W_m2", 1, d + 8 * nf},
   };
-  RC_TRY(rc_vtu_write(th->mesh, path, fields, 9, err));
+  RC_TRY(rc_mesh_vtu_write(th->mesh, path, fields, 9, err));
 cleanup:
   rc_free(d);
   return status;
@@ -103,9 +103,9 @@ rc_status rc_thermal_series_output(void *ctx, double t, const double *T, rc_erro
   }
   if (s->vtu_prefix) {
     char name[4096];
-    rc_vtu_frame_name(name, sizeof name, s->vtu_prefix, s->nvtu);
-    rc_vtu_field f = {"temperature_K", 1, s->state};
-    RC_TRY(rc_vtu_write(s->th->mesh, name, &f, 1, err));
+    rc_mesh_vtu_frame_name(name, sizeof name, s->vtu_prefix, s->nvtu);
+    rc_mesh_vtu_field f = {"temperature_K", 1, s->state};
+    RC_TRY(rc_mesh_vtu_write(s->th->mesh, name, &f, 1, err));
     s->vtu_times[s->nvtu++] = t;
   }
   /* the row counts once its frame is out: rows and frames stay in step */
@@ -165,7 +165,7 @@ rc_status rc_thermal_series_write(rc_thermal_series *s, const char *csv, const c
     goto cleanup;
   }
   if (s->vtu_prefix) {
-    RC_TRY(rc_vtu_write_pvd(s->vtu_prefix, s->vtu_times, s->nvtu, s->pvd, sizeof s->pvd, err));
+    RC_TRY(rc_mesh_vtu_write_pvd(s->vtu_prefix, s->vtu_times, s->nvtu, s->pvd, sizeof s->pvd, err));
     s->pvd_written = 1;
   }
   if (csv) {
@@ -188,7 +188,7 @@ cleanup:
 void rc_thermal_series_remove(rc_thermal_series *s) {
   for (size_t i = 0; i < s->nvtu; i++) {
     char name[4096];
-    rc_vtu_frame_name(name, sizeof name, s->vtu_prefix, i);
+    rc_mesh_vtu_frame_name(name, sizeof name, s->vtu_prefix, i);
     unlink(name);
   }
   if (s->pvd_written) {

@@ -4,11 +4,11 @@
  * the series: one row of books per output time (time, thermal recoil force
  * and torque, acceleration, internal and emitted power, part temperatures),
  * a VTU frame of the facet temperatures per output time (vtu_prefix), the
- * ParaView collection PREFIX.pvd (rc_vtu_write_pvd), the CSV and the state
+ * ParaView collection PREFIX.pvd (rc_mesh_vtu_write_pvd), the CSV and the state
  * file (rc_thermal_save_state).
  *
  * Outputs are complete or absent.  Each frame PREFIX_NNNNNN.vtu is written
- * atomically (rc_vtu_write through rc_outfile) at its output time; the
+ * atomically (rc_mesh_vtu_write through rc_outfile) at its output time; the
  * rows stay in memory, and rc_thermal_series_write writes the collection
  * (listing exactly the frames written), the CSV and the state at the last
  * output time, each atomically, once the run has ended -- complete, or
@@ -43,7 +43,7 @@ typedef struct rc_thermal_series {
 } rc_thermal_series;
 
 /*
- * The steady VTU at path: the mesh (rc_vtu_write) with the cell data
+ * The steady VTU at path: the mesh (rc_mesh_vtu_write) with the cell data
  * temperature_K (b->temperature), and per face (front, back) the radiosity
  * th->J, the irradiation and absorbed infrared of b->ir (per_face books) and
  * the absorbed sunlight sol_abs / A_f (0 on a facet of zero area), W/m^2.

@@ -1,7 +1,7 @@
 /*
  * rc_thermal_sun.c -- the constant loads of the thermal mode (rc_thermal.h
  * (Eqs. H3–H7), (Eq. H12)): the sunlight traced once at create through shadow rays
- * (rc_embree) from the m^2 sub-triangle centroids of every sunlit facet,
+ * (rc_trace_embree) from the m^2 sub-triangle centroids of every sunlit facet,
  * with its first specular bounce, and the sink.  Contract:
  * rc_thermal_constant_loads fills th->sol_abs, sink_abs, E_sun, E_sink, Qc
  * (with the blankets' share, rc_thermal_blanket_loads), th->solar and
@@ -24,7 +24,7 @@
 static void sun_optics(const rc_thermal *th, size_t k, double *alpha, double *rd, double *rs) {
   const rc_mesh *m = th->mesh;
   size_t mat = (k & 1) ? m->mat_back[k / 2] : m->mat_front[k / 2];
-  const rc_material *mt = &th->scene->materials[mat];
+  const rc_scene_material *mt = &th->scene->materials[mat];
   double a = mt->solar_absorptance;
   double d = th->model->optics.diffuse[k], s = th->model->optics.specular[k];
   *alpha = a;
@@ -91,7 +91,7 @@ static void sun_push(size_t q, const double *x, rc_vec3 f, rc_ksum *pf) {
 /* Fill rays and info with the sample points (Eq. H3) of whole facets from *fp on, at most
  * SUN_CHUNK; *fp moves past them.  Returns the number of rays. */
 static size_t sun_fill(const rc_mesh *m, rc_vec3 s, double S, int msub, size_t npt, double off,
-                       size_t *fp, rc_embree_ray *rays, sunray *info) {
+                       size_t *fp, rc_trace_embree_ray *rays, sunray *info) {
   size_t nr = 0, f = *fp;
   for (; f < m->nfacet && nr + npt <= SUN_CHUNK; f++) {
     rc_vec3 n = rc_v3_load(m->normal + 3 * f);
@@ -116,7 +116,7 @@ static size_t sun_fill(const rc_mesh *m, rc_vec3 s, double S, int msub, size_t n
       rc_v3_store(si->x, x);
       rc_v3_store(si->org, o);
       si->power = w;
-      rc_embree_ray *r = &rays[nr];
+      rc_trace_embree_ray *r = &rays[nr];
       r->org[0] = (float)o.x;
       r->org[1] = (float)o.y;
       r->org[2] = (float)o.z;
@@ -145,8 +145,8 @@ static rc_status sun_trace(rc_thermal *th, rc_ksum *pf, rc_ksum *fesc, rc_ksum *
   const rc_scene *sc = th->scene;
   const rc_mesh *m = th->mesh;
   const uint8_t *active = th->model->trace->active;
-  rc_embree *bvh = NULL;
-  rc_embree_ray *rays = NULL;
+  rc_trace_embree *bvh = NULL;
+  rc_trace_embree_ray *rays = NULL;
   sunray *info = NULL;
   size_t *bounce = NULL;
   if (!sc->has_sun || !(sc->sun_flux > 0.0)) {
@@ -157,7 +157,7 @@ static rc_status sun_trace(rc_thermal *th, rc_ksum *pf, rc_ksum *fesc, rc_ksum *
   int msub = th->opt.sun_points;
   size_t npt = (size_t)msub * (size_t)msub;
   double off = th->model->opt.trace.offset_epsilon * rc_mesh_size(m);
-  RC_TRY(rc_embree_create(&bvh, m, th->model->opt.trace.threads, err));
+  RC_TRY(rc_trace_embree_create(&bvh, m, th->model->opt.trace.threads, err));
   rays = rc_malloc(SUN_CHUNK * sizeof *rays);
   info = rc_malloc(SUN_CHUNK * sizeof *info);
   bounce = rc_malloc(SUN_CHUNK * sizeof *bounce);
@@ -170,8 +170,8 @@ static rc_status sun_trace(rc_thermal *th, rc_ksum *pf, rc_ksum *fesc, rc_ksum *
     if (nr == 0) {
       continue;
     }
-    rc_embree_intersect(bvh, rays, nr, RC_EMBREE_SINGLE);
-    RC_TRY(rc_embree_check(bvh, err));
+    rc_trace_embree_intersect(bvh, rays, nr, RC_EMBREE_SINGLE);
+    RC_TRY(rc_trace_embree_check(bvh, err));
     th->shadow_rays += nr;
     /* lit points: the beam's momentum, absorption and reflection */
     size_t nb = 0;
@@ -202,7 +202,7 @@ static rc_status sun_trace(rc_thermal *th, rc_ksum *pf, rc_ksum *fesc, rc_ksum *
     for (size_t b = 0; b < nb; b++) {
       const sunray *si = &info[bounce[b]];
       rc_vec3 r = bounce_dir(m, si, s);
-      rc_embree_ray *ry = &rays[b];
+      rc_trace_embree_ray *ry = &rays[b];
       ry->org[0] = (float)si->org[0];
       ry->org[1] = (float)si->org[1];
       ry->org[2] = (float)si->org[2];
@@ -213,8 +213,8 @@ static rc_status sun_trace(rc_thermal *th, rc_ksum *pf, rc_ksum *fesc, rc_ksum *
       ry->tfar = INFINITY;
     }
     if (nb > 0) {
-      rc_embree_intersect(bvh, rays, nb, RC_EMBREE_SINGLE);
-      RC_TRY(rc_embree_check(bvh, err));
+      rc_trace_embree_intersect(bvh, rays, nb, RC_EMBREE_SINGLE);
+      RC_TRY(rc_trace_embree_check(bvh, err));
       th->shadow_rays += nb;
     }
     for (size_t b = 0; b < nb; b++) {
@@ -253,7 +253,7 @@ static rc_status sun_trace(rc_thermal *th, rc_ksum *pf, rc_ksum *fesc, rc_ksum *
     }
   }
 cleanup:
-  rc_embree_destroy(&bvh);
+  rc_trace_embree_destroy(&bvh);
   rc_free(rays);
   rc_free(info);
   rc_free(bounce);

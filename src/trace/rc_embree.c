@@ -4,7 +4,7 @@
  * geometries: geometry g holds facets [first[g], first[g] + count[g]) of part
  * part[g]; primID + first[g] is the mesh facet.  Embree's error callback
  * writes the first error into the object (under a mutex: queries may run on
- * several threads); rc_embree_check turns it into an rc_error.
+ * several threads); rc_trace_embree_check turns it into an rc_error.
  */
 #include "rc_embree.h"
 #include "../core/rc_alloc.h"
@@ -27,7 +27,7 @@
 /* Above this many runs of same-part facets, one geometry and a part table. */
 #define RC_EMBREE_MAX_GEOMETRIES 4096
 
-struct rc_embree {
+struct rc_trace_embree {
   RTCDevice device;
   RTCScene scene;
   size_t ngeom;
@@ -61,7 +61,7 @@ static const char *embree_code_text(enum RTCError code) {
 }
 
 static void on_embree_error(void *user, enum RTCError code, const char *str) {
-  rc_embree *e = user;
+  rc_trace_embree *e = user;
   pthread_mutex_lock(&e->lock);
   if (!e->failed) {
     e->failed = 1;
@@ -71,8 +71,8 @@ static void on_embree_error(void *user, enum RTCError code, const char *str) {
 }
 
 /* Record the pending Embree error, if any (callback or rtcGetDeviceError). */
-rc_status rc_embree_check(const rc_embree *e, rc_error *err) {
-  rc_embree *m = (rc_embree *)e; /* the lock is not part of the observable state */
+rc_status rc_trace_embree_check(const rc_trace_embree *e, rc_error *err) {
+  rc_trace_embree *m = (rc_trace_embree *)e; /* the lock is not part of the observable state */
   enum RTCError code = m->device ? rtcGetDeviceError(m->device) : RTC_ERROR_NONE;
   pthread_mutex_lock(&m->lock);
   int failed = m->failed;
@@ -88,20 +88,20 @@ rc_status rc_embree_check(const rc_embree *e, rc_error *err) {
   return RC_OK;
 }
 
-const char *rc_embree_version(void) {
+const char *rc_trace_embree_version(void) {
   return RTC_VERSION_STRING;
 }
 
 /* Add facets [first, first + count) as one triangle geometry. Vertices are
  * renumbered locally in order of first use (vmap: nvert entries, all
  * UINT32_MAX on entry and on return; vlist: scratch of 3 * count). */
-static rc_status add_geometry(rc_embree *e, const rc_mesh *m, size_t first, size_t count,
+static rc_status add_geometry(rc_trace_embree *e, const rc_mesh *m, size_t first, size_t count,
                               uint32_t *vmap, uint32_t *vlist, rc_error *err) {
   rc_status status = RC_OK;
   size_t nv = 0;
   RTCGeometry g = rtcNewGeometry(e->device, RTC_GEOMETRY_TYPE_TRIANGLE);
   if (g == NULL) {
-    RC_TRY(rc_embree_check(e, err));
+    RC_TRY(rc_trace_embree_check(e, err));
     RC_FAIL(RC_ERR_LIBRARY, NULL, 0, "Embree: cannot create a geometry");
   }
   for (size_t f = first; f < first + count; f++) {
@@ -119,7 +119,7 @@ static rc_status add_geometry(rc_embree *e, const rc_mesh *m, size_t first, size
                                          3 * sizeof(unsigned), count);
   if (vb == NULL || ib == NULL) {
     rtcReleaseGeometry(g);
-    RC_TRY(rc_embree_check(e, err));
+    RC_TRY(rc_trace_embree_check(e, err));
     RC_FAIL(RC_ERR_NOMEM, NULL, 0, "Embree: cannot allocate buffers for %zu facets", count);
   }
   for (size_t i = 0; i < nv; i++) {
@@ -136,7 +136,7 @@ static rc_status add_geometry(rc_embree *e, const rc_mesh *m, size_t first, size
   rtcCommitGeometry(g);
   rtcAttachGeometryByID(e->scene, g, (unsigned)e->ngeom);
   rtcReleaseGeometry(g);
-  RC_TRY(rc_embree_check(e, err));
+  RC_TRY(rc_trace_embree_check(e, err));
   e->first[e->ngeom] = (uint32_t)first;
   e->part[e->ngeom] = m->part[first];
   e->ngeom++;
@@ -147,9 +147,10 @@ cleanup:
   return status;
 }
 
-rc_status rc_embree_create(rc_embree **out, const rc_mesh *m, int threads, rc_error *err) {
+rc_status rc_trace_embree_create(rc_trace_embree **out, const rc_mesh *m, int threads,
+                                 rc_error *err) {
   rc_status status = RC_OK;
-  rc_embree *e = NULL;
+  rc_trace_embree *e = NULL;
   uint32_t *vmap = NULL, *vlist = NULL;
   *out = NULL;
   if (m->nfacet == 0) {
@@ -197,7 +198,7 @@ rc_status rc_embree_create(rc_embree **out, const rc_mesh *m, int threads, rc_er
   rtcSetDeviceErrorFunction(e->device, on_embree_error, e);
   e->scene = rtcNewScene(e->device);
   if (e->scene == NULL) {
-    RC_TRY(rc_embree_check(e, err));
+    RC_TRY(rc_trace_embree_check(e, err));
     RC_FAIL(RC_ERR_LIBRARY, NULL, 0, "Embree: cannot create a scene");
   }
   rtcSetSceneFlags(e->scene, RC_EMBREE_SCENE_FLAGS);
@@ -219,7 +220,7 @@ rc_status rc_embree_create(rc_embree **out, const rc_mesh *m, int threads, rc_er
     }
   }
   rtcCommitScene(e->scene);
-  RC_TRY(rc_embree_check(e, err));
+  RC_TRY(rc_trace_embree_check(e, err));
   /* Embree's geometric normal is cross(v1 - v0, v2 - v0) for counter-
    * clockwise vertices, i.e. the front normal; probe one facet so that a
    * change of convention cannot silently swap the faces. */
@@ -233,14 +234,14 @@ rc_status rc_embree_create(rc_embree **out, const rc_mesh *m, int threads, rc_er
     rc_vec3 lo, hi;
     rc_mesh_bbox(m, 0, m->nfacet, &lo, &hi);
     double len = rc_v3_norm(rc_v3_sub(hi, lo)) + 1.0;
-    rc_embree_ray r;
+    rc_trace_embree_ray r;
     for (int k = 0; k < 3; k++) {
       r.org[k] = (float)(c[k] + len * n[k]);
       r.dir[k] = (float)(-n[k]);
     }
     r.tnear = 0.0f;
     r.tfar = INFINITY;
-    rc_embree_intersect(e, &r, 1, RC_EMBREE_SINGLE);
+    rc_trace_embree_intersect(e, &r, 1, RC_EMBREE_SINGLE);
     if (r.facet != RC_EMBREE_MISS) {
       const double *nh = m->normal + 3 * (size_t)r.facet;
       double d = (double)r.ng[0] * nh[0] + (double)r.ng[1] * nh[1] + (double)r.ng[2] * nh[2];
@@ -252,15 +253,15 @@ rc_status rc_embree_create(rc_embree **out, const rc_mesh *m, int threads, rc_er
 cleanup:
   rc_free(vmap);
   rc_free(vlist);
-  rc_embree_destroy(&e);
+  rc_trace_embree_destroy(&e);
   return status;
 }
 
-void rc_embree_destroy(rc_embree **pe) {
+void rc_trace_embree_destroy(rc_trace_embree **pe) {
   if (pe == NULL || *pe == NULL) {
     return;
   }
-  rc_embree *e = *pe;
+  rc_trace_embree *e = *pe;
   if (e->scene) {
     rtcReleaseScene(e->scene);
   }
@@ -275,7 +276,7 @@ void rc_embree_destroy(rc_embree **pe) {
   *pe = NULL;
 }
 
-static inline void to_rayhit(const rc_embree_ray *r, struct RTCRayHit *rh) {
+static inline void to_rayhit(const rc_trace_embree_ray *r, struct RTCRayHit *rh) {
   rh->ray.org_x = r->org[0];
   rh->ray.org_y = r->org[1];
   rh->ray.org_z = r->org[2];
@@ -293,8 +294,8 @@ static inline void to_rayhit(const rc_embree_ray *r, struct RTCRayHit *rh) {
   rh->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
 }
 
-static inline void from_hit(const rc_embree *e, rc_embree_ray *r, unsigned geom, unsigned prim,
-                            float tfar, float ngx, float ngy, float ngz) {
+static inline void from_hit(const rc_trace_embree *e, rc_trace_embree_ray *r, unsigned geom,
+                            unsigned prim, float tfar, float ngx, float ngy, float ngz) {
   if (geom == RTC_INVALID_GEOMETRY_ID) {
     r->facet = RC_EMBREE_MISS;
     r->part = UINT32_MAX;
@@ -310,7 +311,8 @@ static inline void from_hit(const rc_embree *e, rc_embree_ray *r, unsigned geom,
   r->ng[2] = e->ng_sign * ngz;
 }
 
-void rc_embree_intersect(const rc_embree *e, rc_embree_ray *rays, size_t n, rc_embree_mode mode) {
+void rc_trace_embree_intersect(const rc_trace_embree *e, rc_trace_embree_ray *rays, size_t n,
+                               rc_trace_embree_mode mode) {
   struct RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   if (mode == RC_EMBREE_STREAM) {
@@ -335,7 +337,7 @@ void rc_embree_intersect(const rc_embree *e, rc_embree_ray *rays, size_t n, rc_e
     for (size_t i0 = 0; i0 < n; i0 += 16) {
       unsigned m = (unsigned)(n - i0 < 16 ? n - i0 : 16);
       for (unsigned i = 0; i < 16; i++) {
-        const rc_embree_ray *r = &rays[i0 + (i < m ? i : 0)];
+        const rc_trace_embree_ray *r = &rays[i0 + (i < m ? i : 0)];
         valid[i] = i < m ? -1 : 0;
         p.ray.org_x[i] = r->org[0];
         p.ray.org_y[i] = r->org[1];

@@ -7,7 +7,7 @@
  * that a hit yields its part from the geometry id without touching the mesh
  * (beyond 4096 runs: one geometry and a per-facet part table).  The object
  * keeps a table geom -> (first facet, part); the mesh itself is
- * not referenced after rc_embree_create.  The BVH is built with Embree's
+ * not referenced after rc_trace_embree_create.  The BVH is built with Embree's
  * medium quality (its deterministic builder: the same mesh gives the same
  * BVH at any thread count) in robust mode (RTC_SCENE_FLAG_ROBUST: no
  * accuracy-reducing traversal optimisations).  Robust mode costs about 10 %
@@ -32,18 +32,18 @@
 /* facet of a ray that hit nothing */
 #define RC_EMBREE_MISS UINT32_MAX
 
-/* How rays are handed to Embree (rc_embree_intersect). */
-typedef enum rc_embree_mode {
+/* How rays are handed to Embree (rc_trace_embree_intersect). */
+typedef enum rc_trace_embree_mode {
   RC_EMBREE_SINGLE = 0, /* rtcIntersect1, one call per ray */
   RC_EMBREE_STREAM = 1, /* rtcIntersect1M on the whole array (incoherent flag) */
   RC_EMBREE_PACKET = 2  /* rtcIntersect16 on packets of 16 rays */
-} rc_embree_mode;
+} rc_trace_embree_mode;
 
 /* One ray and its first hit.  In: org, dir (need not be unit; t is in units
  * of |dir|), tnear, tfar.  Out: facet (RC_EMBREE_MISS if none), part, t
  * (distance along dir of the hit), ng (unnormalised geometric normal of the
  * hit facet, oriented like its front normal rc_mesh.normal). */
-typedef struct rc_embree_ray {
+typedef struct rc_trace_embree_ray {
   float org[3];
   float tnear;
   float dir[3];
@@ -52,34 +52,35 @@ typedef struct rc_embree_ray {
   uint32_t part;
   float t;
   float ng[3];
-} rc_embree_ray;
+} rc_trace_embree_ray;
 
-typedef struct rc_embree rc_embree;
+typedef struct rc_trace_embree rc_trace_embree;
 
 /*
  * Build the BVH of all facets of m.
  *   threads : worker threads Embree may use for the build (0: Embree's
  *             default, all cores).
- *   *out    : owned by the caller (rc_embree_destroy); NULL on failure.
+ *   *out    : owned by the caller (rc_trace_embree_destroy); NULL on failure.
  * Failure: RC_ERR_INPUT for an empty mesh or a non-finite vertex (message
  * names it), RC_ERR_LIMIT beyond 2^32 - 2 facets, RC_ERR_LIBRARY when Embree
  * reports an error, RC_ERR_NOMEM.
  */
-RC_NODISCARD rc_status rc_embree_create(rc_embree **out, const rc_mesh *m, int threads,
-                                        rc_error *err);
+RC_NODISCARD rc_status rc_trace_embree_create(rc_trace_embree **out, const rc_mesh *m, int threads,
+                                              rc_error *err);
 
 /* Release the BVH and set *e to NULL (NULL-safe). */
-void rc_embree_destroy(rc_embree **e);
+void rc_trace_embree_destroy(rc_trace_embree **e);
 
-/* First hits of rays[0..n-1] (see rc_embree_ray), using `mode`.  The results
+/* First hits of rays[0..n-1] (see rc_trace_embree_ray), using `mode`.  The results
  * do not depend on the mode. */
-void rc_embree_intersect(const rc_embree *e, rc_embree_ray *rays, size_t n, rc_embree_mode mode);
+void rc_trace_embree_intersect(const rc_trace_embree *e, rc_trace_embree_ray *rays, size_t n,
+                               rc_trace_embree_mode mode);
 
 /* Check for an Embree error raised since the last check (e.g. during
  * queries): RC_ERR_LIBRARY with its message, else RC_OK. */
-RC_NODISCARD rc_status rc_embree_check(const rc_embree *e, rc_error *err);
+RC_NODISCARD rc_status rc_trace_embree_check(const rc_trace_embree *e, rc_error *err);
 
 /* Embree's version string, e.g. "3.13.5". */
-const char *rc_embree_version(void);
+const char *rc_trace_embree_version(void);
 
 #endif /* RC_EMBREE_H */

@@ -220,7 +220,7 @@ void rc_trace__emitter_init(emitter *e, const rc_mesh *m, size_t face, double of
   if (face & 1) {
     e->n = rc_v3_scale(e->n, -1.0);
   }
-  rc_qmc_basis(e->n, &e->t1, &e->t2);
+  rc_trace_qmc_basis(e->n, &e->t1, &e->t2);
   e->off = rc_v3_scale(e->n, offset);
 }
 
@@ -262,7 +262,7 @@ rc_status rc_trace_compute(rc_trace_result **out, const rc_mesh *m, const double
                            rc_error *err) {
   rc_status status = RC_OK;
   rc_trace_options o;
-  rc_embree *bvh = NULL;
+  rc_trace_embree *bvh = NULL;
   rc_trace_result *r = NULL, *more = NULL;
   uint8_t *active = NULL, *refl = NULL;
   *out = NULL;
@@ -322,7 +322,7 @@ rc_status rc_trace_compute(rc_trace_result **out, const rc_mesh *m, const double
     }
   }
   double t0 = rc_clock_s();
-  RC_TRY(rc_embree_create(&bvh, m, o.threads, err));
+  RC_TRY(rc_trace_embree_create(&bvh, m, o.threads, err));
   double t1 = rc_clock_s();
   RC_TRY(rc_trace__run_round(&r, m, bvh, &o, specular, phong, refl, nchan, active, nactive, 0,
                              o.batches, err));
@@ -364,7 +364,7 @@ rc_status rc_trace_compute(rc_trace_result **out, const rc_mesh *m, const double
 cleanup:
   rc_trace_destroy(&r);
   rc_trace_destroy(&more);
-  rc_embree_destroy(&bvh);
+  rc_trace_embree_destroy(&bvh);
   rc_free(active);
   rc_free(refl);
   return status;
@@ -392,11 +392,11 @@ rc_status rc_trace_primary_rays(const rc_mesh *m, const rc_trace_options *opt, s
     emitter em;
     rc_trace__emitter_init(&em, m, face, offset);
     for (int b = 0; b < o.batches && w < cap; b++) {
-      rc_qmc_walk walk;
-      rc_qmc_walk_init(&walk, batch_seed(o.seed, face, b));
+      rc_trace_qmc_walk walk;
+      rc_trace_qmc_walk_init(&walk, batch_seed(o.seed, face, b));
       for (uint32_t k = 0; k < n && w < cap; k++) {
         if (k) {
-          rc_qmc_walk_next(&walk, k);
+          rc_trace_qmc_walk_next(&walk, k);
         }
         rc_vec3 p, d;
         primary_ray(&em, &walk, &p, &d);

@@ -118,7 +118,7 @@ typedef struct rc_trace_options {
   int record_paths;       /* 1: record specular paths for rc_trace_reweight; default 0 */
   int face_momentum;      /* 1: keep the momentum of every face-to-face entry (fmom, 24 bytes
                            * per entry: per-face force densities); default 0 */
-  int intersect;          /* rc_embree_mode: 1 (default) rtcIntersect1M streams of 64 rays
+  int intersect;          /* rc_trace_embree_mode: 1 (default) rtcIntersect1M streams of 64 rays
                            * (measured 3-5 % more rays per CPU second than rtcIntersect1 in
                            * the whole computation on 2e4- and 1e5-facet scenes), 0
                            * rtcIntersect1, 2 rtcIntersect16 packets (slowest); the results

@@ -1,9 +1,9 @@
 /*
  * rc_trace_acc.c -- the per-thread accumulators and workspace of the tracing
  * engine (types and invariants in rc_trace_work.h), and the growable byte
- * buffers (rc_gbuf, rc_trace_impl.h) the rows are written to.
+ * buffers (rc_trace_gbuf, rc_trace_impl.h) the rows are written to.
  *
- * rc_gbuf: p holds cap bytes of which the first n are used; pushing grows cap
+ * rc_trace_gbuf: p holds cap bytes of which the first n are used; pushing grows cap
  * to the next power of two (at least 256, rc_array_capacity) that holds the
  * bytes, so n appends cost O(n) copies; a buffer emptied by setting n = 0
  * keeps its storage (hence the capacity field, which rc_array.h does not
@@ -21,7 +21,7 @@
 #include "../core/rc_array.h"
 #include "rc_trace_work.h"
 
-int rc_trace__push(rc_gbuf *b, const void *src, size_t bytes) {
+int rc_trace__push(rc_trace_gbuf *b, const void *src, size_t bytes) {
   if (b->n + bytes > b->cap) {
     /* the next power of two that holds the bytes, at least 256 (cap is 0 or
      * such a power: the doubling from cap gives the same) */
@@ -41,7 +41,7 @@ int rc_trace__push(rc_gbuf *b, const void *src, size_t bytes) {
   return 1;
 }
 
-void *rc_trace__take(rc_gbuf *b) {
+void *rc_trace__take(rc_trace_gbuf *b) {
   void *p = b->p;
   if (b->n == 0) {
     rc_free(b->p);
@@ -55,7 +55,7 @@ void *rc_trace__take(rc_gbuf *b) {
   return p;
 }
 
-void rc_trace__gfree(rc_gbuf *b) {
+void rc_trace__gfree(rc_trace_gbuf *b) {
   rc_free(b->p);
   b->p = NULL;
   b->n = b->cap = 0;

@@ -5,7 +5,7 @@
  *
  * Per face, rays are traced in waves of RC_TRACE_WAVE: new primary rays fill
  * the wave behind the specular continuations of the previous wave; the whole
- * wave goes to Embree at once (rc_embree_intersect, in the configured mode)
+ * wave goes to Embree at once (rc_trace_embree_intersect, in the configured mode)
  * and its hits are processed in wave order.  Hits are accumulated per face
  * into open-addressing tables keyed by the face hit, and per part into dense
  * arrays; at the end of the face both are sorted by key (LSD radix sort) and
@@ -46,8 +46,8 @@ static int record_path(worker *w, int s, int end, rc_vec3 dir, rc_vec3 lm) {
  * j = 2 f + side: deposit, and either stop the path or turn the slot into
  * the reflected segment (*keep = 1).  *ne / ev: the ray's events.  0 on
  * allocation failure. */
-static int specular_hit(worker *w, size_t face, wstate *s, rc_embree_ray *r, uint32_t f, int side,
-                        uint32_t j, int *ne, uint32_t *ev, int i, int *keep) {
+static int specular_hit(worker *w, size_t face, wstate *s, rc_trace_embree_ray *r, uint32_t f,
+                        int side, uint32_t j, int *ne, uint32_t *ev, int i, int *keep) {
   round_ctx *x = w->x;
   const rc_mesh *m = x->m;
   const rc_trace_options *o = x->opt;
@@ -66,11 +66,11 @@ static int specular_hit(worker *w, size_t face, wstate *s, rc_embree_ray *r, uin
     }
     rc_vec3 mir = rc_v3_normalize(rc_v3_sub(s->dir, rc_v3_scale(nf, 2.0 * rc_v3_dot(s->dir, nf))));
     double u0, u1;
-    rc_qmc_shuffled2(
-        s->k,
-        rc_qmc_hash3(batch_seed(o->seed, face, x->b0 + (int)s->b), 1000u, (uint64_t)s->bounce), &u0,
-        &u1);
-    wo = rc_qmc_phong_dir(u0, u1, mir, x->phong[mat]);
+    rc_trace_qmc_shuffled2(s->k,
+                           rc_trace_qmc_hash3(batch_seed(o->seed, face, x->b0 + (int)s->b), 1000u,
+                                              (uint64_t)s->bounce),
+                           &u0, &u1);
+    wo = rc_trace_qmc_phong_dir(u0, u1, mir, x->phong[mat]);
     if (!(rc_v3_dot(wo, nf) > 0.0)) {
       reflect = 0; /* into the surface: the path stops here */
     }
@@ -139,7 +139,7 @@ int rc_trace__trace_face(worker *w, size_t face) {
   const uint32_t self = (uint32_t)(face >> 1);
   emitter em;
   rc_trace__emitter_init(&em, m, face, x->offset);
-  rc_qmc_walk walk;
+  rc_trace_qmc_walk walk;
   uint32_t nb = (uint32_t)x->nb, b = 0, k = 0; /* next primary ray: batch b, index k */
   uint64_t bseed = batch_seed(o->seed, face, x->b0);
   int count = 0; /* rays in the wave */
@@ -148,9 +148,9 @@ int rc_trace__trace_face(worker *w, size_t face) {
     while (count < RC_TRACE_WAVE && b < nb) {
       if (k == 0) {
         bseed = batch_seed(o->seed, face, x->b0 + (int)b);
-        rc_qmc_walk_init(&walk, bseed);
+        rc_trace_qmc_walk_init(&walk, bseed);
       } else {
-        rc_qmc_walk_next(&walk, k);
+        rc_trace_qmc_walk_next(&walk, k);
       }
       wstate *s = &w->ws[count];
       primary_ray(&em, &walk, &s->org, &s->dir);
@@ -168,7 +168,7 @@ int rc_trace__trace_face(worker *w, size_t face) {
       s->bounce = 0;
       s->retries = 0;
       w->nev[count] = 0;
-      rc_embree_ray *r = &w->er[count];
+      rc_trace_embree_ray *r = &w->er[count];
       r->org[0] = (float)s->org.x;
       r->org[1] = (float)s->org.y;
       r->org[2] = (float)s->org.z;
@@ -186,14 +186,14 @@ int rc_trace__trace_face(worker *w, size_t face) {
     if (count == 0) {
       break;
     }
-    rc_embree_intersect(x->bvh, w->er, (size_t)count, (rc_embree_mode)o->intersect);
+    rc_trace_embree_intersect(x->bvh, w->er, (size_t)count, (rc_trace_embree_mode)o->intersect);
     w->rays += (uint64_t)count;
     int next = 0; /* continuing rays are compacted to the front */
     for (int i = 0; i < count; i++) {
       /* slot i is only read here; slots < i may be overwritten by the
        * compaction, slot i itself only when it continues in place */
       wstate *s = &w->ws[i];
-      rc_embree_ray *r = &w->er[i];
+      rc_trace_embree_ray *r = &w->er[i];
       int ne = w->nev[i];
       uint32_t *ev_src = w->ev + (size_t)i * evstride;
       int keep = 0;

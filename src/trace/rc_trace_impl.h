@@ -25,18 +25,18 @@
 #include "rc_qmc.h"
 #include "rc_trace.h"
 
-typedef struct rc_gbuf {
+typedef struct rc_trace_gbuf {
   char *p;
   size_t n;   /* bytes used */
   size_t cap; /* bytes allocated */
-} rc_gbuf;
+} rc_trace_gbuf;
 
 /* Append `bytes` bytes (src NULL: reserve them, contents undefined); 0 on
  * allocation failure (buffer unchanged). */
-int rc_trace__push(rc_gbuf *b, const void *src, size_t bytes);
+int rc_trace__push(rc_trace_gbuf *b, const void *src, size_t bytes);
 /* Give up the storage (shrunk to fit) and reset the buffer; NULL if empty. */
-void *rc_trace__take(rc_gbuf *b);
-void rc_trace__gfree(rc_gbuf *b);
+void *rc_trace__take(rc_trace_gbuf *b);
+void rc_trace__gfree(rc_trace_gbuf *b);
 
 /* Allocate the per-face arrays of a channel (row, prow: nface + 1 zeros;
  * escape, escape_var: nface; emom, emom_var: 3 nface, all zero). 0 on
@@ -90,18 +90,20 @@ typedef struct emitter {
 } emitter;
 
 /* The primary ray of the walk's current point. */
-static inline void primary_ray(const emitter *e, const rc_qmc_walk *w, rc_vec3 *org, rc_vec3 *dir) {
+static inline void primary_ray(const emitter *e, const rc_trace_qmc_walk *w, rc_vec3 *org,
+                               rc_vec3 *dir) {
   double b0, b1, b2;
-  rc_qmc_triangle(rc_qmc_walk_get(w, 0), rc_qmc_walk_get(w, 1), &b0, &b1, &b2);
+  rc_trace_qmc_triangle(rc_trace_qmc_walk_get(w, 0), rc_trace_qmc_walk_get(w, 1), &b0, &b1, &b2);
   rc_vec3 p =
       rc_v3(b0 * e->v0.x + b1 * e->v1.x + b2 * e->v2.x, b0 * e->v0.y + b1 * e->v1.y + b2 * e->v2.y,
             b0 * e->v0.z + b1 * e->v1.z + b2 * e->v2.z);
   *org = rc_v3_add(p, e->off);
-  *dir = rc_qmc_cosine_dir(rc_qmc_walk_get(w, 2), rc_qmc_walk_get(w, 3), e->n, e->t1, e->t2);
+  *dir = rc_trace_qmc_cosine_dir(rc_trace_qmc_walk_get(w, 2), rc_trace_qmc_walk_get(w, 3), e->n,
+                                 e->t1, e->t2);
 }
 
 static inline uint64_t batch_seed(uint64_t seed, size_t face, int b) {
-  return rc_qmc_hash3(seed, (uint64_t)face, (uint64_t)b);
+  return rc_trace_qmc_hash3(seed, (uint64_t)face, (uint64_t)b);
 }
 
 /* The emitter of face `face` (2f front, 2f + 1 back), rays offset by
@@ -113,7 +115,7 @@ void rc_trace__emitter_init(emitter *e, const rc_mesh *m, size_t face, double of
  * them); nchan 2 traces the specular channel too (rho, phong per material,
  * refl per facet: bit 0 the front reflects, bit 1 the back). */
 RC_NODISCARD rc_status rc_trace__run_round(rc_trace_result **out, const rc_mesh *m,
-                                           const rc_embree *bvh, const rc_trace_options *o,
+                                           const rc_trace_embree *bvh, const rc_trace_options *o,
                                            const double *rho, const double *phong,
                                            const uint8_t *refl, int nchan, const uint8_t *active,
                                            size_t nactive, int b0, int nb, rc_error *err);

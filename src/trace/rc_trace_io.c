@@ -42,7 +42,7 @@ typedef struct hasher {
 } hasher;
 
 static void hasher_init(hasher *s, uint64_t seed) {
-  s->h = rc_qmc_mix64(seed);
+  s->h = rc_trace_qmc_mix64(seed);
   s->npend = 0;
   s->total = 0;
 }
@@ -62,12 +62,12 @@ static void hasher_feed(hasher *s, const void *data, size_t n) {
     s->pend[s->npend++] = *p++;
     n--;
     if (s->npend == 8) {
-      s->h = rc_qmc_mix64(s->h ^ load_le64(s->pend));
+      s->h = rc_trace_qmc_mix64(s->h ^ load_le64(s->pend));
       s->npend = 0;
     }
   }
   while (n >= 8) {
-    s->h = rc_qmc_mix64(s->h ^ load_le64(p));
+    s->h = rc_trace_qmc_mix64(s->h ^ load_le64(p));
     p += 8;
     n -= 8;
   }
@@ -82,9 +82,9 @@ static uint64_t hasher_final(hasher *s) {
   if (s->npend) {
     unsigned char t[8] = {0};
     memcpy(t, s->pend, s->npend);
-    h = rc_qmc_mix64(h ^ load_le64(t));
+    h = rc_trace_qmc_mix64(h ^ load_le64(t));
   }
-  return rc_qmc_mix64(h ^ s->total);
+  return rc_trace_qmc_mix64(h ^ s->total);
 }
 
 static void feed_u64(hasher *s, uint64_t v) {

@@ -330,7 +330,7 @@ static void round_ctx_free(round_ctx *x) {
   }
 }
 
-rc_status rc_trace__run_round(rc_trace_result **out, const rc_mesh *m, const rc_embree *bvh,
+rc_status rc_trace__run_round(rc_trace_result **out, const rc_mesh *m, const rc_trace_embree *bvh,
                               const rc_trace_options *o, const double *rho, const double *phong,
                               const uint8_t *refl, int nchan, const uint8_t *active, size_t nactive,
                               int b0, int nb, rc_error *err) {
@@ -367,7 +367,7 @@ rc_status rc_trace__run_round(rc_trace_result **out, const rc_mesh *m, const rc_
     status = rc_error_set(err, x.status, NULL, 0, "%s", x.err.message);
     goto cleanup;
   }
-  RC_TRY(rc_embree_check(bvh, err));
+  RC_TRY(rc_trace_embree_check(bvh, err));
   if (x.next_append != x.nblock) {
     RC_FAIL(RC_ERR_INTERNAL, NULL, 0, "ray tracing assembled %zu of %zu blocks", x.next_append,
             x.nblock);

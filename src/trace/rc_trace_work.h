@@ -154,14 +154,14 @@ int rc_trace__passes_for(size_t maxkey);
 /* One round (rc_trace_round.c) and its workers                              */
 
 typedef struct block_out {
-  rc_gbuf len[2], col[2], val[2], fmom[2], bval[2]; /* per face: u32 row lengths */
-  rc_gbuf plen[2], pcol[2], pval[2], pm2[2], pmom[2], ptor[2];
-  rc_gbuf npath, plen_ev, events, end, dir, moment; /* paths */
+  rc_trace_gbuf len[2], col[2], val[2], fmom[2], bval[2]; /* per face: u32 row lengths */
+  rc_trace_gbuf plen[2], pcol[2], pval[2], pm2[2], pmom[2], ptor[2];
+  rc_trace_gbuf npath, plen_ev, events, end, dir, moment; /* paths */
 } block_out;
 
 typedef struct round_ctx {
   const rc_mesh *m;
-  const rc_embree *bvh;
+  const rc_trace_embree *bvh;
   const rc_trace_options *opt;
   const double *rho;   /* per-material rho_s (spec only) */
   const double *phong; /* per-material exponents (spec only) */
@@ -188,8 +188,8 @@ typedef struct round_ctx {
   rc_status status;
   /* the round's result (raw) */
   rc_trace_result *res;
-  rc_gbuf col[2], val[2], fmom[2], bval[2], pcol[2], pval[2], pm2[2], pmom[2], ptor[2];
-  rc_gbuf events, end, dir, moment, plen_ev;
+  rc_trace_gbuf col[2], val[2], fmom[2], bval[2], pcol[2], pval[2], pm2[2], pmom[2], ptor[2];
+  rc_trace_gbuf events, end, dir, moment, plen_ev;
   int ng; /* batch groups: global batch b0 + b falls in group (b0 + b) mod ng */
 } round_ctx;
 
@@ -217,13 +217,13 @@ typedef struct worker {
   uint32_t *sk, *si, *tk, *ti; /* sort scratch */
   size_t scap;
   wstate ws[RC_TRACE_WAVE];
-  rc_embree_ray er[RC_TRACE_WAVE];
+  rc_trace_embree_ray er[RC_TRACE_WAVE];
   uint32_t *ev; /* RC_TRACE_WAVE * (max_bounces + 1) events */
   int nev[RC_TRACE_WAVE];
   uint64_t rays;
   /* paths of the current face */
   uint32_t npath;
-  rc_gbuf *p_len, *p_events, *p_end, *p_dir, *p_moment;
+  rc_trace_gbuf *p_len, *p_events, *p_end, *p_dir, *p_moment;
 } worker;
 
 /* The workspace of one thread for round x (rc_trace_acc.c); 0 on allocation

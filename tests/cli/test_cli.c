@@ -1,7 +1,7 @@
 /*
  * test_cli.c -- the CLI helpers: rc_cli option parsing (every kind, every
  * refusal with exit status 2 and its message, nothing written on a refusal
- * or on --help), the help text's defaults, rc_json (escaping of every
+ * or on --help), the help text's defaults, rc_cli_json (escaping of every
  * special character, numbers that read back bit-identical, null for
  * non-finite numbers), and, given the program, that every default printed
  * by `recoil CMD --help` equals the default of the options struct the flag
@@ -226,31 +226,31 @@ static void test_format_double(void) {
   }
 }
 
-/* rc_json into a string. */
+/* rc_cli_json into a string. */
 static void test_json(void) {
   char *text = NULL;
   size_t len = 0;
   FILE *fp = open_memstream(&text, &len);
-  rc_json j;
-  rc_json_init(&j, fp);
-  rc_json_object_begin(&j);
-  rc_json_kv_string(&j, "s", "q\" b\\ n\n r\r t\t bs\b ff\f c\x01 \x1f del\x7f / \xc3\xa9");
-  rc_json_key(&j, "a");
-  rc_json_array_begin(&j);
-  rc_json_number(&j, 0.1);
-  rc_json_number(&j, (double)NAN);
-  rc_json_number(&j, (double)INFINITY);
-  rc_json_integer(&j, -9007199254740993LL);
-  rc_json_bool(&j, 1);
-  rc_json_bool(&j, 0);
-  rc_json_array_end(&j);
+  rc_cli_json j;
+  rc_cli_json_init(&j, fp);
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_kv_string(&j, "s", "q\" b\\ n\n r\r t\t bs\b ff\f c\x01 \x1f del\x7f / \xc3\xa9");
+  rc_cli_json_key(&j, "a");
+  rc_cli_json_array_begin(&j);
+  rc_cli_json_number(&j, 0.1);
+  rc_cli_json_number(&j, (double)NAN);
+  rc_cli_json_number(&j, (double)INFINITY);
+  rc_cli_json_integer(&j, -9007199254740993LL);
+  rc_cli_json_bool(&j, 1);
+  rc_cli_json_bool(&j, 0);
+  rc_cli_json_array_end(&j);
   double v3[3] = {1.0, -0.0, 5e-324};
-  rc_json_kv_vec3(&j, "v", v3);
-  rc_json_key(&j, "e");
-  rc_json_object_begin(&j);
-  rc_json_object_end(&j);
-  rc_json_object_end(&j);
-  rc_json_end(&j);
+  rc_cli_json_kv_vec3(&j, "v", v3);
+  rc_cli_json_key(&j, "e");
+  rc_cli_json_object_begin(&j);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_object_end(&j);
+  rc_cli_json_end(&j);
   fclose(fp);
   const char *want = "{\"s\": \"q\\\" b\\\\ n\\n r\\r t\\t bs\\u0008 ff\\u000c c\\u0001 \\u001f "
                      "del\x7f / \xc3\xa9\", \"a\": [0.10000000000000001, null, null, "
@@ -266,8 +266,8 @@ static void test_json(void) {
   for (size_t k = 0; k < sizeof xs / sizeof xs[0]; k++) {
     text = NULL;
     fp = open_memstream(&text, &len);
-    rc_json_init(&j, fp);
-    rc_json_number(&j, xs[k]);
+    rc_cli_json_init(&j, fp);
+    rc_cli_json_number(&j, xs[k]);
     fclose(fp);
     double back = strtod(text, NULL);
     RC_CHECK(memcmp(&back, &xs[k], sizeof back) == 0, "%s reads back as %.17g", text, xs[k]);
@@ -329,14 +329,14 @@ static void test_help_defaults(const char *recoil) {
   rc_model_options_default(&mo);
   rc_thermal_options to;
   rc_thermal_options_default(&to);
-  rc_tess_options tess;
-  rc_tess_options_default(&tess);
-  rc_quality_options qo;
-  rc_quality_options_default(&qo);
+  rc_mesh_tess_options tess;
+  rc_mesh_tess_options_default(&tess);
+  rc_mesh_quality_options qo;
+  rc_mesh_quality_options_default(&qo);
   rc_mesherr_options me;
   rc_mesherr_options_default(&me);
-  rc_pointlike_options po;
-  rc_pointlike_options_default(&po);
+  rc_pl_options po;
+  rc_pl_options_default(&po);
   rc_study_options sd;
   rc_study_options_default(&sd);
   rc_cli_scene_options so;

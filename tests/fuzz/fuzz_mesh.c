@@ -1,7 +1,7 @@
 /*
  * fuzz_mesh.c -- libFuzzer harness: the input is a mesh file, written to
  * the harness's private folder (fuzz_common.h) and read four ways with
- * rc_meshio_read: as OBJ (x.obj), as STL told binary or ASCII by content
+ * rc_mesh_io_read: as OBJ (x.obj), as STL told binary or ASCII by content
  * (x.stl, RC_MESHIO_AUTO), and forced to ASCII STL and to binary STL.
  * Every mesh read is checked (fuzz_mesh_check.h); one read as OBJ is also
  * written back as OBJ, which must read back with the same facets (OBJ keeps
@@ -22,11 +22,11 @@
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 /* Read path as format; check the result; *out keeps the mesh when not NULL. */
-static void read_one(const char *path, rc_meshio_format format, rc_mesh **out) {
+static void read_one(const char *path, rc_mesh_io_format format, rc_mesh **out) {
   rc_error err;
   memset(&err, 0, sizeof err);
   rc_mesh *m = NULL;
-  rc_status st = rc_meshio_read(&m, path, format, FUZZ_MAX_FACETS, &err);
+  rc_status st = rc_mesh_io_read(&m, path, format, FUZZ_MAX_FACETS, &err);
   if (st == RC_OK) {
     fuzz_check_mesh(m, 1);
     FUZZ_ASSERT(m->nfacet > 0 && m->npart == 1, "%zu facets in %zu parts", m->nfacet, m->npart);
@@ -47,7 +47,7 @@ static void round_trip(const rc_mesh *m) {
   snprintf(path, sizeof path, "%s/back.obj", fuzz_dir());
   rc_error err;
   memset(&err, 0, sizeof err);
-  rc_status st = rc_meshio_write(m, path, RC_MESHIO_OBJ, &err);
+  rc_status st = rc_mesh_io_write(m, path, RC_MESHIO_OBJ, &err);
   if (st != RC_OK) {
     fuzz_check_failure(st, &err);
     return;

@@ -3,7 +3,7 @@
  * memory (rc_scene_read_memory) as the file tests/fuzz/data/scene.xml, so
  * that the material library and mesh files it names resolve against
  * tests/fuzz/data (lib.xml, box.obj, tri.stl); a scene that reads is then
- * tessellated (rc_tess_scene) with a limit of FUZZ_MAX_FACETS facets, and
+ * tessellated (rc_mesh_tess_scene) with a limit of FUZZ_MAX_FACETS facets, and
  * the mesh is checked (fuzz_mesh_check.h).  Failures must carry a message
  * and never be RC_ERR_INTERNAL.
  */
@@ -34,10 +34,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     return 0;
   }
   FUZZ_ASSERT(s->nmaterials > 0 || s->nparts == 0, "parts without materials");
-  rc_tess_options opt;
-  rc_tess_options_default(&opt);
+  rc_mesh_tess_options opt;
+  rc_mesh_tess_options_default(&opt);
   opt.max_facets = FUZZ_MAX_FACETS;
-  st = rc_tess_scene(&m, s, &opt, &err);
+  st = rc_mesh_tess_scene(&m, s, &opt, &err);
   if (st == RC_OK) {
     fuzz_check_mesh(m, s->nmaterials);
     FUZZ_ASSERT(m->npart == s->nparts, "mesh has %zu parts, scene %zu", m->npart, s->nparts);

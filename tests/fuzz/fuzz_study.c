@@ -3,11 +3,11 @@
  * the harness's private folder (fuzz_common.h) and read with
  * rc_study_file_read; a study that reads gets its targets resolved against
  * the fixed scene tests/fuzz/data/scene.xml (read once; paper: targets need
- * none), then a sampler (rc_sampler_create) of its distributions and
+ * none), then a sampler (rc_study_sampler_create) of its distributions and
  * correlations draws at most FUZZ_MAX_SAMPLES samples of each stream,
  * and every value is checked: not NaN, inside [min, max] (the truncation
  * interval, or the support of uniform and triangular), and the target's
- * range check (rc_target_check) either accepts it or says why.  Failures
+ * range check (rc_scene_target_check) either accepts it or says why.  Failures
  * must carry a message and never be RC_ERR_INTERNAL.
  */
 #include <math.h>
@@ -45,17 +45,17 @@ static void sample_study(const rc_study_file *f) {
   rc_error err;
   memset(&err, 0, sizeof err);
   size_t d = f->nparam;
-  rc_target *targets = calloc(d, sizeof *targets);
-  rc_dist *dists = calloc(d, sizeof *dists);
+  rc_scene_target *targets = calloc(d, sizeof *targets);
+  rc_study_dist *dists = calloc(d, sizeof *dists);
   double *corr = f->ncorr ? calloc(d * d, sizeof *corr) : NULL;
   double *x = calloc(d, sizeof *x);
-  rc_sampler *sampler = NULL;
+  rc_study_sampler *sampler = NULL;
   FUZZ_ASSERT(targets && dists && x && (corr || !f->ncorr), "out of memory for %zu parameters", d);
   int targets_ok = 1;
   for (size_t i = 0; i < d; i++) {
     dists[i] = f->params[i].dist;
-    rc_status st = rc_target_parse(&targets[i], fixed_scene, f->params[i].target, f->file,
-                                   f->params[i].line, &err);
+    rc_status st = rc_scene_target_parse(&targets[i], fixed_scene, f->params[i].target, f->file,
+                                         f->params[i].line, &err);
     if (st != RC_OK) {
       fuzz_check_failure(st, &err);
       targets_ok = 0;
@@ -70,19 +70,20 @@ static void sample_study(const rc_study_file *f) {
     corr[f->corr[k].a * d + f->corr[k].b] = corr[f->corr[k].b * d + f->corr[k].a] = f->corr[k].rho;
   }
   /* the reader checked positive definiteness: the sampler must agree */
-  rc_status st = rc_sampler_create(&sampler, dists, d, corr, f->seed, &err);
+  rc_status st = rc_study_sampler_create(&sampler, dists, d, corr, f->seed, &err);
   FUZZ_ASSERT(st == RC_OK, "sampler of a valid study file: %s", err.message);
   uint64_t n = f->samples < FUZZ_MAX_SAMPLES ? f->samples : FUZZ_MAX_SAMPLES;
   for (uint32_t stream = 0; stream < 2; stream++) {
     for (uint64_t k = 0; k < n; k++) {
-      rc_sampler_draw(sampler, stream, k, (uint32_t)k, x);
+      rc_study_sampler_draw(sampler, stream, k, (uint32_t)k, x);
       for (size_t i = 0; i < d; i++) {
-        const rc_dist *q = &dists[i];
+        const rc_study_dist *q = &dists[i];
         FUZZ_ASSERT(!isnan(x[i]) && x[i] >= q->min && x[i] <= q->max,
                     "parameter %zu (kind %d) sample %llu: %.17g outside [%.17g, %.17g]", i,
                     (int)q->kind, (unsigned long long)k, x[i], q->min, q->max);
         if (targets_ok && targets[i].kind != RC_TARGET_PAPER) {
-          st = rc_target_check(&targets[i], fixed_scene, x[i], f->file, f->params[i].line, &err);
+          st = rc_scene_target_check(&targets[i], fixed_scene, x[i], f->file, f->params[i].line,
+                                     &err);
           if (st != RC_OK) {
             fuzz_check_failure(st, &err);
           }
@@ -90,7 +91,7 @@ static void sample_study(const rc_study_file *f) {
       }
     }
   }
-  rc_sampler_destroy(&sampler);
+  rc_study_sampler_destroy(&sampler);
   free(x);
   free(corr);
   free(dists);

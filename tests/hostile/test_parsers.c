@@ -6,7 +6,7 @@
  *     fields, malformed quoted fields refused, line counting;
  *   - rc_strtod: decimal numbers parsed as strtod does, hexadecimal forms
  *     refused, subnormals and underflow flagged ERANGE, normals not;
- *   - rc_names: 100 000 names stored and found (and absent ones not),
+ *   - rc_scene_names: 100 000 names stored and found (and absent ones not),
  *     replacement keeps the count.
  */
 #include <errno.h>
@@ -107,25 +107,26 @@ static void test_names(void) {
   if (keys == NULL) {
     return;
   }
-  rc_names t;
+  rc_scene_names t;
   memset(&t, 0, sizeof t);
-  RC_CHECK(rc_names_get(&t, "x") == (size_t)-1, "empty table");
+  RC_CHECK(rc_scene_names_get(&t, "x") == (size_t)-1, "empty table");
   int ok = 1;
   for (size_t i = 0; i < N; i++) {
     snprintf(keys[i], sizeof keys[i], "part-%zu", i);
-    ok &= rc_names_put(&t, keys[i], i);
+    ok &= rc_scene_names_put(&t, keys[i], i);
   }
   RC_CHECK(ok && t.n == N, "%zu names stored", t.n);
   size_t wrong = 0;
   for (size_t i = 0; i < N; i++) {
-    wrong += rc_names_get(&t, keys[i]) != i;
+    wrong += rc_scene_names_get(&t, keys[i]) != i;
   }
   RC_CHECK(wrong == 0, "%zu names found at the wrong index", wrong);
-  RC_CHECK(rc_names_get(&t, "part-100000") == (size_t)-1 && rc_names_get(&t, "") == (size_t)-1,
+  RC_CHECK(rc_scene_names_get(&t, "part-100000") == (size_t)-1 &&
+               rc_scene_names_get(&t, "") == (size_t)-1,
            "absent names not found");
-  RC_CHECK(rc_names_put(&t, keys[5], 42) && rc_names_get(&t, keys[5]) == 42 && t.n == N,
+  RC_CHECK(rc_scene_names_put(&t, keys[5], 42) && rc_scene_names_get(&t, keys[5]) == 42 && t.n == N,
            "replacement");
-  rc_names_free(&t);
+  rc_scene_names_free(&t);
   free(keys);
 }
 

@@ -8,7 +8,7 @@ test('fences-refuse', python,
 # equations: every label cited exists in docs/theory.md, every label there is
 # cited or listed as reference only, and every citation in the one style
 # "Eq. N" / "Eqs. N–M" (`tests/lint/equations.py . --fix-style` rewrites
-# the old parenthesised "(H15)").
+# the old parenthesised bare label).
 test('equations', python, args : [files('equations.py'), meson.project_source_root()],
   suite : ['lint'])
 # nodiscard: every rc_status function of src/**/*.h is RC_NODISCARD (--fix adds it)

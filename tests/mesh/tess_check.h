@@ -2,7 +2,7 @@
  * tess_check.h -- the geometric checks shared by the tessellation tests
  * (test_tessellate.c, test_tess_input.c), header-only because each test
  * program counts its own checks (rc_test.h): primitives built directly as
- * rc_primitive structs, every mesh checked against geometry computed here
+ * rc_scene_primitive structs, every mesh checked against geometry computed here
  * (vertices on the implicit surface, facet normals against the analytic
  * front normal at the centroid, edge pairing for watertightness, areas),
  * with the identity transform and with a rotation + translation (vertices
@@ -36,8 +36,8 @@ static inline double now_s(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static inline rc_primitive prim(rc_prim_kind kind, long line) {
-  rc_primitive p;
+static inline rc_scene_primitive prim(rc_scene_prim_kind kind, long line) {
+  rc_scene_primitive p;
   memset(&p, 0, sizeof p);
   p.kind = kind;
   p.line = line;
@@ -63,8 +63,8 @@ static rc_vec3 to_local(const rc_xform *x, rc_vec3 v) {
 }
 
 /* Tessellate one primitive into a fresh mesh; checks success and that
- * rc_tess_count predicted the facet count. NULL on failure. */
-static inline rc_mesh *tess_one(const char *name, const rc_primitive *p) {
+ * rc_mesh_tess_count predicted the facet count. NULL on failure. */
+static inline rc_mesh *tess_one(const char *name, const rc_scene_primitive *p) {
   rc_mesh *m = NULL;
   rc_error err;
   rc_error_clear(&err);
@@ -73,15 +73,15 @@ static inline rc_mesh *tess_one(const char *name, const rc_primitive *p) {
   if (st != RC_OK) {
     return NULL;
   }
-  st = rc_tess_primitive(m, p, &err);
-  RC_CHECK(st == RC_OK, "%s: rc_tess_primitive failed: %s", name, err.message);
+  st = rc_mesh_tess_primitive(m, p, &err);
+  RC_CHECK(st == RC_OK, "%s: rc_mesh_tess_primitive failed: %s", name, err.message);
   if (st != RC_OK) {
     rc_mesh_destroy(&m);
     return NULL;
   }
-  double want = rc_tess_count(p);
-  RC_CHECK((double)m->nfacet == want, "%s: produced %zu facets, rc_tess_count said %.17g", name,
-           m->nfacet, want);
+  double want = rc_mesh_tess_count(p);
+  RC_CHECK((double)m->nfacet == want, "%s: produced %zu facets, rc_mesh_tess_count said %.17g",
+           name, m->nfacet, want);
   return m;
 }
 
@@ -100,7 +100,7 @@ static inline double min2(double a, double b) {
 
 /* Prism support function: max over the side faces of (x, y) . n_m minus
  * the apothem; 0 on the side faces, < 0 inside. */
-static inline double prism_support(const rc_primitive *p, rc_vec3 v) {
+static inline double prism_support(const rc_scene_primitive *p, rc_vec3 v) {
   double s = -HUGE_VAL;
   for (int m = 0; m < p->nsides; m++) {
     double a = (2.0 * m + 1.0) * RC_PI / p->nsides;
@@ -113,7 +113,7 @@ static inline double prism_support(const rc_primitive *p, rc_vec3 v) {
 static rc_vec3 g_poly_normal; /* expected front of the polygon under test */
 
 /* Distance of a local vertex from the primitive's surface (all pieces). */
-static inline double surface_residual(const rc_primitive *p, rc_vec3 v) {
+static inline double surface_residual(const rc_scene_primitive *p, rc_vec3 v) {
   double R = p->radius, L = p->length, r = rho(v);
   switch (p->kind) {
   case RC_PRIM_RECTANGLE:
@@ -176,7 +176,7 @@ static inline double surface_residual(const rc_primitive *p, rc_vec3 v) {
 
 /* Analytic front (outward) normal at the facet's centroid c; *flat = 1 when
  * the facet lies on a plane face, whose normal it must then equal. */
-static rc_vec3 expected_normal(const rc_primitive *p, const rc_vec3 v[3], int *flat) {
+static rc_vec3 expected_normal(const rc_scene_primitive *p, const rc_vec3 v[3], int *flat) {
   rc_vec3 c = rc_v3_scale(rc_v3_add(rc_v3_add(v[0], v[1]), v[2]), 1.0 / 3.0);
   double L = p->length;
   double zt = 1e-9 * (L > 0 ? L : 1.0); /* cap planes, after the inverse transform */
@@ -282,7 +282,7 @@ static inline size_t edge_defects(const rc_mesh *m) {
 /* Geometry checks of one primitive: count, vertices on the surface,
  * orientation of every facet, watertightness (when expected); returns the
  * total facet area computed here from the vertices (NAN on failure). */
-static inline double check_geometry(const char *name, const rc_primitive *p, int closed,
+static inline double check_geometry(const char *name, const rc_scene_primitive *p, int closed,
                                     double scale_len) {
   rc_mesh *m = tess_one(name, p);
   if (m == NULL) {
@@ -345,7 +345,8 @@ static inline double check_geometry(const char *name, const rc_primitive *p, int
 }
 
 /* Run check_geometry with the identity and with test_xform(). */
-static inline double check_both(const char *name, rc_primitive p, int closed, double scale_len) {
+static inline double check_both(const char *name, rc_scene_primitive p, int closed,
+                                double scale_len) {
   char buf[160]; /* a name of up to 127 characters and the suffix */
   p.xform = rc_xform_identity();
   double a = check_geometry(name, &p, closed, scale_len);

@@ -274,10 +274,10 @@ static void round_trip(const char *name, const rc_mesh *m) {
 
   snprintf(file, sizeof file, "%s.obj", name);
   rc_error_clear(&err);
-  st = rc_meshio_write(m, tmp_path(file), RC_MESHIO_AUTO, &err);
+  st = rc_mesh_io_write(m, tmp_path(file), RC_MESHIO_AUTO, &err);
   RC_CHECK(st == RC_OK, "%s: write OBJ: %s", name, err.message);
   rc_error_clear(&err);
-  st = rc_meshio_read(&got, tmp_path(file), RC_MESHIO_AUTO, 0, &err);
+  st = rc_mesh_io_read(&got, tmp_path(file), RC_MESHIO_AUTO, 0, &err);
   RC_CHECK(st == RC_OK && got, "%s: read OBJ: %s", name, err.message);
   if (got) {
     compare_obj(file, m, got);
@@ -286,7 +286,7 @@ static void round_trip(const char *name, const rc_mesh *m) {
 
   snprintf(file, sizeof file, "%s_bin.stl", name);
   rc_error_clear(&err);
-  st = rc_meshio_write(m, tmp_path(file), RC_MESHIO_AUTO, &err);
+  st = rc_mesh_io_write(m, tmp_path(file), RC_MESHIO_AUTO, &err);
   RC_CHECK(st == RC_OK, "%s: write binary STL: %s", name, err.message);
   size_t n = 0;
   unsigned char *raw = slurp(tmp_path(file), &n);
@@ -294,7 +294,7 @@ static void round_trip(const char *name, const rc_mesh *m) {
            84 + 50 * m->nfacet);
   free(raw);
   rc_error_clear(&err);
-  st = rc_meshio_read(&got, tmp_path(file), RC_MESHIO_AUTO, 0, &err);
+  st = rc_mesh_io_read(&got, tmp_path(file), RC_MESHIO_AUTO, 0, &err);
   RC_CHECK(st == RC_OK && got, "%s: read binary STL: %s", name, err.message);
   if (got) {
     compare_stl(file, m, got, 1);
@@ -303,10 +303,10 @@ static void round_trip(const char *name, const rc_mesh *m) {
 
   snprintf(file, sizeof file, "%s_ascii.stl", name);
   rc_error_clear(&err);
-  st = rc_meshio_write(m, tmp_path(file), RC_MESHIO_STL_ASCII, &err);
+  st = rc_mesh_io_write(m, tmp_path(file), RC_MESHIO_STL_ASCII, &err);
   RC_CHECK(st == RC_OK, "%s: write ASCII STL: %s", name, err.message);
   rc_error_clear(&err);
-  st = rc_meshio_read(&got, tmp_path(file), RC_MESHIO_AUTO, 0, &err);
+  st = rc_mesh_io_read(&got, tmp_path(file), RC_MESHIO_AUTO, 0, &err);
   RC_CHECK(st == RC_OK && got, "%s: read ASCII STL: %s", name, err.message);
   if (got) {
     compare_stl(file, m, got, 0);
@@ -317,12 +317,12 @@ static void round_trip(const char *name, const rc_mesh *m) {
 /* ------------------------------------------------------------ bad input */
 
 /* Read `path` and expect failure `want` at `line` with `needle` in the message. */
-static void expect_fail(const char *path, rc_meshio_format fmt, size_t max_facets, rc_status want,
+static void expect_fail(const char *path, rc_mesh_io_format fmt, size_t max_facets, rc_status want,
                         long line, const char *needle) {
   rc_error err;
   rc_error_clear(&err);
   rc_mesh *m = NULL;
-  rc_status st = rc_meshio_read(&m, path, fmt, max_facets, &err);
+  rc_status st = rc_mesh_io_read(&m, path, fmt, max_facets, &err);
   RC_CHECK(st == want && err.status == want, "%s: status %d (want %d): %s", path, (int)st,
            (int)want, err.message);
   RC_CHECK(m == NULL, "%s: mesh returned on failure", path);
@@ -374,7 +374,7 @@ static void test_obj_features(void) {
   rc_error err;
   rc_error_clear(&err);
   rc_mesh *m = NULL;
-  rc_status st = rc_meshio_read(&m, path, RC_MESHIO_AUTO, 0, &err);
+  rc_status st = rc_mesh_io_read(&m, path, RC_MESHIO_AUTO, 0, &err);
   RC_CHECK(st == RC_OK && m, "features.obj: %s", err.message);
   if (m == NULL) {
     return;
@@ -407,7 +407,7 @@ static void test_bom(void) {
     rc_error err;
     rc_error_clear(&err);
     rc_mesh *m = NULL;
-    rc_status st = rc_meshio_read(&m, tmp_path(files[i][0]), RC_MESHIO_AUTO, 0, &err);
+    rc_status st = rc_mesh_io_read(&m, tmp_path(files[i][0]), RC_MESHIO_AUTO, 0, &err);
     RC_CHECK(st == RC_OK && m && m->nfacet == 1 && m->nvert == 3, "%s: %s", files[i][0],
              err.message);
     rc_mesh_destroy(&m);
@@ -500,7 +500,8 @@ static void test_stl_binary_errors(void) {
   rc_error_clear(&err);
   char good[600];
   snprintf(good, sizeof good, "%s", tmp_path("tetra.stl"));
-  RC_CHECK(rc_meshio_write(t, good, RC_MESHIO_STL_BINARY, &err) == RC_OK, "write: %s", err.message);
+  RC_CHECK(rc_mesh_io_write(t, good, RC_MESHIO_STL_BINARY, &err) == RC_OK, "write: %s",
+           err.message);
   size_t n = 0;
   unsigned char *b = slurp(good, &n);
   RC_CHECK(b != NULL && n == 84 + 4 * 50, "tetra.stl has %zu bytes", n);
@@ -556,7 +557,7 @@ static void test_stl_binary_errors(void) {
   write_bytes(tmp_path("solidhdr.stl"), c, n);
   rc_mesh *m = NULL;
   rc_error_clear(&err);
-  rc_status st = rc_meshio_read(&m, tmp_path("solidhdr.stl"), RC_MESHIO_AUTO, 0, &err);
+  rc_status st = rc_mesh_io_read(&m, tmp_path("solidhdr.stl"), RC_MESHIO_AUTO, 0, &err);
   RC_CHECK(st == RC_OK && m, "solidhdr.stl: %s", err.message);
   if (m) {
     compare_stl("solidhdr.stl", t, m, 1);
@@ -588,7 +589,7 @@ static void test_stl_ascii(void) {
   rc_error err;
   rc_error_clear(&err);
   rc_mesh *m = NULL;
-  rc_status st = rc_meshio_read(&m, tmp_path("two.stl"), RC_MESHIO_AUTO, 0, &err);
+  rc_status st = rc_mesh_io_read(&m, tmp_path("two.stl"), RC_MESHIO_AUTO, 0, &err);
   RC_CHECK(st == RC_OK && m, "two.stl: %s", err.message);
   if (m) {
     RC_CHECK(m->nfacet == 2 && m->nvert == 4, "two.stl: %zu facets, %zu vertices (want 2, 4)",
@@ -697,14 +698,14 @@ static void test_write_failures(void) {
   char path[600];
   snprintf(path, sizeof path, "%s", tmp_path("keep.stl"));
   rc_error_clear(&err);
-  RC_CHECK(rc_meshio_write(t, path, RC_MESHIO_AUTO, &err) == RC_OK, "keep.stl: %s", err.message);
+  RC_CHECK(rc_mesh_io_write(t, path, RC_MESHIO_AUTO, &err) == RC_OK, "keep.stl: %s", err.message);
   size_t n0 = 0, n1 = 0;
   unsigned char *before = slurp(path, &n0);
   /* a vertex beyond the float range: STL cannot store it, the old file stays */
   rc_mesh *big = make_tetra();
   big->vert[3 * 3 + 2] = 1e300;
   rc_error_clear(&err);
-  rc_status st = rc_meshio_write(big, path, RC_MESHIO_AUTO, &err);
+  rc_status st = rc_mesh_io_write(big, path, RC_MESHIO_AUTO, &err);
   RC_CHECK(st == RC_ERR_INPUT, "1e300 in STL: status %d (%s)", (int)st, err.message);
   RC_CHECK(strstr(err.message, "1e+300") != NULL, "message '%s' lacks the value", err.message);
   unsigned char *after = slurp(path, &n1);
@@ -714,17 +715,17 @@ static void test_write_failures(void) {
   free(after);
   /* ... but OBJ can */
   rc_error_clear(&err);
-  RC_CHECK(rc_meshio_write(big, tmp_path("big.obj"), RC_MESHIO_AUTO, &err) == RC_OK, "big.obj: %s",
+  RC_CHECK(rc_mesh_io_write(big, tmp_path("big.obj"), RC_MESHIO_AUTO, &err) == RC_OK, "big.obj: %s",
            err.message);
   RC_CHECK(count_files(".tmp.") == 0, "temporary files left behind");
   /* a folder that does not exist */
   char nodir[600];
   snprintf(nodir, sizeof nodir, "%s/no/such/dir/x.obj", tmpdir);
   rc_error_clear(&err);
-  st = rc_meshio_write(t, nodir, RC_MESHIO_AUTO, &err);
+  st = rc_mesh_io_write(t, nodir, RC_MESHIO_AUTO, &err);
   RC_CHECK(st == RC_ERR_IO, "write into a missing folder: status %d (%s)", (int)st, err.message);
   rc_error_clear(&err);
-  st = rc_meshio_write(t, tmp_path("x.ply"), RC_MESHIO_AUTO, &err);
+  st = rc_mesh_io_write(t, tmp_path("x.ply"), RC_MESHIO_AUTO, &err);
   RC_CHECK(st == RC_ERR_INPUT, "unknown extension: status %d", (int)st);
   rc_mesh_destroy(&big);
   rc_mesh_destroy(&t);
@@ -746,7 +747,7 @@ static void remove_tmpdir(void) {
 
 int main(void) {
   const char *base = getenv("TMPDIR");
-  snprintf(tmpdir, sizeof tmpdir, "%s/rc_meshio_XXXXXX", base && base[0] ? base : "/tmp");
+  snprintf(tmpdir, sizeof tmpdir, "%s/rc_mesh_io_XXXXXX", base && base[0] ? base : "/tmp");
   if (mkdtemp(tmpdir) == NULL) {
     fprintf(stderr, "mkdtemp failed for %s\n", tmpdir);
     return 1;

@@ -38,14 +38,14 @@ static void add_f(rc_mesh *m, uint32_t a, uint32_t b, uint32_t c) {
   RC_CHECK(rc_mesh_add_facet(m, a, b, c, &err) == RC_OK, "add_facet: %s", err.message);
 }
 
-static rc_quality_report check(const rc_mesh *m, size_t first, size_t count,
-                               const rc_quality_options *opt) {
-  rc_quality_report r;
+static rc_mesh_quality_report check(const rc_mesh *m, size_t first, size_t count,
+                                    const rc_mesh_quality_options *opt) {
+  rc_mesh_quality_report r;
   memset(&r, 0xab, sizeof r);
   rc_error err;
   rc_error_clear(&err);
-  rc_status st = rc_quality_check(&r, m, first, count, opt, &err);
-  RC_CHECK(st == RC_OK, "rc_quality_check: %s", err.message);
+  rc_status st = rc_mesh_quality_check(&r, m, first, count, opt, &err);
+  RC_CHECK(st == RC_OK, "rc_mesh_quality_check: %s", err.message);
   return r;
 }
 
@@ -90,7 +90,7 @@ static void test_tetra(void) {
                m->normal[3 * f + 2] * m->centroid[3 * f + 2];
     RC_CHECK(d > 0.0, "tetra facet %zu points inward", f);
   }
-  rc_quality_report r = check(m, 0, 0, NULL);
+  rc_mesh_quality_report r = check(m, 0, 0, NULL);
   RC_CHECK(r.facets == 4, "facets %zu", r.facets);
   RC_CHECK(r.boundary_edges == 0, "closed tetra: %zu boundary edges", r.boundary_edges);
   RC_CHECK(r.inconsistent_edges == 0, "closed tetra: %zu inconsistent edges", r.inconsistent_edges);
@@ -117,7 +117,7 @@ static void test_equilateral(void) {
   add_v(m, 1, 0, 0);
   add_v(m, 0.5, sqrt(3.0) / 2.0, 0);
   add_f(m, 0, 1, 2);
-  rc_quality_report r = check(m, 0, 0, NULL);
+  rc_mesh_quality_report r = check(m, 0, 0, NULL);
   RC_CHECK_CLOSE(r.min_quality, 1.0, 0.0, 1e-12, "equilateral triangle quality");
   RC_CHECK(r.worst_facet == 0, "worst facet %zu", r.worst_facet);
   RC_CHECK(r.boundary_edges == 3, "lone triangle: %zu boundary edges (want 3)", r.boundary_edges);
@@ -141,7 +141,7 @@ static void test_grid(int nx, int ny) {
   }
   size_t perimeter = 2 * (size_t)(nx + ny);
   /* interior edges: horizontal nx (ny - 1), vertical (nx - 1) ny, diagonals nx ny */
-  rc_quality_report r = check(m, 0, 0, NULL);
+  rc_mesh_quality_report r = check(m, 0, 0, NULL);
   RC_CHECK(r.facets == 2 * (size_t)(nx * ny), "grid facets %zu", r.facets);
   RC_CHECK(r.boundary_edges == perimeter, "grid %dx%d: %zu boundary edges, want %zu", nx, ny,
            r.boundary_edges, perimeter);
@@ -186,20 +186,20 @@ static void test_sliver_and_degenerate(void) {
   uint32_t e = add_v(m, 0.5, 1e-16, 1);
   add_f(m, a, b, e);
   add_f(m, a, a, c);
-  rc_quality_report r = check(m, 0, 0, NULL);
+  rc_mesh_quality_report r = check(m, 0, 0, NULL);
   RC_CHECK(r.degenerate == 3, "%zu degenerate facets (want 3)", r.degenerate);
   RC_CHECK(r.slivers == 1, "%zu slivers (want 1)", r.slivers);
   RC_CHECK_CLOSE(r.min_quality, q_sliver, 1e-9, 0.0, "min quality = the sliver's");
   RC_CHECK(r.worst_facet == 1, "worst facet %zu (want 1)", r.worst_facet);
   /* the threshold is an option: at 0.001 the sliver is not one */
-  rc_quality_options opt;
-  rc_quality_options_default(&opt);
+  rc_mesh_quality_options opt;
+  rc_mesh_quality_options_default(&opt);
   RC_CHECK(opt.sliver_quality == 0.01 && opt.degenerate_area == 1e-14, "documented defaults");
   opt.sliver_quality = 0.001;
   r = check(m, 0, 0, &opt);
   RC_CHECK(r.slivers == 0, "sliver_quality 0.001: %zu slivers", r.slivers);
   /* and a degenerate_area of 0 keeps only the exactly-zero facets */
-  rc_quality_options_default(&opt);
+  rc_mesh_quality_options_default(&opt);
   opt.degenerate_area = 0.0;
   r = check(m, 0, 0, &opt);
   RC_CHECK(r.degenerate == 2, "degenerate_area 0: %zu degenerate (want 2)", r.degenerate);
@@ -222,7 +222,7 @@ static void test_nonmanifold(void) {
   add_f(m, v0, v1, v2);
   add_f(m, v1, v0, v3);
   add_f(m, v0, v1, v4);
-  rc_quality_report r = check(m, 0, 0, NULL);
+  rc_mesh_quality_report r = check(m, 0, 0, NULL);
   RC_CHECK(r.nonmanifold_edges == 1, "%zu non-manifold edges (want 1)", r.nonmanifold_edges);
   /* each facet's two other edges are used once */
   RC_CHECK(r.boundary_edges == 6, "%zu boundary edges (want 6)", r.boundary_edges);
@@ -237,7 +237,7 @@ static void test_ranges(void) {
   rc_error err;
   rc_error_clear(&err);
   RC_CHECK(rc_mesh_append(m, t2, NULL, &err) == RC_OK, "append: %s", err.message);
-  rc_quality_report r = check(m, 4, 4, NULL);
+  rc_mesh_quality_report r = check(m, 4, 4, NULL);
   RC_CHECK(r.facets == 4 && r.boundary_edges == 0 && r.inconsistent_edges == 3,
            "second tetra: %zu facets, %zu boundary, %zu inconsistent", r.facets, r.boundary_edges,
            r.inconsistent_edges);
@@ -251,17 +251,17 @@ static void test_ranges(void) {
   r = check(m, 0, 0, NULL);
   RC_CHECK(r.facets == 8, "count 0 = to the end: %zu", r.facets);
   /* bad ranges and options */
-  rc_quality_report bad;
+  rc_mesh_quality_report bad;
   rc_error_clear(&err);
-  RC_CHECK(rc_quality_check(&bad, m, 6, 3, NULL, &err) == RC_ERR_INPUT, "range past the end");
+  RC_CHECK(rc_mesh_quality_check(&bad, m, 6, 3, NULL, &err) == RC_ERR_INPUT, "range past the end");
   RC_CHECK(strstr(err.message, "8 facets") != NULL, "message '%s'", err.message);
   rc_error_clear(&err);
-  RC_CHECK(rc_quality_check(&bad, m, 9, 0, NULL, &err) == RC_ERR_INPUT, "first past the end");
-  rc_quality_options opt;
-  rc_quality_options_default(&opt);
+  RC_CHECK(rc_mesh_quality_check(&bad, m, 9, 0, NULL, &err) == RC_ERR_INPUT, "first past the end");
+  rc_mesh_quality_options opt;
+  rc_mesh_quality_options_default(&opt);
   opt.sliver_quality = (double)NAN;
   rc_error_clear(&err);
-  RC_CHECK(rc_quality_check(&bad, m, 0, 0, &opt, &err) == RC_ERR_INPUT, "NaN option");
+  RC_CHECK(rc_mesh_quality_check(&bad, m, 0, 0, &opt, &err) == RC_ERR_INPUT, "NaN option");
   rc_mesh_destroy(&t2);
   rc_mesh_destroy(&m);
 }

@@ -17,14 +17,14 @@ static double shoelace(const double *pts, size_t n) {
 }
 
 static rc_status poly_status(double *pts, size_t n, long line, rc_error *err) {
-  rc_primitive p = prim(RC_PRIM_POLYGON, line);
+  rc_scene_primitive p = prim(RC_PRIM_POLYGON, line);
   p.points = pts;
   p.npoints = n;
   rc_mesh *m = NULL;
   rc_error_clear(err);
   rc_status st = rc_mesh_create(&m, 0, err);
   if (st == RC_OK) {
-    st = rc_tess_primitive(m, &p, err);
+    st = rc_mesh_tess_primitive(m, &p, err);
     RC_CHECK(st == RC_OK || m->nfacet == 0, "failed polygon left %zu facets", m->nfacet);
   }
   rc_mesh_destroy(&m);
@@ -34,11 +34,11 @@ static rc_status poly_status(double *pts, size_t n, long line, rc_error *err) {
 static void test_polygon(void) {
   /* L shape, anticlockwise in xy: front +z */
   double L[] = {0, 0, 0, 2, 0, 0, 2, 1, 0, 1, 1, 0, 1, 2, 0, 0, 2, 0};
-  rc_primitive p = prim(RC_PRIM_POLYGON, 20);
+  rc_scene_primitive p = prim(RC_PRIM_POLYGON, 20);
   p.points = L;
   p.npoints = 6;
   g_poly_normal = rc_v3(0, 0, 1);
-  RC_CHECK(rc_tess_count(&p) == 4.0, "L count %g", rc_tess_count(&p));
+  RC_CHECK(rc_mesh_tess_count(&p) == 4.0, "L count %g", rc_mesh_tess_count(&p));
   RC_CHECK_CLOSE(check_both("L polygon", p, 0, 3.0), shoelace(L, 6), 1e-12, 0.0, "L area");
   /* reversed order: front -z */
   double Lr[18];
@@ -66,7 +66,8 @@ static void test_polygon(void) {
   p.points = comb;
   p.npoints = nc;
   g_poly_normal = rc_v3(0, 0, 1);
-  RC_CHECK(rc_tess_count(&p) == (double)(nc - 2), "comb count %g of %zu", rc_tess_count(&p), nc);
+  RC_CHECK(rc_mesh_tess_count(&p) == (double)(nc - 2), "comb count %g of %zu",
+           rc_mesh_tess_count(&p), nc);
   RC_CHECK_CLOSE(check_both("comb polygon", p, 0, 10.0), shoelace(comb, nc), 1e-12, 0.0,
                  "comb area");
   /* every starting point (ear clipping must not depend on where it starts,
@@ -101,7 +102,8 @@ static void test_polygon(void) {
   p.points = T;
   p.npoints = 9;
   g_poly_normal = rc_xform_vector(&rot, rc_v3(0, 0, 1));
-  RC_CHECK(rc_tess_count(&p) == 6.0, "tilted L count %g (8 distinct points)", rc_tess_count(&p));
+  RC_CHECK(rc_mesh_tess_count(&p) == 6.0, "tilted L count %g (8 distinct points)",
+           rc_mesh_tess_count(&p));
   RC_CHECK_CLOSE(check_geometry("tilted L polygon", &p, 0, 3.0), 3.0, 1e-12, 0.0, "tilted L area");
   /* the tilted L (without its closing point) from every start, so that the
    * clipping also starts at a collinear mid-edge point; and a triangle with
@@ -123,7 +125,7 @@ static void test_polygon(void) {
     }
     p.points = sh;
     p.npoints = 4;
-    RC_CHECK(rc_tess_count(&p) == 2.0, "hypotenuse polygon count %g", rc_tess_count(&p));
+    RC_CHECK(rc_mesh_tess_count(&p) == 2.0, "hypotenuse polygon count %g", rc_mesh_tess_count(&p));
     RC_CHECK_CLOSE(check_geometry("point on hypotenuse", &p, 0, 3.0), 2.0, 1e-12, 0.0,
                    "point on hypotenuse area");
   }
@@ -169,28 +171,28 @@ static void test_invalid(void) {
   if (m == NULL) {
     return;
   }
-  rc_primitive s = prim(RC_PRIM_SPHERE, 41);
+  rc_scene_primitive s = prim(RC_PRIM_SPHERE, 41);
   s.radius = -1.0;
   rc_error_clear(&err);
-  RC_CHECK(rc_tess_primitive(m, &s, &err) == RC_ERR_INPUT && err.line == 41, "negative radius: %s",
-           err.message);
-  rc_primitive c = prim(RC_PRIM_CYLINDER, 42);
+  RC_CHECK(rc_mesh_tess_primitive(m, &s, &err) == RC_ERR_INPUT && err.line == 41,
+           "negative radius: %s", err.message);
+  rc_scene_primitive c = prim(RC_PRIM_CYLINDER, 42);
   c.radius = 1;
   c.length = 1;
   c.segments = 2;
   rc_error_clear(&err);
-  RC_CHECK(rc_tess_primitive(m, &c, &err) == RC_ERR_INPUT && err.line == 42, "2 segments: %s",
+  RC_CHECK(rc_mesh_tess_primitive(m, &c, &err) == RC_ERR_INPUT && err.line == 42, "2 segments: %s",
            err.message);
   c.segments = 0;
   c.max_edge = 0.0;
   rc_error_clear(&err);
-  RC_CHECK(rc_tess_primitive(m, &c, &err) == RC_ERR_INPUT && err.line == 42, "max_edge 0: %s",
+  RC_CHECK(rc_mesh_tess_primitive(m, &c, &err) == RC_ERR_INPUT && err.line == 42, "max_edge 0: %s",
            err.message);
-  rc_primitive d = prim(RC_PRIM_DISK, 43);
+  rc_scene_primitive d = prim(RC_PRIM_DISK, 43);
   d.radius = 1;
   d.inner_radius = 1;
   rc_error_clear(&err);
-  RC_CHECK(rc_tess_primitive(m, &d, &err) == RC_ERR_INPUT && err.line == 43,
+  RC_CHECK(rc_mesh_tess_primitive(m, &d, &err) == RC_ERR_INPUT && err.line == 43,
            "inner radius = radius: %s", err.message);
   RC_CHECK(m->nfacet == 0 && m->nvert == 0, "failures added nothing (%zu facets)", m->nfacet);
   rc_mesh_destroy(&m);
@@ -199,14 +201,14 @@ static void test_invalid(void) {
 static void test_limits(void) {
   rc_error err;
   /* huge resolution: RC_ERR_LIMIT before any mesh exists */
-  rc_primitive prims[2];
+  rc_scene_primitive prims[2];
   prims[0] = prim(RC_PRIM_RECTANGLE, 50);
   prims[0].size[0] = prims[0].size[1] = 1.0;
   prims[1] = prim(RC_PRIM_SPHERE, 52);
   prims[1].radius = 1.0;
   prims[1].segments = 100000;
   prims[1].divisions[0] = 100000;
-  rc_part part;
+  rc_scene_part part;
   memset(&part, 0, sizeof part);
   part.name = "huge";
   part.prims = prims;
@@ -219,7 +221,7 @@ static void test_limits(void) {
   rc_mesh *out = (rc_mesh *)&sc; /* must be reset to NULL */
   rc_error_clear(&err);
   double t0 = now_s();
-  rc_status st = rc_tess_scene(&out, &sc, NULL, &err);
+  rc_status st = rc_mesh_tess_scene(&out, &sc, NULL, &err);
   double dt = now_s() - t0;
   RC_CHECK(st == RC_ERR_LIMIT && err.line == 52 && strcmp(err.file, TEST_FILE) == 0,
            "huge sphere: status %d line %ld: %s", st, err.line, err.message);
@@ -229,7 +231,7 @@ static void test_limits(void) {
            "message gives the scene's total: %s", err.message);
 
   /* the running count crosses the limit at the third primitive */
-  rc_primitive three[3];
+  rc_scene_primitive three[3];
   for (int i = 0; i < 3; i++) {
     three[i] = prim(RC_PRIM_RECTANGLE, 60 + i);
     three[i].size[0] = three[i].size[1] = 1.0;
@@ -238,33 +240,33 @@ static void test_limits(void) {
   }
   part.prims = three;
   part.nprims = 3;
-  rc_tess_options opt;
-  rc_tess_options_default(&opt);
+  rc_mesh_tess_options opt;
+  rc_mesh_tess_options_default(&opt);
   RC_CHECK(opt.max_facets == RC_MESH_DEFAULT_MAX_FACETS, "default limit %zu", opt.max_facets);
   opt.max_facets = 100;
   rc_error_clear(&err);
-  st = rc_tess_scene(&out, &sc, &opt, &err);
+  st = rc_mesh_tess_scene(&out, &sc, &opt, &err);
   RC_CHECK(st == RC_ERR_LIMIT && err.line == 62 && out == NULL &&
                strstr(err.message, "120 facets in total") != NULL,
            "running limit: %d line %ld: %s", st, err.line, err.message);
   opt.max_facets = 120;
   rc_error_clear(&err);
-  st = rc_tess_scene(&out, &sc, &opt, &err);
+  st = rc_mesh_tess_scene(&out, &sc, &opt, &err);
   RC_CHECK(st == RC_OK && out != NULL && out->nfacet == 120, "exactly at the limit: %d %s", st,
            err.message);
   rc_mesh_destroy(&out);
 
-  /* rc_tess_primitive alone watches the mesh's limit */
+  /* rc_mesh_tess_primitive alone watches the mesh's limit */
   rc_mesh *m = NULL;
   rc_error_clear(&err);
   RC_CHECK(rc_mesh_create(&m, 50, &err) == RC_OK, "create");
   if (m != NULL) {
-    rc_primitive c = prim(RC_PRIM_CYLINDER, 70);
+    rc_scene_primitive c = prim(RC_PRIM_CYLINDER, 70);
     c.radius = 1;
     c.length = 1;
     c.segments = 100;
     rc_error_clear(&err);
-    st = rc_tess_primitive(m, &c, &err);
+    st = rc_mesh_tess_primitive(m, &c, &err);
     RC_CHECK(st == RC_ERR_LIMIT && err.line == 70 && m->nfacet == 0,
              "primitive over the limit: %d line %ld %zu facets: %s", st, err.line, m->nfacet,
              err.message);
@@ -273,7 +275,7 @@ static void test_limits(void) {
 }
 
 static void test_scene(void) {
-  rc_primitive a[2], b[1];
+  rc_scene_primitive a[2], b[1];
   a[0] = prim(RC_PRIM_SPHERE, 80);
   a[0].radius = 0.5;
   a[0].closed = 1;
@@ -285,7 +287,7 @@ static void test_scene(void) {
   b[0] = prim(RC_PRIM_BOX, 83);
   b[0].size[0] = b[0].size[1] = b[0].size[2] = 0.3;
   b[0].closed = 1;
-  rc_part parts[2];
+  rc_scene_part parts[2];
   memset(parts, 0, sizeof parts);
   parts[0].name = "p0";
   parts[0].material = 1;
@@ -306,13 +308,13 @@ static void test_scene(void) {
   rc_mesh *m = NULL;
   rc_error err;
   rc_error_clear(&err);
-  rc_status st = rc_tess_scene(&m, &sc, NULL, &err);
+  rc_status st = rc_mesh_tess_scene(&m, &sc, NULL, &err);
   RC_CHECK(st == RC_OK && m != NULL, "scene: %s", err.message);
   if (m == NULL) {
     return;
   }
-  size_t n0 = (size_t)rc_tess_count(&a[0]), n1 = (size_t)rc_tess_count(&a[1]);
-  size_t n2 = (size_t)rc_tess_count(&b[0]);
+  size_t n0 = (size_t)rc_mesh_tess_count(&a[0]), n1 = (size_t)rc_mesh_tess_count(&a[1]);
+  size_t n2 = (size_t)rc_mesh_tess_count(&b[0]);
   RC_CHECK(m->nfacet == n0 + n1 + n2, "scene facets %zu", m->nfacet);
   RC_CHECK(m->npart == 2 && m->part_first[0] == 0 && m->part_first[1] == n0 + n1 &&
                m->part_first[2] == m->nfacet,
@@ -336,7 +338,7 @@ static void test_scene(void) {
  * 1e600 m^2) are refused at the primitive's line, not meshed with infinite
  * areas. */
 static void test_overflow(void) {
-  rc_primitive sphere = prim(RC_PRIM_SPHERE, 90), box = prim(RC_PRIM_BOX, 91);
+  rc_scene_primitive sphere = prim(RC_PRIM_SPHERE, 90), box = prim(RC_PRIM_BOX, 91);
   sphere.radius = 4e125;
   sphere.segments = 8;
   sphere.divisions[0] = 4;
@@ -344,12 +346,12 @@ static void test_overflow(void) {
   box.size[0] = box.size[1] = box.size[2] = 1e300;
   box.divisions[0] = box.divisions[1] = box.divisions[2] = 1;
   box.closed = 1;
-  const rc_primitive *cases[2] = {&sphere, &box};
+  const rc_scene_primitive *cases[2] = {&sphere, &box};
   for (int k = 0; k < 2; k++) {
-    rc_part part;
+    rc_scene_part part;
     memset(&part, 0, sizeof part);
     part.name = "huge";
-    part.prims = (rc_primitive *)cases[k];
+    part.prims = (rc_scene_primitive *)cases[k];
     part.nprims = 1;
     rc_scene sc;
     memset(&sc, 0, sizeof sc);
@@ -359,7 +361,7 @@ static void test_overflow(void) {
     rc_mesh *m = NULL;
     rc_error err;
     rc_error_clear(&err);
-    rc_status st = rc_tess_scene(&m, &sc, NULL, &err);
+    rc_status st = rc_mesh_tess_scene(&m, &sc, NULL, &err);
     RC_CHECK(st == RC_ERR_INPUT && m == NULL && err.line == cases[k]->line &&
                  strstr(err.message, "overflows") != NULL,
              "overflowing primitive %d: status %d, line %ld: %s", k, (int)st, err.line,
@@ -380,7 +382,7 @@ static void test_mesh_file(void) {
   double v[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   fprintf(fp, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
   fclose(fp);
-  rc_primitive p = prim(RC_PRIM_MESH, 90);
+  rc_scene_primitive p = prim(RC_PRIM_MESH, 90);
   p.mesh_file = path;
   p.scale = 2.5;
   p.xform = test_xform();
@@ -389,7 +391,7 @@ static void test_mesh_file(void) {
   rc_error_clear(&err);
   RC_CHECK(rc_mesh_create(&m, 0, &err) == RC_OK, "create");
   rc_mesh_set_attributes(m, 0, 4, 5, RC_SIDE_FRONT);
-  rc_status st = rc_tess_primitive(m, &p, &err);
+  rc_status st = rc_mesh_tess_primitive(m, &p, &err);
   RC_CHECK(st == RC_OK && m->nfacet == 4 && m->nvert == 4, "mesh file: %d %zu: %s", st, m->nfacet,
            err.message);
   if (st == RC_OK && m->nvert == 4) {
@@ -417,7 +419,7 @@ static void test_mesh_file(void) {
   }
   remove(path);
   rc_error_clear(&err);
-  st = rc_tess_primitive(m, &p, &err);
+  st = rc_mesh_tess_primitive(m, &p, &err);
   RC_CHECK(st == RC_ERR_INPUT && m->nfacet == 4, "missing mesh file: %d: %s", st, err.message);
   rc_mesh_destroy(&m);
 }

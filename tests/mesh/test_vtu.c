@@ -85,13 +85,13 @@ static unsigned char *slurp(const char *path, size_t *n) {
 }
 
 /* A write that must fail with `want` and leave the file at path unchanged. */
-static void expect_fail(const rc_mesh *m, const char *path, const rc_vtu_field *f, size_t nf,
+static void expect_fail(const rc_mesh *m, const char *path, const rc_mesh_vtu_field *f, size_t nf,
                         rc_status want, const char *needle, const char *what) {
   size_t n0 = 0, n1 = 0;
   unsigned char *before = slurp(path, &n0);
   rc_error err;
   rc_error_clear(&err);
-  rc_status st = rc_vtu_write(m, path, f, nf, &err);
+  rc_status st = rc_mesh_vtu_write(m, path, f, nf, &err);
   RC_CHECK(st == want, "%s: status %d, want %d (%s)", what, (int)st, (int)want, err.message);
   RC_CHECK(strstr(err.message, needle) != NULL, "%s: message '%s' lacks '%s'", what, err.message,
            needle);
@@ -124,20 +124,21 @@ int main(int argc, char **argv) {
     force[3 * f + 2] = 1.0 / (x + 1.0);
     q[f] = -x;
   }
-  rc_vtu_field fields[3] = {{"temperature_K", 1, temp}, {"force_N", 3, force}, {"q<net>&W", 1, q}};
+  rc_mesh_vtu_field fields[3] = {
+      {"temperature_K", 1, temp}, {"force_N", 3, force}, {"q<net>&W", 1, q}};
   rc_error err;
   rc_error_clear(&err);
-  rc_status st = rc_vtu_write(m, path, fields, 3, &err);
+  rc_status st = rc_mesh_vtu_write(m, path, fields, 3, &err);
   RC_CHECK(st == RC_OK, "write %s: %s", path, err.message);
 
   /* failures: the file written above must survive each of them */
-  rc_vtu_field bad = {"two", 2, temp};
+  rc_mesh_vtu_field bad = {"two", 2, temp};
   expect_fail(m, path, &bad, 1, RC_ERR_INPUT, "2 components", "ncomp 2");
-  rc_vtu_field dup[2] = {{"x", 1, temp}, {"x", 1, q}};
+  rc_mesh_vtu_field dup[2] = {{"x", 1, temp}, {"x", 1, q}};
   expect_fail(m, path, dup, 2, RC_ERR_INPUT, "'x'", "duplicate name");
-  rc_vtu_field builtin = {"area", 1, temp};
+  rc_mesh_vtu_field builtin = {"area", 1, temp};
   expect_fail(m, path, &builtin, 1, RC_ERR_INPUT, "built-in", "built-in name");
-  rc_vtu_field noname = {"", 1, temp};
+  rc_mesh_vtu_field noname = {"", 1, temp};
   expect_fail(m, path, &noname, 1, RC_ERR_INPUT, "no name", "empty name");
   double keep = force[3 * 5 + 1];
   force[3 * 5 + 1] = (double)NAN;
@@ -146,7 +147,7 @@ int main(int argc, char **argv) {
   char nodir[4200];
   snprintf(nodir, sizeof nodir, "%s.no-such-dir/x.vtu", path);
   rc_error_clear(&err);
-  st = rc_vtu_write(m, nodir, fields, 3, &err);
+  st = rc_mesh_vtu_write(m, nodir, fields, 3, &err);
   RC_CHECK(st == RC_ERR_IO, "missing folder: status %d (%s)", (int)st, err.message);
 
   free(temp);

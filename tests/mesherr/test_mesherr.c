@@ -64,9 +64,9 @@ static void synthetic(void) {
 }
 
 static void scaling(void) {
-  rc_primitive pr[3];
+  rc_scene_primitive pr[3];
   memset(pr, 0, sizeof pr);
-  rc_part part;
+  rc_scene_part part;
   memset(&part, 0, sizeof part);
   part.prims = pr;
   part.nprims = 3;

@@ -229,7 +229,8 @@ static void test_power_override(void) {
   rc_error_clear(&err);
   rc_model_force f1, f2;
   memset(&f2, 0, sizeof f2);
-  double w0 = rc_part_power_at(&s->parts[0], s->epoch), w1 = rc_part_power_at(&s->parts[1], 0);
+  double w0 = rc_scene_part_power_at(&s->parts[0], s->epoch),
+         w1 = rc_scene_part_power_at(&s->parts[1], 0);
   double twice[2] = {2 * w0, 2 * w1};
   rc_status st = rc_model_force_per_watt(&f1, m, NULL, &err);
   rc_model_force_options fo;
@@ -248,7 +249,7 @@ static void test_power_override(void) {
       double sum = w0 * f1.force_per_W[d] + w1 * f1.force_per_W[3 + d];
       RC_CHECK_CLOSE(f1.books.force[d], sum, 1e-10, 1e-24, "F = sum_p W_p (F/W)_p");
     }
-    RC_CHECK(rc_part_power_at(&s->parts[0], s->epoch) == w0 && s->parts[1].nterms == 1,
+    RC_CHECK(rc_scene_part_power_at(&s->parts[0], s->epoch) == w0 && s->parts[1].nterms == 1,
              "the scene is untouched");
   }
   double pw[2] = {4.0, 0.0};
@@ -257,11 +258,11 @@ static void test_power_override(void) {
   RC_CHECK(st == RC_OK, "with powers: %s", err.message);
   if (st == RC_OK) {
     RC_CHECK(pm->scene != s && pm->mesh == m->mesh, "a derived model on its own scene copy");
-    RC_CHECK(rc_part_power_at(&pm->scene->parts[0], 0) == 4.0 &&
-                 rc_part_power_at(&pm->scene->parts[1], 1e7) == 0.0,
-             "constant powers 4, 0: %g %g", rc_part_power_at(&pm->scene->parts[0], 0),
-             rc_part_power_at(&pm->scene->parts[1], 1e7));
-    RC_CHECK(rc_part_power_at(&s->parts[1], 0) == 8.0, "the base scene keeps its power");
+    RC_CHECK(rc_scene_part_power_at(&pm->scene->parts[0], 0) == 4.0 &&
+                 rc_scene_part_power_at(&pm->scene->parts[1], 1e7) == 0.0,
+             "constant powers 4, 0: %g %g", rc_scene_part_power_at(&pm->scene->parts[0], 0),
+             rc_scene_part_power_at(&pm->scene->parts[1], 1e7));
+    RC_CHECK(rc_scene_part_power_at(&s->parts[1], 0) == 8.0, "the base scene keeps its power");
     rc_model_force f4;
     st = rc_model_force_per_watt(&f4, pm, NULL, &err);
     RC_CHECK(st == RC_OK, "force of the derived model: %s", err.message);

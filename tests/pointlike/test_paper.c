@@ -9,7 +9,7 @@
  *   2. The formulas written out here independently (one RTG's F11 summed
  *      over the rotations by 0, 120 and 180 degrees with the cosines and
  *      sines written as 1, -1/2, -1 and 0, sqrt(3)/2, 0) must equal
- *      rc_paper_eval to 1e-12 relative, for the table's scenarios and an
+ *      rc_pl_paper_eval to 1e-12 relative, for the table's scenarios and an
  *      arbitrary point.
  *   3. Against the paper's Table "baseline scenarios" (a in 1e-11 m/s^2):
  *      a_z within 3.5 %.  Why that wide: the table's a_z are 2.0 to 3.2 %
@@ -53,11 +53,11 @@ static void formula(const double *v, double *a) {
 
 int main(void) {
   /* 1. powers */
-  RC_CHECK_CLOSE(rc_paper_w_total(4.75), 12521.0, 0.0, 0.5 + 1e-9, "W_total(4.75 yr)");
-  RC_CHECK_CLOSE(rc_paper_w_elec(4.75), 724.0, 0.0, 0.5 + 1e-9, "W_elec(4.75 yr)");
-  RC_CHECK_CLOSE(rc_paper_w_rtg(4.75), 11797.0, 0.0, 0.5 + 1e-9, "W_RTG(4.75 yr)");
-  RC_CHECK_CLOSE(rc_paper_w_elec(0.0), 878.0, 1e-15, 0.0, "W_elec(0)");
-  RC_CHECK_CLOSE(rc_paper_w_total(87.7), 6500.0, 1e-14, 0.0, "W_total after one half-life");
+  RC_CHECK_CLOSE(rc_pl_paper_w_total(4.75), 12521.0, 0.0, 0.5 + 1e-9, "W_total(4.75 yr)");
+  RC_CHECK_CLOSE(rc_pl_paper_w_elec(4.75), 724.0, 0.0, 0.5 + 1e-9, "W_elec(4.75 yr)");
+  RC_CHECK_CLOSE(rc_pl_paper_w_rtg(4.75), 11797.0, 0.0, 0.5 + 1e-9, "W_RTG(4.75 yr)");
+  RC_CHECK_CLOSE(rc_pl_paper_w_elec(0.0), 878.0, 1e-15, 0.0, "W_elec(0)");
+  RC_CHECK_CLOSE(rc_pl_paper_w_total(87.7), 6500.0, 1e-14, 0.0, "W_total after one half-life");
 
   /* the table: W_bottom, W_top, k_d,umbr, k_s,umbr -> a_x, a_y, a_z (1e-11 m/s^2);
    * scenario 5 takes the antenna's k_d5 = k_s5 = 0 (the paper does not say) */
@@ -77,7 +77,7 @@ int main(void) {
     double f[3], a[3], want[3];
     rc_error err;
     rc_error_clear(&err);
-    rc_status st = rc_paper_eval(v, f, a, &err);
+    rc_status st = rc_pl_paper_eval(v, f, a, &err);
     RC_CHECK(st == RC_OK, "scenario %d: %s", k + 1, err.message);
     /* 2. the formulas written out */
     double vv[6] = {v[0], v[1], v[2], v[3], v[4], v[5]};
@@ -107,13 +107,13 @@ int main(void) {
     double v[6] = {0.71, 0.13, 0.52, 0.07, 80.5, 33.0}, a[3], want[3];
     rc_error err;
     rc_error_clear(&err);
-    RC_CHECK(rc_paper_eval(v, NULL, a, &err) == RC_OK, "arbitrary point: %s", err.message);
+    RC_CHECK(rc_pl_paper_eval(v, NULL, a, &err) == RC_OK, "arbitrary point: %s", err.message);
     formula(v, want);
     for (int d = 0; d < 3; d++) {
       RC_CHECK_CLOSE(a[d], want[d], 1e-12, 0.0, "arbitrary point vs the formula");
     }
     double nom[RC_PAPER_NSYMBOL];
-    rc_paper_nominal(nom);
+    rc_pl_paper_nominal(nom);
     RC_CHECK(nom[RC_PAPER_KD1] == 0.6 && nom[RC_PAPER_KS1] == 0.1 && nom[RC_PAPER_KD5] == 0.3 &&
                  nom[RC_PAPER_KS5] == 0.1 && nom[RC_PAPER_W_TOP] == 47.2 &&
                  nom[RC_PAPER_W_BOTTOM] == 121.0,
@@ -124,18 +124,18 @@ int main(void) {
     double v[6] = {0.6, 0.1, 1.5, 0.1, 47.2, 121.0}, a[3] = {-1, -1, -1};
     rc_error err;
     rc_error_clear(&err);
-    rc_status st = rc_paper_eval(v, NULL, a, &err);
+    rc_status st = rc_pl_paper_eval(v, NULL, a, &err);
     RC_CHECK(st == RC_ERR_INPUT && strstr(err.message, "kd5") != NULL && a[0] == -1,
              "kd5 = 1.5 refused (%s)", err.message);
     v[2] = 0.3;
     v[5] = -1.0;
     rc_error_clear(&err);
-    st = rc_paper_eval(v, NULL, a, &err);
+    st = rc_pl_paper_eval(v, NULL, a, &err);
     RC_CHECK(st == RC_ERR_INPUT && strstr(err.message, "W_bottom") != NULL,
              "W_bottom = -1 refused (%s)", err.message);
     v[5] = NAN;
     rc_error_clear(&err);
-    RC_CHECK(rc_paper_eval(v, NULL, a, &err) == RC_ERR_INPUT, "NaN refused");
+    RC_CHECK(rc_pl_paper_eval(v, NULL, a, &err) == RC_ERR_INPUT, "NaN refused");
   }
   return rc_test_summary("paper");
 }

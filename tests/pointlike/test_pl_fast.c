@@ -33,25 +33,24 @@ static double dist3(const double *a, const double *b) {
   return norm3(d);
 }
 
-static rc_pointlike_result *run(const rc_scene *s, rc_pl_reflectors mode, int refl, int threads) {
-  rc_pointlike_options o;
-  rc_pointlike_options_default(&o);
+static rc_pl_result *run(const rc_scene *s, rc_pl_reflectors mode, int refl, int threads) {
+  rc_pl_options o;
+  rc_pl_options_default(&o);
   o.reflectors = mode;
   o.reflections = refl;
   o.quad.threads = threads;
   o.quad.max_cells = 300; /* keeps the exact path affordable: it differs from 4000 cells by
                            * 1.2e-4 of the force here, the farfield path by 4.6e-4 */
-  rc_pointlike_result *r = NULL;
+  rc_pl_result *r = NULL;
   rc_error err;
-  RC_CHECK(rc_pointlike_compute(&r, s, &o, &err) == RC_OK, "pointlike: %s", err.message);
+  RC_CHECK(rc_pl_compute(&r, s, &o, &err) == RC_OK, "pointlike: %s", err.message);
   return r;
 }
 
-static void compare(const rc_scene *s, const rc_pointlike_result *ex, const rc_pointlike_result *ff,
-                    int refl) {
+static void compare(const rc_scene *s, const rc_pl_result *ex, const rc_pl_result *ff, int refl) {
   double worst = 0.0;
   for (size_t k = 0; k < ex->nentry; k++) {
-    const rc_pointlike_entry *a = &ex->entry[k], *b = &ff->entry[k];
+    const rc_pl_entry *a = &ex->entry[k], *b = &ff->entry[k];
     double scale = norm3(a->force);
     double rel = dist3(a->force, b->force) / scale;
     worst = fmax(worst, rel);
@@ -83,7 +82,7 @@ static void compare(const rc_scene *s, const rc_pointlike_result *ex, const rc_p
          refl, worst, (unsigned long long)ff->fast_pairs, (unsigned long long)ff->fast_cells);
 }
 
-static int same(const rc_pointlike_result *a, const rc_pointlike_result *b) {
+static int same(const rc_pl_result *a, const rc_pl_result *b) {
   size_t nf = a->mesh->nfacet;
   int ok = memcmp(a->force, b->force, sizeof a->force) == 0 &&
            memcmp(a->face_incident, b->face_incident, 2 * nf * sizeof(double)) == 0 &&
@@ -108,29 +107,28 @@ int main(int argc, char **argv) {
     return rc_test_summary("pointlike_fast");
   }
   for (int refl = 1; refl <= 2; refl++) {
-    rc_pointlike_result *ex = run(s, RC_PL_REFLECTORS_EXACT, refl, 2);
-    rc_pointlike_result *ff = run(s, RC_PL_REFLECTORS_FARFIELD, refl, 2);
+    rc_pl_result *ex = run(s, RC_PL_REFLECTORS_EXACT, refl, 2);
+    rc_pl_result *ff = run(s, RC_PL_REFLECTORS_FARFIELD, refl, 2);
     if (ex && ff) {
       compare(s, ex, ff, refl);
     }
     if (refl == 1 && ff) {
       /* determinism across thread counts */
       for (int t = 1; t <= 3; t += 2) {
-        rc_pointlike_result *o = run(s, RC_PL_REFLECTORS_FARFIELD, refl, t);
+        rc_pl_result *o = run(s, RC_PL_REFLECTORS_FARFIELD, refl, t);
         RC_CHECK(o && same(ff, o), "farfield results with %d thread(s) equal those with 2", t);
-        rc_pointlike_destroy(&o);
+        rc_pl_destroy(&o);
       }
     }
-    rc_pointlike_destroy(&ex);
-    rc_pointlike_destroy(&ff);
+    rc_pl_destroy(&ex);
+    rc_pl_destroy(&ff);
   }
   /* a bad option is refused */
-  rc_pointlike_options o;
-  rc_pointlike_options_default(&o);
+  rc_pl_options o;
+  rc_pl_options_default(&o);
   o.far_ratio = 1.5;
-  rc_pointlike_result *r = NULL;
-  RC_CHECK(rc_pointlike_compute(&r, s, &o, &err) == RC_ERR_INPUT && r == NULL,
-           "far_ratio 1.5 refused");
+  rc_pl_result *r = NULL;
+  RC_CHECK(rc_pl_compute(&r, s, &o, &err) == RC_ERR_INPUT && r == NULL, "far_ratio 1.5 refused");
   rc_scene_destroy(&s);
   return rc_test_summary("pointlike_fast");
 }

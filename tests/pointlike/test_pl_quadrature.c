@@ -60,13 +60,13 @@ static double sum_part(const rc_mesh *m, const double *E, uint32_t part, int sid
 static void test_isotropic_square(void) {
   rc_error err;
   rc_mesh *m = NULL;
-  rc_embree *bvh = NULL;
+  rc_trace_embree *bvh = NULL;
   rc_pl_context *ctx = NULL;
   RC_CHECK_OK(rc_mesh_create(&m, 0, &err));
   double a = 0.7, h = 0.4, W = 50.0;
   add_square(m, a, 0.0, 0.0, 0);
   RC_CHECK_OK(rc_mesh_end_parts(m, &err));
-  RC_CHECK(rc_embree_create(&bvh, m, 1, &err) == RC_OK, "embree: %s", err.message);
+  RC_CHECK(rc_trace_embree_create(&bvh, m, 1, &err) == RC_OK, "embree: %s", err.message);
   rc_pl_quad_options o;
   rc_pl_quad_options_default(&o);
   o.threads = 1;
@@ -100,21 +100,21 @@ static void test_isotropic_square(void) {
   RC_CHECK_CLOSE(M[0] + M[6], 0.0, 0.0, 1e-12 * pz, "isotropic: x-momentum cancels");
   RC_CHECK(st.capped == 0, "no pair capped (%llu)", (unsigned long long)st.capped);
   rc_pl_context_destroy(&ctx);
-  rc_embree_destroy(&bvh);
+  rc_trace_embree_destroy(&bvh);
   rc_mesh_destroy(&m);
 }
 
 static void run_shadow(int threads, double *E, double *M, rc_pl_stats *st, rc_mesh **mout) {
   rc_error err;
   rc_mesh *m = NULL;
-  rc_embree *bvh = NULL;
+  rc_trace_embree *bvh = NULL;
   rc_pl_context *ctx = NULL;
   RC_CHECK_OK(rc_mesh_create(&m, 0, &err));
   double a = 0.7, b = 0.2, h = 0.8;
   add_square(m, a, 0.0, 0.0, 0);
   add_square(m, b, h / 2, 30.0, 1);
   RC_CHECK_OK(rc_mesh_end_parts(m, &err));
-  RC_CHECK_OK(rc_embree_create(&bvh, m, 1, &err));
+  RC_CHECK_OK(rc_trace_embree_create(&bvh, m, 1, &err));
   rc_pl_quad_options o;
   rc_pl_quad_options_default(&o);
   o.threads = threads;
@@ -130,7 +130,7 @@ static void run_shadow(int threads, double *E, double *M, rc_pl_stats *st, rc_me
   memset(st, 0, sizeof *st);
   RC_CHECK(rc_pl_illuminate(ctx, &e, E, M, st, &err) == RC_OK, "illuminate: %s", err.message);
   rc_pl_context_destroy(&ctx);
-  rc_embree_destroy(&bvh);
+  rc_trace_embree_destroy(&bvh);
   *mout = m;
 }
 

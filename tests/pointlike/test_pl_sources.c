@@ -32,8 +32,8 @@ static void test_expand(const char *root) {
   if (s == NULL) {
     return;
   }
-  RC_CHECK(rc_tess_scene(&m, s, NULL, &err) == RC_OK, "tess: %s", err.message);
-  RC_CHECK(rc_pointlike_expand(s, m, &em, &nem, first, &err) == RC_OK, "expand: %s", err.message);
+  RC_CHECK(rc_mesh_tess_scene(&m, s, NULL, &err) == RC_OK, "tess: %s", err.message);
+  RC_CHECK(rc_pl_expand(s, m, &em, &nem, first, &err) == RC_OK, "expand: %s", err.message);
   size_t want_first[6] = {0, 15, 19, 20, 21, 45};
   for (int k = 0; k < 6; k++) {
     RC_CHECK(first[k] == want_first[k], "entry %d starts at %zu, want %zu", k, first[k],
@@ -130,18 +130,18 @@ static void test_linearity(void) {
   write_scene(p2, k2[0], k2[1], k2[2], k2[3]);
   rc_error err;
   rc_scene *s1 = NULL, *s2 = NULL;
-  rc_pointlike_result *r1 = NULL, *r2 = NULL;
-  rc_pointlike_options o;
-  rc_pointlike_options_default(&o);
+  rc_pl_result *r1 = NULL, *r2 = NULL;
+  rc_pl_options o;
+  rc_pl_options_default(&o);
   o.quad.threads = 2;
   RC_CHECK(rc_scene_read(&s1, p1, &err) == RC_OK, "read: %s", err.message);
   RC_CHECK(rc_scene_read(&s2, p2, &err) == RC_OK, "read: %s", err.message);
   if (s1 && s2) {
-    RC_CHECK(rc_pointlike_compute(&r1, s1, &o, &err) == RC_OK, "compute: %s", err.message);
-    RC_CHECK(rc_pointlike_compute(&r2, s2, &o, &err) == RC_OK, "compute: %s", err.message);
+    RC_CHECK(rc_pl_compute(&r1, s1, &o, &err) == RC_OK, "compute: %s", err.message);
+    RC_CHECK(rc_pl_compute(&r2, s2, &o, &err) == RC_OK, "compute: %s", err.message);
   }
   if (r1 && r2) {
-    const rc_pointlike_entry *e2 = &r2->entry[0];
+    const rc_pl_entry *e2 = &r2->entry[0];
     double W = r1->entry[0].power, c = RC_SPEED_OF_LIGHT;
     for (int d = 0; d < 3; d++) {
       /* material indices: a = 0, b = 1 (definition order) */
@@ -155,8 +155,8 @@ static void test_linearity(void) {
     double nb = fabs(e2->coef_d[2]) + fabs(e2->coef_s[2]);
     RC_CHECK(nb > 1e-3, "reflection coefficients are nonzero (%g)", nb);
   }
-  rc_pointlike_destroy(&r1);
-  rc_pointlike_destroy(&r2);
+  rc_pl_destroy(&r1);
+  rc_pl_destroy(&r2);
   rc_scene_destroy(&s1);
   rc_scene_destroy(&s2);
   unlink(p1);

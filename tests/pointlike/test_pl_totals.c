@@ -1,5 +1,5 @@
 /*
- * test_pl_totals.c -- rc_pointlike_part_totals on a hand-made result: three
+ * test_pl_totals.c -- rc_pl_part_totals on a hand-made result: three
  * entries (two modelling part 0, one part 2) and one that models no part,
  * against the sums written out here (power-weighted fractions, force per
  * watt of the summed power, zeros for a part without sources).
@@ -13,7 +13,7 @@
 int main(void) {
   enum { NP = 3 };
   double ill[4][NP] = {{0.1, 0.2, 0.3}, {0.5, 0.0, 0.25}, {0.0, 0.4, 0.0}, {1, 1, 1}};
-  rc_pointlike_entry en[4];
+  rc_pl_entry en[4];
   memset(en, 0, sizeof en);
   size_t part[4] = {0, 0, 2, (size_t)-1};
   double power[4] = {2.0, 6.0, 5.0, 100.0};
@@ -24,13 +24,13 @@ int main(void) {
     en[k].illuminated = ill[k];
     memcpy(en[k].force, force[k], sizeof force[k]);
   }
-  rc_pointlike_result r;
+  rc_pl_result r;
   memset(&r, 0, sizeof r);
   r.npart = NP;
   r.nentry = 4;
   r.entry = en;
   double P[NP], fpw[3 * NP], frac[NP * NP];
-  rc_pointlike_part_totals(&r, P, fpw, frac);
+  rc_pl_part_totals(&r, P, fpw, frac);
   RC_CHECK(P[0] == 8.0 && P[1] == 0.0 && P[2] == 5.0, "powers %g %g %g", P[0], P[1], P[2]);
   double want0[3] = {(1e-9 - 4e-9) / 8, 2e-9 / 8, (3e-9 + 1e-9) / 8};
   for (int d = 0; d < 3; d++) {

@@ -55,7 +55,7 @@ static void test_example(const char *root) {
   if (p != (size_t)-1) {
     /* part rotate 120 deg about z after primitive translate (1.2, 0, -1.6):
      * the local origin lands at (1.2 cos 120, 1.2 sin 120, -1.6). */
-    const rc_primitive *pr = &s->parts[p].prims[0];
+    const rc_scene_primitive *pr = &s->parts[p].prims[0];
     rc_vec3 o = rc_xform_point(&pr->xform, rc_v3(0, 0, 0));
     RC_CHECK_CLOSE(o.x, 1.2 * cos(2 * RC_PI / 3), 1e-12, 1e-15, "rtg2 origin x");
     RC_CHECK_CLOSE(o.y, 1.2 * sin(2 * RC_PI / 3), 1e-12, 1e-15, "rtg2 origin y");
@@ -99,7 +99,7 @@ static void test_optics_forms(void) {
   rc_status st = rc_scene_read(&s, path, &err);
   RC_CHECK(st == RC_OK, "read: %s:%ld: %s", err.file, err.line, err.message);
   if (st == RC_OK) {
-    const rc_material *m = s->materials;
+    const rc_scene_material *m = s->materials;
     RC_CHECK_CLOSE(m[0].diffuse, 0.7, 1e-12, 0, "a: emissivity only -> diffuse 1 - e");
     RC_CHECK_CLOSE(m[0].specular, 0.0, 0, 0, "a: specular 0");
     RC_CHECK_CLOSE(m[0].solar_absorptance, 0.3, 0, 0, "a: solar absorptance = IR absorptance");
@@ -107,10 +107,10 @@ static void test_optics_forms(void) {
     RC_CHECK_CLOSE(m[2].emissivity, 0.6, 1e-12, 0, "c: specular only -> e = 1 - s");
     RC_CHECK_CLOSE(m[3].specular, 0.1, 1e-9, 0, "d: specular = 1 - d - e");
     RC_CHECK_CLOSE(m[4].emissivity, 0.5, 0, 0, "e: consistent triple kept");
-    const rc_part *p = &s->parts[0];
+    const rc_scene_part *p = &s->parts[0];
     RC_CHECK(p->sides == RC_SIDE_BACK, "sides back");
     RC_CHECK(p->back_material == 4, "back material index");
-    const rc_primitive *r = &p->prims[0];
+    const rc_scene_primitive *r = &p->prims[0];
     RC_CHECK(r->divisions[0] == 4 && r->divisions[1] == 4, "one division count applies to both");
     /* primitive: rotate 90 about z, translate (1,0,0); then part: rotate 90
      * about x, translate (0,0,1). Local (1,0,0) -> (0,1,0) -> (1,1,0) ->
@@ -149,13 +149,14 @@ static void test_thermal_and_pointlike(void) {
   RC_CHECK(st == RC_OK, "read: %s:%ld: %s", err.file, err.line, err.message);
   if (st == RC_OK) {
     /* half-life 100 s on a constant 10 W: W(t) = 10 * 2^(-t/100) */
-    RC_CHECK_CLOSE(rc_part_power_at(&s->parts[0], 0), 10, 1e-15, 0, "W(0)");
-    RC_CHECK_CLOSE(rc_part_power_at(&s->parts[0], 100), 5, 1e-15, 0, "W(T_half)");
-    RC_CHECK_CLOSE(rc_part_power_at(&s->parts[0], 250), 10 * pow(2, -2.5), 1e-14, 0, "W(2.5 T)");
+    RC_CHECK_CLOSE(rc_scene_part_power_at(&s->parts[0], 0), 10, 1e-15, 0, "W(0)");
+    RC_CHECK_CLOSE(rc_scene_part_power_at(&s->parts[0], 100), 5, 1e-15, 0, "W(T_half)");
+    RC_CHECK_CLOSE(rc_scene_part_power_at(&s->parts[0], 250), 10 * pow(2, -2.5), 1e-14, 0,
+                   "W(2.5 T)");
     /* schedule 4 W at 0 s, 8 W at 10 s: linear between, constant outside */
-    RC_CHECK_CLOSE(rc_part_power_at(&s->parts[1], -5), 4, 0, 0, "before the schedule");
-    RC_CHECK_CLOSE(rc_part_power_at(&s->parts[1], 2.5), 5, 1e-15, 0, "interpolated");
-    RC_CHECK_CLOSE(rc_part_power_at(&s->parts[1], 99), 8, 0, 0, "after the schedule");
+    RC_CHECK_CLOSE(rc_scene_part_power_at(&s->parts[1], -5), 4, 0, 0, "before the schedule");
+    RC_CHECK_CLOSE(rc_scene_part_power_at(&s->parts[1], 2.5), 5, 1e-15, 0, "interpolated");
+    RC_CHECK_CLOSE(rc_scene_part_power_at(&s->parts[1], 99), 8, 0, 0, "after the schedule");
     RC_CHECK(s->nconductors == 1 && s->conductors[0].from == 0 && s->conductors[0].to == 1,
              "conductor a-b");
     RC_CHECK_CLOSE(s->conductors[0].conductance, 2.5, 0, 0, "conductance");
@@ -198,32 +199,32 @@ static void test_terms_targets(void) {
    * t = 4.75 yr (1 yr = 365.25 d): (12521 - 724) / 3 W to the paper's rounding */
   double yr = 365.25 * 86400.0, t = 4.75 * yr;
   double want = (13000.0 * pow(2.0, -4.75 / 87.7) - 878.0 * pow(2.0, -4.75 / 17.1)) / 3.0;
-  RC_CHECK_CLOSE(rc_part_power_at(&s->parts[0], t), want, 2e-6, 0, "W_RTG(4.75 yr) / 3");
-  RC_CHECK_CLOSE(3.0 * rc_part_power_at(&s->parts[0], t), 11797.0, 0, 0.6, "paper's 11797 W");
-  RC_CHECK_CLOSE(rc_part_power_at(&s->parts[0], 0), 4333.333 - 292.667, 1e-15, 0, "W(0)");
+  RC_CHECK_CLOSE(rc_scene_part_power_at(&s->parts[0], t), want, 2e-6, 0, "W_RTG(4.75 yr) / 3");
+  RC_CHECK_CLOSE(3.0 * rc_scene_part_power_at(&s->parts[0], t), 11797.0, 0, 0.6, "paper's 11797 W");
+  RC_CHECK_CLOSE(rc_scene_part_power_at(&s->parts[0], 0), 4333.333 - 292.667, 1e-15, 0, "W(0)");
   /* targets */
-  rc_target tg;
-  st = rc_target_parse(&tg, s, "material:m/diffuse", "f", 3, &err);
+  rc_scene_target tg;
+  st = rc_scene_target_parse(&tg, s, "material:m/diffuse", "f", 3, &err);
   RC_CHECK(st == RC_OK && tg.kind == RC_TARGET_DIFFUSE && tg.index == 0, "parse diffuse");
-  st = rc_target_apply(s, &tg, 0.5, "f", 3, &err);
+  st = rc_scene_target_apply(s, &tg, 0.5, "f", 3, &err);
   RC_CHECK(st == RC_OK, "apply k_d 0.5");
   RC_CHECK_CLOSE(s->materials[0].emissivity, 1.0 - 0.5 - 0.1, 1e-15, 0, "emissivity follows");
   rc_error_clear(&err);
-  st = rc_target_apply(s, &tg, 0.95, "f", 3, &err);
+  st = rc_scene_target_apply(s, &tg, 0.95, "f", 3, &err);
   RC_CHECK(st == RC_ERR_INPUT && err.line == 3 && strstr(err.message, "> 1"),
            "k_d + k_s > 1 refused: %s", err.message);
   RC_CHECK_CLOSE(s->materials[0].diffuse, 0.5, 0, 0, "a refused value changes nothing");
   rc_error_clear(&err);
-  st = rc_target_assign(s, "part:rtg/power=100", &err);
+  st = rc_scene_target_assign(s, "part:rtg/power=100", &err);
   RC_CHECK(st == RC_OK, "--set power");
-  RC_CHECK_CLOSE(rc_part_power_at(&s->parts[0], t), 100, 0, 0, "constant after --set");
+  RC_CHECK_CLOSE(rc_scene_part_power_at(&s->parts[0], t), 100, 0, 0, "constant after --set");
   const char *bad[] = {"part:nope/power=1",  "material:m/phong=3",    "part:rtg/power=-1",
                        "material:m/diffuse", "material:m/specular=x", "paper:kd9=0.1"};
   rc_status want_st[] = {RC_ERR_INPUT, RC_ERR_INPUT, RC_ERR_INPUT,
                          RC_ERR_USAGE, RC_ERR_USAGE, RC_ERR_INPUT};
   for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
     rc_error_clear(&err);
-    st = rc_target_assign(s, bad[k], &err);
+    st = rc_scene_target_assign(s, bad[k], &err);
     RC_CHECK(st == want_st[k], "--set %s: status %d (%s)", bad[k], (int)st, err.message);
   }
   rc_scene_destroy(&s);

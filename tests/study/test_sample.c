@@ -45,7 +45,7 @@ static void test_quantiles(void) {
   static const double z[] = {1.959963984540054, 2.326347874040841, 2.575829303548901,
                              -1.959963984540054, 0.0};
   for (size_t i = 0; i < sizeof p / sizeof p[0]; i++) {
-    RC_CHECK_CLOSE(rc_sample_normal_quantile(p[i]), z[i], 1e-14, 1e-15, "tabulated quantile");
+    RC_CHECK_CLOSE(rc_study_sample_normal_quantile(p[i]), z[i], 1e-14, 1e-15, "tabulated quantile");
   }
   /* against bisection, deep into the lower tail */
   static const double q[] = {1e-300, 1e-100, 1e-20, 1e-10, 1e-5, 1e-3, 0.01, 0.02425, 0.1, 0.3};
@@ -53,21 +53,23 @@ static void test_quantiles(void) {
     char what[64];
     snprintf(what, sizeof what, "Phi^-1(%g) vs bisection", q[i]);
     double want = t_quantile_bisect(q[i]);
-    RC_CHECK_CLOSE(rc_sample_normal_quantile(q[i]), want, 1e-14, 1e-15, what);
+    RC_CHECK_CLOSE(rc_study_sample_normal_quantile(q[i]), want, 1e-14, 1e-15, what);
     if (q[i] > 1e-15) { /* 1 - q rounds to 1 below that */
-      RC_CHECK_CLOSE(rc_sample_normal_quantile(1.0 - q[i]), -t_quantile_bisect(1.0 - (1.0 - q[i])),
-                     1e-13, 1e-15, "upper-tail symmetry");
+      RC_CHECK_CLOSE(rc_study_sample_normal_quantile(1.0 - q[i]),
+                     -t_quantile_bisect(1.0 - (1.0 - q[i])), 1e-13, 1e-15, "upper-tail symmetry");
     }
   }
-  RC_CHECK(isinf(rc_sample_normal_quantile(0.0)) && rc_sample_normal_quantile(0.0) < 0, "Q(0)");
-  RC_CHECK(isinf(rc_sample_normal_quantile(1.0)) && rc_sample_normal_quantile(1.0) > 0, "Q(1)");
-  RC_CHECK(isnan(rc_sample_normal_quantile(1.5)), "Q(1.5) is NaN");
+  RC_CHECK(isinf(rc_study_sample_normal_quantile(0.0)) && rc_study_sample_normal_quantile(0.0) < 0,
+           "Q(0)");
+  RC_CHECK(isinf(rc_study_sample_normal_quantile(1.0)) && rc_study_sample_normal_quantile(1.0) > 0,
+           "Q(1)");
+  RC_CHECK(isnan(rc_study_sample_normal_quantile(1.5)), "Q(1.5) is NaN");
   /* round trip Phi^-1(Phi(z)): exact up to the rounding of Phi(z), whose
    * effect is eps Phi(z) / phi(z) in z */
   double worst = 0.0;
   for (int k = -3700; k <= 800; k++) {
     double zz = k * 0.01, P = t_Phi(zz);
-    double back = rc_sample_normal_quantile(rc_sample_normal_cdf(zz));
+    double back = rc_study_sample_normal_quantile(rc_study_sample_normal_cdf(zz));
     double tol = 8.0 * DBL_EPSILON * fmax(fabs(zz), P / t_phi(zz)) + 1e-300;
     if (!(fabs(back - zz) <= tol)) {
       RC_CHECK(0, "round trip at z = %g: got %.17g (tol %g)", zz, back, tol);
@@ -75,7 +77,7 @@ static void test_quantiles(void) {
     worst = fmax(worst, fabs(back - zz) / tol);
   }
   RC_CHECK(worst <= 1.0, "round trip worst error / tolerance %g", worst);
-  RC_CHECK_CLOSE(rc_sample_normal_cdf(-1.0), 0.15865525393145705, 1e-15, 0, "Phi(-1)");
+  RC_CHECK_CLOSE(rc_study_sample_normal_cdf(-1.0), 0.15865525393145705, 1e-15, 0, "Phi(-1)");
 }
 
 static void test_generator(void) {
@@ -84,14 +86,14 @@ static void test_generator(void) {
   for (uint64_t k = 0; k < 1000; k++) {
     uint64_t seed = k * 7919u + 3u;
     uint32_t stream = (uint32_t)(k % 2), attempt = (uint32_t)(k % 3), param = (uint32_t)(k % 5);
-    double u = rc_sample_uniform(seed, stream, k, attempt, param);
-    same &= u == rc_sample_uniform(seed, stream, k, attempt, param);
+    double u = rc_study_sample_uniform(seed, stream, k, attempt, param);
+    same &= u == rc_study_sample_uniform(seed, stream, k, attempt, param);
     range &= u > 0.0 && u < 1.0;
-    differ &= u != rc_sample_uniform(seed + 1, stream, k, attempt, param);
-    differ &= u != rc_sample_uniform(seed, stream + 1, k, attempt, param);
-    differ &= u != rc_sample_uniform(seed, stream, k + 1, attempt, param);
-    differ &= u != rc_sample_uniform(seed, stream, k, attempt + 1, param);
-    differ &= u != rc_sample_uniform(seed, stream, k, attempt, param + 1);
+    differ &= u != rc_study_sample_uniform(seed + 1, stream, k, attempt, param);
+    differ &= u != rc_study_sample_uniform(seed, stream + 1, k, attempt, param);
+    differ &= u != rc_study_sample_uniform(seed, stream, k + 1, attempt, param);
+    differ &= u != rc_study_sample_uniform(seed, stream, k, attempt + 1, param);
+    differ &= u != rc_study_sample_uniform(seed, stream, k, attempt, param + 1);
   }
   RC_CHECK(same, "same counter -> same value");
   RC_CHECK(differ, "a different counter word -> a different value");
@@ -99,7 +101,7 @@ static void test_generator(void) {
   /* mean, variance and lag-1 correlation over the sample index */
   double s = 0, s2 = 0, lag = 0, prev = 0;
   for (uint64_t k = 0; k < NDRAW; k++) {
-    double u = rc_sample_uniform(42, 0, k, 0, 0) - 0.5;
+    double u = rc_study_sample_uniform(42, 0, k, 0, 0) - 0.5;
     s += u;
     s2 += u * u;
     lag += k ? u * prev : 0.0;
@@ -112,7 +114,8 @@ static void test_generator(void) {
   /* correlation between parameters 0 and 1 of the same sample */
   double c01 = 0;
   for (uint64_t k = 0; k < NDRAW; k++) {
-    c01 += (rc_sample_uniform(42, 0, k, 0, 0) - 0.5) * (rc_sample_uniform(42, 0, k, 0, 1) - 0.5);
+    c01 += (rc_study_sample_uniform(42, 0, k, 0, 0) - 0.5) *
+           (rc_study_sample_uniform(42, 0, k, 0, 1) - 0.5);
   }
   RC_CHECK(fabs(c01 / n * 12.0) < 5.0 / sqrt(n), "param 0-1 correlation %g", c01 / n * 12.0);
 }
@@ -122,11 +125,12 @@ static void test_generator(void) {
 
 typedef struct tcase {
   const char *name;
-  rc_dist d;
+  rc_study_dist d;
 } tcase;
 
-static rc_dist mk(rc_dist_kind k, double mean, double sigma, double min, double max, double mode) {
-  rc_dist d = {k, mean, sigma, min, max, mode};
+static rc_study_dist mk(rc_study_dist_kind k, double mean, double sigma, double min, double max,
+                        double mode) {
+  rc_study_dist d = {k, mean, sigma, min, max, mode};
   return d;
 }
 
@@ -136,7 +140,7 @@ static void t_logparams(double m, double s, double *mu, double *sig) {
   *mu = log(m * m / sqrt(m * m + s * s));
 }
 
-static double t_cdf(const rc_dist *d, double x) {
+static double t_cdf(const rc_study_dist *d, double x) {
   double a, b, z, mu, sig;
   switch (d->kind) {
   case RC_DIST_NORMAL:
@@ -175,7 +179,7 @@ static double t_cdf(const rc_dist *d, double x) {
  * truncated lognormal by 400-point Gauss-Legendre quadrature of x f(x) and
  * x^2 f(x) in t = ln x over the truncation interval (clipped to +-12 s),
  * uniform and triangular in closed form. */
-static void t_moments(const rc_dist *d, double *mean, double *var) {
+static void t_moments(const rc_study_dist *d, double *mean, double *var) {
   if (d->kind == RC_DIST_NORMAL) {
     double a = (d->min - d->mean) / d->sigma, b = (d->max - d->mean) / d->sigma;
     double Z = t_Phi(b) - t_Phi(a);
@@ -234,29 +238,29 @@ static void test_distributions(void) {
       {"triangular mode = min", mk(RC_DIST_TRIANGULAR, NAN, NAN, 2.0, 5.0, 2.0)},
   };
   size_t nc = sizeof cases / sizeof cases[0];
-  rc_dist dists[16];
+  rc_study_dist dists[16];
   for (size_t i = 0; i < nc; i++) {
     dists[i] = cases[i].d;
   }
-  rc_sampler *s = NULL;
+  rc_study_sampler *s = NULL;
   rc_error err;
   rc_error_clear(&err);
-  rc_status st = rc_sampler_create(&s, dists, nc, NULL, 7, &err);
-  RC_CHECK(st == RC_OK && rc_sampler_size(s) == nc, "sampler: %s", err.message);
+  rc_status st = rc_study_sampler_create(&s, dists, nc, NULL, 7, &err);
+  RC_CHECK(st == RC_OK && rc_study_sampler_size(s) == nc, "sampler: %s", err.message);
   if (st != RC_OK) {
     return;
   }
   double *x = malloc(nc * NDRAW * sizeof *x);
   double row[16];
   for (size_t k = 0; k < NDRAW; k++) {
-    rc_sampler_draw(s, 0, k, 0, row);
+    rc_study_sampler_draw(s, 0, k, 0, row);
     for (size_t i = 0; i < nc; i++) {
       x[i * NDRAW + k] = row[i];
     }
   }
   for (size_t i = 0; i < nc; i++) {
     double *xi = x + i * NDRAW, n = NDRAW;
-    const rc_dist *d = &cases[i].d;
+    const rc_study_dist *d = &cases[i].d;
     double sum = 0;
     int inside = 1;
     for (size_t k = 0; k < NDRAW; k++) {
@@ -281,10 +285,10 @@ static void test_distributions(void) {
     RC_CHECK_CLOSE(var, want_v, 0, 5.0 * sqrt((m4 - var * var) / n), what);
     /* the program's own moments against the formulas here */
     double pm, psd;
-    rc_dist_moments(d, &pm, &psd);
-    snprintf(what, sizeof what, "%s: rc_dist_moments mean", cases[i].name);
+    rc_study_dist_moments(d, &pm, &psd);
+    snprintf(what, sizeof what, "%s: rc_study_dist_moments mean", cases[i].name);
     RC_CHECK_CLOSE(pm, want_m, 1e-9, 1e-12, what);
-    snprintf(what, sizeof what, "%s: rc_dist_moments sd", cases[i].name);
+    snprintf(what, sizeof what, "%s: rc_study_dist_moments sd", cases[i].name);
     RC_CHECK_CLOSE(psd, sqrt(want_v), 1e-7, 1e-12, what);
     /* Kolmogorov-Smirnov distance against the CDF written here; the
      * critical value at the 0.1 % level is 1.95 / sqrt(n) */
@@ -298,14 +302,14 @@ static void test_distributions(void) {
     /* the program's CDF and quantile against the CDF here */
     double worst = 0;
     for (int k = 1; k < 100; k++) {
-      double u = k / 100.0, q = rc_dist_quantile(d, u);
+      double u = k / 100.0, q = rc_study_dist_quantile(d, u);
       worst = fmax(worst, fabs(t_cdf(d, q) - u));
-      worst = fmax(worst, fabs(rc_dist_cdf(d, q) - u));
+      worst = fmax(worst, fabs(rc_study_dist_cdf(d, q) - u));
     }
     RC_CHECK(worst < 1e-9, "%s: F(Q(u)) - u up to %g", cases[i].name, worst);
   }
   free(x);
-  rc_sampler_destroy(&s);
+  rc_study_sampler_destroy(&s);
   RC_CHECK(s == NULL, "destroy clears the pointer");
 }
 
@@ -315,16 +319,16 @@ static void test_distributions(void) {
 static void test_copula(void) {
   enum { NP = 4 };
   const double inf = HUGE_VAL;
-  rc_dist d[NP] = {
+  rc_study_dist d[NP] = {
       mk(RC_DIST_NORMAL, 0.0, 1.0, -inf, inf, NAN), mk(RC_DIST_NORMAL, 5.0, 2.0, -inf, inf, NAN),
       mk(RC_DIST_NORMAL, -1.0, 0.5, -inf, inf, NAN), mk(RC_DIST_UNIFORM, NAN, NAN, 0.0, 1.0, NAN)};
   /* parameter 3 (uniform) correlated 0.5 with parameter 0 in the copula */
   double C[NP * NP] = {1.0,  0.6, -0.3, 0.5, 0.6, 1.0, 0.2, 0.0,
                        -0.3, 0.2, 1.0,  0.0, 0.5, 0.0, 0.0, 1.0};
-  rc_sampler *s = NULL;
+  rc_study_sampler *s = NULL;
   rc_error err;
   rc_error_clear(&err);
-  rc_status st = rc_sampler_create(&s, d, NP, C, 11, &err);
+  rc_status st = rc_study_sampler_create(&s, d, NP, C, 11, &err);
   RC_CHECK(st == RC_OK, "copula sampler: %s", err.message);
   if (st != RC_OK) {
     return;
@@ -332,7 +336,7 @@ static void test_copula(void) {
   double sum[NP] = {0}, sxy[NP][NP] = {{0}}, x[NP], y[NP];
   double *all = malloc((size_t)NDRAW * NP * sizeof *all);
   for (size_t k = 0; k < NDRAW; k++) {
-    rc_sampler_draw(s, 0, k, 0, all + k * NP);
+    rc_study_sampler_draw(s, 0, k, 0, all + k * NP);
     for (int i = 0; i < NP; i++) {
       sum[i] += all[k * NP + i];
     }
@@ -363,20 +367,20 @@ static void test_copula(void) {
   RC_CHECK_CLOSE(sum[1] / n, 5.0, 0, 5.0 * 2.0 / sqrt(n), "marginal mean of parameter 1");
   RC_CHECK_CLOSE(sqrt(sxy[1][1] / (n - 1)), 2.0, 5.0 * sqrt(0.5 / n), 0, "marginal sd 1");
   /* reproducibility of whole draws */
-  rc_sampler_draw(s, 0, 12345, 0, x);
-  rc_sampler_draw(s, 0, 12345, 0, y);
+  rc_study_sampler_draw(s, 0, 12345, 0, x);
+  rc_study_sampler_draw(s, 0, 12345, 0, y);
   RC_CHECK(memcmp(x, y, sizeof x) == 0, "same counter -> same draw");
-  rc_sampler_draw(s, 0, 12345, 1, y);
+  rc_study_sampler_draw(s, 0, 12345, 1, y);
   RC_CHECK(x[0] != y[0] && x[3] != y[3], "next attempt -> another draw");
-  rc_sampler_draw(s, 1, 12345, 0, y);
+  rc_study_sampler_draw(s, 1, 12345, 0, y);
   RC_CHECK(x[0] != y[0], "stream 1 -> another draw");
   free(all);
-  rc_sampler_destroy(&s);
+  rc_study_sampler_destroy(&s);
 
   /* not positive definite: rho 0.9, 0.9, -0.9 */
   double bad[9] = {1, 0.9, 0.9, 0.9, 1, -0.9, 0.9, -0.9, 1};
   rc_error_clear(&err);
-  st = rc_sampler_create(&s, d, 3, bad, 1, &err);
+  st = rc_study_sampler_create(&s, d, 3, bad, 1, &err);
   RC_CHECK(st == RC_ERR_INPUT && s == NULL, "non-PD matrix: status %d", (int)st);
   RC_CHECK(strstr(err.message, "positive definite") != NULL, "message: %s", err.message);
 }

@@ -24,10 +24,10 @@ static void test_integers(void) {
   for (size_t i = 0; i < N; i++) {
     x[i] = (double)((i * 389) % N);
   }
-  rc_summary s;
+  rc_study_summary s;
   rc_error err;
   rc_error_clear(&err);
-  rc_status st = rc_summary_compute(&s, x, N, &err);
+  rc_status st = rc_study_summary_compute(&s, x, N, &err);
   RC_CHECK(st == RC_OK, "summary: %s", err.message);
   double n = N;
   RC_CHECK(s.n == N, "n");
@@ -42,7 +42,7 @@ static void test_integers(void) {
   double se = sqrt((m4 - (n - 3) / (n - 1) * v * v) / n) / (2 * sqrt(v));
   RC_CHECK_CLOSE(s.std_error, se, 1e-10, 0, "std error");
   for (int k = 0; k < RC_STATS_NQ; k++) {
-    double p = rc_stats_qlevels[k], e = sqrt(p * (1 - p) / n);
+    double p = rc_study_stats_qlevels[k], e = sqrt(p * (1 - p) / n);
     char what[64];
     snprintf(what, sizeof what, "quantile %g of 0..n-1", p);
     RC_CHECK_CLOSE(s.q[k], (n - 1) * p, 1e-13, 1e-12, what);
@@ -50,15 +50,16 @@ static void test_integers(void) {
     snprintf(what, sizeof what, "quantile error %g", p);
     RC_CHECK_CLOSE(s.q_error[k], (n - 1) * e, 1e-12, 1e-12, what);
   }
-  RC_CHECK(rc_stats_qlevels[0] == 0.025 && rc_stats_qlevels[2] == 0.5 &&
-               rc_stats_qlevels[4] == 0.975,
+  RC_CHECK(rc_study_stats_qlevels[0] == 0.025 && rc_study_stats_qlevels[2] == 0.5 &&
+               rc_study_stats_qlevels[4] == 0.975,
            "quantile levels");
   /* failures */
   rc_error_clear(&err);
-  RC_CHECK(rc_summary_compute(&s, x, 1, &err) == RC_ERR_INPUT, "n = 1 rejected");
+  RC_CHECK(rc_study_summary_compute(&s, x, 1, &err) == RC_ERR_INPUT, "n = 1 rejected");
   x[5] = NAN;
   rc_error_clear(&err);
-  RC_CHECK(rc_summary_compute(&s, x, N, &err) == RC_ERR_INPUT && strstr(err.message, "finite"),
+  RC_CHECK(rc_study_summary_compute(&s, x, N, &err) == RC_ERR_INPUT &&
+               strstr(err.message, "finite"),
            "NaN rejected: %s", err.message);
   free(x);
 }
@@ -70,12 +71,12 @@ static void test_normal_errors(void) {
   enum { N = 200000 };
   double *x = malloc(N * sizeof *x);
   for (size_t i = 0; i < N; i++) {
-    x[i] = rc_sample_normal_quantile(rc_sample_uniform(3, 0, i, 0, 0));
+    x[i] = rc_study_sample_normal_quantile(rc_study_sample_uniform(3, 0, i, 0, 0));
   }
-  rc_summary s;
+  rc_study_summary s;
   rc_error err;
   rc_error_clear(&err);
-  RC_CHECK(rc_summary_compute(&s, x, N, &err) == RC_OK, "summary: %s", err.message);
+  RC_CHECK(rc_study_summary_compute(&s, x, N, &err) == RC_OK, "summary: %s", err.message);
   double n = N;
   RC_CHECK_CLOSE(s.std_error, 1 / sqrt(2 * n), 0.03, 0, "std error of a normal sample");
   RC_CHECK_CLOSE(s.q_error[2], sqrt(PI / 2 / n), 0.05, 0, "median error");
@@ -96,18 +97,18 @@ static double ishigami(const double *x, double a, double b) {
 static void run_ishigami(size_t N, uint64_t seed, double *S1, double *ST, double *S1e,
                          double *STe) {
   const double a = 7.0, b = 0.1;
-  rc_dist u = {RC_DIST_UNIFORM, NAN, NAN, -PI, PI, NAN};
-  rc_dist d[3] = {u, u, u};
-  rc_sampler *s = NULL;
+  rc_study_dist u = {RC_DIST_UNIFORM, NAN, NAN, -PI, PI, NAN};
+  rc_study_dist d[3] = {u, u, u};
+  rc_study_sampler *s = NULL;
   rc_error err;
   rc_error_clear(&err);
-  RC_CHECK_OK(rc_sampler_create(&s, d, 3, NULL, seed, &err));
+  RC_CHECK_OK(rc_study_sampler_create(&s, d, 3, NULL, seed, &err));
   double *fA = malloc(N * sizeof *fA), *fB = malloc(N * sizeof *fB);
   double *fAB = malloc(3 * N * sizeof *fAB);
   for (size_t j = 0; j < N; j++) {
     double A[3], B[3], AB[3];
-    rc_sampler_draw(s, 0, j, 0, A);
-    rc_sampler_draw(s, 1, j, 0, B);
+    rc_study_sampler_draw(s, 0, j, 0, A);
+    rc_study_sampler_draw(s, 1, j, 0, B);
     fA[j] = ishigami(A, a, b);
     fB[j] = ishigami(B, a, b);
     for (int i = 0; i < 3; i++) {
@@ -116,12 +117,12 @@ static void run_ishigami(size_t N, uint64_t seed, double *S1, double *ST, double
       fAB[(size_t)i * N + j] = ishigami(AB, a, b);
     }
   }
-  rc_status st = rc_sobol_indices(S1, ST, S1e, STe, fA, fB, fAB, N, 3, &err);
+  rc_status st = rc_study_sobol_indices(S1, ST, S1e, STe, fA, fB, fAB, N, 3, &err);
   RC_CHECK(st == RC_OK, "sobol: %s", err.message);
   free(fA);
   free(fB);
   free(fAB);
-  rc_sampler_destroy(&s);
+  rc_study_sampler_destroy(&s);
 }
 
 static void test_ishigami(void) {
@@ -188,20 +189,20 @@ static void test_ishigami(void) {
   double c[4] = {1, 1, 1, 1}, o1[1], o2[1], o3[1], o4[1];
   rc_error err;
   rc_error_clear(&err);
-  RC_CHECK(rc_sobol_indices(o1, o2, o3, o4, c, c, c, 4, 1, &err) == RC_ERR_INPUT,
+  RC_CHECK(rc_study_sobol_indices(o1, o2, o3, o4, c, c, c, 4, 1, &err) == RC_ERR_INPUT,
            "constant output rejected");
   rc_error_clear(&err);
-  RC_CHECK(rc_sobol_indices(o1, o2, o3, o4, c, c, c, 1, 1, &err) == RC_ERR_INPUT, "N = 1");
+  RC_CHECK(rc_study_sobol_indices(o1, o2, o3, o4, c, c, c, 1, 1, &err) == RC_ERR_INPUT, "N = 1");
 }
 
 static void test_histogram(void) {
   double x[] = {0.0, 0.1, 0.25, 0.5, 0.74, 0.75, 0.99, 1.0, -0.1, 1.1, NAN};
   size_t counts[4] = {9, 9, 9, 9};
-  rc_stats_histogram(counts, 4, 0.0, 1.0, x, sizeof x / sizeof x[0]);
+  rc_study_stats_histogram(counts, 4, 0.0, 1.0, x, sizeof x / sizeof x[0]);
   /* [0,.25): 0, 0.1; [.25,.5): 0.25; [.5,.75): 0.5, 0.74; [.75,1]: 0.75 0.99 1.0 */
   RC_CHECK(counts[0] == 2 && counts[1] == 1 && counts[2] == 2 && counts[3] == 3,
            "counts %zu %zu %zu %zu", counts[0], counts[1], counts[2], counts[3]);
-  rc_stats_histogram(counts, 4, 1.0, 1.0, x, 3);
+  rc_study_stats_histogram(counts, 4, 1.0, 1.0, x, 3);
   RC_CHECK(counts[0] == 0 && counts[3] == 0, "empty range counts nothing");
 }
 

@@ -11,7 +11,7 @@
  *   (a) emission mode: for 4 samples that change k_d and k_s of two
  *       materials and a part's power, the evaluator's force and torque
  *       equal a fresh rc_model_create of the scene modified by
- *       rc_target_apply (same options and seed, cutoff 0) + radiosity solve
+ *       rc_scene_target_apply (same options and seed, cutoff 0) + radiosity solve
  *       + rc_force_compute to 1e-9 relative; the reweighted and symmetrised
  *       specular channel of rc_model_derive equals the fresh traced and
  *       symmetrised one to 1e-12; a power-only study (one factor) too.
@@ -98,17 +98,18 @@ static void thermal_options(rc_thermal_options *to) {
   to->steady.heat_tolerance = 1e-12;
 }
 
-static void parse_targets(rc_target *t, const rc_scene *sc, const char *const *text, size_t n) {
+static void parse_targets(rc_scene_target *t, const rc_scene *sc, const char *const *text,
+                          size_t n) {
   for (size_t k = 0; k < n; k++) {
     rc_error err;
     rc_error_clear(&err);
-    rc_status st = rc_target_parse(&t[k], sc, text[k], "test", (long)k + 1, &err);
+    rc_status st = rc_scene_target_parse(&t[k], sc, text[k], "test", (long)k + 1, &err);
     RC_CHECK(st == RC_OK, "target %s: %s", text[k], err.message);
   }
 }
 
 /* The reference: the scene read afresh, the sample's values applied with
- * rc_target_apply (in an order in which each intermediate state is
+ * rc_scene_target_apply (in an order in which each intermediate state is
  * physical), a fresh model with the same options. */
 typedef struct reference {
   rc_scene *sc;
@@ -126,9 +127,9 @@ static int reference_open(reference *r, const char *const *text, const double *v
   /* lower values first: no intermediate sum exceeds 1 */
   for (int pass = 0; pass < 2; pass++) {
     for (size_t k = 0; k < n; k++) {
-      rc_target t;
+      rc_scene_target t;
       rc_error_clear(&err);
-      if (rc_target_parse(&t, r->sc, text[k], "test", 0, &err) != RC_OK) {
+      if (rc_scene_target_parse(&t, r->sc, text[k], "test", 0, &err) != RC_OK) {
         RC_CHECK(0, "reference target %s: %s", text[k], err.message);
         return 0;
       }
@@ -137,7 +138,7 @@ static int reference_open(reference *r, const char *const *text, const double *v
                    : t.kind == RC_TARGET_SPECULAR ? r->sc->materials[t.index].specular
                                                   : 0.0;
       if (pass == 0 ? (refl && v[k] <= cur) : (!refl || v[k] > cur)) {
-        if (rc_target_apply(r->sc, &t, v[k], "test", 0, &err) != RC_OK) {
+        if (rc_scene_target_apply(r->sc, &t, v[k], "test", 0, &err) != RC_OK) {
           RC_CHECK(0, "reference apply %s = %g: %s", text[k], v[k], err.message);
           return 0;
         }
@@ -160,7 +161,7 @@ static void reference_close(reference *r) {
  * has the sample's power (or the scene's 40 W). */
 static void reference_powers(const rc_scene *sc, double *power) {
   for (size_t p = 0; p < sc->nparts; p++) {
-    const rc_part *pt = &sc->parts[p];
+    const rc_scene_part *pt = &sc->parts[p];
     if (strcmp(pt->name, "emitter") == 0) {
       power[p] = W_EMITTER * exp2(-EPOCH / HALF_LIFE);
     } else {
@@ -223,7 +224,7 @@ static const char *OUT_E[NOUT_E] = {"force_x_N",      "force_y_N",          "for
 static void test_emission(const rc_scene *sc) {
   rc_error err;
   rc_error_clear(&err);
-  rc_target t[NT];
+  rc_scene_target t[NT];
   parse_targets(t, sc, TARGETS, NT);
   rc_model_options mo;
   model_options(&mo);
@@ -304,7 +305,7 @@ static void test_emission(const rc_scene *sc) {
 
   /* a power-only study: one factorised model, re-solved per sample */
   const char *pt[2] = {"part:box/power", "part:emitter/power"};
-  rc_target t2[2];
+  rc_scene_target t2[2];
   parse_targets(t2, sc, pt, 2);
   st = rc_study_setup_create(&s, sc, RC_STUDY_EMISSION, t2, NULL, 2, OUT_E, NULL, 3, "test", &mo,
                              NULL, &err);
@@ -414,7 +415,7 @@ static void compare_thermal(int k, const double *out, const double *want, double
 static void test_thermal(const rc_scene *sc) {
   rc_error err;
   rc_error_clear(&err);
-  rc_target t[NT];
+  rc_scene_target t[NT];
   parse_targets(t, sc, TARGETS, NT);
   rc_model_options mo;
   model_options(&mo);
@@ -454,7 +455,7 @@ static void test_thermal(const rc_scene *sc) {
 
   /* powers and a fixed temperature only: one thermal model for every sample */
   const char *pt[2] = {"part:box/power", "part:radiator/temperature"};
-  rc_target t2[2];
+  rc_scene_target t2[2];
   parse_targets(t2, sc, pt, 2);
   st = rc_study_setup_create(&s, sc, RC_STUDY_THERMAL, t2, NULL, 2, OUT_T, NULL, NOUT_T, "test",
                              &mo, &to, &err);
@@ -512,7 +513,7 @@ static void *run_job(void *arg) {
 static void test_threads(const rc_scene *sc, rc_study_mode mode) {
   rc_error err;
   rc_error_clear(&err);
-  rc_target t[NT];
+  rc_scene_target t[NT];
   parse_targets(t, sc, TARGETS, NT);
   rc_model_options mo;
   model_options(&mo);
@@ -578,7 +579,7 @@ static void test_paper(void) {
   rc_error_clear(&err);
   const char *names[6] = {"paper:kd1", "paper:ks1",   "paper:kd5",
                           "paper:ks5", "paper:W_top", "paper:W_bottom"};
-  rc_target t[6];
+  rc_scene_target t[6];
   parse_targets(t, NULL, names, 6);
   const char *outs[4] = {"acceleration_x_m_s2", "acceleration_y_m_s2", "acceleration_z_m_s2",
                          "force_z_N"};
@@ -639,7 +640,7 @@ static void test_bad(const rc_scene *sc) {
   rc_status st;
   /* black has k_s = 0: with trace value 0 there are no paths to reweight */
   const char *bs[1] = {"material:black/specular"};
-  rc_target t[NT];
+  rc_scene_target t[NT];
   parse_targets(t, sc, bs, 1);
   double zero = 0.0;
   rc_error_clear(&err);
@@ -708,7 +709,7 @@ static void test_bad(const rc_scene *sc) {
 static void test_surrogate(const rc_scene *sc) {
   const char *tt[3] = {"part:box/power", "part:emitter/power", "material:shiny/diffuse"};
   const char *outs[3] = {"force_x_N", "force_z_N", "torque_y_N_m"};
-  rc_target t[3];
+  rc_scene_target t[3];
   parse_targets(t, sc, tt, 3);
   rc_model_options mo;
   model_options(&mo);

@@ -129,16 +129,16 @@ static void test_paper(void) {
     double dmax = 0;
     for (uint64_t k = 0; k < 10; k++) {
       double x[3], n[3], want[3];
-      rc_sampler_draw(p->sampler, 0, k, 0, x);
+      rc_study_sampler_draw(p->sampler, 0, k, 0, x);
       for (int j = 0; j < 3; j++) {
-        n[j] = rc_sample_normal_quantile(rc_sample_uniform(17, 0, k, 0, (uint32_t)j));
+        n[j] = rc_study_sample_normal_quantile(rc_study_sample_uniform(17, 0, k, 0, (uint32_t)j));
       }
       for (int j = 0; j < 3; j++) {
         double z = 0;
         for (int i = 0; i <= j; i++) {
           z += L[3 * j + i] * n[i];
         }
-        want[j] = rc_dist_quantile(&f->params[j].dist, rc_sample_normal_cdf(z));
+        want[j] = rc_study_dist_quantile(&f->params[j].dist, rc_study_sample_normal_cdf(z));
         dmax = fmax(dmax, fabs(x[j] - want[j]) / fmax(1.0, fabs(want[j])));
       }
     }
@@ -223,7 +223,7 @@ static void test_emission(const char *order, int specular) {
   size_t d = specular ? 3 : 2;
   int quadratic = strcmp(order, "quadratic") == 0;
   size_t np = 1 + 2 * d + (quadratic ? 2 * d * (d - 1) : 0);
-  rc_mpi mpi = {1, 3, 0, 1}; /* process 1 of 3, MPI not started */
+  rc_study_mpi mpi = {1, 3, 0, 1}; /* process 1 of 3, MPI not started */
   rc_study_problem_options po;
   options(&po, f);
   po.mpi = &mpi;

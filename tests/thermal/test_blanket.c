@@ -390,7 +390,7 @@ static void test_kd(void) {
 int main(int argc, char **argv) {
   (void)argc;
   (void)argv;
-  snprintf(tmpdir, sizeof tmpdir, "/tmp/rc_blanket_XXXXXX");
+  snprintf(tmpdir, sizeof tmpdir, "/tmp/rc_scene_blanket_XXXXXX");
   if (mkdtemp(tmpdir) == NULL) {
     fprintf(stderr, "cannot create a temporary folder\n");
     return 1;

@@ -7,7 +7,7 @@
  *  - rc_thermal_check_capacity: rho c t of every free part (thickness from
  *    the part or its material), fixed parts exempt, the message at the
  *    part's line naming what is not given;
- *  - rc_vtu_write_pvd: the ParaView collection parsed back (times to the
+ *  - rc_mesh_vtu_write_pvd: the ParaView collection parsed back (times to the
  *    bit, the frames' base names, XML escaping);
  *  - rc_thermal_initial_state: a uniform start keeps the fixed facets, a
  *    state file reads back bit-identical;
@@ -188,7 +188,7 @@ static void test_pvd(void) {
   char prefix[600], path[700], back[700];
   snprintf(prefix, sizeof prefix, "%s/a&b", tmpdir);
   const double times[] = {0.0, 0.1, 1e9 / 3.0, 86400.0};
-  rc_status st = rc_vtu_write_pvd(prefix, times, 4, back, sizeof back, &err);
+  rc_status st = rc_mesh_vtu_write_pvd(prefix, times, 4, back, sizeof back, &err);
   snprintf(path, sizeof path, "%s.pvd", prefix);
   RC_CHECK(st == RC_OK && strcmp(back, path) == 0, "pvd written at %s: %s", back, err.message);
   double t[8];
@@ -203,13 +203,13 @@ static void test_pvd(void) {
     RC_CHECK(strcmp(files[i], want) == 0, "pvd file %zu: '%s', want '%s'", i, files[i], want);
   }
   char name[64];
-  rc_vtu_frame_name(name, sizeof name, "x/run", 1234567);
+  rc_mesh_vtu_frame_name(name, sizeof name, "x/run", 1234567);
   RC_CHECK(strcmp(name, "x/run_1234567.vtu") == 0, "frame name past 6 digits: %s", name);
   unlink(path);
   /* a folder that does not exist: RC_ERR_IO, nothing written */
   snprintf(prefix, sizeof prefix, "%s/missing/run", tmpdir);
   rc_error_clear(&err);
-  st = rc_vtu_write_pvd(prefix, times, 4, NULL, 0, &err);
+  st = rc_mesh_vtu_write_pvd(prefix, times, 4, NULL, 0, &err);
   RC_CHECK(st == RC_ERR_IO, "pvd in a missing folder: %d %s", (int)st, err.message);
   printf("pvd: 4 data sets read back (times to the bit, names escaped)\n");
 }

@@ -92,11 +92,11 @@ static void check_directions(void) {
     joe_kuo(d, V);
     int ok = 1;
     for (int k = 0; k < 32; k++) {
-      ok &= rc_qmc_sobol[d][k] == rev32(V[k + 1]);
+      ok &= rc_trace_qmc_sobol[d][k] == rev32(V[k + 1]);
     }
     RC_CHECK(ok, "direction numbers of dimension %d", d);
   }
-  RC_CHECK(rc_qmc_reverse(0x12345678u) == rev32(0x12345678u), "bit reversal");
+  RC_CHECK(rc_trace_qmc_reverse(0x12345678u) == rev32(0x12345678u), "bit reversal");
 }
 
 /* 2. net properties, m = 10 (1024 points) */
@@ -104,20 +104,20 @@ static void check_nets(void) {
   static uint32_t pts[RC_QMC_DIMS][N], spt[RC_QMC_DIMS][N];
   for (uint32_t i = 0; i < N; i++) {
     for (int d = 0; d < RC_QMC_DIMS; d++) {
-      pts[d][i] = rc_qmc_sobol_point(i, d);
+      pts[d][i] = rc_trace_qmc_sobol_point(i, d);
     }
   }
   RC_CHECK(is_02_net(pts[0], pts[1], M), "dims 0,1 form a (0,10,2)-net");
   /* scrambled, Gray-code walk: the first 2^m points are the same set, so
    * the net property survives the scramble (Owen 1995) */
-  rc_qmc_walk w;
-  rc_qmc_walk_init(&w, 12345);
+  rc_trace_qmc_walk w;
+  rc_trace_qmc_walk_init(&w, 12345);
   for (uint32_t k = 0; k < N; k++) {
     if (k) {
-      rc_qmc_walk_next(&w, k);
+      rc_trace_qmc_walk_next(&w, k);
     }
     for (int d = 0; d < RC_QMC_DIMS; d++) {
-      spt[d][k] = rc_qmc_reverse(rc_qmc_lk(w.y[d], w.seed[d]));
+      spt[d][k] = rc_trace_qmc_reverse(rc_trace_qmc_lk(w.y[d], w.seed[d]));
     }
   }
   RC_CHECK(is_02_net(spt[0], spt[1], M), "scrambled dims 0,1 form a (0,10,2)-net");
@@ -145,10 +145,10 @@ static void check_nets(void) {
     double s = 0.0;
     int nseed = 20000;
     for (int k = 0; k < nseed; k++) {
-      rc_qmc_walk ws;
-      rc_qmc_walk_init(&ws, (uint64_t)k * 7919u);
-      rc_qmc_walk_next(&ws, 1);
-      s += rc_qmc_walk_get(&ws, 2);
+      rc_trace_qmc_walk ws;
+      rc_trace_qmc_walk_init(&ws, (uint64_t)k * 7919u);
+      rc_trace_qmc_walk_next(&ws, 1);
+      s += rc_trace_qmc_walk_get(&ws, 2);
     }
     RC_CHECK_CLOSE(s / nseed, 0.5, 0.0, 4.0 * sqrt(1.0 / 12.0 / nseed), "scrambled point mean");
   }
@@ -161,23 +161,23 @@ static void check_maps(void) {
          worst_norm = 0;
   double mc3 = 0, mc10 = 0, mcbig = 0, cbig_min = 1;
   rc_vec3 n = rc_v3_normalize(rc_v3(0.3, -0.4, 0.8)), t1, t2;
-  rc_qmc_basis(n, &t1, &t2);
-  rc_qmc_walk w;
-  rc_qmc_walk_init(&w, 99);
+  rc_trace_qmc_basis(n, &t1, &t2);
+  rc_trace_qmc_walk w;
+  rc_trace_qmc_walk_init(&w, 99);
   for (uint32_t k = 0; k < NP; k++) {
     if (k) {
-      rc_qmc_walk_next(&w, k);
+      rc_trace_qmc_walk_next(&w, k);
     }
-    double u0 = rc_qmc_walk_get(&w, 0), u1 = rc_qmc_walk_get(&w, 1);
-    double u2 = rc_qmc_walk_get(&w, 2), u3 = rc_qmc_walk_get(&w, 3);
+    double u0 = rc_trace_qmc_walk_get(&w, 0), u1 = rc_trace_qmc_walk_get(&w, 1);
+    double u2 = rc_trace_qmc_walk_get(&w, 2), u3 = rc_trace_qmc_walk_get(&w, 3);
     double b0, b1, b2;
-    rc_qmc_triangle(u0, u1, &b0, &b1, &b2);
+    rc_trace_qmc_triangle(u0, u1, &b0, &b1, &b2);
     RC_CHECK(b0 >= 0 && b1 >= 0 && b2 >= -1e-15, "barycentrics %g %g %g", b0, b1, b2);
     mb0 += b0;
     mb1 += b1;
     mb2 += b2;
     mb00 += b0 * b0;
-    rc_vec3 d = rc_qmc_cosine_dir(u2, u3, n, t1, t2);
+    rc_vec3 d = rc_trace_qmc_cosine_dir(u2, u3, n, t1, t2);
     double z = rc_v3_dot(d, n);
     double dn = fabs(rc_v3_norm(d) - 1.0);
     worst_norm = dn > worst_norm ? dn : worst_norm;
@@ -186,11 +186,11 @@ static void check_maps(void) {
     mx += rc_v3_dot(d, t1);
     my += rc_v3_dot(d, t2);
     double c, s;
-    double r = rc_qmc_concentric(u0, u1, &c, &s);
+    double r = rc_trace_qmc_concentric(u0, u1, &c, &s);
     mr2 += r * r;
-    mc3 += rc_v3_dot(rc_qmc_phong_dir(u2, u3, n, 3.0), n);
-    mc10 += rc_v3_dot(rc_qmc_phong_dir(u2, u3, n, 10.0), n);
-    double cb = rc_v3_dot(rc_qmc_phong_dir(u2, u3, n, 1e6), n);
+    mc3 += rc_v3_dot(rc_trace_qmc_phong_dir(u2, u3, n, 3.0), n);
+    mc10 += rc_v3_dot(rc_trace_qmc_phong_dir(u2, u3, n, 10.0), n);
+    double cb = rc_v3_dot(rc_trace_qmc_phong_dir(u2, u3, n, 1e6), n);
     mcbig += cb;
     cbig_min = cb < cbig_min ? cb : cbig_min;
   }
@@ -218,7 +218,7 @@ static void check_polynomials(void) {
   double worst = 0;
   for (int k = -1000; k <= 1000; k++) {
     double t = (RC_PI / 4) * k / 1000.0, s, c;
-    rc_qmc_sincos_octant(t, &s, &c);
+    rc_trace_qmc_sincos_octant(t, &s, &c);
     double e = fmax(fabs(s - sin(t)), fabs(c - cos(t)));
     worst = e > worst ? e : worst;
   }
@@ -227,7 +227,7 @@ static void check_polynomials(void) {
                    rc_v3_normalize(rc_v3(-1e-9, 1e-9, -1))};
   for (int k = 0; k < 4; k++) {
     rc_vec3 a, b;
-    rc_qmc_basis(ns[k], &a, &b);
+    rc_trace_qmc_basis(ns[k], &a, &b);
     double e = fabs(rc_v3_dot(a, b)) + fabs(rc_v3_dot(a, ns[k])) + fabs(rc_v3_dot(b, ns[k])) +
                fabs(rc_v3_norm(a) - 1) + fabs(rc_v3_norm(b) - 1);
     RC_CHECK(e < 1e-14, "orthonormal basis %d (error %g)", k, e);
@@ -237,7 +237,7 @@ static void check_polynomials(void) {
     static uint32_t xs[N];
     for (uint32_t i = 0; i < N; i++) {
       double u0, u1;
-      rc_qmc_shuffled2(i, 777, &u0, &u1);
+      rc_trace_qmc_shuffled2(i, 777, &u0, &u1);
       xs[i] = (uint32_t)(u0 * 4294967296.0);
     }
     RC_CHECK(is_stratified_1d(xs, M), "shuffled points stratified");

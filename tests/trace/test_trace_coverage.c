@@ -272,10 +272,10 @@ static void case_force(int seeds, const rc_trace_options *base) {
     rc_error_clear(&err);
     rc_trace_result *r = tg_trace(m, NULL, NULL, 0, &o);
     symmetrize(r, m);
-    rc_face_optics opt;
+    rc_radiosity_optics opt;
     rc_radiosity *rad = NULL;
     rc_force_result res;
-    tg_ok(rc_face_optics_create(&opt, m, &diffuse, &specular, 1, &err), &err, "optics");
+    tg_ok(rc_radiosity_optics_create(&opt, m, &diffuse, &specular, 1, &err), &err, "optics");
     tg_ok(rc_radiosity_create(&rad, m, r, RC_TRACE_DIRECT, &opt, NULL, &err), &err, "radiosity");
     tg_ok(rc_radiosity_solve(rad, J, E, 1, &err), &err, "solve");
     tg_ok(rc_force_compute(&res, m, r, RC_TRACE_DIRECT, &opt, E, J, com, 0, &err), &err, "force");
@@ -289,7 +289,7 @@ static void case_force(int seeds, const rc_trace_options *base) {
     }
     rc_force_result_free(&res);
     rc_radiosity_destroy(&rad);
-    rc_face_optics_free(&opt);
+    rc_radiosity_optics_free(&opt);
     rc_trace_destroy(&r);
   }
   for (int d = 0; d < 3; d++) {
