@@ -19,7 +19,7 @@
 #include "rc_cli.h"
 #include "rc_json.h"
 
-static const char *type_name(rc_pl_type t) {
+static const char *type_name(rc_scene_pl_type t) {
   return t == RC_PL_LAMBERTIAN ? "lambertian"
                                : (t == RC_PL_CYLINDRICAL ? "cylindrical" : "isotropic");
 }

@@ -104,7 +104,7 @@ void rc_pl_options_default(rc_pl_options *opt);
 typedef struct rc_pl_entry {
   const char *name; /* the source's name or the generator's prefix (borrowed from the scene) */
   int generated;    /* 1 for a <sources> generator */
-  rc_pl_type type;
+  rc_scene_pl_type type;
   long line;                /* its line in the scene file */
   size_t part;              /* the part it models, (size_t)-1 if none */
   double power;             /* W */

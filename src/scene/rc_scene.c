@@ -274,10 +274,10 @@ cleanup:
   return status;
 }
 
-static rc_pl_type pl_type(const rc_xml_node *node) {
+static rc_scene_pl_type pl_type(const rc_xml_node *node) {
   /* the tree's own text: nothing to allocate, so absent is never out of memory */
   const char *t = rc_xml_attr_text(node, "type");
-  rc_pl_type v = RC_PL_ISOTROPIC;
+  rc_scene_pl_type v = RC_PL_ISOTROPIC;
   if (t && strcmp(t, "lambertian") == 0) {
     v = RC_PL_LAMBERTIAN;
   } else if (t && strcmp(t, "cylindrical") == 0) {

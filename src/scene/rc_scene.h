@@ -142,11 +142,15 @@ typedef struct rc_scene_conductor {
 } rc_scene_conductor;
 
 /* Pointlike sources (the seed paper's method), section <pointlike>. */
-typedef enum rc_pl_type { RC_PL_ISOTROPIC, RC_PL_LAMBERTIAN, RC_PL_CYLINDRICAL } rc_pl_type;
+typedef enum rc_scene_pl_type {
+  RC_PL_ISOTROPIC,
+  RC_PL_LAMBERTIAN,
+  RC_PL_CYLINDRICAL
+} rc_scene_pl_type;
 
 typedef struct rc_scene_pl_source {
   char *name;
-  rc_pl_type type;
+  rc_scene_pl_type type;
   double power;     /* W, > 0 */
   rc_vec3 position; /* m: isotropic and lambertian */
   rc_vec3 normal;   /* unit: lambertian */
@@ -158,7 +162,7 @@ typedef struct rc_scene_pl_source {
 /* <sources>: sources generated from a part's geometry (rc_pl). */
 typedef struct rc_scene_pl_generator {
   char *name; /* prefix of the generated names (default: the part's name) */
-  rc_pl_type type;
+  rc_scene_pl_type type;
   size_t part;
   double power;        /* W in total, shared equally, > 0 */
   int at_centroids;    /* at="facet-centroids" */

@@ -21,6 +21,7 @@
  */
 #include "rc_study_file.h"
 #include "../core/rc_alloc.h"
+#include "../core/rc_array.h"
 #include "../core/rc_num.h"
 
 #include <errno.h>
@@ -268,16 +269,16 @@ cleanup:
   return status;
 }
 
-/* Grow *arr (of *n elements of `size` bytes) by one zeroed element; NULL on
- * allocation failure (unchanged). */
+/* Grow *arr (of *n elements of `size` bytes) by one zeroed element
+ * (rc_array_reserve: amortised O(1)); NULL on allocation failure
+ * (unchanged). */
 static void *grow(void *arr, size_t *n, size_t size) {
   void **a = arr;
-  char *q = rc_realloc(*a, (*n + 1) * size);
-  if (q == NULL) {
+  if (!rc_array_reserve(a, *n, *n + 1, size)) {
     return NULL;
   }
+  char *q = *a;
   memset(q + *n * size, 0, size);
-  *a = q;
   return q + (*n)++ * size;
 }
 

@@ -23,3 +23,7 @@ test('equations-refuse', python, args : [files('equations_refuse.py'), files('eq
 test('sizes', python, args : [files('../../scripts/check-sizes'), meson.project_source_root() / 'src',
   meson.project_source_root() / 'tests', meson.project_source_root() / 'bench'],
   suite : ['lint'])
+
+# One prefix a folder: the names every header of src/<stage>/ declares.
+test('prefixes', python, args : [files('prefixes.py'), meson.project_source_root()],
+  suite : ['lint'])
