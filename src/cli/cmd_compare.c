@@ -3,34 +3,8 @@
  * the finite-element emission mode side by side, with the same emitted
  * powers.
  *
- * Every pointlike source must name the part it models (part=); the
- * finite-element run gives each such part the summed power of its sources
- * (the parts' own `power` attributes are not used) and emits it uniformly
- * (Lambertian) from the part's radiating faces.  Columns:
- *   pointlike       rc_pl_compute with --reflections N (default 1);
- *   FE (all refl.)  the radiosity solution: every diffuse and specular
- *                   reflection (as `recoil solve`);
- *   FE (N refl.)    the finite-element model truncated to N <= 1
- *                   reflections, which is what the pointlike method
- *                   computes (rc_model_truncated; docs/theory.md, Eqs. 16a,
- *                   16b).  (n/a for N > 1.)
- *   FE thermal      the finite-element thermal mode (rc_thermal, default
- *                   options) on the same model (the rays are traced once):
- *                   each part's internal power is the summed power of its
- *                   sources (rc_model_with_powers: the scene's `power`
- *                   attributes, <power> schedules and decay terms are
- *                   replaced by these constants, 0 on parts without
- *                   sources, in a copy of the scene; fixed-temperature
- *                   parts keep their
- *                   temperature), the steady state (Eq. H8) = 0, and its
- *                   infrared recoil force (Eq. H11) and force per emitted watt
- *                   of each part.  The solar pressure (Eq. H12) is left out.
- *                   The thermal mode re-emits what the parts absorb
- *                   (infrared, sunlight, the sink), so it differs from the
- *                   other columns by design.  When the thermal model cannot
- *                   be built or solved (RC_ERR_INPUT or RC_ERR_NUMERIC: no
- *                   convergence, a part that can lose no heat) the column is
- *                   n/a with the reason; the command still succeeds.
+ * The columns are computed by rc_compare_run (src/compare/rc_compare.h);
+ * this file parses, calls it and prints.
  * Illuminated fractions: pointlike, the power-weighted fraction of the
  * part's sources first arriving at part q; FE, the exchange factor F[p][q]
  * of the direct channel (rc_trace_aggregate).  Relative differences are
@@ -42,23 +16,10 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "../compare/rc_compare.h"
 #include "../core/rc_progress.h"
-#include "../core/rc_alloc.h"
-#include "../pointlike/rc_pointlike.h"
-#include "../model/rc_model.h"
-#include "../model/rc_model_force.h"
-#include "../thermal/rc_thermal.h"
 #include "rc_cli.h"
 #include "rc_json.h"
-
-static double vrel(const double *a, const double *b) {
-  double d = 0.0, n = 0.0;
-  for (int k = 0; k < 3; k++) {
-    d += (a[k] - b[k]) * (a[k] - b[k]);
-    n += b[k] * b[k];
-  }
-  return n > 0.0 ? sqrt(d / n) : (d > 0.0 ? (double)INFINITY : 0.0);
-}
 
 static void cell_num(char *buf, size_t n, double v, int pct) {
   if (isnan(v)) {
@@ -82,93 +43,12 @@ static void row(const char *label, double pl, double fe, double fe1, double rel,
   printf("%-30.30s %13s %13s %13s %10s %10s %13s\n", label, a, b, c1, d, e, t);
 }
 
-/* Everything the command prints. */
-typedef struct compare_out {
-  const rc_scene *scene;
-  int reflections;
-  const char *norm;
-  rc_pl_result *pl;
-  rc_model *model;
-  rc_model_force fe;      /* FE, all reflections, at the sources' powers */
-  double *power;          /* npart: summed power of each part's sources, W */
-  double *fpw_pl;         /* 3 npart: pointlike force per watt, N/W */
-  double *frac_pl;        /* npart^2: pointlike first-arrival fractions */
-  double *fpw_fe1;        /* 3 npart: truncated FE force per watt, N/W */
-  double force_fe1[3];    /* truncated FE force, N */
-  int have_trunc;         /* reflections <= 1 */
-  rc_trace_parts *agg;    /* FE part factors of the direct channel */
-  rc_thermal_books books; /* FE thermal column */
-  rc_thermal_steady_report trep;
-  int th_ok;
-  char th_reason[RC_ERROR_MSG_MAX + RC_ERROR_FILE_MAX + 32];
-  double acc_pl[3], acc_fe[3], acc_fe1[3], force_th[3], acc_th[3];
-} compare_out;
-
-static void compare_out_free(compare_out *o) {
-  rc_model_force_free(&o->fe);
-  rc_thermal_books_free(&o->books);
-  rc_trace_parts_destroy(&o->agg);
-  rc_free(o->power);
-  rc_free(o->fpw_pl);
-  rc_free(o->frac_pl);
-  rc_free(o->fpw_fe1);
-  rc_model_destroy(&o->model);
-  rc_pl_destroy(&o->pl);
-}
-
-/*
- * The FE thermal column: the thermal mode on a model of the scene whose
- * part powers are the constants power[p] (rc_model_with_powers, on model's
- * rays; the scene is not modified), rc_thermal_create with default
- * options, rc_thermal_steady from the automatic guess and
- * rc_thermal_books_compute with the force per watt of every emitting part.
- * On success *ok = 1 and *books (owned by the caller, rc_thermal_books_free)
- * and *rep hold the result.  A thermal model that cannot be built or does
- * not converge (RC_ERR_INPUT, RC_ERR_NUMERIC) is not a failure: *ok = 0,
- * `reason` receives the formatted error and RC_OK is returned.  Other
- * failures (RC_ERR_NOMEM, RC_ERR_LIBRARY, ...) are returned.
- */
-static rc_status thermal_column(const rc_model *model, const double *power, rc_thermal_books *books,
-                                rc_thermal_steady_report *rep, int *ok, char *reason,
-                                size_t nreason, rc_error *err) {
-  rc_status status = RC_OK;
-  rc_model *pm = NULL;
-  rc_thermal *th = NULL;
-  double *T = NULL;
-  *ok = 0;
-  reason[0] = '\0';
-  RC_TRY(rc_model_with_powers(&pm, model, power, err));
-  rc_thermal_options to;
-  rc_thermal_options_default(&to);
-  status = rc_thermal_create(&th, pm, &to, err);
-  if (status == RC_OK) {
-    T = rc_calloc(th->nfacet ? th->nfacet : 1, sizeof *T);
-    RC_CHECK_ALLOC(T, (th->nfacet ? th->nfacet : 1) * sizeof *T);
-    status = rc_thermal_steady(th, T, 0, rep, err);
-  }
-  if (status == RC_ERR_INPUT || status == RC_ERR_NUMERIC) {
-    rc_error_format(reason, nreason, err);
-    rc_error_clear(err);
-    status = RC_OK;
-    goto cleanup;
-  }
-  RC_TRY(status);
-  RC_TRY(rc_thermal_books_compute(books, th, T, 0, 1, err));
-  RC_TRY(rc_thermal_books_errors(books, th, err));
-  *ok = 1;
-cleanup:
-  rc_free(T);
-  rc_thermal_destroy(&th);
-  rc_model_destroy(&pm);
-  return status;
-}
-
 static void json_vec_or_null(rc_cli_json *j, const double *v, int ok) {
   double nanv[3] = {NAN, NAN, NAN};
   rc_cli_json_vec3(j, ok ? v : nanv);
 }
 
-static void compare_json_part(rc_cli_json *j, const compare_out *o, size_t p) {
+static void compare_json_part(rc_cli_json *j, const rc_compare_result *o, size_t p) {
   const rc_scene *scene = o->scene;
   size_t np = scene->nparts;
   int th_ok = o->th_ok;
@@ -202,7 +82,7 @@ static void compare_json_part(rc_cli_json *j, const compare_out *o, size_t p) {
   rc_cli_json_object_end(j);
 }
 
-static void compare_json(const compare_out *o) {
+static void compare_json(const rc_compare_result *o, const char *norm) {
   const rc_force_result *res = &o->fe.books;
   const rc_thermal_books *books = &o->books;
   int th_ok = o->th_ok;
@@ -210,7 +90,7 @@ static void compare_json(const compare_out *o) {
   rc_cli_json_init(&j, stdout);
   rc_cli_json_object_begin(&j);
   rc_cli_json_kv_integer(&j, "reflections", o->reflections);
-  rc_cli_json_kv_string(&j, "phong_normalisation", o->norm);
+  rc_cli_json_kv_string(&j, "phong_normalisation", norm);
   rc_cli_json_key(&j, "parts");
   rc_cli_json_array_begin(&j);
   for (size_t p = 0; p < o->scene->nparts; p++) {
@@ -252,9 +132,9 @@ static void compare_json(const compare_out *o) {
   rc_cli_json_object_end(&j);
   rc_cli_json_key(&j, "relative_difference");
   rc_cli_json_object_begin(&j);
-  rc_cli_json_kv_number(&j, "force_fe", vrel(o->pl->force, res->force));
+  rc_cli_json_kv_number(&j, "force_fe", rc_compare_vrel(o->pl->force, res->force));
   rc_cli_json_kv_number(&j, "force_fe_reflections",
-                        o->have_trunc ? vrel(o->pl->force, o->force_fe1) : (double)NAN);
+                        o->have_trunc ? rc_compare_vrel(o->pl->force, o->force_fe1) : (double)NAN);
   rc_cli_json_object_end(&j);
   rc_cli_json_kv_integer(&j, "rays_per_face", (long long)o->model->trace->rays);
   rc_cli_json_kv_integer(&j, "facets", (long long)o->model->mesh->nfacet);
@@ -262,7 +142,7 @@ static void compare_json(const compare_out *o) {
   rc_cli_json_end(&j);
 }
 
-static void compare_text_part(const compare_out *o, size_t p) {
+static void compare_text_part(const rc_compare_result *o, size_t p) {
   const rc_scene *scene = o->scene;
   size_t np = scene->nparts;
   const double frac_floor = 1e-6; /* fractions below this in both methods are not listed */
@@ -292,13 +172,13 @@ static void compare_text_part(const compare_out *o, size_t p) {
   }
   char label[64];
   snprintf(label, sizeof label, "|force/W| %s (vector diff)", scene->parts[p].name);
-  double nb1 = have_trunc ? vrel(fpw_pl + 3 * p, fpw_fe1 + 3 * p) : (double)NAN;
-  row(label, NAN, NAN, NAN, vrel(fpw_pl + 3 * p, fpw_fe + 3 * p), nb1, NAN);
+  double nb1 = have_trunc ? rc_compare_vrel(fpw_pl + 3 * p, fpw_fe1 + 3 * p) : (double)NAN;
+  row(label, NAN, NAN, NAN, rc_compare_vrel(fpw_pl + 3 * p, fpw_fe + 3 * p), nb1, NAN);
   snprintf(label, sizeof label, "temperature %s (K)", scene->parts[p].name);
   row(label, NAN, NAN, NAN, NAN, NAN, th_ok ? o->books.parts[p].T_mean : (double)NAN);
 }
 
-static void compare_text(const compare_out *o) {
+static void compare_text(const rc_compare_result *o, const char *norm) {
   const rc_scene *scene = o->scene;
   const rc_force_result *res = &o->fe.books;
   const rc_pl_result *pl = o->pl;
@@ -310,8 +190,8 @@ static void compare_text(const compare_out *o) {
   snprintf(h1, sizeof h1, "FE (%d refl.)", o->reflections);
   printf("scene %s: pointlike (%d reflection step%s, %s lobe) vs finite-element emission "
          "mode (%zu facets, %zu rays/face)\n\n",
-         scene->file, o->reflections, o->reflections == 1 ? "" : "s", o->norm,
-         o->model->mesh->nfacet, o->model->trace->rays);
+         scene->file, o->reflections, o->reflections == 1 ? "" : "s", norm, o->model->mesh->nfacet,
+         o->model->trace->rays);
   printf("%-30s %13s %13s %13s %10s %10s %13s\n", "quantity", "pointlike", "FE (all)", h1,
          "diff all", "diff trunc", "FE thermal");
   for (size_t p = 0; p < scene->nparts; p++) {
@@ -329,8 +209,8 @@ static void compare_text(const compare_out *o) {
         res->force[d] != 0 ? (pl->force[d] - res->force[d]) / fabs(res->force[d]) : (double)NAN,
         have_trunc && b1 != 0 ? (pl->force[d] - b1) / fabs(b1) : (double)NAN, o->force_th[d]);
   }
-  row("|force| (vector diff)", NAN, NAN, NAN, vrel(pl->force, res->force),
-      have_trunc ? vrel(pl->force, force_fe1) : (double)NAN, NAN);
+  row("|force| (vector diff)", NAN, NAN, NAN, rc_compare_vrel(pl->force, res->force),
+      have_trunc ? rc_compare_vrel(pl->force, force_fe1) : (double)NAN, NAN);
   for (int d = 0; d < 3; d++) {
     char label[64];
     snprintf(label, sizeof label, "acceleration %c (m/s^2)", ax[d]);
@@ -354,37 +234,6 @@ static void compare_text(const compare_out *o) {
   if (!have_trunc) {
     printf("the truncated FE column is computed for --reflections 0 and 1 only\n");
   }
-}
-
-/* The finite-element columns at the pointlike run's part powers o->power. */
-static rc_status compare_fe(compare_out *o, const rc_model_options *mo, rc_error *err) {
-  rc_status status = RC_OK;
-  const rc_scene *scene = o->scene;
-  size_t np = scene->nparts;
-  RC_TRY(rc_model_create(&o->model, scene, mo, err));
-  rc_model_force_options fo;
-  rc_model_force_options_default(&fo);
-  fo.power = o->power;
-  RC_TRY(rc_model_force_per_watt(&o->fe, o->model, &fo, err));
-  o->fpw_fe1 = rc_calloc(3 * np, sizeof *o->fpw_fe1);
-  RC_CHECK_ALLOC(o->fpw_fe1, 3 * np * sizeof *o->fpw_fe1);
-  o->have_trunc = o->reflections <= 1;
-  if (o->have_trunc) {
-    RC_TRY(rc_model_truncated(o->model, &o->fe, o->reflections, o->fpw_fe1, o->force_fe1, err));
-  }
-  RC_TRY(rc_trace_aggregate(&o->agg, o->model->trace, o->model->mesh, RC_TRACE_DIRECT, err));
-  RC_TRY(thermal_column(o->model, o->power, &o->books, &o->trep, &o->th_ok, o->th_reason,
-                        sizeof o->th_reason, err));
-  int has_mass = scene->mass > 0;
-  for (int d = 0; d < 3; d++) {
-    o->acc_pl[d] = has_mass ? o->pl->force[d] / scene->mass : (double)NAN;
-    o->acc_fe[d] = has_mass ? o->fe.acceleration[d] : (double)NAN;
-    o->acc_fe1[d] = has_mass && o->have_trunc ? o->force_fe1[d] / scene->mass : (double)NAN;
-    o->force_th[d] = o->th_ok ? o->books.ir.force[d] : (double)NAN;
-    o->acc_th[d] = has_mass ? o->force_th[d] / scene->mass : (double)NAN;
-  }
-cleanup:
-  return status;
 }
 
 /* The options' ranges, and the pointlike options they set. */
@@ -426,33 +275,33 @@ int rc_cli_cmd_compare(int argc, char **argv) {
   rc_error e, *err = &e;
   rc_error_clear(err);
   rc_scene *scene = NULL;
-  compare_out o;
+  rc_compare_result o;
   memset(&o, 0, sizeof o);
   int json = 0, help = 0, progress = 0, quiet = 0;
   const char *norm = "paper", *reflectors = "farfield";
-  rc_pl_options po;
-  rc_pl_options_default(&po);
-  rc_model_options mo;
-  rc_model_options_default(&mo);
+  rc_compare_options co;
+  rc_compare_options_default(&co);
+  rc_pl_options *po = &co.pl;
+  rc_model_options *mo = &co.model;
   rc_cli_scene_options so;
   rc_cli_scene_options_default(&so);
   const rc_cli_option opts[] = {
       RC_CLI_SCENE_OPTIONS(so),
-      {"reflections", RC_CLI_INT, &po.reflections, "N",
+      {"reflections", RC_CLI_INT, &po->reflections, "N",
        "pointlike reflection steps (default " RC_CLI_DEFAULT
        "); the truncated FE column uses the same N"},
       {"phong-normalisation", RC_CLI_STRING, &norm, "NORM",
        "pointlike specular lobe: paper or energy (default paper)"},
-      {"quad-tolerance", RC_CLI_DOUBLE, &po.quad.tolerance, "T",
+      {"quad-tolerance", RC_CLI_DOUBLE, &po->quad.tolerance, "T",
        "relative tolerance of the pointlike facet quadrature (default " RC_CLI_DEFAULT ")"},
-      {"max-cells", RC_CLI_SIZE, &po.quad.max_cells, "N",
+      {"max-cells", RC_CLI_SIZE, &po->quad.max_cells, "N",
        "most pointlike quadrature cells per source and facet (default " RC_CLI_DEFAULT ")"},
-      RC_CLI_REFLECTOR_OPTIONS(reflectors, po),
+      RC_CLI_REFLECTOR_OPTIONS(reflectors, (*po)),
       {"progress", RC_CLI_FLAG, &progress, NULL,
        "progress bar of the pointlike run on stderr even when it is not a terminal"},
       {"quiet", RC_CLI_FLAG, &quiet, NULL, "no progress bar"},
       {"json", RC_CLI_FLAG, &json, NULL, "print the result as JSON"},
-      RC_CLI_MODEL_OPTIONS(mo),
+      RC_CLI_MODEL_OPTIONS((*mo)),
   };
   const size_t nopts = sizeof opts / sizeof opts[0];
   const char *scene_path = NULL;
@@ -460,40 +309,22 @@ int rc_cli_cmd_compare(int argc, char **argv) {
   if (help) {
     return 0;
   }
-  RC_TRY(compare_check(&po, &mo, norm, reflectors, err));
+  RC_TRY(compare_check(po, mo, norm, reflectors, err));
   RC_TRY(rc_cli_read_scene(&scene, scene_path, &so, err));
-  for (size_t k = 0; k < scene->npl_sources; k++) {
-    if (scene->pl_sources[k].part == (size_t)-1) {
-      RC_FAIL(RC_ERR_INPUT, scene->file, scene->pl_sources[k].line,
-              "compare: source '%s' names no part (part=\"...\": the finite-element run needs "
-              "the part it models)",
-              scene->pl_sources[k].name);
-    }
-  }
-  o.scene = scene;
-  o.reflections = po.reflections;
-  o.norm = norm;
   rc_progress bar;
   rc_progress_start(&bar, "compare: pointlike", !quiet && (progress || isatty(STDERR_FILENO)));
-  po.progress = rc_progress_update;
-  po.progress_ctx = &bar;
-  status = rc_pl_compute(&o.pl, scene, &po, err);
+  po->progress = rc_progress_update;
+  po->progress_ctx = &bar;
+  status = rc_compare_run(&o, scene, &co, err);
   rc_progress_finish(&bar);
   RC_TRY(status);
-  size_t np = scene->nparts;
-  o.power = rc_calloc(np, sizeof *o.power);
-  o.fpw_pl = rc_calloc(3 * np, sizeof *o.fpw_pl);
-  o.frac_pl = rc_calloc(np * np, sizeof *o.frac_pl);
-  RC_CHECK_ALLOC(o.power && o.fpw_pl && o.frac_pl ? o.power : NULL, (4 + np) * np * sizeof(double));
-  rc_pl_part_totals(o.pl, o.power, o.fpw_pl, o.frac_pl);
-  RC_TRY(compare_fe(&o, &mo, err));
   if (json) {
-    compare_json(&o);
+    compare_json(&o, norm);
   } else {
-    compare_text(&o);
+    compare_text(&o, norm);
   }
 cleanup:
-  compare_out_free(&o);
+  rc_compare_result_free(&o);
   rc_scene_destroy(&scene);
   return status == RC_OK ? 0 : rc_cli_report(err);
 }

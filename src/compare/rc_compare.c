@@ -1,0 +1,146 @@
+/*
+ * rc_compare.c -- the pointlike and finite-element columns of
+ * `recoil compare` (see rc_compare.h): the pointlike run, then the FE
+ * model on its part powers, the truncated model, the part factors and the
+ * thermal column on the same rays.
+ */
+#include "rc_compare.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "../core/rc_alloc.h"
+
+void rc_compare_options_default(rc_compare_options *opt) {
+  rc_pl_options_default(&opt->pl);
+  rc_model_options_default(&opt->model);
+}
+
+double rc_compare_vrel(const double *a, const double *b) {
+  double d = 0.0, n = 0.0;
+  for (int k = 0; k < 3; k++) {
+    d += (a[k] - b[k]) * (a[k] - b[k]);
+    n += b[k] * b[k];
+  }
+  return n > 0.0 ? sqrt(d / n) : (d > 0.0 ? (double)INFINITY : 0.0);
+}
+
+void rc_compare_result_free(rc_compare_result *r) {
+  rc_model_force_free(&r->fe);
+  rc_thermal_books_free(&r->books);
+  rc_trace_parts_destroy(&r->agg);
+  rc_free(r->power);
+  rc_free(r->fpw_pl);
+  rc_free(r->frac_pl);
+  rc_free(r->fpw_fe1);
+  rc_model_destroy(&r->model);
+  rc_pl_destroy(&r->pl);
+  memset(r, 0, sizeof *r);
+}
+
+/*
+ * The FE thermal column: the thermal mode on a model of the scene whose
+ * part powers are the constants power[p] (rc_model_with_powers, on model's
+ * rays; the scene is not modified), rc_thermal_create with default
+ * options, rc_thermal_steady from the automatic guess and
+ * rc_thermal_books_compute with the force per watt of every emitting part.
+ * A thermal model that cannot be built or does not converge (RC_ERR_INPUT,
+ * RC_ERR_NUMERIC) is not a failure: *ok = 0, `reason` receives the
+ * formatted error and RC_OK is returned.
+ */
+static rc_status thermal_column(const rc_model *model, const double *power, rc_thermal_books *books,
+                                rc_thermal_steady_report *rep, int *ok, char *reason,
+                                size_t nreason, rc_error *err) {
+  rc_status status = RC_OK;
+  rc_model *pm = NULL;
+  rc_thermal *th = NULL;
+  double *T = NULL;
+  *ok = 0;
+  reason[0] = '\0';
+  RC_TRY(rc_model_with_powers(&pm, model, power, err));
+  rc_thermal_options to;
+  rc_thermal_options_default(&to);
+  status = rc_thermal_create(&th, pm, &to, err);
+  if (status == RC_OK) {
+    T = rc_calloc(th->nfacet ? th->nfacet : 1, sizeof *T);
+    RC_CHECK_ALLOC(T, (th->nfacet ? th->nfacet : 1) * sizeof *T);
+    status = rc_thermal_steady(th, T, 0, rep, err);
+  }
+  if (status == RC_ERR_INPUT || status == RC_ERR_NUMERIC) {
+    rc_error_format(reason, nreason, err);
+    rc_error_clear(err);
+    status = RC_OK;
+    goto cleanup;
+  }
+  RC_TRY(status);
+  RC_TRY(rc_thermal_books_compute(books, th, T, 0, 1, err));
+  RC_TRY(rc_thermal_books_errors(books, th, err));
+  *ok = 1;
+cleanup:
+  rc_free(T);
+  rc_thermal_destroy(&th);
+  rc_model_destroy(&pm);
+  return status;
+}
+
+/* The finite-element columns at the pointlike run's part powers o->power. */
+static rc_status compare_fe(rc_compare_result *o, const rc_model_options *mo, rc_error *err) {
+  rc_status status = RC_OK;
+  const rc_scene *scene = o->scene;
+  size_t np = scene->nparts;
+  RC_TRY(rc_model_create(&o->model, scene, mo, err));
+  rc_model_force_options fo;
+  rc_model_force_options_default(&fo);
+  fo.power = o->power;
+  RC_TRY(rc_model_force_per_watt(&o->fe, o->model, &fo, err));
+  o->fpw_fe1 = rc_calloc(3 * np, sizeof *o->fpw_fe1);
+  RC_CHECK_ALLOC(o->fpw_fe1, 3 * np * sizeof *o->fpw_fe1);
+  o->have_trunc = o->reflections <= 1;
+  if (o->have_trunc) {
+    RC_TRY(rc_model_truncated(o->model, &o->fe, o->reflections, o->fpw_fe1, o->force_fe1, err));
+  }
+  RC_TRY(rc_trace_aggregate(&o->agg, o->model->trace, o->model->mesh, RC_TRACE_DIRECT, err));
+  RC_TRY(thermal_column(o->model, o->power, &o->books, &o->trep, &o->th_ok, o->th_reason,
+                        sizeof o->th_reason, err));
+  int has_mass = scene->mass > 0;
+  for (int d = 0; d < 3; d++) {
+    o->acc_pl[d] = has_mass ? o->pl->force[d] / scene->mass : (double)NAN;
+    o->acc_fe[d] = has_mass ? o->fe.acceleration[d] : (double)NAN;
+    o->acc_fe1[d] = has_mass && o->have_trunc ? o->force_fe1[d] / scene->mass : (double)NAN;
+    o->force_th[d] = o->th_ok ? o->books.ir.force[d] : (double)NAN;
+    o->acc_th[d] = has_mass ? o->force_th[d] / scene->mass : (double)NAN;
+  }
+cleanup:
+  return status;
+}
+
+rc_status rc_compare_run(rc_compare_result *out, const rc_scene *scene,
+                         const rc_compare_options *opt, rc_error *err) {
+  rc_status status = RC_OK;
+  memset(out, 0, sizeof *out);
+  for (size_t k = 0; k < scene->npl_sources; k++) {
+    if (scene->pl_sources[k].part == (size_t)-1) {
+      RC_FAIL(RC_ERR_INPUT, scene->file, scene->pl_sources[k].line,
+              "compare: source '%s' names no part (part=\"...\": the finite-element run needs "
+              "the part it models)",
+              scene->pl_sources[k].name);
+    }
+  }
+  out->scene = scene;
+  out->reflections = opt->pl.reflections;
+  RC_TRY(rc_pl_compute(&out->pl, scene, &opt->pl, err));
+  size_t np = scene->nparts;
+  out->power = rc_calloc(np, sizeof *out->power);
+  RC_CHECK_ALLOC(out->power, np * sizeof *out->power);
+  out->fpw_pl = rc_calloc(3 * np, sizeof *out->fpw_pl);
+  RC_CHECK_ALLOC(out->fpw_pl, 3 * np * sizeof *out->fpw_pl);
+  out->frac_pl = rc_calloc(np * np, sizeof *out->frac_pl);
+  RC_CHECK_ALLOC(out->frac_pl, np * np * sizeof *out->frac_pl);
+  rc_pl_part_totals(out->pl, out->power, out->fpw_pl, out->frac_pl);
+  RC_TRY(compare_fe(out, &opt->model, err));
+cleanup:
+  if (status != RC_OK) {
+    rc_compare_result_free(out);
+  }
+  return status;
+}
