@@ -1,9 +1,7 @@
-# tests/thermal: conduction network, KINSOL steady and CVODE transient solves, the
-# transient's checks, output grid and files
+# tests/thermal: the thermal mode (src/thermal): models, breakpoints, blankets,
+# the transient's checks, output grid and files (thermal_fixture.h is shared
+# with tests/conduct and tests/sundials)
 thermal_tests = {
-  'thermal_conduct' : files('test_conduct.c'),
-  'thermal_steady' : files('test_steady.c'),
-  'thermal_transient' : files('test_transient.c'),
   'thermal_model' : files('test_thermal_model.c'),
   'thermal_breakpoints' : files('test_breakpoints.c'),
   'thermal_blanket' : files('test_blanket.c'),

@@ -11,7 +11,7 @@
  */
 #include <stdio.h>
 
-#include "thermal_fixture.h"
+#include "../thermal/thermal_fixture.h"
 
 static const double B_A = 0.2, B_T = 0.002, B_RHO = 2700.0, B_C = 900.0, B_EPS = 0.85, B_T0 = 400.0;
 

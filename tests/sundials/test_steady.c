@@ -9,7 +9,7 @@
  */
 #include <stdio.h>
 
-#include "thermal_fixture.h"
+#include "../thermal/thermal_fixture.h"
 
 /* ------------------------------------------------------ 1-D reference */
 

@@ -16,7 +16,7 @@
  */
 #include <stdio.h>
 
-#include "thermal_fixture.h"
+#include "../thermal/thermal_fixture.h"
 
 static rc_mesh *new_mesh(void) {
   rc_mesh *m = NULL;
