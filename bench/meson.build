@@ -5,7 +5,7 @@ executable('bench_trace', files('bench_trace.c'), dependencies : recoil_dep,
 lapack_lib = cc.find_library('lapack')
 executable('bench_radiosity', files('bench_radiosity.c'), dependencies : [recoil_dep, lapack_lib],
   include_directories : recoil_inc)
-# thermal: steady Newton-Krylov and the 24 h transient (src/solve/rc_thermal.h)
+# thermal: steady Newton-Krylov and the 24 h transient (src/thermal/rc_thermal.h)
 executable('bench_thermal', files('bench_thermal.c'), dependencies : recoil_dep,
   include_directories : recoil_inc)
 # studies: samples per second on 1 and 2 threads (src/study/rc_study.h);

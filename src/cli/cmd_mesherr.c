@@ -2,7 +2,7 @@
  * cmd_mesherr.c -- `recoil solve --mesh-error` in both modes: the coarse
  * levels' solves (the scene read again, its mesh scaled, solved with the
  * same options and seed) and the printing of the Richardson estimates of
- * src/solve/rc_mesherr.h (docs/theory.md, section 11).
+ * src/mesherr/rc_mesherr.h (docs/theory.md, section 11).
  */
 #include <math.h>
 #include <stdio.h>

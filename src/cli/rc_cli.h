@@ -194,7 +194,7 @@ int rc_cli_cmd_study(int argc, char **argv);     /* cmd_study.c */
   }
 
 /* --mesh-error, --mesh-levels, --mesh-ratio of `solve` in both modes
- * (cmd_mesherr.c; the estimate is src/solve/rc_mesherr.h). */
+ * (cmd_mesherr.c; the estimate is src/mesherr/rc_mesherr.h). */
 typedef struct rc_cli_mesherr {
   int enabled;            /* --mesh-error; default 0 */
   rc_mesherr_options opt; /* --mesh-levels (default 2), --mesh-ratio (default 2) */
