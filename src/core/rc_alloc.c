@@ -10,6 +10,20 @@
 
 static rc_alloc_fn hook_fn = NULL;
 static void *hook_ud = NULL;
+/* bytes of the last request that failed on this thread (rc_alloc_failed_bytes) */
+static _Thread_local size_t failed_bytes = 0;
+
+size_t rc_alloc_failed_bytes(void) {
+  return failed_bytes;
+}
+
+/* p, noting `bytes` as the failed request when p is NULL. */
+static void *noted(void *p, size_t bytes) {
+  if (p == NULL) {
+    failed_bytes = bytes;
+  }
+  return p;
+}
 
 void rc_alloc_set(rc_alloc_fn fn, void *ud) {
   hook_fn = fn;
@@ -18,20 +32,20 @@ void rc_alloc_set(rc_alloc_fn fn, void *ud) {
 
 void *rc_malloc(size_t n) {
   if (hook_fn == NULL) {
-    return malloc(n);
+    return n > 0 ? noted(malloc(n), n) : malloc(n);
   }
-  return hook_fn(hook_ud, NULL, n > 0 ? n : 1);
+  return noted(hook_fn(hook_ud, NULL, n > 0 ? n : 1), n > 0 ? n : 1);
 }
 
 void *rc_calloc(size_t n, size_t size) {
   if (size != 0 && n > SIZE_MAX / size) {
-    return NULL; /* the contract, whatever libc's calloc does (ASan aborts) */
-  }
-  if (hook_fn == NULL) {
-    return calloc(n, size);
+    return noted(NULL, SIZE_MAX); /* the contract, whatever libc's calloc does (ASan aborts) */
   }
   size_t bytes = n * size;
-  void *p = hook_fn(hook_ud, NULL, bytes > 0 ? bytes : 1);
+  if (hook_fn == NULL) {
+    return bytes > 0 ? noted(calloc(n, size), bytes) : calloc(n, size);
+  }
+  void *p = noted(hook_fn(hook_ud, NULL, bytes > 0 ? bytes : 1), bytes > 0 ? bytes : 1);
   if (p != NULL) {
     memset(p, 0, bytes);
   }
@@ -44,9 +58,9 @@ void *rc_realloc(void *p, size_t n) {
     return NULL;
   }
   if (hook_fn == NULL) {
-    return realloc(p, n);
+    return noted(realloc(p, n), n);
   }
-  return hook_fn(hook_ud, p, n);
+  return noted(hook_fn(hook_ud, p, n), n);
 }
 
 void rc_free(void *p) {

@@ -42,4 +42,9 @@ void *rc_calloc(size_t n, size_t size);
 void *rc_realloc(void *p, size_t n);
 void rc_free(void *p);
 
+/* Bytes of the last request that failed on the calling thread (0 if none
+ * has): for out-of-memory messages raised far from the request itself
+ * ("... (%zu bytes)"); SIZE_MAX for a calloc whose size overflows. */
+size_t rc_alloc_failed_bytes(void);
+
 #endif /* RC_ALLOC_H */

@@ -71,7 +71,9 @@ static rc_status cholmod_status(const cholmod_common *cm, const char *what, rc_e
   case CHOLMOD_OK:
     return RC_OK;
   case CHOLMOD_OUT_OF_MEMORY:
-    return rc_error_set(err, RC_ERR_NOMEM, NULL, 0, "CHOLMOD %s: out of memory", what);
+    /* CHOLMOD allocates through rc_alloc (on this thread): its failed request */
+    return rc_error_set(err, RC_ERR_NOMEM, NULL, 0, "CHOLMOD %s: out of memory (%zu bytes)", what,
+                        rc_alloc_failed_bytes());
   case CHOLMOD_NOT_POSDEF:
     return rc_error_set(err, RC_ERR_NUMERIC, NULL, 0, "CHOLMOD %s: matrix is not positive definite",
                         what);

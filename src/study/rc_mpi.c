@@ -205,7 +205,8 @@ rc_status rc_study_mpi_gather(const rc_study_mpi *m, const rc_study_problem *p,
   cnt = rc_calloc((size_t)size * 3, sizeof *cnt);
   dsp = rc_calloc((size_t)size * 3, sizeof *dsp);
   if (cnt == NULL || dsp == NULL) {
-    status = rc_error_set(err, RC_ERR_NOMEM, NULL, 0, "out of memory gathering the study");
+    status = rc_error_set(err, RC_ERR_NOMEM, NULL, 0,
+                          "out of memory gathering the study (%zu bytes)", rc_alloc_failed_bytes());
   }
   /* counts and displacements in elements; INT_MAX limits of MPI_Gatherv */
   for (int r = 0; r < size && status == RC_OK; r++) {

@@ -23,6 +23,7 @@
  * instead of printing it.
  */
 #include "rc_sundials_impl.h"
+#include "../core/rc_alloc.h"
 
 const char *rc_sundials_version(void) {
   return SUNDIALS_VERSION;
@@ -145,10 +146,15 @@ void rc_sundials_flag_name(char *buf, size_t n, char *name) {
 int rc_sundials_klu_note(rc_sundials_cb *c, SUNLinearSolver klu, const char *what) {
   sun_klu_common *common = SUNLinSol_KLUGetCommon(klu);
   long st = common ? (long)common->status : 0L;
+  char why[64] = "";
+  if (st == KLU_SINGULAR) {
+    snprintf(why, sizeof why, ": singular matrix");
+  } else if (st == KLU_OUT_OF_MEMORY) {
+    /* KLU allocates through rc_alloc (SuiteSparse_config, src/spd): its failed request */
+    snprintf(why, sizeof why, ": out of memory, %zu bytes", rc_alloc_failed_bytes());
+  }
   snprintf(c->note, sizeof c->note, "KLU could not factorise the %s (KLU status %ld%s)", what, st,
-           st == KLU_SINGULAR        ? ": singular matrix"
-           : st == KLU_OUT_OF_MEMORY ? ": out of memory"
-                                     : "");
+           why);
   return st == KLU_OUT_OF_MEMORY;
 }
 

@@ -120,7 +120,10 @@ static rc_status add_geometry(rc_trace_embree *e, const rc_mesh *m, size_t first
   if (vb == NULL || ib == NULL) {
     rtcReleaseGeometry(g);
     RC_TRY(rc_trace_embree_check(e, err));
-    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "Embree: cannot allocate buffers for %zu facets", count);
+    RC_FAIL(RC_ERR_NOMEM, NULL, 0,
+            "Embree: cannot allocate buffers for %zu facets (%zu bytes of vertices, %zu of "
+            "indices)",
+            count, 3 * sizeof(float) * nv, 3 * sizeof(unsigned) * count);
   }
   for (size_t i = 0; i < nv; i++) {
     const double *p = m->vert + 3 * (size_t)vlist[i];

@@ -462,7 +462,8 @@ static rc_status load_channel(reader *rd, rc_trace_result *r, rc_trace_channel *
                               uint64_t pnnz, uint32_t groups, rc_error *err) {
   rc_status status = RC_OK;
   if (!rc_trace__channel_alloc(ch, r->nface)) {
-    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu faces", r->nface);
+    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu faces (%zu bytes)", r->nface,
+            rc_alloc_failed_bytes());
   }
   ch->nnz = (size_t)nnz;
   ch->pnnz = (size_t)pnnz;
@@ -475,7 +476,8 @@ static rc_status load_channel(reader *rd, rc_trace_result *r, rc_trace_channel *
   ch->pmom = rc_malloc(3 * b * sizeof *ch->pmom);
   ch->ptorque = rc_malloc(3 * b * sizeof *ch->ptorque);
   if (!ch->col || !ch->val || !ch->pcol || !ch->pval || !ch->pvar || !ch->pmom || !ch->ptorque) {
-    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu factors", ch->nnz);
+    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu factors (%zu bytes)", ch->nnz,
+            rc_alloc_failed_bytes());
   }
   get_sizes(rd, ch->row, r->nface + 1);
   get(rd, ch->col, ch->nnz * sizeof *ch->col);
@@ -497,7 +499,8 @@ static rc_status load_channel(reader *rd, rc_trace_result *r, rc_trace_channel *
     size_t g = groups;
     ch->bval = rc_malloc(g * a * sizeof *ch->bval);
     if (!ch->bval || !rc_trace__channel_alloc_groups(ch, r->nface, (int)g)) {
-      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu batch-group factors", ch->nnz);
+      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu batch-group factors (%zu bytes)",
+              ch->nnz, rc_alloc_failed_bytes());
     }
     get(rd, ch->bval, g * ch->nnz * sizeof(float));
     get(rd, ch->besc, g * r->nface * sizeof(double));
@@ -522,7 +525,8 @@ static rc_status load_paths(reader *rd, rc_trace_result *r, uint64_t npath, uint
   p->dir = rc_malloc(3 * (p->npath ? p->npath : 1) * sizeof *p->dir);
   p->moment = rc_malloc(3 * (p->npath ? p->npath : 1) * sizeof *p->moment);
   if (!p->face_first || !p->event_first || !p->events || !p->end || !p->dir || !p->moment) {
-    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu paths", p->npath);
+    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory loading %zu paths (%zu bytes)", p->npath,
+            rc_alloc_failed_bytes());
   }
   get_sizes(rd, p->face_first, r->nface + 1);
   get_sizes(rd, p->event_first, p->npath + 1);

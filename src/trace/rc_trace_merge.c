@@ -161,14 +161,16 @@ rc_status rc_trace__merge_results(rc_trace_result *a, rc_trace_result *b, rc_err
       for (size_t j = 0; j < k; j++) {
         rc_trace__channel_free(&c[j]);
       }
-      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory merging rounds of ray tracing");
+      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory merging rounds of ray tracing (%zu bytes)",
+              rc_alloc_failed_bytes());
     }
   }
   if (a->paths.face_first && !merge_paths(&p, &a->paths, &b->paths, a->nface)) {
     for (size_t j = 0; j < a->nchannel; j++) {
       rc_trace__channel_free(&c[j]);
     }
-    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory merging recorded paths");
+    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory merging recorded paths (%zu bytes)",
+            rc_alloc_failed_bytes());
   }
   for (size_t k = 0; k < a->nchannel; k++) {
     rc_trace__channel_free(&a->chan[k]);

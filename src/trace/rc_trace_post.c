@@ -122,7 +122,8 @@ rc_status rc_trace__aggregate(rc_trace_parts **out, const rc_trace_result *r, co
   p->torque = rc_calloc(3 * n2, sizeof *p->torque);
   if (!p->area || !p->F || !p->F_err || !p->escape || !p->escape_err || !p->emom || !p->emom_err ||
       !p->mom || !p->torque) {
-    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory aggregating %zu parts", np);
+    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory aggregating %zu parts (%zu bytes)", np,
+            rc_alloc_failed_bytes());
   }
   for (size_t i = 0; i < r->nface; i++) {
     if (r->active[i]) {
@@ -266,7 +267,9 @@ rc_status rc_trace_reweight(rc_trace_channel *out, const rc_trace_result *r, con
   size_t nface = r->nface;
   double N = (double)r->rays, inv = 1.0 / N;
   if (!rc_trace__channel_alloc(out, nface)) {
-    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for a reweighted channel of %zu faces", nface);
+    RC_FAIL(RC_ERR_NOMEM, NULL, 0,
+            "out of memory for a reweighted channel of %zu faces (%zu bytes)", nface,
+            rc_alloc_failed_bytes());
   }
   rc_free(out->prow);
   out->prow = NULL;
@@ -292,7 +295,8 @@ rc_status rc_trace_reweight(rc_trace_channel *out, const rc_trace_result *r, con
   out->col = rc_malloc((total ? total : 1) * sizeof *out->col);
   out->val = rc_malloc((total ? total : 1) * sizeof *out->val);
   if (out->col == NULL || out->val == NULL) {
-    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory reweighting paths (%zu entries)", total);
+    RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory reweighting paths (%zu entries, %zu bytes)",
+            total, rc_alloc_failed_bytes());
   }
   size_t nnz = 0;
   for (size_t i = 0; i < nface; i++) {

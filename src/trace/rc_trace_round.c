@@ -65,7 +65,11 @@ static void round_fail(round_ctx *x, rc_status st, const char *msg) {
   pthread_mutex_lock(&x->lock);
   if (x->status == RC_OK) {
     x->status = st;
-    rc_error_set(&x->err, st, NULL, 0, "%s", msg);
+    if (st == RC_ERR_NOMEM) { /* on the worker's thread: its failed request */
+      rc_error_set(&x->err, st, NULL, 0, "%s (%zu bytes)", msg, rc_alloc_failed_bytes());
+    } else {
+      rc_error_set(&x->err, st, NULL, 0, "%s", msg);
+    }
   }
   pthread_mutex_unlock(&x->lock);
   atomic_store(&x->abort, 1);
@@ -206,7 +210,8 @@ static rc_status round_result(rc_trace_result **out, const rc_mesh *m, const rc_
   for (int c = 0; c < nchan; c++) {
     if (!rc_trace__channel_alloc(&r->chan[c], r->nface) ||
         !rc_trace__channel_alloc_groups(&r->chan[c], r->nface, r->groups)) {
-      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for the results of %zu faces", r->nface);
+      RC_FAIL(RC_ERR_NOMEM, NULL, 0, "out of memory for the results of %zu faces (%zu bytes)",
+              r->nface, rc_alloc_failed_bytes());
     }
   }
   if (o->record_paths && nchan > 1) {

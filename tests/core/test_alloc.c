@@ -11,7 +11,10 @@
  *   - a failing realloc returns NULL and leaves the block intact;
  *   - rc_free(NULL) does nothing (the hook is not called);
  *   - rc_malloc(0) asks the hook for at least one byte (a unique pointer);
- *   - rc_alloc_set(NULL, ...) restores libc's allocator.
+ *   - rc_alloc_set(NULL, ...) restores libc's allocator;
+ *   - rc_alloc_failed_bytes gives the size of the last failed request (the
+ *     out-of-memory messages raised far from it), SIZE_MAX for an
+ *     overflowing calloc.
  */
 #include <stdint.h>
 #include <stdlib.h>
@@ -128,7 +131,28 @@ static void test_hook_calls(void) {
   rc_free(NULL);
 }
 
+static void test_failed_bytes(void) {
+  rec_state s = {0};
+  rc_alloc_set(rec_alloc, &s);
+  s.fail = 1;
+  RC_CHECK(rc_malloc(1234) == NULL && rc_alloc_failed_bytes() == 1234,
+           "failed malloc(1234): %zu bytes noted", rc_alloc_failed_bytes());
+  s.fail = 1;
+  RC_CHECK(rc_calloc(7, 3) == NULL && rc_alloc_failed_bytes() == 21,
+           "failed calloc(7, 3): %zu bytes noted", rc_alloc_failed_bytes());
+  char *p = rc_malloc(8);
+  RC_CHECK(p != NULL && rc_alloc_failed_bytes() == 21, "a success leaves the last failure noted");
+  s.fail = 1;
+  RC_CHECK(rc_realloc(p, 4096) == NULL && rc_alloc_failed_bytes() == 4096,
+           "failed realloc to 4096: %zu bytes noted", rc_alloc_failed_bytes());
+  rc_free(p);
+  RC_CHECK(rc_calloc(SIZE_MAX / 2, 4) == NULL && rc_alloc_failed_bytes() == SIZE_MAX,
+           "overflowing calloc: SIZE_MAX noted (%zu)", rc_alloc_failed_bytes());
+  rc_alloc_set(NULL, NULL);
+}
+
 int main(void) {
   test_hook_calls();
+  test_failed_bytes();
   return rc_test_summary("alloc");
 }

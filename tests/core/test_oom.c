@@ -287,13 +287,11 @@ static long oom_command(const oom_case *c, long stride) {
     size_t live = A.live;
     int nleft = dir_entries(left, sizeof left, c->kept);
     int full = dir_entries(left, sizeof left, NULL);
-    int ok = rc == 1 && nomem_message(msg) && live == 0 && nleft == 0;
-    if (ok && !nomem_sized(msg)) {
-      /* reported, not failed: the messages of src/trace (its split is under
-       * way in another branch) name what was allocated, not the bytes */
-      if (nunsized++ == 0) {
-        printf("  without a size: %s", msg);
-      }
+    /* the message must give the bytes asked for (issue #13): one without
+     * a size is a failure */
+    int ok = rc == 1 && nomem_message(msg) && nomem_sized(msg) && live == 0 && nleft == 0;
+    if (rc == 1 && nomem_message(msg) && !nomem_sized(msg)) {
+      nunsized++;
     }
     /* a realloc that shrinks a block may fail: the block is kept as it
      * is (rc_trace's buffers), and the run succeeds in full; so may a
