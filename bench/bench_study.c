@@ -16,8 +16,9 @@
  *             specular reflectance (the specular one reweights the recorded
  *             paths) and both powers; 64 rays per face.
  * The problem is built by rc_study_problem_create, as `recoil study` builds
- * it (a file's surrogate included: its design's exact solves are timed in
- * the setup), without the closure outputs.
+ * it, without the closure outputs and without a file's surrogate: the exact
+ * engine is what is timed (the rate issue #17 tracks; a surrogate sample
+ * costs a polynomial evaluation).
  * MPI: bench/bench_study_mpi.sh runs `recoil study` under mpirun -n 1 and 2.
  *
  * usage: bench_study [STUDY.xml ...] [--samples N] [--paper-samples N] [--rays R]
@@ -115,6 +116,9 @@ static void bench_one(const char *path, const char *label, uint64_t samples, siz
     die(rc_scene_read(&scene, f->scene, &err), &err);
   }
   size_t d = f->nparam;
+  /* the exact engine, whatever surrogate the file asks for */
+  f->surrogate = 0;
+  f->check_samples = 0;
   /* the problem as `recoil study` builds it, without the closure outputs
    * (the file's outputs only, as timed before) */
   rc_study_problem_options po;
